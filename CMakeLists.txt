@@ -1,0 +1,48 @@
+cmake_minimum_required(VERSION 3.24)
+project(sutura VERSION 0.1.0 LANGUAGES C CXX)
+
+# Release unless told otherwise: users run real simulations with this build.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+
+option(SUTURA_BUILD_TESTS "Build the unit and scene tests" ON)
+option(SUTURA_BUILD_BENCH "Build the benchmark programs" ON)
+option(SUTURA_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+
+add_compile_options(-Wall -Wextra)
+if(SUTURA_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_SOURCE_DIR}/cmake)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(tinyxml2 REQUIRED)
+find_package(SUNDIALS REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(SuiteSparseLibs REQUIRED)
+
+add_compile_definitions(SUTURA_VERSION="${PROJECT_VERSION}"
+                        SUTURA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+add_subdirectory(framework)
+add_subdirectory(components)
+add_subdirectory(tools)
+
+if(SUTURA_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(SUTURA_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

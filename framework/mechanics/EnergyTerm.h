@@ -1,0 +1,42 @@
+#pragma once
+// An energy term is a sum over elements (tetrahedra, triangles, nodes) of an element
+// energy that depends on the positions of the element's k nodes. The term gives the
+// element's value, gradient and Hessian; the assembler (ReducedSystem) owns the loops,
+// the threads and the scatter into the reduced system, so a term is only its kernel.
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "framework/mechanics/Types.h"
+
+namespace sutura {
+
+class EnergyTerm {
+ public:
+  virtual ~EnergyTerm() = default;
+
+  // Short label for reports ("NeoHookean", "SkinMembrane", ...).
+  virtual std::string label() const = 0;
+
+  // Nodes per element (4 tetrahedra, 3 triangles, 1 node) and the element count.
+  virtual int nodesPerElement() const = 0;
+  virtual int elementCount() const = 0;
+  // Global node indices of element e: nodesPerElement() entries.
+  virtual const int* elementNodes(int e) const = 0;
+
+  // Element energy at the element's node positions `xe` (3k values, node-major).
+  // When `grad` (3k) or `hess` (3k x 3k, column-major, symmetric) are non-null they
+  // are written too. Returns false when the configuration is infeasible for this
+  // element (det F <= 0): the outputs are then unspecified and must not be used.
+  virtual bool evaluateElement(int e, const double* xe, double& value, double* grad, double* hess) const = 0;
+
+  // Smallest det F of element e at `xe`, for reports and line searches; terms without
+  // a deformation gradient return +infinity.
+  virtual double elementJacobian(int /*e*/, const double* /*xe*/) const { return std::numeric_limits<double>::infinity(); }
+
+  // True when the Hessian does not depend on x (gravity: zero; quadratic terms):
+  // assemblers may skip re-evaluation.
+  virtual bool hasConstantHessian() const { return false; }
+};
+
+}  // namespace sutura

@@ -1,0 +1,31 @@
+#pragma once
+// What every solver minimises: a smooth energy of the unknowns X, with exact gradient
+// and Hessian, that can be infeasible (+infinity) where an element inverts. Solvers
+// know nothing else of the mechanics.
+#include <limits>
+
+#include "framework/mechanics/Types.h"
+
+namespace sutura {
+
+class MinimizationProblem {
+ public:
+  virtual ~MinimizationProblem() = default;
+  virtual int size() const = 0;
+  // Energy in J; +infinity when infeasible (some det F <= 0).
+  virtual double value(const Vector& X) = 0;
+  // Gradient (N, or J per unit of X). Returns false when infeasible.
+  virtual bool gradient(const Vector& X, Vector& g) = 0;
+  // Both at once, cheaper than separately. Returns false when infeasible.
+  virtual bool valueAndGradient(const Vector& X, double& value, Vector& g) {
+    value = this->value(X);
+    return value < std::numeric_limits<double>::infinity() && gradient(X, g);
+  }
+  // Hessian, symmetric, both triangles stored, with a sparsity pattern that is the same
+  // at every call (solvers may analyse it once). Returns false when infeasible.
+  virtual bool hessian(const Vector& X, SparseMatrix& H) = 0;
+  // Smallest det F over all elements (+infinity when no term has one).
+  virtual double minJacobian(const Vector& X) = 0;
+};
+
+}  // namespace sutura

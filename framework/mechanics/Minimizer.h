@@ -1,0 +1,43 @@
+#pragma once
+// The solver interface: minimise a MinimizationProblem from a starting X.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "framework/mechanics/MinimizationProblem.h"
+
+namespace sutura {
+
+struct IterationRecord {
+  int iteration = 0;
+  double energy = 0;        // J
+  double residualNorm = 0;  // max-norm of the reduced gradient, N
+  double stepNorm = 0;      // max-norm of the step in X, m
+  double minJacobian = 0;   // smallest det F
+  double elapsedSeconds = 0;
+};
+
+struct SolveReport {
+  bool converged = false;
+  int iterations = 0;
+  double energy = 0;
+  double residualNorm = 0;
+  double seconds = 0;
+  std::string solver;       // component class name
+  std::string message;      // why it stopped, in words
+  std::vector<IterationRecord> history;
+  // Time split (seconds): assembly of values/gradients/Hessians and linear solves.
+  double assemblySeconds = 0, linearSolveSeconds = 0;
+};
+
+// Called after every iteration: for stderr progress lines and bars.
+using IterationObserver = std::function<void(const IterationRecord&)>;
+
+class Minimizer {
+ public:
+  virtual ~Minimizer() = default;
+  // Minimises from X (updated in place to the last iterate, converged or not).
+  virtual SolveReport minimize(MinimizationProblem& problem, Vector& X, const IterationObserver& observe) = 0;
+};
+
+}  // namespace sutura

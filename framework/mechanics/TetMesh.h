@@ -1,0 +1,60 @@
+#pragma once
+// A tetrahedral mesh with named regions. Pure data plus geometric queries: loaders and
+// generators produce it, energy terms and constraints read it.
+#include <array>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "framework/mechanics/Types.h"
+
+namespace sutura {
+
+enum class RegionKind { Volume, Surface, Curve, Points };
+
+const char* regionKindName(RegionKind kind);
+
+struct Region {
+  std::string name;
+  RegionKind kind = RegionKind::Points;
+  std::vector<int> tets;                      // Volume: tetrahedron indices
+  std::vector<std::array<int, 3>> triangles;  // Surface: node triples (outward orientation when on the boundary)
+  std::vector<std::array<int, 2>> edges;      // Curve: node pairs, in chain order when the curve is a chain
+  std::vector<int> nodes;                     // every region: its nodes, sorted, unique
+};
+
+struct MeshQuality {
+  double minDihedralDegrees = 0, maxDihedralDegrees = 0;
+  double minVolume = 0;         // m^3
+  double maxAspectRatio = 0;    // circumradius / (3 * inradius): 1 for a regular tetrahedron
+  int worstAspectTet = -1;
+};
+
+class TetMesh {
+ public:
+  Eigen::Matrix3Xd points;               // rest positions, m
+  std::vector<std::array<int, 4>> tets;  // positively oriented: det[p1-p0, p2-p0, p3-p0] > 0
+  std::map<std::string, Region> regions;
+
+  int nodeCount() const { return static_cast<int>(points.cols()); }
+  int tetCount() const { return static_cast<int>(tets.size()); }
+  // Rest positions flattened node-major (see Types.h).
+  Vector positions() const;
+
+  bool hasRegion(const std::string& name) const { return regions.count(name) != 0; }
+  // Throws MeshError naming the region and listing the known ones.
+  const Region& region(const std::string& name) const;
+  // Adds or replaces a region; fills `nodes` from its elements when left empty.
+  void addRegion(Region region);
+
+  // Boundary triangles (faces of exactly one tetrahedron), outward oriented.
+  std::vector<std::array<int, 3>> boundaryTriangles() const;
+  double tetVolume(int t) const;
+  double totalVolume() const;
+  MeshQuality quality() const;
+  // Throws MeshError naming the first tetrahedron with non-positive volume (after
+  // orientation is fixed) or an index out of range.
+  void validate() const;
+};
+
+}  // namespace sutura

@@ -1,0 +1,21 @@
+include(GoogleTest)
+# Every tests/unit/**/test_*.cpp is its own test program, so that areas build and fail apart.
+file(GLOB_RECURSE SUTURA_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_*.cpp)
+file(GLOB_RECURSE SUTURA_TEST_SUPPORT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
+add_library(sutura_test_support STATIC ${SUTURA_TEST_SUPPORT} ${CMAKE_CURRENT_SOURCE_DIR}/support/TestPaths.h)
+set_target_properties(sutura_test_support PROPERTIES LINKER_LANGUAGE CXX)
+target_include_directories(sutura_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(sutura_test_support PUBLIC sutura_components GTest::gtest)
+target_compile_definitions(sutura_test_support PUBLIC SUTURA_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  SUTURA_BINARY_DIR="${CMAKE_BINARY_DIR}")
+foreach(src ${SUTURA_UNIT_TESTS})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE sutura_test_support GTest::gtest_main)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
+endforeach()
+# Scene-level tests (command line, bad inputs, regression) register themselves here.
+file(GLOB SUTURA_TEST_CMAKE CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)
+foreach(f ${SUTURA_TEST_CMAKE})
+  include(${f})
+endforeach()
