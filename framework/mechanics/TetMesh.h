@@ -28,6 +28,9 @@ struct MeshQuality {
   double minVolume = 0;         // m^3
   double maxAspectRatio = 0;    // circumradius / (3 * inradius): 1 for a regular tetrahedron
   int worstAspectTet = -1;
+  // Added by the mesh module (compatible extension): where the other extremes are.
+  int minVolumeTet = -1, minDihedralTet = -1, maxDihedralTet = -1;
+  int tetCount = 0;
 };
 
 class TetMesh {
@@ -35,6 +38,10 @@ class TetMesh {
   Eigen::Matrix3Xd points;               // rest positions, m
   std::vector<std::array<int, 4>> tets;  // positively oriented: det[p1-p0, p2-p0, p3-p0] > 0
   std::map<std::string, Region> regions;
+  // Optional provenance, filled by file readers (empty when generated): the file's element
+  // id of each tetrahedron, so that later errors can name the element the user knows.
+  std::vector<long long> elementIds;
+  std::string source;  // file the mesh was read from
 
   int nodeCount() const { return static_cast<int>(points.cols()); }
   int tetCount() const { return static_cast<int>(tets.size()); }
@@ -55,6 +62,8 @@ class TetMesh {
   // Throws MeshError naming the first tetrahedron with non-positive volume (after
   // orientation is fixed) or an index out of range.
   void validate() const;
+  // "tetrahedron 12" or "element 57 (tetrahedron 12) of mesh.msh" when provenance is known.
+  std::string describeTet(int t) const;
 };
 
 }  // namespace sutura

@@ -1,6 +1,6 @@
 #pragma once
 // Numeric types shared by every mechanics module.
-#include <Eigen/Core>
+#include <Eigen/Dense>
 #include <Eigen/SparseCore>
 
 namespace sutura {

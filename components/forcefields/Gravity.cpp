@@ -1,0 +1,56 @@
+#include "components/forcefields/Gravity.h"
+
+#include <cmath>
+#include <sstream>
+
+#include <Eigen/Dense>
+
+#include "components/forcefields/ForceFieldRegions.h"
+#include "framework/core/Error.h"
+
+namespace sutura {
+
+GravityTerm::GravityTerm(const TetMesh& rest, double density, const Vec3& acceleration, const std::string& region)
+    : density_(density), acceleration_(acceleration) {
+  requirePositive(density, "Gravity", "density");
+  for (int k = 0; k < 3; ++k) requireFinite(acceleration[k], "Gravity", "acceleration");
+  const std::vector<int> tets = selectTetrahedra(rest, region, "Gravity");
+  nodes_.resize(tets.size());
+  nodeForce_.resize(tets.size());
+  for (size_t e = 0; e < tets.size(); ++e) {
+    const auto& tet = rest.tets[tets[e]];
+    for (int n : tet)
+      if (n < 0 || n >= rest.nodeCount())
+        throw MeshError("tetrahedron " + std::to_string(tets[e]) + " refers to node " + std::to_string(n) +
+                            " (the mesh has " + std::to_string(rest.nodeCount()) + " nodes)",
+                        {}, "Gravity", "");
+    Mat3 dm;
+    for (int k = 0; k < 3; ++k) dm.col(k) = rest.points.col(tet[k + 1]) - rest.points.col(tet[0]);
+    const double volume = dm.determinant() / 6.0;
+    if (!(volume > 0) || !std::isfinite(volume)) {
+      std::ostringstream s;
+      s << "tetrahedron " << tets[e] << " has non-positive rest volume " << volume << " m^3 (inverted or degenerate)";
+      throw MeshError(s.str(), {}, "Gravity", "");
+    }
+    nodes_[e] = tet;
+    totalVolume_ += volume;
+    nodeForce_[e] = (0.25 * volume * density) * acceleration;
+  }
+}
+
+double GravityTerm::totalMass() const {
+  return density_ * totalVolume_;
+}
+
+bool GravityTerm::evaluateElement(int e, const double* xe, double& value, double* grad, double* hess) const {
+  const Eigen::Map<const Eigen::Matrix<double, 3, 4>> x(xe);
+  const Vec3& f = nodeForce_[e];
+  value = -f.dot(x.rowwise().sum());
+  if (!std::isfinite(value)) return false;
+  if (grad)
+    for (int a = 0; a < 4; ++a) Eigen::Map<Vec3>(grad + 3 * a) = -f;
+  if (hess) Eigen::Map<Eigen::Matrix<double, 12, 12>>(hess).setZero();
+  return true;
+}
+
+}  // namespace sutura

@@ -1,0 +1,45 @@
+#pragma once
+// Gravity: the paper's J3 (§5.2), the work of a uniform body force with the tetrahedron's
+// mass lumped equally on its four nodes:
+//   J3 = −Σ_tets |τ|/4 ρ a_g · (f1 + f2 + f3 + f4)
+// (exact for linear elements: it equals −∫ ρ a_g · f dV). Linear in the positions, so
+// its Hessian is zero. Energy unit J.
+#include <array>
+#include <string>
+#include <vector>
+
+#include "framework/mechanics/EnergyTerm.h"
+#include "framework/mechanics/TetMesh.h"
+
+namespace sutura {
+
+class GravityTerm : public EnergyTerm {
+ public:
+  // `density` ρ > 0 in kg/m³ (rest configuration: mass per unit rest volume);
+  // `acceleration` a_g in m/s² (standing patient: (0, 0, −9.81)); `region`: a Volume
+  // region, empty for every tetrahedron. Throws InputError / MeshError like NeoHookeanTerm.
+  GravityTerm(const TetMesh& rest, double density, const Vec3& acceleration = Vec3(0.0, 0.0, -9.81),
+              const std::string& region = "");
+
+  std::string label() const override { return "Gravity"; }
+  int nodesPerElement() const override { return 4; }
+  int elementCount() const override { return static_cast<int>(nodes_.size()); }
+  const int* elementNodes(int e) const override { return nodes_[e].data(); }
+  // Always feasible (true) for finite positions; false for non-finite input.
+  bool evaluateElement(int e, const double* xe, double& value, double* grad, double* hess) const override;
+  bool hasConstantHessian() const override { return true; }
+
+  double density() const { return density_; }
+  const Vec3& acceleration() const { return acceleration_; }
+  // Total mass ρ Σ|τ| of the selected tetrahedra, kg.
+  double totalMass() const;
+
+ private:
+  double density_;
+  Vec3 acceleration_;
+  std::vector<std::array<int, 4>> nodes_;
+  double totalVolume_ = 0;       // m³
+  std::vector<Vec3> nodeForce_;  // |τ|/4 ρ a_g per element: the force on each of its nodes, N
+};
+
+}  // namespace sutura

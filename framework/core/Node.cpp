@@ -1,0 +1,49 @@
+#include "framework/core/Node.h"
+
+#include "framework/core/Scene.h"
+
+namespace sutura {
+
+std::string Node::path() const {
+  if (!parent_) return "/";
+  std::string base = parent_->path();
+  return (base == "/" ? "/" : base + "/") + name_;
+}
+
+Node* Node::child(std::string_view name) const {
+  for (Node* n : children_)
+    if (n->name() == name) return n;
+  return nullptr;
+}
+
+Component* Node::component(std::string_view name) const {
+  for (Component* c : components_)
+    if (c->name() == name) return c;
+  return nullptr;
+}
+
+Component& Node::addComponent(std::unique_ptr<Component> component) {
+  Component* c = component.get();
+  c->setNode(this);
+  if (scene_) c->setMessages(&scene_->messages());
+  ownedComponents_.push_back(std::move(component));
+  components_.push_back(c);
+  entries_.emplace_back(c);
+  return *c;
+}
+
+Node& Node::addChild(std::string name) {
+  ownedChildren_.push_back(std::make_unique<Node>(std::move(name), this, scene_));
+  Node* n = ownedChildren_.back().get();
+  children_.push_back(n);
+  entries_.emplace_back(n);
+  return *n;
+}
+
+void Node::failSeveral(const std::string& type, std::size_t count) const {
+  throw InputError("node " + path() + " has " + std::to_string(count) + " components of type " + type +
+                       "; it must have at most one",
+                   location_);
+}
+
+}  // namespace sutura

@@ -1,0 +1,72 @@
+#pragma once
+// A node of the scene tree (<Node name="...">): components and child nodes, kept in
+// document order. The root is the <Scene> element.
+#include <memory>
+#include <string>
+#include <string_view>
+#include <variant>
+#include <vector>
+
+#include "framework/core/Component.h"
+
+namespace sutura {
+
+class Scene;
+
+class Node {
+ public:
+  Node(std::string name, Node* parent, Scene* scene) : name_(std::move(name)), parent_(parent), scene_(scene) {}
+  Node(const Node&) = delete;
+  Node& operator=(const Node&) = delete;
+
+  const std::string& name() const { return name_; }
+  std::string path() const;  // "/" for the root, "/suture/left" below
+  Node* parent() const { return parent_; }
+  Scene* scene() const { return scene_; }
+  const SourceLocation& location() const { return location_; }
+
+  const std::vector<Node*>& children() const { return children_; }
+  const std::vector<Component*>& components() const { return components_; }
+  // Components and child nodes in document order.
+  using Entry = std::variant<Component*, Node*>;
+  const std::vector<Entry>& entries() const { return entries_; }
+
+  Node* child(std::string_view name) const;          // nullptr when none
+  Component* component(std::string_view name) const;  // by name(), nullptr when none
+
+  // Every component of this node (not of its children, not of its parents) that is a T.
+  template <class T>
+  std::vector<T*> findComponent() const {
+    std::vector<T*> found;
+    for (Component* c : components_)
+      if (auto* t = dynamic_cast<T*>(c)) found.push_back(t);
+    return found;
+  }
+  // The one T of this node: nullptr when none; InputError (naming this node) when several.
+  template <class T>
+  T* findOneComponent() const {
+    std::vector<T*> found = findComponent<T>();
+    if (found.size() > 1) failSeveral(readableTypeName(typeid(T)), found.size());
+    return found.empty() ? nullptr : found.front();
+  }
+
+  // --- building (loader, tests) ---
+  Component& addComponent(std::unique_ptr<Component> component);
+  Node& addChild(std::string name);
+  void setLocation(SourceLocation where) { location_ = std::move(where); }
+  void setName(std::string name) { name_ = std::move(name); }
+
+ private:
+  [[noreturn]] void failSeveral(const std::string& type, std::size_t count) const;
+  std::string name_;
+  Node* parent_;
+  Scene* scene_;
+  SourceLocation location_;
+  std::vector<std::unique_ptr<Component>> ownedComponents_;
+  std::vector<std::unique_ptr<Node>> ownedChildren_;
+  std::vector<Node*> children_;
+  std::vector<Component*> components_;
+  std::vector<Entry> entries_;
+};
+
+}  // namespace sutura

@@ -1,0 +1,19 @@
+#pragma once
+// <RequiredPlugin name="x"/>: the scene needs the component library libx.so. The loader
+// loads it as soon as the element is read, so that the elements after it can use it.
+#include "framework/core/Component.h"
+
+namespace sutura {
+
+class RequiredPlugin : public Component {
+ public:
+  // Loads the library named by the "name" field (called by the loader right after parsing).
+  void load(const std::string& sceneDir);
+  const std::string& loadedFile() const { return loadedFile_; }
+  void init() override;
+
+ private:
+  std::string loadedFile_;
+};
+
+}  // namespace sutura

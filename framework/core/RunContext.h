@@ -1,0 +1,39 @@
+#pragma once
+// What a component's run() gets: where to write results, where to report, and how to say
+// that a solver did not converge (the program then exits 3, and still writes its outputs).
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace sutura {
+
+class Messages;
+
+class RunContext {
+ public:
+  RunContext(std::filesystem::path outputDir, Messages& messages, bool stderrIsTerminal = false)
+      : outputDir_(std::move(outputDir)), messages_(&messages), stderrIsTerminal_(stderrIsTerminal) {}
+
+  // A temporary folder, renamed to the final output folder when the whole run is done.
+  // Exists when run() is called.
+  const std::filesystem::path& outputDir() const { return outputDir_; }
+  // outputDir() / fileName
+  std::filesystem::path outputFile(const std::string& fileName) const { return outputDir_ / fileName; }
+  Messages& messages() const { return *messages_; }
+  // True when progress bars make sense.
+  bool stderrIsTerminal() const { return stderrIsTerminal_; }
+
+  // A solver stopped without meeting its tolerance: the run goes on, outputs are written
+  // and marked, and the program exits 3.
+  void markNotConverged(std::string reason) { notConverged_.push_back(std::move(reason)); }
+  bool converged() const { return notConverged_.empty(); }
+  const std::vector<std::string>& notConvergedReasons() const { return notConverged_; }
+
+ private:
+  std::filesystem::path outputDir_;
+  Messages* messages_;
+  bool stderrIsTerminal_;
+  std::vector<std::string> notConverged_;
+};
+
+}  // namespace sutura

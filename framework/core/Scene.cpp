@@ -1,0 +1,245 @@
+#include "framework/core/Scene.h"
+
+#include <filesystem>
+#include <set>
+
+#include "framework/core/Factory.h"
+
+namespace sutura {
+
+namespace {
+
+void collect(const Node& node, std::vector<Component*>& out) {
+  for (const Node::Entry& e : node.entries()) {
+    if (auto* c = std::get_if<Component*>(&e)) out.push_back(*c);
+    else collect(*std::get<Node*>(e), out);
+  }
+}
+
+void collectNodes(Node& node, std::vector<Node*>& out) {
+  out.push_back(&node);
+  for (Node* c : node.children()) collectNodes(*c, out);
+}
+
+std::vector<std::string> namesIn(const Node& node) {
+  std::vector<std::string> names;
+  for (Component* c : node.components()) names.push_back(c->name());
+  for (Node* n : node.children()) names.push_back(n->name());
+  return names;
+}
+
+std::string nodeLabel(const Node& node) { return node.parent() ? "node " + node.path() : "the root node"; }
+
+// The error thrown by a component, with the component's place added when it lacks it.
+[[noreturn]] void rethrowWithContext(const InputError& e, const Component& c) {
+  SourceLocation where = e.where().text().empty() ? c.location() : e.where();
+  std::string component = e.component().empty() ? c.path() : e.component();
+  if (dynamic_cast<const MeshError*>(&e)) throw MeshError(e.message(), where, component, e.field());
+  throw InputError(e.message(), where, component, e.field());
+}
+
+}  // namespace
+
+Scene::Scene() : root_(std::make_unique<Node>("", nullptr, this)) {}
+Scene::~Scene() = default;
+
+std::vector<Component*> Scene::components() const {
+  std::vector<Component*> out;
+  collect(*root_, out);
+  return out;
+}
+
+std::vector<Node*> Scene::nodes() const {
+  std::vector<Node*> out;
+  collectNodes(*root_, out);
+  return out;
+}
+
+Scene::Target Scene::resolve(const Node& from, const std::string& path, const SourceLocation& where, const std::string& owner,
+                             const std::string& field) const {
+  auto failure = [&](const std::string& why) -> InputError { return InputError("link @" + path + ": " + why, where, owner, field); };
+  Node* node = const_cast<Node*>(&from);
+  std::string rest = path;
+  if (!rest.empty() && rest.front() == '/') {
+    node = root_.get();
+    rest.erase(0, 1);
+    if (rest.empty()) return {node, nullptr};
+  }
+  std::vector<std::string> segments;
+  std::size_t start = 0;
+  while (true) {
+    std::size_t slash = rest.find('/', start);
+    segments.push_back(rest.substr(start, slash == std::string::npos ? std::string::npos : slash - start));
+    if (slash == std::string::npos) break;
+    start = slash + 1;
+  }
+  for (std::size_t i = 0; i < segments.size(); ++i) {
+    const std::string& s = segments[i];
+    bool last = i + 1 == segments.size();
+    if (s.empty()) throw failure("empty name in the path");
+    if (s == "..") {
+      if (!node->parent()) throw failure("'..' goes above the root node");
+      node = node->parent();
+      if (last) return {node, nullptr};
+      continue;
+    }
+    if (s == ".") {
+      if (last) return {node, nullptr};
+      continue;
+    }
+    if (last) {
+      if (Component* c = node->component(s)) return {nullptr, c};
+      if (Node* n = node->child(s)) return {n, nullptr};
+      throw failure("no component or node '" + s + "' in " + nodeLabel(*node) + didYouMean(s, namesIn(*node)));
+    }
+    Node* next = node->child(s);
+    if (!next) {
+      if (node->component(s)) throw failure("'" + s + "' is a component, not a node, in " + nodeLabel(*node));
+      std::vector<std::string> children;
+      for (Node* n : node->children()) children.push_back(n->name());
+      throw failure("no node '" + s + "' in " + nodeLabel(*node) + didYouMean(s, children));
+    }
+    node = next;
+  }
+  return {node, nullptr};
+}
+
+void Scene::link() {
+  std::vector<Component*> all = components();
+  // Required fields first: a missing one is the clearest message.
+  for (Component* c : all)
+    for (BaseData* f : c->fields())
+      if (f->isRequired() && !f->isSet())
+        throw InputError("missing required field '" + f->name() + "' (" + f->typeName() + "): " + f->help(), c->location(),
+                         c->path(), f->name());
+  for (Component* c : all) {
+    for (BaseData* f : c->fields()) {
+      if (auto* link = dynamic_cast<BaseLink*>(f)) {
+        if (link->linkPath().empty()) continue;
+        Target t = resolve(*c->node(), link->linkPath(), link->givenAt(), c->path(), f->name());
+        std::string why = link->bind(t.component, t.node);
+        if (!why.empty()) throw InputError("link @" + link->linkPath() + " " + why, link->givenAt(), c->path(), f->name());
+        continue;
+      }
+      const std::string& text = f->fieldLinkPath();
+      if (text.empty()) continue;
+      // "a/b/comp.field": the field is after the last '.' of the last segment.
+      std::size_t slash = text.rfind('/');
+      std::size_t lastStart = slash == std::string::npos ? 0 : slash + 1;
+      std::size_t dot = text.rfind('.');
+      std::string lastSegment = text.substr(lastStart);
+      if (dot == std::string::npos || dot < lastStart || lastSegment == ".." || lastSegment == "." || dot + 1 == text.size() ||
+          dot == lastStart)
+        throw InputError("a field is linked to another field, e.g. @component.field or @/node/component.field; got @" + text,
+                         f->givenAt(), c->path(), f->name());
+      std::string objectPath = text.substr(0, dot), fieldName = text.substr(dot + 1);
+      Target t = resolve(*c->node(), objectPath, f->givenAt(), c->path(), f->name());
+      if (!t.component)
+        throw InputError("link @" + text + ": '" + objectPath + "' is a node; a field link names a component's field",
+                         f->givenAt(), c->path(), f->name());
+      BaseData* source = t.component->findField(fieldName);
+      if (!source) {
+        std::vector<std::string> names;
+        for (BaseData* g : t.component->fields()) names.push_back(g->name());
+        throw InputError("link @" + text + ": " + describeComponent(t.component) + " has no field '" + fieldName + "'" +
+                             didYouMean(fieldName, names),
+                         f->givenAt(), c->path(), f->name());
+      }
+      if (source == f) throw InputError("link @" + text + ": a field cannot link to itself", f->givenAt(), c->path(), f->name());
+      if (!f->bindSource(*source))
+        throw InputError("link @" + text + ": type mismatch: this field is a " + f->typeName() + ", but " + t.component->path() +
+                             "." + fieldName + " is a " + source->typeName(),
+                         f->givenAt(), c->path(), f->name());
+    }
+  }
+  // Field-link cycles: a chain of sources that comes back.
+  for (Component* c : all)
+    for (BaseData* f : c->fields()) {
+      std::vector<const BaseData*> chain{f};
+      std::set<const BaseData*> seen{f};
+      for (const BaseData* s = f->source(); s; s = s->source()) {
+        chain.push_back(s);
+        if (!seen.insert(s).second) {
+          std::string text;
+          for (const BaseData* g : chain) text += (text.empty() ? "" : " -> ") + g->owner()->path() + "." + g->name();
+          throw InputError("field links form a cycle: " + text, f->givenAt(), c->path(), f->name());
+        }
+      }
+    }
+  for (Component* c : all) c->setState(ComponentState::Linked);
+  linked_ = true;
+}
+
+void Scene::init() {
+  if (!linked_) link();
+  for (Component* c : components()) {
+    for (BaseData* f : c->fields()) {
+      std::string why = f->checkValue();
+      if (why.empty()) continue;
+      if (const BaseData* s = f->source()) why += " (value linked from " + s->owner()->path() + "." + s->name() + ")";
+      c->setState(ComponentState::Failed);
+      SourceLocation where = f->givenAt().text().empty() ? c->location() : f->givenAt();
+      throw InputError(why, where, c->path(), f->name());
+    }
+    try {
+      c->init();
+    } catch (const InputError& e) {
+      c->setState(ComponentState::Failed);
+      rethrowWithContext(e, *c);
+    } catch (const ConvergenceError&) {
+      c->setState(ComponentState::Failed);
+      throw;
+    } catch (const std::exception& e) {
+      c->setState(ComponentState::Failed);
+      messages_.error(std::string("init failed: ") + e.what(), c->location(), c->path());
+      throw;
+    }
+    c->setState(ComponentState::Initialized);
+  }
+}
+
+void Scene::run(RunContext& context) {
+  for (Component* c : components()) {
+    try {
+      c->run(context);
+    } catch (const InputError& e) {
+      c->setState(ComponentState::Failed);
+      rethrowWithContext(e, *c);
+    } catch (const ConvergenceError& e) {
+      c->setState(ComponentState::Failed);
+      context.markNotConverged(c->path() + ": " + e.what());
+      messages_.error(std::string("did not converge: ") + e.what() + "; the components after it were not run", c->location(),
+                      c->path());
+      return;
+    } catch (const std::exception& e) {
+      c->setState(ComponentState::Failed);
+      messages_.error(std::string("run failed: ") + e.what(), c->location(), c->path());
+      throw;
+    }
+    c->setState(ComponentState::Ran);
+  }
+}
+
+Component& Scene::create(Node& node, const std::string& className, const std::vector<std::pair<std::string, std::string>>& fields) {
+  std::unique_ptr<Component> made = Factory::instance().create(className);
+  if (!made)
+    throw InputError("unknown component '" + className + "'" + didYouMean(className, [] {
+                       std::vector<std::string> names;
+                       for (const ComponentInfo* i : Factory::instance().all()) names.push_back(i->name);
+                       return names;
+                     }()));
+  Component& c = node.addComponent(std::move(made));
+  c.setLocation(node.location());
+  ParseContext context;
+  if (!file_.empty()) context.baseDir = std::filesystem::path(file_).parent_path().string();
+  for (const auto& [name, value] : fields) {
+    BaseData* f = c.findField(name);
+    if (!f) throw InputError("unknown field '" + name + "'", c.location(), c.path(), name);
+    f->read(value, c.location(), context);
+  }
+  if (!c.nameField().isSet()) c.setDefaultName(c.className());
+  c.setState(ComponentState::Parsed);
+  return c;
+}
+
+}  // namespace sutura

@@ -1,0 +1,65 @@
+#pragma once
+// A loaded scene: the node tree and its messages, and the lifecycle steps after loading.
+//   auto scene = loadScene("scene.xml");   // parse, includes, --set (SceneLoader.h)
+//   scene->link();                         // every Link and field link, cycles rejected
+//   scene->init();                         // every component's init(), document order
+//   scene->run(context);                   // every component's run(), document order
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "framework/core/Component.h"
+#include "framework/core/Messages.h"
+#include "framework/core/Node.h"
+#include "framework/core/RunContext.h"
+
+namespace sutura {
+
+class Scene {
+ public:
+  Scene();
+  ~Scene();
+  Scene(const Scene&) = delete;
+  Scene& operator=(const Scene&) = delete;
+
+  Node& root() { return *root_; }
+  const Node& root() const { return *root_; }
+  Messages& messages() { return messages_; }
+  // The main scene file ("" when built in memory).
+  const std::string& file() const { return file_; }
+  void setFile(std::string file) { file_ = std::move(file); }
+
+  // Every component, document order, depth-first.
+  std::vector<Component*> components() const;
+  std::vector<Node*> nodes() const;  // root first, depth-first
+
+  // Checks required fields, binds every link, rejects field-link cycles.
+  void link();
+  // Checks each field's constraint, then calls init(), document order.
+  void init();
+  // Calls run(), document order. A ConvergenceError thrown by a component marks the context
+  // as not converged and stops the remaining components.
+  void run(RunContext& context);
+  void linkAndInit() { link(); init(); }
+
+  // Creates a component by its XML name in `node` (programmatic scenes, tests); fields are
+  // then given with `read` or setValue. Throws InputError for an unknown name.
+  Component& create(Node& node, const std::string& className, const std::vector<std::pair<std::string, std::string>>& fields = {});
+
+  // Resolves "@..." text (without '@') as seen from `from`: a node or a component.
+  struct Target {
+    Node* node = nullptr;
+    Component* component = nullptr;
+  };
+  // Throws InputError (naming `where`, `owner` and `field`) when it names nothing.
+  Target resolve(const Node& from, const std::string& path, const SourceLocation& where, const std::string& owner,
+                 const std::string& field) const;
+
+ private:
+  std::unique_ptr<Node> root_;
+  Messages messages_;
+  std::string file_;
+  bool linked_ = false;
+};
+
+}  // namespace sutura

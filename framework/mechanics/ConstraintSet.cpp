@@ -1,0 +1,577 @@
+#include "framework/mechanics/ConstraintSet.h"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+#include <tuple>
+
+namespace sutura {
+
+const char* conditionKindName(ConditionKind kind) {
+  switch (kind) {
+    case ConditionKind::Fix: return "fix";
+    case ConditionKind::Plane: return "plane";
+    case ConditionKind::Follow: return "follow";
+  }
+  return "?";
+}
+
+const char* nodeStatusName(NodeStatus status) {
+  switch (status) {
+    case NodeStatus::Free: return "free";
+    case NodeStatus::Plane: return "plane";
+    case NodeStatus::Line: return "line";
+    case NodeStatus::Fixed: return "fixed";
+    case NodeStatus::Follow: return "follow";
+  }
+  return "?";
+}
+
+namespace {
+
+constexpr double kCoefficientTolerance = 1e-9;  // dimensionless: weights, basis components
+constexpr double kParallelTolerance = 1e-9;     // |projection of a unit normal| below which a plane is parallel
+
+std::string vecText(const Vec3& v) {
+  std::ostringstream s;
+  s.precision(9);
+  s << "(" << v.x() << ", " << v.y() << ", " << v.z() << ")";
+  return s.str();
+}
+
+// Affine subspace p0 + span(t[0..dim-1]), t orthonormal.
+struct Subspace {
+  int dim = 3;
+  Vec3 p0 = Vec3::Zero();
+  Vec3 t[3] = {Vec3::UnitX(), Vec3::UnitY(), Vec3::UnitZ()};
+};
+
+// Orthonormal basis (t1, t2) of the plane with unit normal n, from the coordinate axis
+// least aligned with n: the best-conditioned choice among the axes.
+void planeBasis(const Vec3& n, Vec3& t1, Vec3& t2) {
+  int axis = 0;
+  for (int k = 1; k < 3; ++k)
+    if (std::abs(n[k]) < std::abs(n[axis])) axis = k;
+  const Vec3 e = Vec3::Unit(axis);
+  t1 = (e - n.dot(e) * n).normalized();
+  t2 = n.cross(t1);
+}
+
+// S ∩ condition; false when empty (within tolerance).
+bool intersect(const Subspace& s, const Condition& c, double tol, Subspace& out) {
+  if (c.kind == ConditionKind::Fix) {
+    Vec3 r = c.vector - s.p0;
+    for (int i = 0; i < s.dim; ++i) r -= s.t[i].dot(r) * s.t[i];
+    if (r.norm() > tol) return false;
+    out = Subspace();
+    out.dim = 0;
+    out.p0 = c.vector;
+    return true;
+  }
+  // Plane n·f = d, n unit.
+  const Vec3& n = c.vector;
+  double ns[3] = {0, 0, 0};
+  double ns2 = 0;
+  for (int i = 0; i < s.dim; ++i) {
+    ns[i] = n.dot(s.t[i]);
+    ns2 += ns[i] * ns[i];
+  }
+  const double gap = c.offset - n.dot(s.p0);
+  if (std::sqrt(ns2) <= kParallelTolerance) {  // S parallel to the plane: inside it or disjoint
+    if (std::abs(gap) > tol) return false;
+    out = s;
+    return true;
+  }
+  out = Subspace();
+  out.p0 = s.p0;
+  for (int i = 0; i < s.dim; ++i) out.p0 += gap / ns2 * ns[i] * s.t[i];
+  if (s.dim == 3) {
+    out.dim = 2;
+    out.p0 = s.p0 + gap * n;  // ns = n when S is all of space
+    planeBasis(n, out.t[0], out.t[1]);
+  } else if (s.dim == 2) {
+    out.dim = 1;
+    const double len = std::sqrt(ns2);
+    out.t[0] = (-ns[1] / len) * s.t[0] + (ns[0] / len) * s.t[1];
+    out.t[0].normalize();
+  } else {
+    out.dim = 0;
+  }
+  return true;
+}
+
+// A row block of P for one node: f_n = Σ_key coef_key X_key + c, key = 3*owner + i.
+struct Row {
+  std::vector<std::pair<int, Vec3>> terms;  // sorted by key
+  Vec3 c = Vec3::Zero();
+};
+
+Row rowOfSubspace(int node, const Subspace& s) {
+  Row r;
+  r.c = s.p0;
+  for (int i = 0; i < s.dim; ++i) r.terms.emplace_back(3 * node + i, s.t[i]);
+  return r;
+}
+
+bool rowSatisfies(const Row& r, const Condition& c, double tol) {
+  if (c.kind == ConditionKind::Fix) {
+    for (const auto& t : r.terms)
+      if (t.second.lpNorm<Eigen::Infinity>() > kCoefficientTolerance) return false;
+    return (r.c - c.vector).norm() <= tol;
+  }
+  for (const auto& t : r.terms)
+    if (std::abs(c.vector.dot(t.second)) > kCoefficientTolerance) return false;
+  return std::abs(c.vector.dot(r.c) - c.offset) <= tol;
+}
+
+bool rowsAgree(const Row& a, const Row& b, double tol) {
+  if ((a.c - b.c).norm() > tol) return false;
+  size_t i = 0, j = 0;
+  while (i < a.terms.size() || j < b.terms.size()) {
+    Vec3 d;
+    if (j == b.terms.size() || (i < a.terms.size() && a.terms[i].first < b.terms[j].first)) {
+      d = a.terms[i++].second;
+    } else if (i == a.terms.size() || b.terms[j].first < a.terms[i].first) {
+      d = b.terms[j++].second;
+    } else {
+      d = a.terms[i++].second - b.terms[j++].second;
+    }
+    if (d.lpNorm<Eigen::Infinity>() > kCoefficientTolerance) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+ConstraintSet::ConstraintSet(int nodeCount) : nodeCount_(nodeCount) {
+  if (nodeCount < 0) throw std::invalid_argument("ConstraintSet: negative node count");
+}
+
+ConstraintSet::ConstraintSet(const TetMesh& rest) : nodeCount_(rest.nodeCount()), restPoints_(rest.points) {}
+
+void ConstraintSet::setPrecedence(const std::string& component, int priority) {
+  priorities_[component] = priority;
+  built_ = false;
+}
+
+int ConstraintSet::precedence(const std::string& component) const {
+  auto it = priorities_.find(component);
+  return it == priorities_.end() ? 0 : it->second;
+}
+
+void ConstraintSet::setTolerance(double metres) {
+  if (!(metres > 0) || !std::isfinite(metres)) throw std::invalid_argument("ConstraintSet: tolerance must be positive");
+  tolerance_ = metres;
+  built_ = false;
+}
+
+int ConstraintSet::componentIndex(const std::string& component) {
+  auto it = componentIds_.find(component);
+  if (it != componentIds_.end()) return it->second;
+  const int id = static_cast<int>(components_.size());
+  components_.push_back(component);
+  componentIds_.emplace(component, id);
+  return id;
+}
+
+void ConstraintSet::checkNode(int node, const std::string& component, const char* what) const {
+  if (node < 0 || node >= nodeCount_)
+    throw InputError(std::string(what) + ": node index " + std::to_string(node) + " out of range [0, " +
+                         std::to_string(nodeCount_) + ")",
+                     {}, component);
+}
+
+std::string ConstraintSet::describeNode(int node) const {
+  std::string s = "node " + std::to_string(node);
+  if (restPoints_.cols() == nodeCount_ && node >= 0 && node < nodeCount_)
+    s += " (rest position " + vecText(restPoints_.col(node)) + ")";
+  return s;
+}
+
+void ConstraintSet::fix(int node, const Vec3& position, const std::string& component) {
+  checkNode(node, component, "fixed node");
+  if (!position.allFinite())
+    throw InputError("fixed position of node " + std::to_string(node) + " is not finite", {}, component);
+  Condition c;
+  c.kind = ConditionKind::Fix;
+  c.node = node;
+  c.component = componentIndex(component);
+  c.vector = position;
+  conditions_.push_back(c);
+  built_ = false;
+}
+
+void ConstraintSet::plane(int node, const Vec3& normal, double offset, const std::string& component) {
+  checkNode(node, component, "plane node");
+  const double len = normal.norm();
+  if (!normal.allFinite() || !std::isfinite(offset))
+    throw InputError("plane of node " + std::to_string(node) + " is not finite", {}, component);
+  if (len < 1e-12) throw InputError("plane normal is zero", {}, component);
+  Condition c;
+  c.kind = ConditionKind::Plane;
+  c.node = node;
+  c.component = componentIndex(component);
+  c.vector = normal / len;
+  c.offset = offset / len;
+  conditions_.push_back(c);
+  built_ = false;
+}
+
+void ConstraintSet::follow(int node, const std::vector<int>& masters, const std::vector<double>& weights,
+                           const std::string& component) {
+  checkNode(node, component, "follower node");
+  if (masters.empty()) throw InputError("follow condition of node " + std::to_string(node) + " has no master", {}, component);
+  if (masters.size() != weights.size())
+    throw InputError("follow condition of node " + std::to_string(node) + ": " + std::to_string(masters.size()) +
+                         " masters but " + std::to_string(weights.size()) + " weights",
+                     {}, component);
+  // Merge repeated masters so that rows stay small and comparisons exact.
+  std::vector<std::pair<int, double>> mw;
+  double sum = 0;
+  for (size_t j = 0; j < masters.size(); ++j) {
+    checkNode(masters[j], component, "master node");
+    if (!std::isfinite(weights[j]))
+      throw InputError("follow weight of node " + std::to_string(node) + " is not finite", {}, component);
+    if (masters[j] == node)
+      throw InputError("node " + std::to_string(node) + " cannot follow itself", {}, component);
+    mw.emplace_back(masters[j], weights[j]);
+    sum += weights[j];
+  }
+  if (std::abs(sum - 1.0) > 1e-9)
+    throw InputError("follow weights of node " + std::to_string(node) + " sum to " + std::to_string(sum) +
+                         ", not 1 (barycentric weights expected)",
+                     {}, component);
+  std::sort(mw.begin(), mw.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  Condition c;
+  c.kind = ConditionKind::Follow;
+  c.node = node;
+  c.component = componentIndex(component);
+  c.firstMaster = static_cast<int>(masters_.size());
+  for (size_t j = 0; j < mw.size(); ++j) {
+    if (!masters_.empty() && static_cast<int>(masters_.size()) > c.firstMaster && masters_.back() == mw[j].first) {
+      weights_.back() += mw[j].second;
+    } else {
+      masters_.push_back(mw[j].first);
+      weights_.push_back(mw[j].second);
+    }
+  }
+  c.masterCount = static_cast<int>(masters_.size()) - c.firstMaster;
+  conditions_.push_back(c);
+  built_ = false;
+}
+
+void ConstraintSet::fixAt(const std::vector<int>& nodes, const Vector& positions, const std::string& component) {
+  if (positions.size() != 3 * static_cast<Eigen::Index>(nodeCount_))
+    throw InputError("fixAt: positions have " + std::to_string(positions.size()) + " entries, expected " +
+                         std::to_string(3 * nodeCount_),
+                     {}, component);
+  for (int n : nodes) {
+    checkNode(n, component, "fixed node");
+    fix(n, positions.segment<3>(3 * n), component);
+  }
+}
+
+void ConstraintSet::planeAll(const std::vector<int>& nodes, const Vec3& normal, double offset,
+                             const std::string& component) {
+  for (int n : nodes) plane(n, normal, offset, component);
+}
+
+const AffineMap& ConstraintSet::map() const {
+  if (!built_) throw std::logic_error("ConstraintSet::map() before build()");
+  return map_;
+}
+
+NodeStatus ConstraintSet::status(int node) const {
+  if (!built_) throw std::logic_error("ConstraintSet::status() before build()");
+  return status_.at(node);
+}
+int ConstraintSet::firstUnknown(int node) const {
+  if (!built_) throw std::logic_error("ConstraintSet::firstUnknown() before build()");
+  return firstUnknown_.at(node);
+}
+int ConstraintSet::unknownCount(int node) const {
+  if (!built_) throw std::logic_error("ConstraintSet::unknownCount() before build()");
+  return unknownCount_.at(node);
+}
+
+const AffineMap& ConstraintSet::build() {
+  built_ = false;
+  notes_.clear();
+  const int N = nodeCount_;
+  const double tol = tolerance_;
+  for (auto& c : conditions_) {
+    c.dropped = false;
+    c.droppedBy = -1;
+  }
+  auto prio = [&](const Condition& c) { return precedence(components_[c.component]); };
+  auto describe = [&](const Condition& c) {
+    std::string s = std::string(conditionKindName(c.kind)) + " ";
+    if (c.kind == ConditionKind::Fix) {
+      s += "at " + vecText(c.vector);
+    } else if (c.kind == ConditionKind::Plane) {
+      std::ostringstream o;
+      o.precision(9);
+      o << "n=" << vecText(c.vector) << " d=" << c.offset;
+      s += o.str();
+    } else {
+      s += "of nodes";
+      for (int j = 0; j < c.masterCount; ++j) s += " " + std::to_string(masters_[c.firstMaster + j]);
+    }
+    return s + " from " + components_[c.component] + " (priority " + std::to_string(prio(c)) + ")";
+  };
+  auto conflict = [&](const Condition& a, const Condition& b, const std::string& why) {
+    throw InputError("conflicting constraints on " + describeNode(a.node) + ": " + describe(b) + " and " +
+                         describe(a) + (why.empty() ? std::string() : " (" + why + ")") +
+                         "; give the one that should win a higher priority",
+                     {}, components_[a.component], "priority");
+  };
+  // Dropped conditions, grouped for notes: (loser component, winner component, kind) -> nodes.
+  std::map<std::tuple<int, int, int>, std::vector<int>> droppedGroups;
+  auto drop = [&](Condition& loser, const Condition& winner) {
+    loser.dropped = true;
+    loser.droppedBy = winner.component;
+    droppedGroups[{loser.component, winner.component, static_cast<int>(loser.kind)}].push_back(loser.node);
+  };
+
+  // Conditions per node, in decreasing priority, declaration order among equals.
+  std::vector<int> start(N + 1, 0);
+  for (const auto& c : conditions_) ++start[c.node + 1];
+  for (int n = 0; n < N; ++n) start[n + 1] += start[n];
+  std::vector<int> order(conditions_.size());
+  {
+    std::vector<int> fill(start.begin(), start.end() - 1);
+    for (int i = 0; i < static_cast<int>(conditions_.size()); ++i) order[fill[conditions_[i].node]++] = i;
+  }
+  for (int n = 0; n < N; ++n)
+    std::stable_sort(order.begin() + start[n], order.begin() + start[n + 1],
+                     [&](int a, int b) { return prio(conditions_[a]) > prio(conditions_[b]); });
+
+  // Phase A: compose fix and plane conditions of each node.
+  std::vector<Subspace> space(N);
+  for (int n = 0; n < N; ++n) {
+    std::vector<int> kept;
+    Subspace s;
+    for (int k = start[n]; k < start[n + 1]; ++k) {
+      Condition& g = conditions_[order[k]];
+      if (g.kind == ConditionKind::Follow) continue;
+      Subspace next;
+      if (intersect(s, g, tol, next)) {
+        s = next;
+        kept.push_back(order[k]);
+        continue;
+      }
+      // Empty intersection: find the first kept condition that makes it empty.
+      Subspace partial, tmp;
+      int culprit = kept.back();
+      for (int idx : kept) {
+        if (!intersect(partial, conditions_[idx], tol, tmp)) break;  // cannot happen: kept ones agree
+        partial = tmp;
+        if (!intersect(partial, g, tol, tmp)) {
+          culprit = idx;
+          break;
+        }
+      }
+      const Condition& w = conditions_[culprit];
+      if (prio(w) > prio(g)) {
+        drop(g, w);
+      } else {
+        conflict(g, w, g.kind == ConditionKind::Fix ? "the fixed position is off the other condition"
+                                                    : "the planes have no common point with it");
+      }
+    }
+    space[n] = s;
+  }
+
+  // Phase B: follows, resolved by substitution in dependency order (depth first).
+  std::vector<char> state(N, 0);  // 0 unvisited, 1 in progress, 2 done
+  std::vector<Row> followRow(N);
+  std::vector<char> isFollow(N, 0);
+  std::vector<int> stack;
+  std::function<Row(int)> rowOf;
+  std::function<void(int)> resolve = [&](int n) {
+    if (state[n] == 2) return;
+    if (state[n] == 1) {
+      std::string chain;
+      auto it = std::find(stack.begin(), stack.end(), n);
+      for (; it != stack.end(); ++it) chain += std::to_string(*it) + " -> ";
+      chain += std::to_string(n);
+      std::string comps;
+      for (int k = start[n]; k < start[n + 1]; ++k)
+        if (conditions_[order[k]].kind == ConditionKind::Follow) comps += " " + components_[conditions_[order[k]].component];
+      throw InputError("follow conditions form a cycle: " + chain + " (declared by" + comps + ")", {},
+                       components_[conditions_[order[start[n]]].component]);
+    }
+    state[n] = 1;
+    stack.push_back(n);
+    std::vector<int> follows, geometric;
+    for (int k = start[n]; k < start[n + 1]; ++k) {
+      const Condition& c = conditions_[order[k]];
+      if (c.dropped) continue;
+      (c.kind == ConditionKind::Follow ? follows : geometric).push_back(order[k]);
+    }
+    int chosen = -1;
+    Row chosenRow;
+    for (int fi : follows) {
+      Condition& f = conditions_[fi];
+      if (chosen < 0) {
+        // Fixed by strictly higher-priority conditions: drop without substituting, so
+        // that such a node never takes part in a cycle.
+        Subspace hi, tmp;
+        int firstHi = -1;
+        for (int gi : geometric) {
+          if (prio(conditions_[gi]) <= prio(f)) break;
+          if (firstHi < 0) firstHi = gi;
+          intersect(hi, conditions_[gi], tol, tmp);
+          hi = tmp;
+        }
+        if (firstHi >= 0 && hi.dim == 0) {
+          drop(f, conditions_[firstHi]);
+          continue;
+        }
+      }
+      Row r;
+      {
+        std::vector<std::pair<int, Vec3>> acc;
+        for (int j = 0; j < f.masterCount; ++j) {
+          const int m = masters_[f.firstMaster + j];
+          const double w = weights_[f.firstMaster + j];
+          resolve(m);
+          const Row mr = rowOf(m);
+          r.c += w * mr.c;
+          for (const auto& t : mr.terms) acc.emplace_back(t.first, w * t.second);
+        }
+        std::sort(acc.begin(), acc.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+        for (const auto& t : acc) {
+          if (!r.terms.empty() && r.terms.back().first == t.first) r.terms.back().second += t.second;
+          else r.terms.push_back(t);
+        }
+      }
+      if (chosen >= 0) {  // a second follow: must give the same row, or lose by priority
+        if (rowsAgree(r, chosenRow, tol)) continue;
+        if (prio(conditions_[chosen]) > prio(f)) drop(f, conditions_[chosen]);
+        else conflict(f, conditions_[chosen], "the two follow conditions give different positions");
+        continue;
+      }
+      std::vector<int> disagree;
+      for (int gi : geometric)
+        if (!rowSatisfies(r, conditions_[gi], tol)) disagree.push_back(gi);
+      int winner = -1;
+      for (int gi : disagree) {
+        if (prio(conditions_[gi]) == prio(f))
+          conflict(f, conditions_[gi], "the followed point does not satisfy it");
+        if (prio(conditions_[gi]) > prio(f) && winner < 0) winner = gi;
+      }
+      if (winner >= 0) {
+        drop(f, conditions_[winner]);
+        continue;
+      }
+      for (int gi : disagree) drop(conditions_[gi], f);
+      chosen = fi;
+      chosenRow = std::move(r);
+    }
+    if (chosen >= 0) {
+      isFollow[n] = 1;
+      followRow[n] = std::move(chosenRow);
+    }
+    stack.pop_back();
+    state[n] = 2;
+  };
+  rowOf = [&](int n) -> Row { return isFollow[n] ? followRow[n] : rowOfSubspace(n, space[n]); };
+  for (int n = 0; n < N; ++n) resolve(n);
+
+  // Numbering: the own unknowns of non-follow nodes, in node order.
+  status_.assign(N, NodeStatus::Free);
+  firstUnknown_.assign(N, -1);
+  unknownCount_.assign(N, 0);
+  int columns = 0;
+  for (int n = 0; n < N; ++n) {
+    if (isFollow[n]) {
+      status_[n] = NodeStatus::Follow;
+      continue;
+    }
+    const int dim = space[n].dim;
+    status_[n] = dim == 3 ? NodeStatus::Free : dim == 2 ? NodeStatus::Plane : dim == 1 ? NodeStatus::Line : NodeStatus::Fixed;
+    unknownCount_[n] = static_cast<unsigned char>(dim);
+    if (dim > 0) {
+      firstUnknown_[n] = columns;
+      columns += dim;
+    }
+  }
+
+  std::vector<Triplet> triplets;
+  triplets.reserve(static_cast<size_t>(3) * columns + 64);
+  map_.c = Vector::Zero(3 * static_cast<Eigen::Index>(N));
+  for (int n = 0; n < N; ++n) {
+    const Row r = rowOf(n);
+    map_.c.segment<3>(3 * n) = r.c;
+    for (const auto& t : r.terms) {
+      const int owner = t.first / 3, i = t.first % 3;
+      const int col = firstUnknown_[owner] + i;
+      for (int k = 0; k < 3; ++k)
+        if (t.second[k] != 0.0) triplets.emplace_back(3 * n + k, col, t.second[k]);
+    }
+  }
+  map_.P = SparseMatrix(3 * static_cast<Eigen::Index>(N), columns);
+  map_.P.setFromTriplets(triplets.begin(), triplets.end());
+  map_.P.makeCompressed();
+
+  for (const auto& [key, nodes] : droppedGroups) {
+    const auto& [loser, winner, kind] = key;
+    std::string s = components_[loser] + ": " + conditionKindName(static_cast<ConditionKind>(kind)) +
+                    " condition dropped on " + std::to_string(nodes.size()) + " node(s) (";
+    for (size_t i = 0; i < nodes.size() && i < 5; ++i) s += (i ? ", " : "") + std::to_string(nodes[i]);
+    if (nodes.size() > 5) s += ", ...";
+    s += ") where " + components_[winner] + " (priority " + std::to_string(precedence(components_[winner])) +
+         ") wins over priority " + std::to_string(precedence(components_[loser]));
+    notes_.push_back(s);
+  }
+  built_ = true;
+  return map_;
+}
+
+ResidualReport ConstraintSet::residuals(const Vector& x) const {
+  if (x.size() != 3 * static_cast<Eigen::Index>(nodeCount_))
+    throw std::invalid_argument("ConstraintSet::residuals: position vector has the wrong size");
+  ResidualReport report;
+  report.perCondition.resize(conditions_.size());
+  report.perComponent.resize(components_.size());
+  for (size_t i = 0; i < components_.size(); ++i) report.perComponent[i].component = components_[i];
+  std::vector<std::pair<int, int>> keptNodes;
+  for (size_t i = 0; i < conditions_.size(); ++i) {
+    const Condition& c = conditions_[i];
+    const Vec3 f = x.segment<3>(3 * c.node);
+    double r = 0;
+    if (c.kind == ConditionKind::Fix) {
+      r = (f - c.vector).norm();
+    } else if (c.kind == ConditionKind::Plane) {
+      r = std::abs(c.vector.dot(f) - c.offset);
+    } else {
+      Vec3 g = Vec3::Zero();
+      for (int j = 0; j < c.masterCount; ++j) g += weights_[c.firstMaster + j] * x.segment<3>(3 * masters_[c.firstMaster + j]);
+      r = (f - g).norm();
+    }
+    if (!std::isfinite(r)) r = std::numeric_limits<double>::infinity();
+    report.perCondition[i] = r;
+    ComponentResidual& cr = report.perComponent[c.component];
+    ++cr.conditions;
+    if (c.dropped) {
+      ++cr.dropped;
+      continue;
+    }
+    keptNodes.emplace_back(c.component, c.node);
+    if (cr.worstNode < 0 || r > cr.maxResidual) {
+      cr.maxResidual = r;
+      cr.worstNode = c.node;
+    }
+    report.maxResidual = std::max(report.maxResidual, r);
+  }
+  std::sort(keptNodes.begin(), keptNodes.end());
+  keptNodes.erase(std::unique(keptNodes.begin(), keptNodes.end()), keptNodes.end());
+  for (const auto& kn : keptNodes) ++report.perComponent[kn.first].nodes;
+  return report;
+}
+
+}  // namespace sutura

@@ -1,0 +1,52 @@
+#pragma once
+// The positions a stage solves for: one per solving node. Its node's force fields,
+// constraint mappings and its one solver act on it; run() solves the stage
+// (StageSolve.h) and keeps the result for exporters and later stages.
+//
+//   <MechanicalState name="state" mesh="@/breast"/>                    rest = the mesh
+//   <MechanicalState name="state" mesh="@/breast" rest="@/suture/state"/> rest = the sutured shape
+#include "framework/core/Component.h"
+#include "framework/mechanics/InitialGuessSource.h"
+#include "framework/mechanics/MeshProvider.h"
+#include "framework/mechanics/StageResults.h"
+
+namespace sutura {
+
+class MechanicalState : public Component, public MeshProvider, public InitialGuessSource {
+ public:
+  RequiredLink<MeshProvider> topology{this, "mesh", "Mesh whose nodes this state moves (its regions name the boundaries)"};
+  Link<MechanicalState> restFrom{this, "rest",
+      "State whose solved positions are this stage's rest (stress-free) shape, e.g. @/suture/state; "
+      "default: the mesh's own positions"};
+  Link<InitialGuessSource> initialGuess{this, "initialGuess",
+      "Starting configuration, projected onto the constraints (a closing map, or another state to start "
+      "from its solution); default: the rest shape"};
+
+  void init() override;
+  void run(RunContext& context) override;
+
+  // The rest configuration (topology and regions of the mesh, points of the rest shape).
+  // Before run(): the mesh as given.
+  const TetMesh& mesh() const override;
+  // Solved positions (3N, node-major): the last iterate when the solver did not converge.
+  const Vector& positions() const { return positions_; }
+  bool solved() const { return solved_; }
+  bool converged() const { return solved_ && results_.solve.converged; }
+  const StageResults& results() const { return results_; }
+
+  // Another stage may start from this one's solution.
+  Vector initialPositions(const TetMesh& rest) const override;
+
+  // --- StageSolve's use ---
+  void setRest(TetMesh rest) { rest_ = std::move(rest); haveRest_ = true; }
+  void setSolution(Vector positions, StageResults results);
+
+ private:
+  TetMesh rest_;
+  bool haveRest_ = false;
+  Vector positions_;
+  StageResults results_;
+  bool solved_ = false;
+};
+
+}  // namespace sutura

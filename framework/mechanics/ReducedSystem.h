@@ -1,0 +1,67 @@
+#pragma once
+// The energy of the free unknowns X: E(X) = Σ_terms Σ_elements W_e((P X + c)_e), with
+// gradient Pᵀ∇E and Hessian PᵀHP assembled directly (DESIGN.md §4): a scatter plan is
+// computed once (per element: its nodes' rows of P grouped by "reduced node" — a node
+// that owns unknowns — and, per pair of reduced nodes, the position of their block in
+// the CSC value array of the reduced Hessian). No sparse matrix product per iteration.
+//
+// Threads: OpenMP on all cores. Elements are coloured so that no two elements of one
+// colour touch the same reduced node; colours run in sequence, the elements of a colour
+// in parallel, so gradient and Hessian are bitwise identical for any thread count. The
+// energy is summed in fixed chunks, then the chunk sums in order: also bitwise
+// independent of the thread count.
+//
+// Infeasible configurations (an element returns false or a non-finite value): value()
+// is +inf, gradient()/hessian() return false; never NaN.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "framework/mechanics/AffineMap.h"
+#include "framework/mechanics/EnergyTerm.h"
+#include "framework/mechanics/MinimizationProblem.h"
+
+namespace sutura {
+
+class ReducedSystem : public MinimizationProblem {
+ public:
+  // Terms are not owned and must outlive the system; the map is copied.
+  ReducedSystem(std::vector<const EnergyTerm*> terms, const AffineMap& map);
+  ~ReducedSystem() override;
+
+  int size() const override;
+  double value(const Vector& X) override;
+  bool gradient(const Vector& X, Vector& g) override;
+  bool valueAndGradient(const Vector& X, double& value, Vector& g) override;
+  // H gets the fixed pattern (both triangles) on first use or when its shape differs;
+  // afterwards only its values are overwritten.
+  bool hessian(const Vector& X, SparseMatrix& H) override;
+  double minJacobian(const Vector& X) override;
+
+  const AffineMap& map() const { return map_; }
+  Vector positions(const Vector& X) const { return map_.apply(X); }
+  // The reduced Hessian's pattern (values zero).
+  const SparseMatrix& hessianPattern() const { return pattern_; }
+  int colourCount() const;
+
+  // Outputs at full positions x (3N): per-term energy (J, +inf when infeasible), per
+  // element energy and det F (EnergyTerm::elementJacobian) of term `term`.
+  std::vector<double> termEnergies(const Vector& x) const;
+  std::vector<double> elementEnergies(int term, const Vector& x) const;
+  std::vector<double> elementJacobians(int term, const Vector& x) const;
+  const std::vector<const EnergyTerm*>& terms() const { return terms_; }
+
+ public:
+  struct Plan;  // the scatter plan (opaque)
+
+ private:
+  enum class TermFilter { All, ConstantHessianOnly, VariableHessianOnly };
+  bool assemble(const Vector& X, double* value, Vector* g, double* hessValues, TermFilter filter);
+
+  std::vector<const EnergyTerm*> terms_;
+  AffineMap map_;
+  SparseMatrix pattern_;
+  std::unique_ptr<Plan> plan_;
+};
+
+}  // namespace sutura

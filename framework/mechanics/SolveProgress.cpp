@@ -1,0 +1,43 @@
+#include "framework/mechanics/SolveProgress.h"
+
+#include <cmath>
+#include <cstdio>
+#include <ostream>
+
+namespace sutura {
+
+SolveProgress::SolveProgress(std::string stage, std::ostream& out, bool terminal)
+    : stage_(std::move(stage)), out_(out), terminal_(terminal), start_(std::chrono::steady_clock::now()) {}
+
+std::string SolveProgress::bar(double residual) const {
+  // Progress measured in decades of residual reduction, ten decades for a full bar.
+  if (firstResidual_ <= 0 || residual <= 0) return {};
+  const double decades = std::log10(firstResidual_ / residual);
+  const int width = 20;
+  const int filled = std::max(0, std::min(width, static_cast<int>(std::lround(decades / 10.0 * width))));
+  return "[" + std::string(filled, '#') + std::string(width - filled, '.') + "] ";
+}
+
+void SolveProgress::iteration(const IterationRecord& r) {
+  if (firstResidual_ < 0) firstResidual_ = r.residualNorm;
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  char line[256];
+  std::snprintf(line, sizeof line, "%4d  E %+.9e J  |g| %.3e N  |dX| %.3e m  min detF %.4f  %7.2f s", r.iteration,
+                r.energy, r.residualNorm, r.stepNorm, r.minJacobian, r.elapsedSeconds > 0 ? r.elapsedSeconds : seconds);
+  out_ << "[" << stage_ << "] " << (terminal_ && seconds > 1.0 ? bar(r.residualNorm) : std::string()) << line << '\n';
+  out_.flush();
+}
+
+void SolveProgress::summary(const SolveReport& report, int unknowns) {
+  char line[320];
+  std::snprintf(line, sizeof line, "%s: %s after %d iterations, |g| %.3e N, E %.9e J, %d unknowns, %.3f s (assembly %.3f s, linear solves %.3f s)",
+                report.solver.empty() ? "solver" : report.solver.c_str(), report.converged ? "converged" : "NOT CONVERGED",
+                report.iterations, report.residualNorm, report.energy, unknowns, report.seconds, report.assemblySeconds,
+                report.linearSolveSeconds);
+  out_ << "[" << stage_ << "] " << line;
+  if (!report.converged && !report.message.empty()) out_ << ": " << report.message;
+  out_ << '\n';
+  out_.flush();
+}
+
+}  // namespace sutura

@@ -1,0 +1,107 @@
+#include "framework/mechanics/mesh/TextScanner.h"
+
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace sutura::mesh {
+namespace {
+bool isSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\v' || c == '\f'; }
+
+std::string shown(std::string_view token) {
+  std::string s(token.substr(0, 40));
+  if (token.size() > 40) s += "...";
+  return "'" + s + "'";
+}
+}  // namespace
+
+TextScanner::TextScanner(std::string text, std::string file) : text_(std::move(text)), file_(std::move(file)) {}
+
+TextScanner TextScanner::fromFile(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw MeshError("mesh file not found", {path, 0});
+  if (!std::filesystem::is_regular_file(path, ec)) throw MeshError("not a regular file", {path, 0});
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw MeshError("cannot open mesh file for reading", {path, 0});
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  if (in.bad()) throw MeshError("error while reading mesh file", {path, 0});
+  return TextScanner(buffer.str(), path);
+}
+
+bool TextScanner::nextLine(Line& out) {
+  while (pos_ < text_.size()) {
+    const size_t end = text_.find('\n', pos_);
+    const size_t stop = end == std::string::npos ? text_.size() : end;
+    out.number = line_;
+    out.text = std::string_view(text_).substr(pos_, stop - pos_);
+    pos_ = end == std::string::npos ? text_.size() : end + 1;
+    ++line_;
+    out.tokens.clear();
+    size_t i = 0;
+    while (i < out.text.size()) {
+      while (i < out.text.size() && isSpace(out.text[i])) ++i;
+      size_t j = i;
+      while (j < out.text.size() && !isSpace(out.text[j])) ++j;
+      if (j > i) out.tokens.push_back(out.text.substr(i, j - i));
+      i = j;
+    }
+    if (!out.tokens.empty()) {
+      while (!out.text.empty() && out.text.back() == '\r') out.text.remove_suffix(1);
+      return true;
+    }
+  }
+  return false;
+}
+
+std::optional<Token> TextScanner::nextToken() {
+  while (pos_ < text_.size() && isSpace(text_[pos_])) {
+    if (text_[pos_] == '\n') ++line_;
+    ++pos_;
+  }
+  if (pos_ >= text_.size()) return std::nullopt;
+  const size_t start = pos_;
+  while (pos_ < text_.size() && !isSpace(text_[pos_])) ++pos_;
+  return Token{std::string_view(text_).substr(start, pos_ - start), line_};
+}
+
+Token TextScanner::expectToken(const std::string& what) {
+  auto t = nextToken();
+  if (!t) fail(line_, "file ends early (truncated?): expected " + what);
+  return *t;
+}
+
+bool TextScanner::atEnd() {
+  const size_t savedPos = pos_;
+  const int savedLine = line_;
+  const bool end = !nextToken();
+  pos_ = savedPos;
+  line_ = savedLine;
+  return end;
+}
+
+long long TextScanner::toInt(const Token& token, const std::string& what) const {
+  std::string_view s = token.text;
+  if (!s.empty() && s.front() == '+') s.remove_prefix(1);
+  long long value = 0;
+  const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), value);
+  if (ec == std::errc::result_out_of_range) fail(token.line, what + " " + shown(token.text) + " is out of range");
+  if (ec != std::errc() || ptr != s.data() + s.size() || s.empty())
+    fail(token.line, "expected an integer for " + what + ", found " + shown(token.text));
+  return value;
+}
+
+double TextScanner::toDouble(const Token& token, const std::string& what) const {
+  std::string_view s = token.text;
+  if (!s.empty() && s.front() == '+') s.remove_prefix(1);
+  double value = 0;
+  const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), value);
+  if (ec != std::errc() || ptr != s.data() + s.size() || s.empty())
+    fail(token.line, "expected a number for " + what + ", found " + shown(token.text));
+  if (!std::isfinite(value)) fail(token.line, what + " is not finite: " + shown(token.text));
+  return value;
+}
+
+}  // namespace sutura::mesh

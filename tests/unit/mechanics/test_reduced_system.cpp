@@ -1,0 +1,145 @@
+// The reduced system E(X) = Ê(P X + c): value, gradient Pᵀ∇Ê and Hessian PᵀHP against
+// finite differences and against the dense product, with fixed, plane and follow
+// conditions, and independence of the thread count.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#include "components/forcefields/NeoHookean.h"
+#include "framework/mechanics/ConstraintSet.h"
+#include "framework/mechanics/ReducedSystem.h"
+#include "unit/forcefields/ForceFieldTestSupport.h"
+
+namespace sutura {
+namespace {
+
+struct Fixture {
+  TetMesh mesh = test::makeBox(3, 2, 2, 0.3, 0.2, 0.2);
+  NeoHookeanTerm term{mesh, 1000.0, 5000.0};
+  ConstraintSet set{mesh};
+
+  Fixture() {
+    const Vector rest = mesh.positions();
+    for (int n = 0; n < mesh.nodeCount(); ++n) {
+      const Vec3 p = mesh.points.col(n);
+      if (p.x() < 1e-12) set.fix(n, p, "fix");                        // x = 0 face fixed
+      else if (p.z() < 1e-12) set.plane(n, Vec3(0.3, 0.1, 1.0).normalized(), 0.0, "plane");  // tilted plane
+      else if (p.y() < 1e-12 && p.x() > 0.25) set.plane(n, Vec3(0, 1, 0), 0.0, "plane2");
+    }
+    // Top-layer nodes at x = 0.2, z = 0.2 follow the midpoint of two neighbours on x.
+    for (int n = 0; n < mesh.nodeCount(); ++n) {
+      const Vec3 p = mesh.points.col(n);
+      if (std::abs(p.x() - 0.2) < 1e-12 && std::abs(p.z() - 0.2) < 1e-12) {
+        int left = -1, right = -1;
+        for (int m = 0; m < mesh.nodeCount(); ++m) {
+          const Vec3 q = mesh.points.col(m);
+          if ((q - (p + Vec3(-0.1, 0, 0))).norm() < 1e-12) left = m;
+          if ((q - (p + Vec3(0.1, 0, 0))).norm() < 1e-12) right = m;
+        }
+        set.follow(n, {left, right}, {0.25, 0.75}, "follow");
+      }
+    }
+    set.build();
+  }
+  Vector randomUnknowns(ReducedSystem& system, unsigned seed, double amplitude = 0.01) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> u(-amplitude, amplitude);
+    Vector X = set.map().reduce(mesh.positions());
+    for (int i = 0; i < X.size(); ++i) X[i] += u(rng);
+    EXPECT_GT(system.minJacobian(X), 0.0);
+    return X;
+  }
+};
+
+TEST(ReducedSystem, GradientAndHessianMatchFiniteDifferences) {
+  Fixture f;
+  ReducedSystem system({&f.term}, f.set.map());
+  ASSERT_GT(system.size(), 10);
+  const Vector X = f.randomUnknowns(system, 7);
+  Vector g;
+  ASSERT_TRUE(system.gradient(X, g));
+  SparseMatrix H;
+  ASSERT_TRUE(system.hessian(X, H));
+  const double h = 1e-6;
+  double gradScale = g.lpNorm<Eigen::Infinity>(), hessScale = Eigen::MatrixXd(H).lpNorm<Eigen::Infinity>();
+  for (int i = 0; i < system.size(); ++i) {
+    Vector Xp = X, Xm = X;
+    Xp[i] += h;
+    Xm[i] -= h;
+    const double fd = (system.value(Xp) - system.value(Xm)) / (2 * h);
+    EXPECT_NEAR(g[i], fd, 1e-6 * gradScale) << "unknown " << i;
+    Vector gp, gm;
+    ASSERT_TRUE(system.gradient(Xp, gp));
+    ASSERT_TRUE(system.gradient(Xm, gm));
+    const Vector column = (gp - gm) / (2 * h);
+    for (int j = 0; j < system.size(); ++j) EXPECT_NEAR(H.coeff(j, i), column[j], 1e-6 * hessScale) << j << "," << i;
+  }
+}
+
+TEST(ReducedSystem, EqualsTheDenseProductOfTheMap) {
+  Fixture f;
+  ReducedSystem system({&f.term}, f.set.map());
+  const Vector X = f.randomUnknowns(system, 11);
+  const Vector x = f.set.map().apply(X);
+  const test::Assembled full = test::assemble(f.term, x);
+  const Eigen::MatrixXd P(f.set.map().P);
+  Vector g;
+  SparseMatrix H;
+  ASSERT_TRUE(system.gradient(X, g));
+  ASSERT_TRUE(system.hessian(X, H));
+  EXPECT_NEAR(system.value(X), full.value, 1e-12 * std::abs(full.value));
+  const Vector gExpected = P.transpose() * full.gradient;
+  const Eigen::MatrixXd hExpected = P.transpose() * full.hessian * P;
+  EXPECT_LT((g - gExpected).lpNorm<Eigen::Infinity>(), 1e-10 * gExpected.lpNorm<Eigen::Infinity>());
+  EXPECT_LT((Eigen::MatrixXd(H) - hExpected).lpNorm<Eigen::Infinity>(), 1e-10 * hExpected.lpNorm<Eigen::Infinity>());
+  // The pattern is symmetric and both triangles are stored.
+  EXPECT_LT((Eigen::MatrixXd(H) - Eigen::MatrixXd(H).transpose()).lpNorm<Eigen::Infinity>(), 1e-12 * hExpected.lpNorm<Eigen::Infinity>());
+}
+
+TEST(ReducedSystem, InfeasibleConfigurationIsInfinityNotNaN) {
+  Fixture f;
+  ReducedSystem system({&f.term}, f.set.map());
+  Vector X = f.set.map().reduce(f.mesh.positions());
+  X *= -1.0;  // mirrors the free part of the mesh through the origin: elements invert
+  EXPECT_EQ(system.value(X), std::numeric_limits<double>::infinity());
+  Vector g;
+  EXPECT_FALSE(system.gradient(X, g));
+  SparseMatrix H;
+  EXPECT_FALSE(system.hessian(X, H));
+  EXPECT_LE(system.minJacobian(X), 0.0);
+}
+
+TEST(ReducedSystem, ResultsDoNotDependOnTheThreadCount) {
+#ifdef _OPENMP
+  Fixture f;
+  ReducedSystem system({&f.term}, f.set.map());
+  const Vector X = f.randomUnknowns(system, 3);
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+  Vector g1;
+  SparseMatrix H1;
+  const double v1 = system.value(X);
+  system.gradient(X, g1);
+  system.hessian(X, H1);
+  omp_set_num_threads(std::max(2, threads));
+  Vector g2;
+  SparseMatrix H2;
+  const double v2 = system.value(X);
+  system.gradient(X, g2);
+  system.hessian(X, H2);
+  omp_set_num_threads(threads);
+  EXPECT_EQ(v1, v2);
+  EXPECT_EQ((g1 - g2).lpNorm<Eigen::Infinity>(), 0.0);
+  EXPECT_EQ((Eigen::MatrixXd(H1) - Eigen::MatrixXd(H2)).lpNorm<Eigen::Infinity>(), 0.0);
+  EXPECT_GT(system.colourCount(), 1);
+#else
+  GTEST_SKIP() << "built without OpenMP";
+#endif
+}
+
+}  // namespace
+}  // namespace sutura
