@@ -29,35 +29,48 @@ struct ReducedSystem::Plan {
     std::vector<double> entryWeight;        // P value of each entry
     std::vector<int> positionStart;         // per element: range in `positions` (u*u)
     std::vector<int> positions;             // CSC value index of (a, b), column-major in (a, b)
-    std::vector<std::vector<int>> colours;  // elements per colour
+    std::vector<std::vector<int>> colours;  // blocks (of kBlockSize consecutive elements) per colour
     int maxUnknowns = 0;
   };
   std::vector<TermPlan> terms;
   std::vector<double> constantHessian;  // summed contributions of constant-Hessian terms
   bool constantHessianReady = false;
-  int maxElementSize = 0;   // 3k over terms
+  int maxElementSize = 0;  // 3k over terms
   int maxUnknowns = 0;
 };
 
 namespace {
 
-// Greedy colouring: no two elements of one colour share an unknown. Deterministic.
-std::vector<std::vector<int>> colourElements(const ReducedSystem::Plan::TermPlan& t, int unknownCount) {
+// Elements are grouped in blocks of consecutive elements (mesh order is roughly spatial
+// order, so a block touches few distinct unknowns and its data stays in cache); blocks are
+// coloured greedily so that no two blocks of one colour share an unknown. A colour's blocks
+// run in parallel, each block's elements in order: every value slot receives its
+// contributions in the same order whatever the thread count.
+constexpr int kBlockSize = 256;
+
+std::vector<std::vector<int>> colourBlocks(const ReducedSystem::Plan::TermPlan& t, int unknownCount) {
   const int elements = static_cast<int>(t.unknownStart.size()) - 1;
+  const int blocks = (elements + kBlockSize - 1) / kBlockSize;
   std::vector<std::vector<int>> coloursOfUnknown(unknownCount);
   std::vector<std::vector<int>> colours;
-  std::vector<int> mark;  // mark[c] == e: colour c is taken for element e
-  for (int e = 0; e < elements; ++e) {
-    for (int i = t.unknownStart[e]; i < t.unknownStart[e + 1]; ++i)
-      for (int c : coloursOfUnknown[t.unknowns[i]]) mark[c] = e;
+  std::vector<int> mark;  // mark[c] == b: colour c is taken for block b
+  std::vector<int> touched;
+  for (int b = 0; b < blocks; ++b) {
+    const int first = t.unknownStart[b * kBlockSize];
+    const int last = t.unknownStart[std::min(elements, (b + 1) * kBlockSize)];
+    touched.assign(t.unknowns.begin() + first, t.unknowns.begin() + last);
+    std::sort(touched.begin(), touched.end());
+    touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
+    for (int j : touched)
+      for (int c : coloursOfUnknown[j]) mark[c] = b;
     int colour = 0;
-    while (colour < static_cast<int>(colours.size()) && mark[colour] == e) ++colour;
+    while (colour < static_cast<int>(colours.size()) && mark[colour] == b) ++colour;
     if (colour == static_cast<int>(colours.size())) {
       colours.emplace_back();
       mark.push_back(-1);
     }
-    colours[colour].push_back(e);
-    for (int i = t.unknownStart[e]; i < t.unknownStart[e + 1]; ++i) coloursOfUnknown[t.unknowns[i]].push_back(colour);
+    colours[colour].push_back(b);
+    for (int j : touched) coloursOfUnknown[j].push_back(colour);
   }
   return colours;
 }
@@ -97,7 +110,8 @@ ReducedSystem::ReducedSystem(std::vector<const EnergyTerm*> terms, const AffineM
       for (int a = 0; a < t.k; ++a)
         for (int d = 0; d < 3; ++d) {
           for (decltype(rows)::InnerIterator it(rows, 3 * nodes[a] + d); it; ++it) {
-            t.entryLocal.push_back(static_cast<int>(std::lower_bound(local.begin(), local.end(), it.col()) - local.begin()));
+            t.entryLocal.push_back(
+                static_cast<int>(std::lower_bound(local.begin(), local.end(), it.col()) - local.begin()));
             t.entryWeight.push_back(it.value());
           }
           t.coordinateStart.push_back(static_cast<int>(t.entryLocal.size()));
@@ -152,7 +166,7 @@ ReducedSystem::ReducedSystem(std::vector<const EnergyTerm*> terms, const AffineM
       }
       t.positionStart.push_back(static_cast<int>(t.positions.size()));
     }
-    t.colours = colourElements(t, n);
+    t.colours = colourBlocks(t, n);
   }
 }
 
@@ -195,45 +209,47 @@ bool ReducedSystem::assemble(const Vector& X, double* value, Vector* g, double* 
       {
         std::vector<double> xe(m), ge(m), he(wantHessian ? m * m : 0);
         std::vector<double> gr(t.maxUnknowns), hr(wantHessian ? t.maxUnknowns * t.maxUnknowns : 0);
-#pragma omp for schedule(static)
+#pragma omp for schedule(dynamic, 1)
         for (int c = 0; c < count; ++c) {
-          const int e = colour[c];
-          const int* nodes = t.term->elementNodes(e);
-          for (int a = 0; a < k; ++a)
-            for (int d = 0; d < 3; ++d) xe[3 * a + d] = x[3 * nodes[a] + d];
-          double v = 0;
-          const bool ok = t.term->evaluateElement(e, xe.data(), v, (g || wantHessian) ? ge.data() : nullptr,
-                                                  wantHessian ? he.data() : nullptr);
-          if (!ok || !std::isfinite(v)) {
-            termFeasible = false;
-            continue;
-          }
-          if (value) elementValue[e] = v;
-          const int u0 = t.unknownStart[e], u = t.unknownStart[e + 1] - u0;
-          if (u == 0) continue;
-          const int* cs = t.coordinateStart.data() + static_cast<std::size_t>(m) * e;
-          if (g) {
-            std::fill(gr.begin(), gr.begin() + u, 0.0);
-            for (int i = 0; i < m; ++i)
-              for (int q = cs[i]; q < cs[i + 1]; ++q) gr[t.entryLocal[q]] += t.entryWeight[q] * ge[i];
-            for (int a = 0; a < u; ++a) (*g)[t.unknowns[u0 + a]] += gr[a];
-          }
-          if (wantHessian) {
-            // hr = Tᵀ he T with T the element's rows of P (sparse: mostly one entry per row).
-            std::fill(hr.begin(), hr.begin() + u * u, 0.0);
-            for (int j = 0; j < m; ++j)
-              for (int qj = cs[j]; qj < cs[j + 1]; ++qj) {
-                const int b = t.entryLocal[qj];
-                const double wb = t.entryWeight[qj];
-                const double* column = he.data() + static_cast<std::size_t>(j) * m;
-                for (int i = 0; i < m; ++i) {
-                  const double hij = column[i] * wb;
-                  if (hij == 0) continue;
-                  for (int qi = cs[i]; qi < cs[i + 1]; ++qi) hr[b * u + t.entryLocal[qi]] += t.entryWeight[qi] * hij;
+          const int blockEnd = std::min(elements, (colour[c] + 1) * kBlockSize);
+          for (int e = colour[c] * kBlockSize; e < blockEnd; ++e) {
+            const int* nodes = t.term->elementNodes(e);
+            for (int a = 0; a < k; ++a)
+              for (int d = 0; d < 3; ++d) xe[3 * a + d] = x[3 * nodes[a] + d];
+            double v = 0;
+            const bool ok = t.term->evaluateElement(e, xe.data(), v, (g || wantHessian) ? ge.data() : nullptr,
+                                                    wantHessian ? he.data() : nullptr);
+            if (!ok || !std::isfinite(v)) {
+              termFeasible = false;
+              continue;
+            }
+            if (value) elementValue[e] = v;
+            const int u0 = t.unknownStart[e], u = t.unknownStart[e + 1] - u0;
+            if (u == 0) continue;
+            const int* cs = t.coordinateStart.data() + static_cast<std::size_t>(m) * e;
+            if (g) {
+              std::fill(gr.begin(), gr.begin() + u, 0.0);
+              for (int i = 0; i < m; ++i)
+                for (int q = cs[i]; q < cs[i + 1]; ++q) gr[t.entryLocal[q]] += t.entryWeight[q] * ge[i];
+              for (int a = 0; a < u; ++a) (*g)[t.unknowns[u0 + a]] += gr[a];
+            }
+            if (wantHessian) {
+              // hr = Tᵀ he T with T the element's rows of P (sparse: mostly one entry per row).
+              std::fill(hr.begin(), hr.begin() + u * u, 0.0);
+              for (int j = 0; j < m; ++j)
+                for (int qj = cs[j]; qj < cs[j + 1]; ++qj) {
+                  const int b = t.entryLocal[qj];
+                  const double wb = t.entryWeight[qj];
+                  const double* column = he.data() + static_cast<std::size_t>(j) * m;
+                  for (int i = 0; i < m; ++i) {
+                    const double hij = column[i] * wb;
+                    if (hij == 0) continue;
+                    for (int qi = cs[i]; qi < cs[i + 1]; ++qi) hr[b * u + t.entryLocal[qi]] += t.entryWeight[qi] * hij;
+                  }
                 }
-              }
-            const int* pos = t.positions.data() + t.positionStart[e];
-            for (int q = 0; q < u * u; ++q) hessValues[pos[q]] += hr[q];
+              const int* pos = t.positions.data() + t.positionStart[e];
+              for (int q = 0; q < u * u; ++q) hessValues[pos[q]] += hr[q];
+            }
           }
         }
       }

@@ -26,9 +26,12 @@ struct Fixture {
     const Vector rest = mesh.positions();
     for (int n = 0; n < mesh.nodeCount(); ++n) {
       const Vec3 p = mesh.points.col(n);
-      if (p.x() < 1e-12) set.fix(n, p, "fix");                        // x = 0 face fixed
-      else if (p.z() < 1e-12) set.plane(n, Vec3(0.3, 0.1, 1.0).normalized(), 0.0, "plane");  // tilted plane
-      else if (p.y() < 1e-12 && p.x() > 0.25) set.plane(n, Vec3(0, 1, 0), 0.0, "plane2");
+      if (p.x() < 1e-12)
+        set.fix(n, p, "fix");  // x = 0 face fixed
+      else if (p.z() < 1e-12)
+        set.plane(n, Vec3(0.3, 0.1, 1.0).normalized(), 0.0, "plane");  // tilted plane
+      else if (p.y() < 1e-12 && p.x() > 0.25)
+        set.plane(n, Vec3(0, 1, 0), 0.0, "plane2");
     }
     // Top-layer nodes at x = 0.2, z = 0.2 follow the midpoint of two neighbours on x.
     for (int n = 0; n < mesh.nodeCount(); ++n) {
@@ -97,7 +100,8 @@ TEST(ReducedSystem, EqualsTheDenseProductOfTheMap) {
   EXPECT_LT((g - gExpected).lpNorm<Eigen::Infinity>(), 1e-10 * gExpected.lpNorm<Eigen::Infinity>());
   EXPECT_LT((Eigen::MatrixXd(H) - hExpected).lpNorm<Eigen::Infinity>(), 1e-10 * hExpected.lpNorm<Eigen::Infinity>());
   // The pattern is symmetric and both triangles are stored.
-  EXPECT_LT((Eigen::MatrixXd(H) - Eigen::MatrixXd(H).transpose()).lpNorm<Eigen::Infinity>(), 1e-12 * hExpected.lpNorm<Eigen::Infinity>());
+  EXPECT_LT((Eigen::MatrixXd(H) - Eigen::MatrixXd(H).transpose()).lpNorm<Eigen::Infinity>(),
+            1e-12 * hExpected.lpNorm<Eigen::Infinity>());
 }
 
 TEST(ReducedSystem, InfeasibleConfigurationIsInfinityNotNaN) {
@@ -115,9 +119,19 @@ TEST(ReducedSystem, InfeasibleConfigurationIsInfinityNotNaN) {
 
 TEST(ReducedSystem, ResultsDoNotDependOnTheThreadCount) {
 #ifdef _OPENMP
-  Fixture f;
-  ReducedSystem system({&f.term}, f.set.map());
-  const Vector X = f.randomUnknowns(system, 3);
+  // Large enough for several blocks of elements, hence several colours.
+  const TetMesh mesh = test::makeBox(8, 8, 8, 0.1, 0.1, 0.1);
+  const NeoHookeanTerm term(mesh, 1000.0, 5000.0);
+  ConstraintSet set(mesh);
+  for (int n = 0; n < mesh.nodeCount(); ++n)
+    if (mesh.points(2, n) < 1e-12) set.fix(n, mesh.points.col(n), "fix");
+  set.build();
+  ReducedSystem system({&term}, set.map());
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1e-3, 1e-3);
+  Vector X = set.map().reduce(mesh.positions());
+  for (int i = 0; i < X.size(); ++i) X[i] += u(rng);
+  ASSERT_GT(system.minJacobian(X), 0.0);
   const int threads = omp_get_max_threads();
   omp_set_num_threads(1);
   Vector g1;
