@@ -1,5 +1,7 @@
 #include "components/solvers/KinsolNewtonMinimizer.h"
 
+#include "components/solvers/LoadStepping.h"
+
 #include <kinsol/kinsol.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
@@ -15,6 +17,7 @@ const char* toString(KinsolStrategy s) {
   switch (s) {
     case KinsolStrategy::LineSearch: return "linesearch";
     case KinsolStrategy::None: return "none";
+    case KinsolStrategy::Energy: return "energy";
     case KinsolStrategy::Picard: return "picard";
     case KinsolStrategy::FixedPoint: return "fixedpoint";
   }
@@ -46,12 +49,17 @@ struct KinsolRun {
   Vector earlySolution;
   double linearSeconds = 0;
   long setups = 0;
+  int refusedTrials = 0;        // energy strategy: trials refused in the current iteration
+  long energyBacktracks = 0;    // energy strategy: steps halved for lack of energy decrease
+  long shiftedSetups = 0;       // energy strategy: factorisations of a shifted Hessian
+  double largestShift = 0;      // energy strategy: largest tau used
   std::string fallbackNote, lastKinsolError, linearError;
   Stopwatch clock;
   SolveReport* report = nullptr;
 
   bool usesNewtonRecording() const {
-    return options.strategy == KinsolStrategy::LineSearch || options.strategy == KinsolStrategy::None;
+    return options.strategy == KinsolStrategy::LineSearch || options.strategy == KinsolStrategy::None ||
+           options.strategy == KinsolStrategy::Energy;
   }
   void record(long iteration, const Vector& X, double E, const Vector& G) {
     IterationRecord r;
@@ -66,12 +74,23 @@ struct KinsolRun {
     report->history.push_back(r);
     if (observe) observe(r);
   }
-  // Newton strategies: once KINSOL has counted a new iteration, the last evaluation is its iterate.
-  void noteProgress() {
-    if (!usesNewtonRecording() || !haveLast) return;
+  // Newton strategies. KINSOL counts an iteration when it starts it, so a call made during
+  // iteration k follows k - 1 completed iterations. The Jacobian is evaluated at the iterate
+  // itself (`current`); a residual call only has the last evaluation, which is the accepted
+  // point of the previous iteration (modified Newton, maxSetupCalls > 1).
+  void noteProgress(const Vector* current) {
+    if (!usesNewtonRecording()) return;
     long nni = 0;
     KINGetNumNonlinSolvIters(mem, &nni);
-    if (nni > recorded) record(nni, lastX, lastE, lastG);
+    const long completed = nni - 1;
+    if (completed <= recorded) return;
+    if (current && !(haveLast && lastX == *current)) {
+      double E = 0;
+      Vector G;
+      if (problem.valueAndGradient(*current, E, G)) record(completed, *current, E, G);
+      return;
+    }
+    if (haveLast) record(completed, lastX, lastE, lastG);
   }
 };
 
@@ -81,10 +100,29 @@ Eigen::Map<Vector> view(N_Vector v) { return Eigen::Map<Vector>(N_VGetArrayPoint
 // Infeasible X (det F <= 0 somewhere): recoverable error 1, KINSOL shortens the step.
 int systemFunction(N_Vector u, N_Vector f, void* data) {
   KinsolRun& r = *static_cast<KinsolRun*>(data);
-  r.noteProgress();
+  r.noteProgress(nullptr);
   r.x = view(u);
   double E = 0;
-  if (!r.problem.valueAndGradient(r.x, E, r.g)) return 1;
+  const bool feasible = r.problem.valueAndGradient(r.x, E, r.g);
+  if (r.options.strategy == KinsolStrategy::Energy && r.haveLast) {
+    // Full Newton (KIN_NONE): every successful call is the next iterate, so the last one is
+    // the current iterate. Refuse a trial without sufficient energy decrease (while
+    // KINSOL still has attempts left) as a recoverable error: KINSOL halves the step.
+    if (!feasible) {
+      ++r.refusedTrials;
+      return 1;
+    }
+    const double slope = r.lastG.dot(r.x - r.lastX);
+    const double slack = 1e-12 * std::abs(r.lastE);
+    if (slope < 0 && E > r.lastE + 1e-4 * slope + slack && r.refusedTrials < 4) {
+      ++r.refusedTrials;
+      ++r.energyBacktracks;
+      return 1;
+    }
+    r.refusedTrials = 0;
+  } else if (!feasible) {
+    return 1;
+  }
   r.lastX = r.x;
   r.lastG = r.g;
   r.lastE = E;
@@ -108,8 +146,8 @@ int systemFunction(N_Vector u, N_Vector f, void* data) {
 
 int jacobianFunction(N_Vector u, N_Vector, SUNMatrix, void* data, N_Vector, N_Vector) {
   KinsolRun& r = *static_cast<KinsolRun*>(data);
-  r.noteProgress();
   r.x = view(u);
+  r.noteProgress(&r.x);
   return r.problem.hessian(r.x, r.H) ? 0 : 1;
 }
 
@@ -135,14 +173,38 @@ SUNMatrix makeMatrix(SUNContext ctx, SparseMatrix* H) {
 SUNLinearSolver_Type solverType(SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; }
 SUNLinearSolver_ID solverId(SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; }
 int solverInitialize(SUNLinearSolver) { return SUNLS_SUCCESS; }
+// Energy strategy: a Hessian that is not positive definite gets a growing diagonal shift
+// H + tau diag|H| (tau = 1e-4, 1e-3, ..., 1e4) until Cholesky succeeds, so that the step is
+// a descent direction of the energy (a Levenberg-Marquardt-like modified Newton step);
+// an indefinite Hessian's Newton step can point uphill or far into inverted elements.
+bool factorizeShifted(KinsolRun& r) {
+  if (r.linear.factorize(r.H)) return true;
+  if (!r.linear.notPositiveDefinite()) return false;  // singular or broken: no shift helps
+  SparseMatrix shifted = r.H;
+  const Vector diagonal = r.H.diagonal().cwiseAbs().cwiseMax(1e-12 * r.H.diagonal().cwiseAbs().maxCoeff());
+  for (double tau = 1e-4; tau <= 1e4; tau *= 10) {
+    shifted = r.H;  // same pattern: the symbolic analysis is kept
+    for (int i = 0; i < shifted.rows(); ++i) shifted.coeffRef(i, i) += tau * diagonal[i];
+    ++r.shiftedSetups;
+    if (r.linear.factorize(shifted)) {
+      r.largestShift = std::max(r.largestShift, tau);
+      return true;
+    }
+  }
+  return false;
+}
+
 int solverSetup(SUNLinearSolver S, SUNMatrix) {
   KinsolRun& r = *static_cast<KinsolRun*>(S->content);
   Stopwatch w;
-  const bool ok = r.linear.factorize(r.H);
+  const bool shift = r.options.strategy == KinsolStrategy::Energy && r.options.linearSolver != LinearSolverKind::Klu;
+  r.linear.setFallback(!shift);
+  const bool ok = shift ? factorizeShifted(r) : r.linear.factorize(r.H);
   r.linearSeconds += w.seconds();
   ++r.setups;
   if (r.linear.usedFallback() && r.fallbackNote.empty())
-    r.fallbackNote = "CHOLMOD: Hessian not positive definite (first at nonlinear iteration " +
+    r.fallbackNote = std::string(toString(r.options.linearSolver)) +
+                     ": Hessian not positive definite (first at nonlinear iteration " +
                      std::to_string(r.recorded) + "); factorised by KLU (LU with pivoting) instead";
   if (!ok) {
     r.linearError = r.linear.lastError();
@@ -193,6 +255,7 @@ int kinsolStrategy(KinsolStrategy s) {
   switch (s) {
     case KinsolStrategy::LineSearch: return KIN_LINESEARCH;
     case KinsolStrategy::None: return KIN_NONE;
+    case KinsolStrategy::Energy: return KIN_NONE;
     case KinsolStrategy::Picard: return KIN_PICARD;
     case KinsolStrategy::FixedPoint: return KIN_FP;
   }
@@ -221,6 +284,11 @@ struct SundialsObjects {
 KinsolNewtonMinimizer::KinsolNewtonMinimizer(KinsolOptions options) : options_(options) {}
 
 SolveReport KinsolNewtonMinimizer::minimize(MinimizationProblem& problem, Vector& X, const IterationObserver& observe) {
+  return solveInLoadSteps(problem, X, options_.loadSteps, observe,
+                          [this](MinimizationProblem& p, Vector& Y, const IterationObserver& o) { return minimizeOnce(p, Y, o); });
+}
+
+SolveReport KinsolNewtonMinimizer::minimizeOnce(MinimizationProblem& problem, Vector& X, const IterationObserver& observe) {
   SolveReport report;
   report.solver = "KinsolSolver";
   KinsolRun run(problem, options_, observe);
@@ -284,6 +352,9 @@ SolveReport KinsolNewtonMinimizer::minimize(MinimizationProblem& problem, Vector
   KINSetScaledStepTol(s.mem, stop.stepTolerance);
   KINSetNumMaxIters(s.mem, stop.maxIterations);
   KINSetMaxSetupCalls(s.mem, std::max(1, options_.maxSetupCalls));
+  // KINSOL's default largest Newton step is 1000 |X0|_2 but at least 1: from X0 = 0 that
+  // would cut a step of 1.5 m. Lengths are in m here: 1000 x max(|X0|_2, 1 m).
+  KINSetMaxNewtonStep(s.mem, 1000.0 * std::max(X.norm(), 1.0));
   if (accelerated) KINSetReturnNewest(s.mem, SUNTRUE);
   if (options_.strategy != KinsolStrategy::FixedPoint) {
     s.A = makeMatrix(s.ctx, &run.H);
@@ -294,7 +365,6 @@ SolveReport KinsolNewtonMinimizer::minimize(MinimizationProblem& problem, Vector
   }
 
   flag = KINSol(s.mem, s.u, kinsolStrategy(options_.strategy), s.uscale, s.fscale);
-  run.noteProgress();
 
   X = run.earlyConverged ? run.earlySolution : Vector(view(s.u));
   // Judge convergence on the true gradient at the returned iterate, whatever KINSOL says.
@@ -304,19 +374,23 @@ SolveReport KinsolNewtonMinimizer::minimize(MinimizationProblem& problem, Vector
   if (!feasible) {  // cannot happen with KINSOL's accepted iterates; never hand back a bad state silently
     return finish(false, "KINSOL returned an infeasible iterate (" + flagName(flag) + ")");
   }
-  if (feasible && run.usesNewtonRecording() && run.recorded > 0 && (X - run.previousX).cwiseAbs().maxCoeff() > 0)
-    run.record(run.recorded + 1, X, E, g);
-  const bool converged = report.residualNorm <= stop.residualTolerance;
   long nni = 0;
   KINGetNumNonlinSolvIters(s.mem, &nni);
+  if (run.usesNewtonRecording() && nni > run.recorded) run.record(nni, X, E, g);  // the last iteration
+  const bool converged = report.residualNorm <= stop.residualTolerance;
   std::string how = run.earlyConverged ? std::string("residual test met") : flagName(flag);
   std::string msg = (converged ? "converged (" : "not converged (") + how + ") after " + std::to_string(run.recorded) +
                     " iterations: residual " + sci(report.residualNorm) + " N (tolerance " +
                     sci(stop.residualTolerance) + " N), strategy " + toString(options_.strategy);
   if (options_.strategy != KinsolStrategy::FixedPoint) msg += ", linear solver " + std::string(toString(options_.linearSolver));
+  if (options_.strategy == KinsolStrategy::Energy) {
+    msg += ", " + std::to_string(run.energyBacktracks) + " energy backtracks";
+    if (run.largestShift > 0) msg += ", Hessian not positive definite: shifted by up to " + sci(run.largestShift) + " diag|H|";
+  }
   if (!converged && flag == KIN_STEP_LT_STPTOL) msg += "; stalled: step below stepTolerance " + sci(stop.stepTolerance) + " m";
   if (!converged && !run.linearError.empty()) msg += "; " + run.linearError;
   if (!converged && !run.lastKinsolError.empty()) msg += "; KINSOL said: " + run.lastKinsolError;
+  if (!converged) msg += lastResiduals(report);
   return finish(converged, msg);
 }
 

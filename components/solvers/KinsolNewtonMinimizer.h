@@ -11,7 +11,12 @@ namespace sutura {
 enum class KinsolStrategy {
   LineSearch,  // KIN_LINESEARCH: Newton + backtracking on 1/2 |grad E|^2 (default)
   None,        // KIN_NONE: full Newton steps (halved only when a trial point is infeasible)
-  Picard,      // KIN_PICARD: X <- X - H0^-1 grad E(X), H0 = Hessian at the start (+ Anderson)
+  Energy,      // KIN_NONE + backtracking on the energy: a trial point that is infeasible or fails
+               // E(X + p) <= E(X) + 1e-4 grad E . p is refused as a recoverable error, so
+               // KINSOL halves the step (at most 4 times, KINSOL's MAX_RECVR = 5 attempts;
+               // the 5th feasible attempt is taken whatever its energy)
+  Picard,      // KIN_PICARD: X <- X - L^-1 grad E(X), Anderson-accelerated; L the Hessian as KINSOL
+               // refreshes it (KINSOL 6.4 asked for it every iteration in our tests, whatever maxSetupCalls)
   FixedPoint,  // KIN_FP: X <- X - D^-1 grad E(X), D = Gershgorin diagonal of H(X0), Anderson-accelerated
 };
 const char* toString(KinsolStrategy s);
@@ -26,8 +31,12 @@ struct KinsolOptions {
   // Nonlinear iterations between Hessian refreshes (KINSetMaxSetupCalls). 1 = full Newton;
   // KINSOL's own default would be 10 (modified Newton).
   int maxSetupCalls = 1;
-  // Anderson acceleration depth (KINSetMAA) for Picard and FixedPoint; 0 = none.
-  int andersonDepth = 5;
+  // Anderson acceleration depth (KINSetMAA) for Picard and FixedPoint; 0 = none. 10: on
+  // the tests' grid problems depth 5 needs 3x the iterations of depth 10 (memory n x depth).
+  int andersonDepth = 10;
+  // Load stepping: solve at load scales 1/n, ..., 1 when the problem has a load scale
+  // (LoadScaling); 1 = one solve at full load.
+  int loadSteps = 1;
 };
 
 class KinsolNewtonMinimizer : public Minimizer {
@@ -37,6 +46,7 @@ class KinsolNewtonMinimizer : public Minimizer {
   const KinsolOptions& options() const { return options_; }
 
  private:
+  SolveReport minimizeOnce(MinimizationProblem& problem, Vector& X, const IterationObserver& observe);
   KinsolOptions options_;
 };
 

@@ -88,11 +88,46 @@ class TimedProblem {
   MinimizationProblem& p_;
 };
 
+// Builds one IterationRecord per iteration, appends it to the report's history and tells
+// the observer: what every minimiser does after each iteration.
+class IterationLog {
+ public:
+  IterationLog(TimedProblem& problem, SolveReport& report, const IterationObserver& observe, const Stopwatch& clock)
+      : problem_(problem), report_(report), observe_(observe), clock_(clock) {}
+  void record(int iteration, const Vector& X, double energy, double residualNorm, double stepNorm) {
+    IterationRecord r;
+    r.iteration = iteration;
+    r.energy = energy;
+    r.residualNorm = residualNorm;
+    r.stepNorm = stepNorm;
+    r.minJacobian = problem_.minJacobian(X);
+    r.elapsedSeconds = clock_.seconds();
+    report_.history.push_back(r);
+    report_.iterations = iteration;
+    if (observe_) observe_(r);
+  }
+
+ private:
+  TimedProblem& problem_;
+  SolveReport& report_;
+  const IterationObserver& observe_;
+  const Stopwatch& clock_;
+};
+
 // "1.234e-05" style formatting for messages.
 inline std::string sci(double v) {
   char b[32];
   std::snprintf(b, sizeof b, "%.3e", v);
   return b;
+}
+
+// "; last residuals 1.2e-03, 4.5e-04, 9.9e-05 N" (the last three iterations), for the
+// message of a solve that did not converge; "" without history.
+inline std::string lastResiduals(const SolveReport& report) {
+  std::string s;
+  const std::size_t n = report.history.size(), from = n > 3 ? n - 3 : 0;
+  for (std::size_t k = from; k < n; ++k) s += (s.empty() ? "" : ", ") + sci(report.history[k].residualNorm);
+  return s.empty() ? s : "; last residuals " + s + " N";
 }
 
 }  // namespace sutura

@@ -3,13 +3,22 @@
 #include <cholmod.h>
 #include <klu.h>
 
+#include <Eigen/SparseCholesky>
+
 #include <algorithm>
 #include <cstring>
 #include <vector>
 
 namespace sutura {
 
-const char* toString(LinearSolverKind k) { return k == LinearSolverKind::Cholmod ? "cholmod" : "klu"; }
+const char* toString(LinearSolverKind k) {
+  switch (k) {
+    case LinearSolverKind::Cholmod: return "cholmod";
+    case LinearSolverKind::Klu: return "klu";
+    case LinearSolverKind::Ldlt: return "ldlt";
+  }
+  return "?";
+}
 
 namespace {
 // Remembers a sparsity pattern to tell when the symbolic analysis must be redone.
@@ -35,6 +44,12 @@ struct SparseDirectSolver::Cholmod {
     cholmod_start(&c);
     c.print = 0;                          // failures are reported by us, not printed by CHOLMOD
     c.quick_return_if_not_posdef = 1;     // indefinite: stop early, we fall back to KLU
+    // Orderings: AMD and METIS nested dissection, the one with less fill kept. CHOLMOD's
+    // default tries METIS only when AMD's flops/nnz(L) >= 500; a 10k-tetrahedron box gave
+    // 496, and METIS then needs 30% fewer flops (0.59e9 against 0.85e9).
+    c.nmethods = 2;
+    c.method[0].ordering = CHOLMOD_AMD;
+    c.method[1].ordering = CHOLMOD_METIS;
   }
   ~Cholmod() {
     if (L) cholmod_free_factor(&L, &c);
@@ -59,6 +74,17 @@ struct SparseDirectSolver::Cholmod {
     return s;
   }
 };
+
+// A simplicial LDL' factor (CHOLMOD's choice for small or very sparse matrices) succeeds
+// on indefinite matrices too, without pivoting: demand D > 0, as a Cholesky factor would.
+static bool positiveDiagonal(const cholmod_factor& L) {
+  if (L.is_super || L.is_ll) return true;  // LL' factorisations fail on their own when not SPD
+  const int* p = static_cast<const int*>(L.p);
+  const double* x = static_cast<const double*>(L.x);
+  for (std::size_t j = 0; j < L.n; ++j)
+    if (!(x[p[j]] > 0)) return false;
+  return true;
+}
 
 struct SparseDirectSolver::Klu {
   klu_common c;
@@ -106,12 +132,19 @@ struct SparseDirectSolver::Klu {
   }
 };
 
+struct SparseDirectSolver::Ldlt {
+  Eigen::SimplicialLDLT<SparseMatrix> ldlt;  // reads the lower triangle
+  Pattern pattern;
+  bool analysed = false;
+};
+
 SparseDirectSolver::SparseDirectSolver(LinearSolverKind kind) : kind_(kind) {}
 SparseDirectSolver::~SparseDirectSolver() = default;
 
 bool SparseDirectSolver::factorize(const SparseMatrix& A) {
   lastError_.clear();
   usedFallback_ = false;
+  notPositiveDefinite_ = false;
   if (A.rows() != A.cols() || !A.isCompressed()) {
     lastError_ = "matrix must be square and compressed";
     return false;
@@ -131,13 +164,37 @@ bool SparseDirectSolver::factorize(const SparseMatrix& A) {
       ch.pattern.set(A);
     }
     cholmod_factorize(&s, ch.L, &ch.c);
-    if (ch.c.status == CHOLMOD_OK && ch.L->minor == ch.L->n) return true;
+    if (ch.c.status == CHOLMOD_OK && ch.L->minor == ch.L->n && positiveDiagonal(*ch.L)) return true;
+    if (!fallback_) return failNotPositiveDefinite();
     // Not positive definite (or numerically so): LU with partial pivoting of the same matrix.
+    usedFallback_ = true;
+    ++fallbackCount_;
+  }
+  if (kind_ == LinearSolverKind::Ldlt) {
+    if (!ldlt_) ldlt_ = std::make_unique<Ldlt>();
+    Ldlt& l = *ldlt_;
+    if (!l.analysed || !l.pattern.same(A)) {
+      l.ldlt.analyzePattern(A);
+      ++analyses_;
+      l.pattern.set(A);
+      l.analysed = true;
+    }
+    l.ldlt.factorize(A);
+    // LDLT without pivoting: a zero pivot fails; an indefinite D is fine, but we want the
+    // same behaviour as CHOLMOD for non-positive-definite Hessians, so check D > 0.
+    if (l.ldlt.info() == Eigen::Success && (l.ldlt.vectorD().array() > 0).all()) return true;
+    if (!fallback_) return failNotPositiveDefinite();
     usedFallback_ = true;
     ++fallbackCount_;
   }
   if (!klu_) klu_ = std::make_unique<Klu>();
   return klu_->factorize(A, analyses_, lastError_);
+}
+
+bool SparseDirectSolver::failNotPositiveDefinite() {
+  lastError_ = std::string(toString(kind_)) + ": matrix not positive definite";
+  notPositiveDefinite_ = true;
+  return false;
 }
 
 bool SparseDirectSolver::solve(const Vector& b, Vector& x) {
@@ -156,6 +213,10 @@ bool SparseDirectSolver::solve(const Vector& b, Vector& x) {
     if (!X) return false;
     x = Eigen::Map<const Vector>(static_cast<const double*>(X->x), b.size());
     cholmod_free_dense(&X, &ch.c);
+    return x.allFinite();
+  }
+  if (kind_ == LinearSolverKind::Ldlt && !usedFallback_) {
+    x = ldlt_->ldlt.solve(b);
     return x.allFinite();
   }
   x = b;

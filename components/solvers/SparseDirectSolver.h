@@ -1,7 +1,8 @@
 #pragma once
 // Sparse direct factorisation of a symmetric matrix (both triangles stored, pattern fixed
-// between calls): CHOLMOD Cholesky, or KLU LU. The symbolic analysis is done once per
-// sparsity pattern and redone only when the pattern changes.
+// between calls): CHOLMOD Cholesky, KLU LU, or Eigen's SimplicialLDLT (no SuiteSparse
+// supernodes; the portable reference). The symbolic analysis is done once per sparsity
+// pattern and redone only when the pattern changes.
 #include <memory>
 #include <string>
 
@@ -9,7 +10,7 @@
 
 namespace sutura {
 
-enum class LinearSolverKind { Cholmod, Klu };
+enum class LinearSolverKind { Cholmod, Klu, Ldlt };
 
 class SparseDirectSolver {
  public:
@@ -18,12 +19,18 @@ class SparseDirectSolver {
   SparseDirectSolver(const SparseDirectSolver&) = delete;
   SparseDirectSolver& operator=(const SparseDirectSolver&) = delete;
 
-  // Factorises A (compressed, square). With CHOLMOD, a matrix that is not positive definite
-  // is factorised by KLU instead (usedFallback() then says so). Returns false when A
+  // Factorises A (compressed, square). With CHOLMOD (or LDLT), a matrix that is not positive
+  // definite (or that LDLT without pivoting cannot factorise) is factorised by KLU instead
+  // (usedFallback() then says so). Returns false when A
   // cannot be factorised (singular); lastError() says why.
   bool factorize(const SparseMatrix& A);
   // Solves A x = b with the last factorisation. Returns false when the solve fails.
   bool solve(const Vector& b, Vector& x);
+
+  // false: factorize() returns false for a matrix that is not positive definite (then
+  // notPositiveDefinite() is true) instead of handing it to KLU. KLU itself cannot tell.
+  void setFallback(bool allowed) { fallback_ = allowed; }
+  bool notPositiveDefinite() const { return notPositiveDefinite_; }
 
   LinearSolverKind kind() const { return kind_; }
   bool usedFallback() const { return usedFallback_; }          // last factorisation
@@ -34,10 +41,15 @@ class SparseDirectSolver {
  private:
   struct Cholmod;
   struct Klu;
+  struct Ldlt;
   LinearSolverKind kind_;
   std::unique_ptr<Cholmod> cholmod_;
   std::unique_ptr<Klu> klu_;
+  std::unique_ptr<Ldlt> ldlt_;
+  bool failNotPositiveDefinite();  // records the failure, returns false
   bool usedFallback_ = false;
+  bool fallback_ = true;
+  bool notPositiveDefinite_ = false;
   int fallbackCount_ = 0;
   int analyses_ = 0;
   std::string lastError_;

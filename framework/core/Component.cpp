@@ -28,18 +28,24 @@ std::string Component::path() const {
   return base == "/" ? "/" + own : base + "/" + own;
 }
 
+std::string Component::label() const {
+  std::string p = path();
+  if (!p.empty() && p.front() == '/') p.erase(0, 1);
+  return className() + " '" + p + "'";
+}
+
 void Component::fail(const BaseData& field, const std::string& message) const { fail(field.name(), message); }
 
 void Component::fail(const std::string& field, const std::string& message) const {
   SourceLocation where = location_;
   if (BaseData* f = findField(field); f && !f->givenAt().text().empty()) where = f->givenAt();
-  throw InputError(message, where, path(), field);
+  throw InputError(message, where, label(), field);
 }
 
-void Component::fail(const std::string& message) const { throw InputError(message, location_, path()); }
+void Component::fail(const std::string& message) const { throw InputError(message, location_, label()); }
 
-void Component::warn(const std::string& message) const { messages().warning(message, location_, path()); }
-void Component::info(const std::string& message) const { messages().info(message, location_, path()); }
+void Component::warn(const std::string& message) const { messages().warning(message, location_, label()); }
+void Component::info(const std::string& message) const { messages().info(message, location_, label()); }
 
 Messages& Component::messages() const { return messages_ ? *messages_ : Messages::fallback(); }
 

@@ -41,6 +41,9 @@ class Component {
   virtual void init() {}
   // The work done when the scene runs (solve, export, ...). Most components have none.
   virtual void run(RunContext& context) { (void)context; }
+  // Lines `sutura check` prints about this component after init (sizes, quality, ...);
+  // none by default.
+  virtual std::vector<std::string> summary() const { return {}; }
 
   // Field "name": given in the scene, else the class name (made unique among siblings).
   const std::string& name() const { return name_.value(); }
@@ -48,6 +51,9 @@ class Component {
   std::string className() const;
   // "/suture/NeoHookean"; "NeoHookean" when not in a scene.
   std::string path() const;
+  // How messages name the component: "NeoHookean 'suture/tissue'" (class, then the path
+  // as --set takes it).
+  std::string label() const;
   const SourceLocation& location() const { return location_; }
   Node* node() const { return node_; }
   ComponentState state() const { return state_; }

@@ -75,13 +75,13 @@ std::optional<std::string> splitList(std::string_view text, std::vector<std::str
 
 std::optional<std::string> parseDouble(std::string_view word, double& out, bool allowNonFinite) {
   std::string_view s = word;
-  if (s.empty()) return "expected a number, got nothing";
+  if (s.empty()) return "empty value; a number is expected";
   if (s.front() == '+') s.remove_prefix(1);
-  if (s.empty() || s.front() == '+') return "expected a number, got " + quoted(word);
+  if (s.empty() || s.front() == '+') return quoted(word) + " is not a number";
   double v = 0;
   auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v, std::chars_format::general);
   if (ec == std::errc::result_out_of_range) return "number out of range: " + quoted(word);
-  if (ec != std::errc() || ptr != s.data() + s.size()) return "expected a number, got " + quoted(word);
+  if (ec != std::errc() || ptr != s.data() + s.size()) return quoted(word) + " is not a number";
   if (!std::isfinite(v) && !allowNonFinite) return "expected a finite number, got " + quoted(word);
   out = v;
   return std::nullopt;
@@ -89,13 +89,13 @@ std::optional<std::string> parseDouble(std::string_view word, double& out, bool 
 
 std::optional<std::string> parseInt(std::string_view word, int& out) {
   std::string_view s = word;
-  if (s.empty()) return "expected an integer, got nothing";
+  if (s.empty()) return "empty value; an integer is expected";
   if (s.front() == '+') s.remove_prefix(1);
-  if (s.empty() || s.front() == '+') return "expected an integer, got " + quoted(word);
+  if (s.empty() || s.front() == '+') return quoted(word) + " is not an integer";
   int v = 0;
   auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
   if (ec == std::errc::result_out_of_range) return "integer out of range: " + quoted(word);
-  if (ec != std::errc() || ptr != s.data() + s.size()) return "expected an integer, got " + quoted(word);
+  if (ec != std::errc() || ptr != s.data() + s.size()) return quoted(word) + " is not an integer";
   out = v;
   return std::nullopt;
 }
@@ -133,7 +133,7 @@ bool Choice::allows(std::string_view word) const {
 
 std::string Choice::allowedText() const {
   std::string s;
-  for (const auto& a : allowed_) s += (s.empty() ? "" : "|") + a;
+  for (const auto& a : allowed_) { if (!s.empty()) s += "|"; s += a; }
   return s;
 }
 
@@ -164,7 +164,7 @@ std::string Constraint::describe() const {
   if (length) parts.push_back(std::to_string(*length) + " elements");
   if (minLength) parts.push_back("at least " + std::to_string(*minLength) + (*minLength == 1 ? " element" : " elements"));
   std::string s;
-  for (const auto& p : parts) s += (s.empty() ? "" : ", ") + p;
+  for (const auto& p : parts) { if (!s.empty()) s += ", "; s += p; }
   return s;
 }
 
@@ -277,7 +277,7 @@ std::optional<std::string> DataTraits<bool>::parse(std::string_view text, bool& 
   std::string_view s = trim(text);
   if (s == "true" || s == "1") out = true;
   else if (s == "false" || s == "0") out = false;
-  else return "expected true, false, 1 or 0, got " + quoted(text);
+  else return quoted(text) + " is not a boolean (true, false, 1 or 0)";
   return std::nullopt;
 }
 
@@ -320,7 +320,7 @@ std::optional<std::string> DataTraits<std::vector<double>>::parse(std::string_vi
 }
 std::string DataTraits<std::vector<double>>::print(const std::vector<double>& v) {
   std::string s;
-  for (double x : v) s += (s.empty() ? "" : " ") + printDouble(x);
+  for (double x : v) { if (!s.empty()) s += " "; s += printDouble(x); }
   return s;
 }
 std::string DataTraits<std::vector<double>>::check(const std::vector<double>& v, const Constraint& c) {
@@ -342,7 +342,7 @@ std::optional<std::string> DataTraits<std::vector<int>>::parse(std::string_view 
 }
 std::string DataTraits<std::vector<int>>::print(const std::vector<int>& v) {
   std::string s;
-  for (int x : v) s += (s.empty() ? "" : " ") + std::to_string(x);
+  for (int x : v) { if (!s.empty()) s += " "; s += std::to_string(x); }
   return s;
 }
 std::string DataTraits<std::vector<int>>::check(const std::vector<int>& v, const Constraint& c) {
@@ -359,7 +359,7 @@ std::optional<std::string> DataTraits<std::vector<std::string>>::parse(std::stri
 }
 std::string DataTraits<std::vector<std::string>>::print(const std::vector<std::string>& v) {
   std::string s;
-  for (const auto& x : v) s += (s.empty() ? "" : " ") + x;
+  for (const auto& x : v) { if (!s.empty()) s += " "; s += x; }
   return s;
 }
 std::string DataTraits<std::vector<std::string>>::check(const std::vector<std::string>& v, const Constraint& c) {
@@ -398,7 +398,7 @@ BaseData::BaseData(Component* owner, std::string name, std::string help, std::st
 
 void BaseData::read(const std::string& text, const SourceLocation& where, const ParseContext& context) {
   givenAt_ = where;
-  std::string owner = owner_ ? owner_->path() : std::string();
+  std::string owner = owner_ ? owner_->label() : std::string();
   if (!isComponentLink() && !text.empty() && text[0] == '@' && !(text.size() > 1 && text[1] == '@')) {
     std::string path = text.substr(1);
     std::string_view t = trim(path);

@@ -186,6 +186,10 @@ class BaseData {
   virtual bool hasDefault() const = 0;
   virtual bool isComponentLink() const { return false; }  // Link<T>, not a value field
 
+  // A component whose inherited field means something more specific (RequiredPlugin's
+  // "name" is the library) says so here, in its constructor.
+  void setHelp(std::string help) { help_ = std::move(help); }
+
   // --- framework use (loader, linker) ---
   // Reads an attribute (or --set) value; a "@..." text becomes a pending field link.
   // Throws InputError naming `where`, the owner's path and the field.

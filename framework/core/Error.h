@@ -15,6 +15,7 @@ struct SourceLocation {
 // Bad input: scenes, meshes, parameters. Exit code 1.
 class InputError : public std::runtime_error {
  public:
+  // `component` is how the component is named in messages (Component::label(), or a path).
   InputError(std::string message, SourceLocation where = {}, std::string component = {}, std::string field = {})
       : std::runtime_error(compose(message, where, component, field)),
         message_(std::move(message)), where_(std::move(where)), component_(std::move(component)), field_(std::move(field)) {}
@@ -27,8 +28,9 @@ class InputError : public std::runtime_error {
   static std::string compose(const std::string& m, const SourceLocation& w, const std::string& c, const std::string& f) {
     std::string s;
     if (!w.text().empty()) s += w.text() + ": ";
-    if (!c.empty()) s += c + (f.empty() ? std::string() : "." + f) + ": ";
-    else if (!f.empty()) s += f + ": ";
+    // "scene.xml:12: NeoHookean 'tissue' field 'mu': '1e-3x' is not a number"
+    if (!c.empty()) s += c + (f.empty() ? std::string() : " field '" + f + "'") + ": ";
+    else if (!f.empty()) s += "field '" + f + "': ";
     return s + m;
   }
   std::string message_;

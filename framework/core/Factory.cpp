@@ -110,7 +110,7 @@ std::string didYouMean(std::string_view word, const std::vector<std::string>& ca
   std::vector<std::string> close = closestWords(word, candidates);
   if (close.empty()) return {};
   std::string s;
-  for (const auto& c : close) s += (s.empty() ? "" : ", ") + c;
+  for (const auto& c : close) { if (!s.empty()) s += ", "; s += c; }
   return " (did you mean " + s + "?)";
 }
 

@@ -22,6 +22,14 @@ Component* Node::component(std::string_view name) const {
   return nullptr;
 }
 
+std::string Node::unusedName(const std::string& base) const {
+  if (!hasName(base)) return base;
+  for (int k = 2;; ++k) {
+    std::string candidate = base + std::to_string(k);
+    if (!hasName(candidate)) return candidate;
+  }
+}
+
 Component& Node::addComponent(std::unique_ptr<Component> component) {
   Component* c = component.get();
   c->setNode(this);

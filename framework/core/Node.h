@@ -50,6 +50,11 @@ class Node {
     return found.empty() ? nullptr : found.front();
   }
 
+  // True when a component or a child node of this node has that name.
+  bool hasName(std::string_view name) const { return component(name) || child(name); }
+  // `base` when no component or child node has that name, else base2, base3, ...
+  std::string unusedName(const std::string& base) const;
+
   // --- building (loader, tests) ---
   Component& addComponent(std::unique_ptr<Component> component);
   Node& addChild(std::string name);

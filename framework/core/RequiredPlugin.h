@@ -7,6 +7,7 @@ namespace sutura {
 
 class RequiredPlugin : public Component {
  public:
+  RequiredPlugin();
   // Loads the library named by the "name" field (called by the loader right after parsing).
   void load(const std::string& sceneDir);
   const std::string& loadedFile() const { return loadedFile_; }

@@ -1,6 +1,8 @@
 #include "framework/core/Scene.h"
 
 #include <filesystem>
+#include <functional>
+#include <map>
 #include <set>
 
 #include "framework/core/Factory.h"
@@ -33,7 +35,7 @@ std::string nodeLabel(const Node& node) { return node.parent() ? "node " + node.
 // The error thrown by a component, with the component's place added when it lacks it.
 [[noreturn]] void rethrowWithContext(const InputError& e, const Component& c) {
   SourceLocation where = e.where().text().empty() ? c.location() : e.where();
-  std::string component = e.component().empty() ? c.path() : e.component();
+  std::string component = e.component().empty() ? c.label() : e.component();
   if (dynamic_cast<const MeshError*>(&e)) throw MeshError(e.message(), where, component, e.field());
   throw InputError(e.message(), where, component, e.field());
 }
@@ -104,21 +106,51 @@ Scene::Target Scene::resolve(const Node& from, const std::string& path, const So
   return {node, nullptr};
 }
 
+namespace {
+
+// Names are how links and --set find things: two siblings with one name would make a path
+// mean two things.
+void checkUniqueNames(const Node& node) {
+  std::map<std::string, SourceLocation> seen;
+  auto check = [&](const std::string& name, const SourceLocation& where, const std::string& what) {
+    auto [it, inserted] = seen.emplace(name, where);
+    if (!inserted) {
+      std::string first = it->second.text().empty() ? std::string() : " (first used at " + it->second.text() + ")";
+      throw InputError("duplicate name '" + name + "' in " + nodeLabel(node) + ": " + what + " has the same name as another" +
+                           " component or node" + first + "; names must be unique among siblings",
+                       where);
+    }
+  };
+  for (const Node::Entry& e : node.entries()) {
+    if (auto* c = std::get_if<Component*>(&e)) check((*c)->name(), (*c)->location(), "this " + (*c)->className());
+    else check(std::get<Node*>(e)->name(), std::get<Node*>(e)->location(), "this node");
+  }
+}
+
+}  // namespace
+
 void Scene::link() {
   std::vector<Component*> all = components();
+  for (Node* n : nodes()) checkUniqueNames(*n);
   // Required fields first: a missing one is the clearest message.
   for (Component* c : all)
     for (BaseData* f : c->fields())
       if (f->isRequired() && !f->isSet())
         throw InputError("missing required field '" + f->name() + "' (" + f->typeName() + "): " + f->help(), c->location(),
-                         c->path(), f->name());
+                         c->label(), f->name());
+  dependsOn_.clear();
+  std::map<const Component*, std::vector<std::pair<Component*, const BaseLink*>>> linksTo;
   for (Component* c : all) {
     for (BaseData* f : c->fields()) {
       if (auto* link = dynamic_cast<BaseLink*>(f)) {
         if (link->linkPath().empty()) continue;
-        Target t = resolve(*c->node(), link->linkPath(), link->givenAt(), c->path(), f->name());
+        Target t = resolve(*c->node(), link->linkPath(), link->givenAt(), c->label(), f->name());
         std::string why = link->bind(t.component, t.node);
-        if (!why.empty()) throw InputError("link @" + link->linkPath() + " " + why, link->givenAt(), c->path(), f->name());
+        if (!why.empty()) throw InputError("link @" + link->linkPath() + " " + why, link->givenAt(), c->label(), f->name());
+        if (t.component) {
+          linksTo[c].emplace_back(t.component, link);
+          if (t.component != c) dependsOn_[c].push_back(t.component);
+        }
         continue;
       }
       const std::string& text = f->fieldLinkPath();
@@ -131,25 +163,26 @@ void Scene::link() {
       if (dot == std::string::npos || dot < lastStart || lastSegment == ".." || lastSegment == "." || dot + 1 == text.size() ||
           dot == lastStart)
         throw InputError("a field is linked to another field, e.g. @component.field or @/node/component.field; got @" + text,
-                         f->givenAt(), c->path(), f->name());
+                         f->givenAt(), c->label(), f->name());
       std::string objectPath = text.substr(0, dot), fieldName = text.substr(dot + 1);
-      Target t = resolve(*c->node(), objectPath, f->givenAt(), c->path(), f->name());
+      Target t = resolve(*c->node(), objectPath, f->givenAt(), c->label(), f->name());
       if (!t.component)
         throw InputError("link @" + text + ": '" + objectPath + "' is a node; a field link names a component's field",
-                         f->givenAt(), c->path(), f->name());
+                         f->givenAt(), c->label(), f->name());
       BaseData* source = t.component->findField(fieldName);
       if (!source) {
         std::vector<std::string> names;
         for (BaseData* g : t.component->fields()) names.push_back(g->name());
-        throw InputError("link @" + text + ": " + describeComponent(t.component) + " has no field '" + fieldName + "'" +
+        throw InputError("link @" + text + ": " + t.component->label() + " has no field '" + fieldName + "'" +
                              didYouMean(fieldName, names),
-                         f->givenAt(), c->path(), f->name());
+                         f->givenAt(), c->label(), f->name());
       }
-      if (source == f) throw InputError("link @" + text + ": a field cannot link to itself", f->givenAt(), c->path(), f->name());
-      if (!f->bindSource(*source))
-        throw InputError("link @" + text + ": type mismatch: this field is a " + f->typeName() + ", but " + t.component->path() +
-                             "." + fieldName + " is a " + source->typeName(),
-                         f->givenAt(), c->path(), f->name());
+      if (source == f) throw InputError("link @" + text + ": a field cannot link to itself", f->givenAt(), c->label(), f->name());
+      if (source->isComponentLink() || !f->bindSource(*source))
+        throw InputError("link @" + text + ": type mismatch: this field is a " + f->typeName() + ", but " + t.component->label() +
+                             " field '" + fieldName + "' is a " + source->typeName(),
+                         f->givenAt(), c->label(), f->name());
+      if (t.component != c) dependsOn_[c].push_back(t.component);
     }
   }
   // Field-link cycles: a chain of sources that comes back.
@@ -161,25 +194,73 @@ void Scene::link() {
         chain.push_back(s);
         if (!seen.insert(s).second) {
           std::string text;
-          for (const BaseData* g : chain) text += (text.empty() ? "" : " -> ") + g->owner()->path() + "." + g->name();
-          throw InputError("field links form a cycle: " + text, f->givenAt(), c->path(), f->name());
+          for (const BaseData* g : chain) { if (!text.empty()) text += " -> "; text += g->owner()->path() + "." + g->name(); }
+          throw InputError("field links form a cycle: " + text, f->givenAt(), c->label(), f->name());
         }
       }
     }
+  // Component-link cycles (A links B, B links A): no init order can serve both.
+  {
+    enum class Mark { None, Open, Done };
+    std::map<const Component*, Mark> mark;
+    std::vector<std::pair<Component*, const BaseLink*>> stack;
+    std::function<void(Component*)> visit = [&](Component* c) {
+      mark[c] = Mark::Open;
+      for (const auto& [target, link] : linksTo[c]) {
+        stack.emplace_back(c, link);
+        if (mark[target] == Mark::Open) {
+          std::size_t first = 0;
+          while (stack[first].first != target) ++first;
+          std::string text;
+          for (std::size_t k = first; k < stack.size(); ++k)
+            text += stack[k].first->path() + "." + stack[k].second->name() + " -> ";
+          text += target->path();
+          throw InputError("component links form a cycle: " + text, link->givenAt(), c->label(), link->name());
+        }
+        if (mark[target] == Mark::None) visit(target);
+        stack.pop_back();
+      }
+      mark[c] = Mark::Done;
+    };
+    for (Component* c : all)
+      if (mark[c] == Mark::None) visit(c);
+  }
   for (Component* c : all) c->setState(ComponentState::Linked);
   linked_ = true;
 }
 
+std::vector<Component*> Scene::initOrder() const {
+  std::vector<Component*> order;
+  std::set<const Component*> visited;
+  // Iterative depth-first post-order: sources before the components that use them.
+  for (Component* start : components()) {
+    if (!visited.insert(start).second) continue;
+    std::vector<std::pair<Component*, std::size_t>> stack{{start, 0}};
+    while (!stack.empty()) {
+      auto& [c, next] = stack.back();
+      auto it = dependsOn_.find(c);
+      if (it != dependsOn_.end() && next < it->second.size()) {
+        Component* d = it->second[next++];
+        if (visited.insert(d).second) stack.emplace_back(d, 0);
+        continue;
+      }
+      order.push_back(c);
+      stack.pop_back();
+    }
+  }
+  return order;
+}
+
 void Scene::init() {
   if (!linked_) link();
-  for (Component* c : components()) {
+  for (Component* c : initOrder()) {
     for (BaseData* f : c->fields()) {
       std::string why = f->checkValue();
       if (why.empty()) continue;
       if (const BaseData* s = f->source()) why += " (value linked from " + s->owner()->path() + "." + s->name() + ")";
       c->setState(ComponentState::Failed);
       SourceLocation where = f->givenAt().text().empty() ? c->location() : f->givenAt();
-      throw InputError(why, where, c->path(), f->name());
+      throw InputError(why, where, c->label(), f->name());
     }
     try {
       c->init();
@@ -191,7 +272,7 @@ void Scene::init() {
       throw;
     } catch (const std::exception& e) {
       c->setState(ComponentState::Failed);
-      messages_.error(std::string("init failed: ") + e.what(), c->location(), c->path());
+      messages_.error(std::string("init failed: ") + e.what(), c->location(), c->label());
       throw;
     }
     c->setState(ComponentState::Initialized);
@@ -199,6 +280,7 @@ void Scene::init() {
 }
 
 void Scene::run(RunContext& context) {
+  if (!linked_) link();
   for (Component* c : components()) {
     try {
       c->run(context);
@@ -209,11 +291,11 @@ void Scene::run(RunContext& context) {
       c->setState(ComponentState::Failed);
       context.markNotConverged(c->path() + ": " + e.what());
       messages_.error(std::string("did not converge: ") + e.what() + "; the components after it were not run", c->location(),
-                      c->path());
+                      c->label());
       return;
     } catch (const std::exception& e) {
       c->setState(ComponentState::Failed);
-      messages_.error(std::string("run failed: ") + e.what(), c->location(), c->path());
+      messages_.error(std::string("run failed: ") + e.what(), c->location(), c->label());
       throw;
     }
     c->setState(ComponentState::Ran);
@@ -234,10 +316,14 @@ Component& Scene::create(Node& node, const std::string& className, const std::ve
   if (!file_.empty()) context.baseDir = std::filesystem::path(file_).parent_path().string();
   for (const auto& [name, value] : fields) {
     BaseData* f = c.findField(name);
-    if (!f) throw InputError("unknown field '" + name + "'", c.location(), c.path(), name);
+    if (!f) {
+      std::vector<std::string> names;
+      for (BaseData* g : c.fields()) names.push_back(g->name());
+      throw InputError("unknown field '" + name + "'" + didYouMean(name, names), c.location(), c.label());
+    }
     f->read(value, c.location(), context);
   }
-  if (!c.nameField().isSet()) c.setDefaultName(c.className());
+  if (!c.nameField().isSet()) c.setDefaultName(node.unusedName(c.className()));
   c.setState(ComponentState::Parsed);
   return c;
 }

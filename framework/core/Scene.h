@@ -4,6 +4,7 @@
 //   scene->link();                         // every Link and field link, cycles rejected
 //   scene->init();                         // every component's init(), document order
 //   scene->run(context);                   // every component's run(), document order
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -25,6 +26,7 @@ class Scene {
   Node& root() { return *root_; }
   const Node& root() const { return *root_; }
   Messages& messages() { return messages_; }
+  const std::vector<Message>& messageList() const { return messages_.all(); }
   // The main scene file ("" when built in memory).
   const std::string& file() const { return file_; }
   void setFile(std::string file) { file_ = std::move(file); }
@@ -33,10 +35,14 @@ class Scene {
   std::vector<Component*> components() const;
   std::vector<Node*> nodes() const;  // root first, depth-first
 
-  // Checks required fields, binds every link, rejects field-link cycles.
+  // Checks names (unique in each node) and required fields, binds every link, rejects
+  // cycles of field links and of component links.
   void link();
-  // Checks each field's constraint, then calls init(), document order.
+  // Checks each field's constraint, then calls init(): the components a component links
+  // to (and whose fields it reads) first, otherwise document order.
   void init();
+  // The order init() uses (valid after link()).
+  std::vector<Component*> initOrder() const;
   // Calls run(), document order. A ConvergenceError thrown by a component marks the context
   // as not converged and stops the remaining components.
   void run(RunContext& context);
@@ -60,6 +66,8 @@ class Scene {
   Messages messages_;
   std::string file_;
   bool linked_ = false;
+  // What each component needs initialised before itself (link targets, field sources).
+  std::map<const Component*, std::vector<Component*>> dependsOn_;
 };
 
 }  // namespace sutura

@@ -3,6 +3,8 @@
 //   x = P X + c      (x: 3N positions, X: n unknowns)
 // Built by ConstraintSet (framework/mechanics/ConstraintSet.h) from the conditions
 // that constraint components declare.
+#include <vector>
+
 #include "framework/mechanics/Types.h"
 
 namespace sutura {
@@ -17,6 +19,10 @@ struct AffineMap {
   // X minimising |P X + c - x| (least squares): the unknowns of a guess x. Exact when x
   // already satisfies the constraints.
   Vector reduce(const Vector& x) const;
+  // The same fit over the coordinates `rows` of x only (e.g. those of the nodes that own
+  // unknowns, so that followers far from their masters do not drag them). The selected
+  // rows must determine every unknown.
+  Vector reduce(const Vector& x, const std::vector<int>& rows) const;
 };
 
 }  // namespace sutura

@@ -28,4 +28,15 @@ class MinimizationProblem {
   virtual double minJacobian(const Vector& X) = 0;
 };
 
+// Optional second base of a problem whose external loads (gravity, ...) can be scaled, for
+// solvers with load stepping (continuation): they solve at scales 1/n, 2/n, ..., 1, each
+// from the previous solution. Solvers find it with dynamic_cast; a problem without it is
+// solved at full load in one go.
+class LoadScaling {
+ public:
+  virtual ~LoadScaling() = default;
+  // Scales the loads by s in [0, 1]; 1 is the problem as given.
+  virtual void setLoadScale(double s) = 0;
+};
+
 }  // namespace sutura

@@ -47,6 +47,9 @@ namespace {
 // run in parallel, each block's elements in order: every value slot receives its
 // contributions in the same order whatever the thread count.
 constexpr int kBlockSize = 256;
+// Below this many elements a term is assembled on one thread: waking threads costs more
+// than the work (and much more on a loaded machine).
+constexpr int kParallelElements = 8192;
 
 std::vector<std::vector<int>> colourBlocks(const ReducedSystem::Plan::TermPlan& t, int unknownCount) {
   const int elements = static_cast<int>(t.unknownStart.size()) - 1;
@@ -205,7 +208,7 @@ bool ReducedSystem::assemble(const Vector& X, double* value, Vector* g, double* 
 
     for (const std::vector<int>& colour : t.colours) {
       const int count = static_cast<int>(colour.size());
-#pragma omp parallel reduction(&& : termFeasible)
+#pragma omp parallel reduction(&& : termFeasible) if (count > 1 && elements >= kParallelElements)
       {
         std::vector<double> xe(m), ge(m), he(wantHessian ? m * m : 0);
         std::vector<double> gr(t.maxUnknowns), hr(wantHessian ? t.maxUnknowns * t.maxUnknowns : 0);
@@ -320,7 +323,7 @@ std::vector<double> ReducedSystem::elementEnergies(int term, const Vector& x) co
   const EnergyTerm& t = *terms_.at(term);
   const int k = t.nodesPerElement(), elements = t.elementCount();
   std::vector<double> out(elements, 0.0);
-#pragma omp parallel
+#pragma omp parallel if (elements >= kParallelElements)
   {
     std::vector<double> xe(3 * k);
 #pragma omp for schedule(static)
@@ -340,7 +343,7 @@ std::vector<double> ReducedSystem::elementJacobians(int term, const Vector& x) c
   const EnergyTerm& t = *terms_.at(term);
   const int k = t.nodesPerElement(), elements = t.elementCount();
   std::vector<double> out(elements, kInfinity);
-#pragma omp parallel
+#pragma omp parallel if (elements >= kParallelElements)
   {
     std::vector<double> xe(3 * k);
 #pragma omp for schedule(static)

@@ -114,7 +114,13 @@ void solveStage(MechanicalState& state, RunContext& context) {
   if (guess.size() != 3 * rest.nodeCount())
     state.fail(state.initialGuess, "the initial guess has " + std::to_string(guess.size() / 3) + " nodes, the mesh " +
                                        std::to_string(rest.nodeCount()));
-  Vector X = map.reduce(guess);
+  // Project the guess from the nodes that own unknowns only: followers (knitted, stuck)
+  // are then placed by their masters instead of dragging them towards themselves.
+  std::vector<int> ownRows;
+  for (int n = 0; n < rest.nodeCount(); ++n)
+    if (constraints.unknownCount(n) > 0)
+      for (int d = 0; d < 3; ++d) ownRows.push_back(3 * n + d);
+  Vector X = map.reduce(guess, ownRows);
   results.initialGuessResidual = (map.apply(X) - guess).lpNorm<Eigen::Infinity>();
   results.setupSeconds = secondsSince(start);
 

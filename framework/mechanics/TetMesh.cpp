@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <sstream>
 
 #include "framework/core/Error.h"
 #include "framework/mechanics/mesh/MeshValidation.h"
@@ -138,6 +139,30 @@ void TetMesh::validate() const {
     for (const auto& e : r.edges) for (int n : e) checkNode(n);
     for (int n : r.nodes) checkNode(n);
   }
+}
+
+std::string describeMesh(const TetMesh& mesh, const MeshQuality& q) {
+  std::ostringstream s;
+  s.precision(4);
+  s << "mesh" << (mesh.source.empty() ? std::string() : " " + mesh.source) << ": " << mesh.nodeCount() << " nodes, "
+    << mesh.tetCount() << " tetrahedra, volume " << mesh.totalVolume() << " m^3";
+  if (q.tetCount > 0)
+    s << "; quality: dihedral angles " << q.minDihedralDegrees << " to " << q.maxDihedralDegrees << " deg ("
+      << mesh.describeTet(q.minDihedralTet) << ", " << mesh.describeTet(q.maxDihedralTet) << "), min volume "
+      << q.minVolume << " m^3 (" << mesh.describeTet(q.minVolumeTet) << "), worst aspect ratio " << q.maxAspectRatio
+      << " (" << mesh.describeTet(q.worstAspectTet) << ")";
+  s << "; regions:";
+  if (mesh.regions.empty()) s << " none";
+  bool first = true;
+  for (const auto& [name, r] : mesh.regions) {
+    s << (first ? " " : ", ") << name << " (" << regionKindName(r.kind);
+    if (r.kind == RegionKind::Volume) s << ", " << r.tets.size() << " tetrahedra";
+    if (r.kind == RegionKind::Surface) s << ", " << r.triangles.size() << " triangles";
+    if (r.kind == RegionKind::Curve) s << ", " << r.edges.size() << " edges";
+    s << ", " << r.nodes.size() << " nodes)";
+    first = false;
+  }
+  return s.str();
 }
 
 }  // namespace sutura

@@ -66,4 +66,8 @@ class TetMesh {
   std::string describeTet(int t) const;
 };
 
+// One paragraph for reports (`sutura check`): counts, volume, the quality figures with the
+// tetrahedra where they occur, and the regions with their kinds and sizes.
+std::string describeMesh(const TetMesh& mesh, const MeshQuality& quality);
+
 }  // namespace sutura

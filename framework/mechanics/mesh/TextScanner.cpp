@@ -19,7 +19,12 @@ std::string shown(std::string_view token) {
 
 TextScanner::TextScanner(std::string text, std::string file) : text_(std::move(text)), file_(std::move(file)) {}
 
-TextScanner TextScanner::fromFile(const std::string& path) {
+TextScanner::TextScanner(std::string text, std::string file, int firstLine)
+    : text_(std::move(text)), file_(std::move(file)), line_(firstLine > 0 ? firstLine : 1) {}
+
+TextScanner TextScanner::fromFile(const std::string& path) { return TextScanner(readText(path), path); }
+
+std::string TextScanner::readText(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw MeshError("mesh file not found", {path, 0});
   if (!std::filesystem::is_regular_file(path, ec)) throw MeshError("not a regular file", {path, 0});
@@ -28,7 +33,7 @@ TextScanner TextScanner::fromFile(const std::string& path) {
   std::ostringstream buffer;
   buffer << in.rdbuf();
   if (in.bad()) throw MeshError("error while reading mesh file", {path, 0});
-  return TextScanner(buffer.str(), path);
+  return buffer.str();
 }
 
 bool TextScanner::nextLine(Line& out) {
@@ -71,6 +76,15 @@ Token TextScanner::expectToken(const std::string& what) {
   auto t = nextToken();
   if (!t) fail(line_, "file ends early (truncated?): expected " + what);
   return *t;
+}
+
+std::optional<Token> TextScanner::peekToken() {
+  const size_t savedPos = pos_;
+  const int savedLine = line_;
+  auto t = nextToken();
+  pos_ = savedPos;
+  line_ = savedLine;
+  return t;
 }
 
 bool TextScanner::atEnd() {

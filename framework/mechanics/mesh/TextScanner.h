@@ -25,14 +25,20 @@ struct Line {
 class TextScanner {
  public:
   TextScanner(std::string text, std::string file);
+  // Text that starts at line `firstLine` of `file` (e.g. the contents of an XML element).
+  TextScanner(std::string text, std::string file, int firstLine);
   // Throws MeshError when the file is missing, not a regular file or unreadable.
   static TextScanner fromFile(const std::string& path);
+  // The whole file, with the same checks and errors as fromFile().
+  static std::string readText(const std::string& path);
 
   const std::string& file() const { return file_; }
   // Next line that is not blank; false at end of file.
   bool nextLine(Line& out);
   // Next whitespace-separated token, across lines; nothing at end of file.
   std::optional<Token> nextToken();
+  // The token nextToken() would return, without consuming it.
+  std::optional<Token> peekToken();
   // Like nextToken() but end of file is an error saying what was expected.
   Token expectToken(const std::string& what);
   bool atEnd();  // only whitespace left

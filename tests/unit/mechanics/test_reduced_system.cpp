@@ -119,8 +119,8 @@ TEST(ReducedSystem, InfeasibleConfigurationIsInfinityNotNaN) {
 
 TEST(ReducedSystem, ResultsDoNotDependOnTheThreadCount) {
 #ifdef _OPENMP
-  // Large enough for several blocks of elements, hence several colours.
-  const TetMesh mesh = test::makeBox(8, 8, 8, 0.1, 0.1, 0.1);
+  // Large enough for several blocks of elements (several colours) and for the threaded path.
+  const TetMesh mesh = test::makeBox(12, 12, 12, 0.1, 0.1, 0.1);
   const NeoHookeanTerm term(mesh, 1000.0, 5000.0);
   ConstraintSet set(mesh);
   for (int n = 0; n < mesh.nodeCount(); ++n)

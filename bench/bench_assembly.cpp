@@ -1,0 +1,118 @@
+// Assembly speed of the reduced system (DESIGN.md §4, issue "Speed"): elements per second
+// for the energy value, the reduced gradient Pᵀ∇E and the reduced Hessian PᵀHP of the
+// neo-Hookean term on structured boxes of about 10k, 100k and 1M tetrahedra (the face
+// x = 0 fixed, the face x = L on a plane, the rest free), and the peak memory.
+//
+//   build/bin/bench_assembly                 10k, 100k, 1M tetrahedra
+//   build/bin/bench_assembly 100000          one size
+//   OMP_NUM_THREADS=1 build/bin/bench_assembly   one core (the issue's 0.3 s target at 100k)
+//
+// Each figure is the best of several repetitions (after one warm-up call, which also
+// builds the Hessian pattern); the first Hessian call is reported on its own.
+#include <omp.h>
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "components/forcefields/NeoHookean.h"
+#include "framework/mechanics/ConstraintSet.h"
+#include "framework/mechanics/ReducedSystem.h"
+#include "framework/mechanics/mesh/BoxMesh.h"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
+
+double peakMegabytes() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_maxrss / 1024.0;  // Linux: kilobytes
+}
+
+template <class F>
+double best(int repetitions, F&& f) {
+  double t = INFINITY;
+  for (int r = 0; r < repetitions; ++r) {
+    const auto a = Clock::now();
+    f();
+    t = std::min(t, seconds(a, Clock::now()));
+  }
+  return t;
+}
+
+void run(long long targetTets) {
+  using namespace sutura;
+  const int n = std::max(1, static_cast<int>(std::lround(std::cbrt(targetTets / 6.0))));
+  const auto t0 = Clock::now();
+  const TetMesh mesh = mesh::makeBoxMesh(Vec3::Zero(), Vec3(0.1, 0.1, 0.1), {n, n, n});
+  const NeoHookeanTerm term(mesh, 1034.5, 9310.3);
+  const auto t1 = Clock::now();
+  ConstraintSet constraints(mesh);
+  constraints.fixAt(mesh.region("xmin").nodes, mesh.positions(), "fixed");
+  constraints.planeAll(mesh.region("xmax").nodes, Vec3::UnitX(), 0.1, "plane");
+  const AffineMap& map = constraints.build();
+  const auto t2 = Clock::now();
+  ReducedSystem system({&term}, map);
+  const auto t3 = Clock::now();
+
+  // A smooth deformation that keeps every element feasible.
+  Vector x = mesh.positions();
+  for (int i = 0; i < mesh.nodeCount(); ++i) {
+    const Vec3 p = mesh.points.col(i);
+    x.segment<3>(3 * i) += 0.01 * Vec3(std::sin(20 * p.y()), 0.5 * std::sin(20 * p.z()), 0.3 * std::sin(20 * p.x())) * p.x();
+  }
+  const Vector X = map.reduce(x);
+  Vector g;
+  SparseMatrix H;
+  if (!system.gradient(X, g)) {
+    std::printf("%9d tets: the benchmark configuration is infeasible (an inverted element)\n", mesh.tetCount());
+    return;
+  }
+  const auto h0 = Clock::now();
+  system.hessian(X, H);
+  const double firstHessian = seconds(h0, Clock::now());
+  const int reps = targetTets >= 1'000'000 ? 3 : 10;
+  double value = 0;
+  const double tValue = best(reps, [&] { value = system.value(X); });
+  const double tGradient = best(reps, [&] { system.gradient(X, g); });
+  const double tHessian = best(reps, [&] { system.hessian(X, H); });
+  const double tets = mesh.tetCount();
+  std::printf("%9d tets %8d nodes %8d unknowns %10lld Hessian nonzeros | setup: mesh + term %.3f s, constraints %.3f s, "
+              "reduced system %.3f s; first Hessian %.3f s\n",
+              mesh.tetCount(), mesh.nodeCount(), system.size(), static_cast<long long>(H.nonZeros()), seconds(t0, t1),
+              seconds(t1, t2), seconds(t2, t3), firstHessian);
+  std::printf("          value    %.4f s  %12.0f elements/s\n", tValue, tets / tValue);
+  std::printf("          gradient %.4f s  %12.0f elements/s\n", tGradient, tets / tGradient);
+  std::printf("          Hessian  %.4f s  %12.0f elements/s\n", tHessian, tets / tHessian);
+  std::printf("          energy %.6e J, |g| %.3e, peak memory so far %.0f MB\n", value, g.norm(), peakMegabytes());
+  std::fflush(stdout);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<long long> sizes;
+  for (int i = 1; i < argc; ++i) {
+    char* end = nullptr;
+    const long long v = std::strtoll(argv[i], &end, 10);
+    if (!end || *end || v <= 0) {
+      std::fprintf(stderr, "usage: %s [TETRAHEDRA...]  (default: 10000 100000 1000000)\n", argv[0]);
+      return 2;
+    }
+    sizes.push_back(v);
+  }
+  if (sizes.empty()) sizes = {10'000, 100'000, 1'000'000};
+  std::printf("bench_assembly: neo-Hookean box, %d OpenMP threads\n", omp_get_max_threads());
+  for (long long s : sizes) run(s);
+  std::printf("peak memory (getrusage ru_maxrss): %.0f MB\n", peakMegabytes());
+  return 0;
+}

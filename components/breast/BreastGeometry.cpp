@@ -1,0 +1,49 @@
+#include "components/breast/BreastGeometry.h"
+
+#include <cstdio>
+#include <stdexcept>
+
+namespace sutura {
+
+void BreastGeometry::init() {
+  shape_.radius = radius();
+  shape_.truncation = truncation();
+  shape_.alphaLeftDeg = alphaL();
+  shape_.alphaRightDeg = alphaR();
+  shape_.meridianSubdivisions = resolution();
+  shape_.angularLayers = angularLayers();
+  shape_.rearLeftDeg = rearAngleLeft();
+  shape_.rearRightDeg = rearAngleRight();
+  shape_.rearInnerRadius = rearInnerRadius();
+  shape_.perturbation = perturbation();
+  shape_.seed = static_cast<unsigned>(seed());
+  if (auto problems = breast::shapeProblems(shape_); !problems.empty()) fail(problems.front().first, problems.front().second);
+  try {
+    mesh_ = breast::generateBreastMesh(shape_, &info_);
+  } catch (const std::invalid_argument& e) {
+    fail(angularLayers, e.what());  // the only limit shapeProblems() cannot see: too few layers for the rear sectors
+  }
+
+  char line[400];
+  std::snprintf(line, sizeof line,
+                "%d nodes, %d tetrahedra (%d meridian x %d angular layers); volume %.1f mL (exact %.1f mL, before "
+                "incision %.1f mL); min dihedral angle %.1f deg, max %.1f deg",
+                mesh_.nodeCount(), mesh_.tetCount(), info_.meridianSubdivisions, info_.angularLayers,
+                mesh_.totalVolume() * 1e6, shape_.incisedVolume() * 1e6, shape_.capVolume() * 1e6,
+                info_.quality.minDihedralDegrees, info_.quality.maxDihedralDegrees);
+  info(line);
+  if (shape_.hasRearCut()) {
+    std::snprintf(line, sizeof line, "rear incision: left %.1f deg (%d layers), right %.1f deg (%d layers), from the rim to %.4f m from the axis",
+                  info_.rearLeftDeg, info_.rearLayersLeft, info_.rearRightDeg, info_.rearLayersRight, info_.rearInnerRadius);
+    info(line);
+  }
+  if (info_.quality.minDihedralDegrees < 10)
+    warn("some tetrahedra are flat (min dihedral angle below 10 deg). The tetrahedra along the axis have the angle of "
+         "one angular layer: give fewer angularLayers; a rear sector narrower than a layer makes a thin layer of its "
+         "own: widen it or give more angularLayers");
+}
+
+SUTURA_REGISTER_COMPONENT(BreastGeometry, "BreastGeometry", "loader",
+                          "Pre-operative breast (truncated sphere) with frontal wedge and optional rear incision, meshed in memory");
+
+}  // namespace sutura

@@ -1,0 +1,47 @@
+#pragma once
+// The embedded breast mesh (no mesh file needed): a structured triangulation of the
+// meridian half-section {ρ >= 0, y >= 0, ρ² + (y + d)² <= R²}, swept around the y axis
+// over the kept range φ in [αR, 2π - αL]. Each prism (meridian triangle × φ layer) is
+// split into 3 tetrahedra by the smallest-global-index rule (Dompierre et al. 1999),
+// which makes shared quadrilateral faces agree; prisms touching the axis γ0 degenerate
+// to a pyramid (2 tetrahedra) or one tetrahedron.
+//
+// Regions (names used by the scenes; DESIGN.md §1 symbols):
+//   all (volume); skin ΓF, back ΓB, cutLeft ΓL, cutRight ΓR, chassaignac ΓC = back ∪
+//   rearLeft ∪ rearRight, rearLeft ΓBL, rearRight ΓBR (surfaces; rear ones only with a
+//   rear cut); axis γ0 (from A to the chest), sutureLeft γL, sutureRight γR (from A to
+//   the rim), baseLineLeft, baseLineRight (cut face ∩ trunk plane, from the axis to the
+//   rim), rearLineLeft, rearLineRight (cut face ∩ rear face, inner end to rim; only with
+//   a rear cut), fold γD (the whole rim, from the right face round to the left face)
+//   (curves, edges in chain order); apex A (points).
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "components/breast/BreastShape.h"
+#include "framework/mechanics/TetMesh.h"
+
+namespace sutura::breast {
+
+// What the generator chose (automatic values, rounding to whole layers).
+struct BreastMeshInfo {
+  int meridianSubdivisions = 0;
+  int angularLayers = 0;
+  int rearLayersLeft = 0, rearLayersRight = 0;  // φ layers under each rear face
+  double rearLeftDeg = 0, rearRightDeg = 0;     // rear sector angles as meshed
+  double rearInnerRadius = 0;                   // m, as meshed (a meridian node radius)
+  MeshQuality quality;
+};
+
+// Problems with a shape, as (field, message) pairs in the XML names of BreastGeometry;
+// empty when the shape can be meshed.
+std::vector<std::pair<std::string, std::string>> shapeProblems(const BreastShape& shape);
+
+// Layers in φ chosen when shape.angularLayers == 0: the circumferential spacing at half
+// the base radius matches the meridian spacing.
+int automaticAngularLayers(const BreastShape& shape);
+
+// Throws std::invalid_argument when shapeProblems() is not empty.
+TetMesh generateBreastMesh(const BreastShape& shape, BreastMeshInfo* info = nullptr);
+
+}  // namespace sutura::breast

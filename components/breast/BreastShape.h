@@ -1,0 +1,47 @@
+#pragma once
+// The pre-operative breast of the paper (§6) in DESIGN.md §1 coordinates: a sphere of
+// radius R centred at (0, -d, 0), truncated by the trunk plane y = 0 (keep y >= 0),
+// minus the frontal wedge incision between the half-planes φ = -αL and φ = +αR around
+// the y axis. φ is measured from -z, positive towards -x (the frontal picture's right),
+// the convention of framework/mechanics/constraints/Planes.h:
+//     direction d(φ) = (-sin φ, 0, -cos φ),  plane of the half-plane: x = tan(φ) z.
+// The kept material sweeps φ in [αR, 2π - αL].
+//
+// Optional rear incision (our choice, the paper gives no geometry): the base is cut free
+// from the trunk (a slit in the plane y = 0, zero thickness) in the angular sectors next
+// to the frontal wedge, φ in [αR, αR + βR] (rearRight) and [2π - αL - βL, 2π - αL]
+// (rearLeft), from the rim inward to the radius ρ = rearInnerRadius. Those base parts are
+// then sutured onto the trunk (f_y = 0, sliding) instead of being fixed.
+#include <cmath>
+#include <numbers>
+
+namespace sutura::breast {
+
+struct BreastShape {
+  double radius = 0.09;        // R, m
+  double truncation = 0.02;    // d, m: sphere centre at (0, -d, 0)
+  double alphaLeftDeg = 30;    // αL, degrees: left cut face at φ = -αL
+  double alphaRightDeg = 30;   // αR, degrees: right cut face at φ = +αR
+  int meridianSubdivisions = 6;  // n: element layers along each side of the meridian section
+  int angularLayers = 0;         // layers in φ over the kept range; 0 = automatic
+  double rearLeftDeg = 0;      // βL, degrees (0: no rear cut on the left)
+  double rearRightDeg = 0;     // βR, degrees
+  double rearInnerRadius = 0;  // m: the rear slit runs from the rim inward to this radius
+  double perturbation = 0;     // fraction of a meridian step; left and right faces then differ
+  unsigned seed = 1;           // of the perturbation
+
+  static constexpr double degree = std::numbers::pi / 180.0;
+  double apexHeight() const { return radius - truncation; }  // h = R - d
+  double baseRadius() const { return std::sqrt(radius * radius - truncation * truncation); }  // a
+  double keptAngle() const { return 2 * std::numbers::pi - (alphaLeftDeg + alphaRightDeg) * degree; }  // Θ, rad
+  bool hasRearCut() const { return rearLeftDeg > 0 || rearRightDeg > 0; }
+  // Volume of the truncated sphere (a spherical cap of height h): π h² (3R - h) / 3.
+  double capVolume() const {
+    const double h = apexHeight();
+    return std::numbers::pi * h * h * (3 * radius - h) / 3.0;
+  }
+  // The cap minus the wedge: the exact volume the mesh approximates.
+  double incisedVolume() const { return capVolume() * keptAngle() / (2 * std::numbers::pi); }
+};
+
+}  // namespace sutura::breast

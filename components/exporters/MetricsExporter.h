@@ -1,0 +1,49 @@
+#pragma once
+// <MetricsExporter>: metrics.json with the numbers of every solved stage, and a one-screen
+// summary on stdout.
+//
+//   <MetricsExporter/>                                   every stage of the scene
+//   <MetricsExporter stages="gravity" apexRegion="A"/>   one stage, another apex point
+//
+// Per stage: volume before (rest) and after (solved), energies per term, constraint
+// residuals per component, iterations, times, min det F, converged; and geometric probes
+// on regions the scene names (the fields below; their defaults are common region names,
+// skipped when the mesh does not have them, an error when given explicitly and missing):
+// the apex point's position and displacement, the projection (largest coordinate along
+// `projectionDirection`, max y by default: y is anterior, y = 0 the trunk plane), each
+// curve's length and largest deviation from its chord, the largest skin stretch.
+#include "framework/core/Component.h"
+#include "framework/mechanics/MechanicalState.h"
+
+namespace sutura {
+
+class JsonObject;
+
+class MetricsExporter : public Component {
+ public:
+  Data<std::string> file{this, "file", "metrics.json", "File name in the output folder", NonEmpty()};
+  Data<std::vector<std::string>> stages{this, "stages", std::vector<std::string>{},
+                                        "Stages to report, by stage name (the state's node path without the "
+                                        "leading '/'; empty: every MechanicalState of the scene)"};
+  Data<std::string> apexRegion{this, "apexRegion", "apex",
+                               "Points region whose position and displacement are reported (its mean when it has "
+                               "several nodes)"};
+  Data<Vec3> projectionDirection{this, "projectionDirection", Vec3(0, 1, 0),
+                                 "Projection = largest coordinate of the solved nodes along this direction "
+                                 "(default +y, anterior)"};
+  Data<std::vector<std::string>> curves{this, "curves", std::vector<std::string>{},
+                                        "Curve regions whose length and deviation from a straight line are "
+                                        "reported (empty: every curve region)"};
+  Data<std::string> skinRegion{this, "skinRegion", "skin",
+                               "Surface region whose largest principal stretch is reported"};
+  Data<bool> summary{this, "summary", true, "Print a one-screen summary on stdout"};
+
+  void init() override;
+  void run(RunContext& context) override;
+
+ private:
+  std::vector<const MechanicalState*> selectedStates() const;
+  JsonObject stageMetrics(const MechanicalState& state, std::vector<std::string>& summaryLines) const;
+};
+
+}  // namespace sutura

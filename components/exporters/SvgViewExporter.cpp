@@ -1,0 +1,103 @@
+#include "components/exporters/SvgViewExporter.h"
+
+#include <algorithm>
+
+#include "components/exporters/ExporterSupport.h"
+#include "components/exporters/GeometricProbes.h"
+#include "framework/io/StageNaming.h"
+#include "framework/io/SvgViewRenderer.h"
+#include "framework/mechanics/mesh/CurveChains.h"
+
+namespace sutura {
+namespace {
+
+// Distinct line colours for the curves, dark enough on the skin colour.
+const char* curveColour(std::size_t i) {
+  static const char* palette[] = {"#c0142a", "#1f4fb4", "#12803c", "#8a2be2", "#d2691e", "#008b8b", "#444444"};
+  return palette[i % (sizeof palette / sizeof palette[0])];
+}
+
+// A curve as polylines: one per chain when it forms chains, else one segment per edge.
+std::vector<std::vector<int>> curvePieces(const Region& curve) {
+  std::vector<std::vector<int>> pieces;
+  if (auto chains = mesh::orderIntoChains(curve.edges)) {
+    for (const auto& c : *chains) {
+      std::vector<int> nodes = c.nodes;
+      if (c.closed && !nodes.empty()) nodes.push_back(nodes.front());
+      pieces.push_back(std::move(nodes));
+    }
+  } else {
+    for (const auto& e : curve.edges) pieces.push_back({e[0], e[1]});
+  }
+  return pieces;
+}
+
+}  // namespace
+
+void SvgViewExporter::init() {
+  for (const std::string& v : views())
+    if (v != "frontal" && v != "lateral") fail(views, "unknown view '" + v + "' (allowed: frontal, lateral)");
+  if (views().size() > 1 && file().find("{view}") == std::string::npos)
+    fail(file, "several views are drawn, so the file name needs {view} (e.g. {stage}_{view}.svg)");
+}
+
+void SvgViewExporter::run(RunContext& context) {
+  const MechanicalState& s = solvedState(*this, state);
+  const TetMesh& rest = s.mesh();
+  const Vector& x = s.positions();
+  const Eigen::Matrix3Xd solved = Eigen::Map<const Eigen::Matrix3Xd>(x.data(), 3, rest.nodeCount());
+  const std::vector<std::array<int, 3>> surface = rest.boundaryTriangles();
+
+  std::vector<std::string> names = curves();
+  if (names.empty())
+    for (const auto& [name, region] : rest.regions)
+      if (region.kind == RegionKind::Curve) names.push_back(name);
+  std::vector<SvgPolyline> lines;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (!rest.hasRegion(names[i])) {
+      std::string known;
+      for (const auto& [n, r] : rest.regions)
+        if (r.kind == RegionKind::Curve) known += (known.empty() ? "" : ", ") + n;
+      fail(curves, "the mesh has no region '" + names[i] + "' (curve regions: " + (known.empty() ? "none" : known) + ")");
+    }
+    const Region& region = rest.region(names[i]);
+    if (region.kind != RegionKind::Curve)
+      fail(curves, "region '" + names[i] + "' is a " + regionKindName(region.kind) + " region, not a curve");
+    bool first = true;
+    for (const auto& piece : curvePieces(region)) {
+      SvgPolyline line;
+      for (int n : piece) line.points.push_back(solved.col(n));
+      line.colour = curveColour(i);
+      if (first) line.label = names[i];
+      first = false;
+      lines.push_back(std::move(line));
+    }
+  }
+
+  SvgRenderOptions options;
+  options.widthPx = width();
+  options.heightPx = height();
+  options.pixelsPerMetre = pixelsPerMetre();
+  if (!s.converged())
+    options.warning = "NOT CONVERGED" + (s.results().solve.message.empty() ? std::string() : ": " + s.results().solve.message);
+  if (colourBy().is("stretch")) {
+    options.triangleValues = triangleMaxStretches(rest, x, surface);
+    options.colourLabel = "skin stretch";
+  }
+  const std::string stem = stageFileStem(s);
+  for (const std::string& v : views()) {
+    const SvgView view = v == "lateral" ? SvgView::lateral() : SvgView::frontal();
+    options.title = title().empty() ? stageName(s) + " - " + v + " view" : title() + " (" + v + ")";
+    const std::string svg = renderSvgView(solved, surface, view, lines, options);
+    std::string name = expandStagePattern(file(), stem);
+    for (std::size_t at = name.find("{view}"); at != std::string::npos; at = name.find("{view}"))
+      name.replace(at, 6, v);
+    writeTextFile(context.outputFile(name), svg);
+  }
+}
+
+SUTURA_REGISTER_COMPONENT(SvgViewExporter, "SvgViewExporter", "exporter",
+                          "Draws a solved stage from the front and the side as SVG (shaded surface, suture "
+                          "lines, scale bar, NOT CONVERGED when so)");
+
+}  // namespace sutura

@@ -1,0 +1,21 @@
+#include "components/forcefields/GravityForceField.h"
+
+#include "components/forcefields/ForceFieldRegions.h"
+
+namespace sutura {
+
+SUTURA_REGISTER_COMPONENT(GravityForceField, "Gravity", "forcefield",
+                          "Gravity on a volume region: the paper's J3 (density in kg/m^3, acceleration in m/s^2)");
+
+void GravityForceField::init() {
+  const TetMesh& m = linkedMesh();
+  const std::vector<int> tets = guarded([&] { return selectTetrahedra(m, region(), "Gravity"); });
+  if (tets.empty()) fail(mesh, "the mesh has no tetrahedra");
+}
+
+std::unique_ptr<EnergyTerm> GravityForceField::makeTerm(const TetMesh& rest) const {
+  checkRest(rest);
+  return guarded([&] { return std::make_unique<GravityTerm>(rest, density(), acceleration(), region()); });
+}
+
+}  // namespace sutura

@@ -1,0 +1,57 @@
+// <KinsolSolver>: Newton's method on grad E = 0 with SUNDIALS KINSOL (KinsolNewtonMinimizer).
+#include <memory>
+
+#include "components/solvers/KinsolNewtonMinimizer.h"
+#include "components/solvers/StoppingFields.h"
+#include "framework/core/Component.h"
+#include "framework/mechanics/SolverComponent.h"
+
+namespace sutura {
+
+class KinsolSolver : public Component, public SolverComponent {
+ public:
+  Data<Choice> strategy{this, "strategy", Choice("linesearch", {"linesearch", "none", "energy", "picard", "fixedpoint"}),
+                        "Globalisation: linesearch (Newton with backtracking on |grad E|^2/2), none (full Newton "
+                        "steps, shortened only to stay feasible), energy (Newton steps halved until the energy decreases "
+                        "enough: up to 4 halvings), picard (X - L^-1 grad E with the Hessian L, Anderson-accelerated), "
+                        "fixedpoint (X - D^-1 grad E with a Gershgorin diagonal D, Anderson-accelerated)"};
+  Data<Choice> linearSolver{this, "linearSolver", Choice("cholmod", {"cholmod", "klu", "ldlt"}),
+                            "Sparse direct solver of the Newton systems: cholmod (SuiteSparse Cholesky), klu "
+                            "(SuiteSparse LU), ldlt (Eigen SimplicialLDLT). A Hessian that is not positive definite "
+                            "is factorised by KLU instead (and said so)"};
+  StoppingFields stop{this, 200};
+  Data<int> maxSetupCalls{this, "maxSetupCalls", 1,
+                          "Nonlinear iterations between Hessian refreshes: 1 = full Newton; KINSOL's own default is "
+                          "10 (modified Newton)",
+                          AtLeast(1)};
+  Data<int> andersonDepth{this, "andersonDepth", 10,
+                          "Anderson acceleration depth of picard and fixedpoint (0: none); memory grows with it",
+                          NonNegative()};
+
+  Data<int> loadSteps{this, "loadSteps", 1,
+                      "Load stepping: solve with the loads (gravity, ...) scaled to 1/n, 2/n, ..., 1, each step from "
+                      "the previous solution (for hard problems); 1 = one solve at full load",
+                      AtLeast(1)};
+
+  std::unique_ptr<Minimizer> makeMinimizer() const override {
+    KinsolOptions o;
+    o.loadSteps = loadSteps();
+    const std::string& s = strategy().value();
+    o.strategy = s == "none"         ? KinsolStrategy::None
+                 : s == "energy"     ? KinsolStrategy::Energy
+                 : s == "picard"     ? KinsolStrategy::Picard
+                 : s == "fixedpoint" ? KinsolStrategy::FixedPoint
+                                     : KinsolStrategy::LineSearch;
+    const std::string& l = linearSolver().value();
+    o.linearSolver = l == "klu" ? LinearSolverKind::Klu : l == "ldlt" ? LinearSolverKind::Ldlt : LinearSolverKind::Cholmod;
+    o.stop = stop.criteria();
+    o.maxSetupCalls = maxSetupCalls();
+    o.andersonDepth = andersonDepth();
+    return std::make_unique<KinsolNewtonMinimizer>(o);
+  }
+};
+
+SUTURA_REGISTER_COMPONENT(KinsolSolver, "KinsolSolver", "solver",
+                          "Newton's method on grad E = 0 (SUNDIALS KINSOL) with CHOLMOD/KLU/LDLT sparse direct solves");
+
+}  // namespace sutura

@@ -1,0 +1,278 @@
+#include "framework/regression/SceneSnapshot.h"
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <unistd.h>
+
+#include "framework/core/Factory.h"
+#include "framework/core/Scene.h"
+#include "framework/io/StageNaming.h"
+#include "framework/mechanics/MechanicalState.h"
+#include "framework/mechanics/SolverComponent.h"
+
+namespace fs = std::filesystem;
+
+namespace sutura {
+namespace {
+
+constexpr const char* kMagic = "sutura-reference 1";
+
+std::string full(double v) {
+  char buffer[40];
+  std::snprintf(buffer, sizeof buffer, "%.17g", v);
+  return buffer;
+}
+
+// Keys are single words in the file.
+std::string word(std::string s) {
+  for (char& c : s)
+    if (c == ' ' || c == '\t' || c == '\n' || c == '\r') c = '_';
+  return s.empty() ? "_" : s;
+}
+std::string oneLine(std::string s) {
+  for (char& c : s)
+    if (c == '\n' || c == '\r') c = ' ';
+  return s;
+}
+
+double volumeAt(const TetMesh& rest, const Vector& x) {
+  double v = 0;
+  for (const auto& t : rest.tets) {
+    Mat3 d;
+    for (int k = 0; k < 3; ++k) d.col(k) = nodeOf(x, t[k + 1]) - nodeOf(x, t[0]);
+    v += d.determinant() / 6.0;
+  }
+  return v;
+}
+
+std::string solverDescription(const MechanicalState& state) {
+  if (!state.node()) return "unknown";
+  const auto solvers = state.node()->findComponent<SolverComponent>();
+  if (solvers.empty()) return "none";
+  const auto* component = dynamic_cast<const Component*>(solvers.front());
+  if (!component) return "unknown";
+  std::string text = component->className();
+  for (const BaseData* f : component->fields())
+    if (f->name() != "name" && !f->isComponentLink()) text += " " + f->name() + "=" + word(f->valueText());
+  return text;
+}
+
+StageSnapshot snapshotStage(const MechanicalState& state) {
+  StageSnapshot s;
+  s.name = stageName(state);
+  const TetMesh& rest = state.mesh();
+  s.nodes = rest.nodeCount();
+  s.tetrahedra = rest.tetCount();
+  s.solver = solverDescription(state);
+  if (!state.solved()) {
+    s.converged = false;
+    s.message = "the stage was not solved";
+    s.positions = rest.positions();
+    return s;
+  }
+  const StageResults& r = state.results();
+  s.converged = state.converged();
+  s.message = oneLine(r.solve.message);
+  s.positions = state.positions();
+  s.scalars.emplace_back("energy.total", r.totalEnergy);
+  for (const TermEnergy& e : r.energies) s.scalars.emplace_back(word("energy." + e.component), e.energy);
+  s.scalars.emplace_back("volume", volumeAt(rest, s.positions));
+  s.scalars.emplace_back("minDetF", r.minJacobian);
+  s.info.emplace_back("iterations", r.solve.iterations);
+  s.info.emplace_back("residualNorm", r.solve.residualNorm);
+  s.info.emplace_back("constraintResidual", r.constraints.maxResidual);
+  s.info.emplace_back("unknowns", r.unknowns);
+  return s;
+}
+
+bool readDouble(const std::string& text, double& out) {
+  const char* end = text.data() + text.size();
+  auto [p, ec] = std::from_chars(text.data(), end, out);
+  if (ec == std::errc() && p == end) return true;
+  // from_chars refuses "inf"/"nan" spelled by printf differently on some libraries.
+  if (text == "inf") out = INFINITY;
+  else if (text == "-inf") out = -INFINITY;
+  else if (text == "nan" || text == "-nan") out = NAN;
+  else return false;
+  return true;
+}
+
+}  // namespace
+
+const StageSnapshot* SceneSnapshot::stage(const std::string& name) const {
+  for (const auto& s : stages)
+    if (s.name == name) return &s;
+  return nullptr;
+}
+
+SceneSnapshot snapshotScene(const Scene& scene, const std::vector<std::string>& stages) {
+  SceneSnapshot snapshot;
+  snapshot.version = SUTURA_VERSION;
+  std::vector<const MechanicalState*> states;
+  for (Component* c : scene.components())
+    if (auto* s = dynamic_cast<const MechanicalState*>(c)) states.push_back(s);
+  std::vector<std::string> known;
+  for (const auto* s : states) known.push_back(stageName(*s));
+  if (stages.empty()) {
+    for (const auto* s : states) snapshot.stages.push_back(snapshotStage(*s));
+    return snapshot;
+  }
+  for (const std::string& wanted : stages) {
+    const MechanicalState* found = nullptr;
+    for (const auto* s : states)
+      if (stageName(*s) == wanted) found = s;
+    if (!found) {
+      std::string list;
+      for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+      throw InputError("the scene has no stage '" + wanted + "'" + didYouMean(wanted, known) + " (stages: " +
+                       (list.empty() ? "none" : list) + ")");
+    }
+    snapshot.stages.push_back(snapshotStage(*found));
+  }
+  return snapshot;
+}
+
+std::string formatReference(const SceneSnapshot& s) {
+  std::ostringstream out;
+  out << "# sutura scene regression reference, written by `sutura regress --update " << s.scene << "`.\n"
+      << "# Do not edit: a moved result is reviewed as a change of this file. Doubles are %.17g (exact).\n"
+      << kMagic << "\n"
+      << "scene " << word(s.scene) << "\n"
+      << "file " << word(s.file) << "\n"
+      << "version " << word(s.version) << "\n"
+      << "tolerance abs=" << full(s.tolerance.absolute) << " rel=" << full(s.tolerance.relative) << "\n";
+  for (const auto& o : s.overrides) out << "set " << oneLine(o) << "\n";
+  for (const StageSnapshot& st : s.stages) {
+    out << "\nstage " << word(st.name) << "\n"
+        << "converged " << (st.converged ? 1 : 0) << "\n";
+    if (!st.message.empty()) out << "message " << oneLine(st.message) << "\n";
+    out << "solver " << oneLine(st.solver) << "\n"
+        << "nodes " << st.nodes << "\n"
+        << "tetrahedra " << st.tetrahedra << "\n";
+    for (const auto& [k, v] : st.scalars) out << "scalar " << word(k) << " " << full(v) << "\n";
+    for (const auto& [k, v] : st.info) out << "info " << word(k) << " " << full(v) << "\n";
+    out << "positions " << st.positions.size() / 3 << "\n";
+    for (Eigen::Index n = 0; n < st.positions.size() / 3; ++n)
+      out << n << " " << full(st.positions[3 * n]) << " " << full(st.positions[3 * n + 1]) << " "
+          << full(st.positions[3 * n + 2]) << "\n";
+    out << "end\n";
+  }
+  return out.str();
+}
+
+SceneSnapshot parseReference(const std::string& text, const std::string& fileName) {
+  SceneSnapshot s;
+  std::istringstream in(text);
+  std::string line;
+  int lineNumber = 0;
+  auto error = [&](const std::string& m) { return InputError(m, SourceLocation{fileName, lineNumber}); };
+  auto next = [&](std::string& l) {
+    while (std::getline(in, l)) {
+      ++lineNumber;
+      if (!l.empty() && l.back() == '\r') l.pop_back();
+      if (l.empty() || l[0] == '#') continue;
+      return true;
+    }
+    return false;
+  };
+  auto split = [](const std::string& l) {
+    const auto sp = l.find(' ');
+    return std::pair<std::string, std::string>(l.substr(0, sp), sp == std::string::npos ? "" : l.substr(sp + 1));
+  };
+  auto number = [&](const std::string& t) {
+    double v = 0;
+    if (!readDouble(t, v)) throw error("'" + t + "' is not a number");
+    return v;
+  };
+  auto integer = [&](const std::string& t) {
+    int v = 0;
+    auto [p, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
+    if (ec != std::errc() || p != t.data() + t.size() || v < 0) throw error("'" + t + "' is not a count");
+    return v;
+  };
+  if (!next(line) || line != kMagic) throw error("not a sutura reference file (expected '" + std::string(kMagic) + "')");
+  StageSnapshot* stage = nullptr;
+  bool ended = true;
+  while (next(line)) {
+    auto [key, value] = split(line);
+    if (key == "stage") {
+      if (!ended) throw error("stage '" + stage->name + "' has no 'end'");
+      s.stages.emplace_back();
+      stage = &s.stages.back();
+      stage->name = value;
+      ended = false;
+    } else if (!stage) {
+      if (key == "scene") s.scene = value;
+      else if (key == "file") s.file = value;
+      else if (key == "version") s.version = value;
+      else if (key == "set") s.overrides.push_back(value);
+      else if (key == "tolerance") {
+        std::istringstream w(value);
+        for (std::string t; w >> t;) {
+          if (t.rfind("abs=", 0) == 0) s.tolerance.absolute = number(t.substr(4));
+          else if (t.rfind("rel=", 0) == 0) s.tolerance.relative = number(t.substr(4));
+          else throw error("bad tolerance '" + t + "'");
+        }
+      } else throw error("unknown header line '" + key + "'");
+    } else if (ended) {
+      throw error("'" + key + "' after the end of stage '" + stage->name + "'");
+    } else if (key == "converged") stage->converged = value == "1";
+    else if (key == "message") stage->message = value;
+    else if (key == "solver") stage->solver = value;
+    else if (key == "nodes") stage->nodes = integer(value);
+    else if (key == "tetrahedra") stage->tetrahedra = integer(value);
+    else if (key == "scalar" || key == "info") {
+      auto [name, v] = split(value);
+      if (v.empty()) throw error("expected '" + key + " NAME VALUE'");
+      (key == "scalar" ? stage->scalars : stage->info).emplace_back(name, number(v));
+    } else if (key == "positions") {
+      const int count = integer(value);
+      stage->positions.resize(3 * static_cast<Eigen::Index>(count));
+      for (int n = 0; n < count; ++n) {
+        if (!next(line)) throw error("the file ends inside the positions of stage '" + stage->name + "'");
+        std::istringstream w(line);
+        std::string index, a, b, c, extra;
+        if (!(w >> index >> a >> b >> c) || (w >> extra) || index != std::to_string(n))
+          throw error("expected 'NODE x y z' for node " + std::to_string(n));
+        stage->positions[3 * n] = number(a);
+        stage->positions[3 * n + 1] = number(b);
+        stage->positions[3 * n + 2] = number(c);
+      }
+    } else if (key == "end") {
+      ended = true;
+    } else throw error("unknown stage line '" + key + "'");
+  }
+  if (!ended) throw error("stage '" + stage->name + "' has no 'end' (truncated file?)");
+  return s;
+}
+
+SceneSnapshot readReferenceFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError("cannot read the reference " + path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return parseReference(text.str(), path);
+}
+
+void writeReferenceFile(const std::string& path, const SceneSnapshot& snapshot) {
+  const fs::path target(path);
+  if (!target.parent_path().empty()) fs::create_directories(target.parent_path());
+  const fs::path temporary = target.parent_path() / ("." + target.filename().string() + ".tmp-" + std::to_string(::getpid()));
+  {
+    std::ofstream out(temporary, std::ios::binary);
+    out << formatReference(snapshot);
+    out.close();
+    if (!out) {
+      std::error_code ec;
+      fs::remove(temporary, ec);
+      throw InputError("cannot write " + temporary.string());
+    }
+  }
+  fs::rename(temporary, target);
+}
+
+}  // namespace sutura

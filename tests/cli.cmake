@@ -1,0 +1,83 @@
+# Command-line tests (label "cli"): every bad scene exits 1 naming file:line, usage errors
+# exit 2, a run writes its folder atomically, a run that does not converge exits 3.
+if(NOT TARGET sutura)
+  return()
+endif()
+set(SUTURA_SCENES ${CMAKE_CURRENT_SOURCE_DIR}/data/scenes)
+set(SUTURA_CLI_OUT ${CMAKE_CURRENT_BINARY_DIR}/cli-out)
+
+# sutura_cli_test(NAME EXIT CODE ARGS a|b|c [TEXT t] [REGEX r] [FROM scene] [EXISTS f] [MISSING d] [CLEAN d])
+function(sutura_cli_test name)
+  cmake_parse_arguments(T "" "EXIT;ARGS;TEXT;REGEX;FROM;EXISTS;MISSING;CLEAN" "" ${ARGN})
+  set(defs -DPROGRAM=$<TARGET_FILE:sutura> "-DARGS=${T_ARGS}" -DEXPECT_EXIT=${T_EXIT} -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR})
+  foreach(key TEXT REGEX)
+    if(DEFINED T_${key})
+      list(APPEND defs "-DEXPECT_${key}=${T_${key}}")
+    endif()
+  endforeach()
+  if(T_FROM)
+    list(APPEND defs "-DEXPECT_FROM=${T_FROM}")
+  endif()
+  if(T_EXISTS)
+    list(APPEND defs "-DEXPECT_EXISTS=${T_EXISTS}")
+  endif()
+  if(T_MISSING)
+    list(APPEND defs "-DEXPECT_MISSING=${T_MISSING}")
+  endif()
+  if(T_CLEAN)
+    list(APPEND defs "-DCLEAN=${T_CLEAN}")
+  endif()
+  add_test(NAME cli.${name} COMMAND ${CMAKE_COMMAND} ${defs} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_and_check.cmake)
+  set_tests_properties(cli.${name} PROPERTIES LABELS "cli" TIMEOUT 150)
+endfunction()
+
+# Every bad scene: `check` and `run` exit 1 with NAME.xml:LINE and the expected text; a run
+# leaves no results folder behind.
+file(GLOB SUTURA_BAD_SCENES CONFIGURE_DEPENDS ${SUTURA_SCENES}/bad/*.xml)
+foreach(scene ${SUTURA_BAD_SCENES})
+  get_filename_component(stem ${scene} NAME_WE)
+  sutura_cli_test(bad.check.${stem} EXIT 1 ARGS "check|${scene}" FROM ${scene})
+  sutura_cli_test(bad.run.${stem} EXIT 1 ARGS "run|${scene}|--out|${SUTURA_CLI_OUT}/bad_${stem}" FROM ${scene}
+    CLEAN ${SUTURA_CLI_OUT}/bad_${stem} MISSING ${SUTURA_CLI_OUT}/bad_${stem})
+endforeach()
+sutura_cli_test(bad.missing_file EXIT 1 ARGS "check|${SUTURA_SCENES}/bad/does_not_exist.xml" TEXT "does_not_exist.xml' does not exist")
+
+# --set naming nothing, or giving a bad value.
+sutura_cli_test(set.no_node EXIT 1 ARGS "check|${SUTURA_SCENES}/plugin_example.xml|--set|stag/copy.value=1"
+  TEXT "--set 'stag/copy.value=1': no node 'stag' in the root node (did you mean stage?)")
+sutura_cli_test(set.no_component EXIT 1 ARGS "check|${SUTURA_SCENES}/plugin_example.xml|--set|stage/cop.value=1"
+  TEXT "no component 'cop' in node /stage (did you mean copy?)")
+sutura_cli_test(set.no_field EXIT 1 ARGS "check|${SUTURA_SCENES}/plugin_example.xml|--set=out.valu=1"
+  TEXT "has no field 'valu' (did you mean value?)")
+sutura_cli_test(set.bad_value EXIT 1 ARGS "check|${SUTURA_SCENES}/plugin_example.xml|--set|out.value=1e-3x"
+  TEXT "field 'value': '1e-3x' is not a number")
+sutura_cli_test(set.malformed EXIT 1 ARGS "check|${SUTURA_SCENES}/plugin_example.xml|--set|value" TEXT "the form is --set")
+
+# Usage errors.
+sutura_cli_test(usage.no_command EXIT 2 ARGS "" TEXT "see sutura --help")
+sutura_cli_test(usage.unknown_command EXIT 2 ARGS "frobnicate" TEXT "unknown command 'frobnicate'")
+sutura_cli_test(usage.unknown_option EXIT 2 ARGS "run|--bogus" TEXT "unknown option '--bogus'")
+sutura_cli_test(usage.check_without_scene EXIT 2 ARGS "check" TEXT "which scene?")
+sutura_cli_test(usage.two_scenes EXIT 2 ARGS "check|a.xml|b.xml" TEXT "one scene at a time")
+sutura_cli_test(usage.set_without_value EXIT 2 ARGS "check|a.xml|--set" TEXT "--set needs a value")
+sutura_cli_test(usage.help_unknown EXIT 2 ARGS "help|MechanicalStat" TEXT "did you mean MechanicalState")
+
+# Information.
+sutura_cli_test(help EXIT 0 ARGS "--help" TEXT "exit codes")
+sutura_cli_test(version EXIT 0 ARGS "--version" REGEX "^sutura [0-9]+\\.[0-9]+")
+sutura_cli_test(components EXIT 0 ARGS "components" TEXT "RequiredPlugin")
+sutura_cli_test(components.plugin EXIT 0 ARGS "components|--plugin|sutura_example" TEXT "[plugin sutura_example]")
+sutura_cli_test(help.component EXIT 0 ARGS "help|MechanicalState" TEXT "mesh  (link to MeshProvider, required)")
+sutura_cli_test(help.plugin_component EXIT 0 ARGS "help|ExampleOutput|--plugin|sutura_example" TEXT "value  (number, m, default 1, >= 0)")
+
+# Good scenes.
+sutura_cli_test(check.plugin EXIT 0 ARGS "check|${SUTURA_SCENES}/plugin_example.xml" TEXT "parsed, linked and initialised")
+sutura_cli_test(check.include EXIT 0 ARGS "check|${SUTURA_SCENES}/include_main.xml" TEXT "ExampleOutput 'part'")
+sutura_cli_test(run.plugin EXIT 0 ARGS "run|${SUTURA_SCENES}/plugin_example.xml|--out|${SUTURA_CLI_OUT}/plugin|--set|out.value=3"
+  CLEAN ${SUTURA_CLI_OUT}/plugin EXISTS ${SUTURA_CLI_OUT}/plugin/copy.txt)
+sutura_cli_test(run.default_out EXIT 0 ARGS "run|${SUTURA_SCENES}/include_main.xml"
+  CLEAN ${CMAKE_CURRENT_BINARY_DIR}/out/include_main EXISTS ${CMAKE_CURRENT_BINARY_DIR}/out/include_main/run.json)
+sutura_cli_test(run.not_converged EXIT 3 ARGS "run|${SUTURA_SCENES}/not_converged.xml|--out|${SUTURA_CLI_OUT}/not_converged"
+  TEXT "not converged" CLEAN ${SUTURA_CLI_OUT}/not_converged EXISTS ${SUTURA_CLI_OUT}/not_converged/out.txt)
+sutura_cli_test(run.refuses_foreign_folder EXIT 1 ARGS "run|${SUTURA_SCENES}/plugin_example.xml|--out|${SUTURA_SCENES}/bad"
+  TEXT "was not written by sutura")

@@ -1,0 +1,4 @@
+<!-- expect 3: may not contain -->
+<Scene>
+  <Node name="left.side"/>
+</Scene>

@@ -1,0 +1,4 @@
+<!-- expect 3: XML error -->
+<Scene>
+  <RequiredPlugin name="sutura_example">
+</Scene>

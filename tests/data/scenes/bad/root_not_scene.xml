@@ -1,0 +1,3 @@
+<!-- expect 2: the root element must be <Scene>, not <Scenes> -->
+<Scenes>
+</Scenes>

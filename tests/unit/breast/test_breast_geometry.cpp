@@ -1,0 +1,252 @@
+// The embedded breast mesh: size, regions, geometry of each region, volume convergence,
+// element quality, non-matching cut faces, and the component's checks.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <set>
+
+#include "components/breast/BreastGeometry.h"
+#include "components/breast/BreastMeshGenerator.h"
+#include "framework/core/SceneLoader.h"
+#include "framework/mechanics/mesh/CurveChains.h"
+#include "framework/mechanics/mesh/SurfaceExtraction.h"
+
+namespace sutura::breast {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+BreastShape frontRear() {
+  BreastShape s;
+  s.rearLeftDeg = s.rearRightDeg = 30;
+  return s;
+}
+
+double phiOf(const Vec3& p) { return std::atan2(-p.x(), -p.z()); }
+double rhoOf(const Vec3& p) { return std::hypot(p.x(), p.z()); }
+
+TEST(BreastGeometry, DefaultTetCountIsNearThePapers) {
+  // The paper's meshes have 1246, 1376 and 1539 tetrahedra (§6.2-6.4).
+  for (const BreastShape& s : {BreastShape{}, frontRear()}) {
+    const TetMesh m = generateBreastMesh(s);
+    EXPECT_GE(m.tetCount(), 1100);
+    EXPECT_LE(m.tetCount(), 1700);
+  }
+  BreastShape asym;
+  asym.alphaLeftDeg = 15;
+  asym.alphaRightDeg = 45;
+  EXPECT_NEAR(generateBreastMesh(asym).tetCount(), 1376, 150);
+}
+
+TEST(BreastGeometry, TetCountFollowsTheConstruction) {
+  // Per φ layer: 3 tets per prism away from the axis, 2 per pyramid, 1 per axis tet.
+  BreastShape s;
+  s.meridianSubdivisions = 5;
+  s.angularLayers = 7;
+  const int n = 5;
+  EXPECT_EQ(generateBreastMesh(s).tetCount(), 7 * (3 * (n - 1) * (n - 1) + 2 * (n - 1) + n));
+}
+
+TEST(BreastGeometry, EveryRegionIsPresentAndNonEmpty) {
+  const std::vector<std::string> always = {"all", "skin", "back", "cutLeft", "cutRight", "cutFaces", "chassaignac",
+                                           "axis", "sutureLeft", "sutureRight", "baseLineLeft", "baseLineRight",
+                                           "fold", "apex"};
+  const std::vector<std::string> rear = {"rearLeft", "rearRight", "rearLineLeft", "rearLineRight"};
+  const TetMesh plain = generateBreastMesh(BreastShape{});
+  const TetMesh cut = generateBreastMesh(frontRear());
+  for (const auto& name : always) {
+    ASSERT_TRUE(plain.hasRegion(name)) << name;
+    ASSERT_TRUE(cut.hasRegion(name)) << name;
+    EXPECT_FALSE(plain.region(name).nodes.empty()) << name;
+  }
+  for (const auto& name : rear) {
+    EXPECT_FALSE(plain.hasRegion(name)) << name;
+    ASSERT_TRUE(cut.hasRegion(name)) << name;
+    EXPECT_FALSE(cut.region(name).nodes.empty()) << name;
+  }
+  EXPECT_EQ(plain.region("all").kind, RegionKind::Volume);
+  EXPECT_EQ(plain.region("skin").kind, RegionKind::Surface);
+  EXPECT_EQ(plain.region("axis").kind, RegionKind::Curve);
+  EXPECT_EQ(plain.region("apex").kind, RegionKind::Points);
+  // Every boundary triangle is in exactly one of skin, chassaignac, cutLeft, cutRight.
+  for (const TetMesh* m : {&plain, &cut}) {
+    const size_t classified = m->region("skin").triangles.size() + m->region("chassaignac").triangles.size() +
+                              m->region("cutFaces").triangles.size();
+    EXPECT_EQ(classified, m->boundaryTriangles().size());
+    EXPECT_EQ(m->region("chassaignac").triangles.size(),
+              m->region("back").triangles.size() +
+                  (m->hasRegion("rearLeft") ? m->region("rearLeft").triangles.size() + m->region("rearRight").triangles.size() : 0));
+  }
+}
+
+TEST(BreastGeometry, RegionsLieWhereTheModelSays) {
+  const BreastShape s = frontRear();
+  const TetMesh m = generateBreastMesh(s);
+  const Vec3 centre(0, -s.truncation, 0);
+  const double tol = 1e-12;
+  for (int n : m.region("skin").nodes) EXPECT_NEAR((m.points.col(n) - centre).norm(), s.radius, tol);
+  for (int n : m.region("chassaignac").nodes) EXPECT_NEAR(m.points(1, n), 0.0, tol);
+  for (int n : m.region("axis").nodes) EXPECT_NEAR(rhoOf(m.points.col(n)), 0.0, tol);
+  for (int n : m.region("fold").nodes) {
+    EXPECT_NEAR(m.points(1, n), 0.0, tol);
+    EXPECT_NEAR(rhoOf(m.points.col(n)), s.baseRadius(), 1e-12);
+  }
+  // Cut faces: on the half-planes φ = +αR (right) and φ = -αL (left).
+  for (int n : m.region("cutRight").nodes)
+    if (rhoOf(m.points.col(n)) > 1e-12) { EXPECT_NEAR(phiOf(m.points.col(n)), s.alphaRightDeg * kDeg, 1e-9); }
+  for (int n : m.region("cutLeft").nodes)
+    if (rhoOf(m.points.col(n)) > 1e-12) { EXPECT_NEAR(phiOf(m.points.col(n)), -s.alphaLeftDeg * kDeg, 1e-9); }
+  // Rear faces in their sectors next to the cut faces.
+  for (int n : m.region("rearRight").nodes)
+    if (rhoOf(m.points.col(n)) > 1e-12) { EXPECT_LE(phiOf(m.points.col(n)), (s.alphaRightDeg + s.rearRightDeg) * kDeg + 1e-9); }
+  // Suture lines: chains from the apex A to the rim, on the skin and on their cut face.
+  const Vec3 apex(0, s.apexHeight(), 0);
+  ASSERT_EQ(m.region("apex").nodes.size(), 1u);
+  EXPECT_NEAR((m.points.col(m.region("apex").nodes[0]) - apex).norm(), 0.0, tol);
+  for (const char* name : {"sutureLeft", "sutureRight", "axis"}) {
+    const mesh::CurveChain chain = mesh::singleChain(m.region(name));
+    EXPECT_FALSE(chain.closed);
+    EXPECT_NEAR((m.points.col(chain.nodes.front()) - apex).norm(), 0.0, tol) << name << " starts at A";
+  }
+  for (const char* name : {"sutureLeft", "sutureRight"}) {
+    const mesh::CurveChain chain = mesh::singleChain(m.region(name));
+    EXPECT_NEAR(m.points(1, chain.nodes.back()), 0.0, tol) << name << " ends on the rim";
+    // Both suture lines are meridian arcs of the sphere: length R (π/2 - asin(d/R)) up to the chords.
+    const double arc = s.radius * (std::numbers::pi / 2 - std::asin(s.truncation / s.radius));
+    EXPECT_NEAR(mesh::curveLength(m, m.region(name).edges), arc, 0.01 * arc);
+  }
+  // Rear lines end on the trunk plane and lie on the cut faces.
+  for (const char* name : {"rearLineLeft", "rearLineRight"}) {
+    std::set<int> face(m.region(std::string(name) == "rearLineLeft" ? "cutLeft" : "cutRight").nodes.begin(),
+                       m.region(std::string(name) == "rearLineLeft" ? "cutLeft" : "cutRight").nodes.end());
+    for (int n : m.region(name).nodes) {
+      EXPECT_NEAR(m.points(1, n), 0.0, tol);
+      EXPECT_TRUE(face.count(n)) << name;
+    }
+  }
+}
+
+TEST(BreastGeometry, SurfacesFaceOutward) {
+  const BreastShape s;
+  const TetMesh m = generateBreastMesh(s);
+  const Vec3 centre(0, -s.truncation, 0);
+  for (const auto& tri : m.region("skin").triangles) {
+    const Vec3 mid = (m.points.col(tri[0]) + m.points.col(tri[1]) + m.points.col(tri[2])) / 3;
+    EXPECT_GT(mesh::areaVector(m, tri).dot(mid - centre), 0);
+  }
+  for (const auto& tri : m.region("back").triangles) EXPECT_LT(mesh::areaVector(m, tri).y(), 0);
+  // The boundary is closed: its area vectors sum to zero.
+  Vec3 sum = Vec3::Zero();
+  for (const auto& tri : m.boundaryTriangles()) sum += mesh::areaVector(m, tri);
+  EXPECT_LT(sum.norm(), 1e-12);
+}
+
+TEST(BreastGeometry, VolumeConvergesToTheIncisedSphericalCap) {
+  BreastShape s;
+  s.alphaLeftDeg = 15;
+  s.alphaRightDeg = 45;
+  double previous = 1;
+  for (int n : {4, 8, 12}) {
+    s.meridianSubdivisions = n;
+    const TetMesh m = generateBreastMesh(s);
+    const double error = std::abs(m.totalVolume() - s.incisedVolume()) / s.incisedVolume();
+    EXPECT_LT(error, previous * 0.6) << "n = " << n;  // chords: the error falls like 1/n^2
+    previous = error;
+  }
+  EXPECT_LT(previous, 0.015);
+  // The default shape is the macromastia volume (~1000 mL) before incision.
+  EXPECT_NEAR(BreastShape{}.capVolume() * 1e6, 1026.3, 0.1);
+}
+
+TEST(BreastGeometry, TetrahedraAreNotFlat) {
+  BreastMeshInfo info;
+  generateBreastMesh(BreastShape{}, &info);
+  EXPECT_GT(info.quality.minDihedralDegrees, 15.0);
+  EXPECT_LT(info.quality.maxDihedralDegrees, 150.0);
+  EXPECT_LT(info.quality.maxAspectRatio, 3.0);
+  BreastShape perturbed = frontRear();
+  perturbed.perturbation = 0.2;
+  perturbed.alphaRightDeg = 45;
+  generateBreastMesh(perturbed, &info);
+  EXPECT_GT(info.quality.minDihedralDegrees, 10.0);
+  EXPECT_GT(info.quality.minVolume, 0.0);
+}
+
+// The (ρ, y) coordinates of a face's nodes, sorted: equal for matching faces.
+std::vector<Vec2> faceSection(const TetMesh& m, const std::string& face) {
+  std::vector<Vec2> out;
+  for (int n : m.region(face).nodes) out.emplace_back(rhoOf(m.points.col(n)), m.points(1, n));
+  std::sort(out.begin(), out.end(), [](const Vec2& a, const Vec2& b) { return a.x() != b.x() ? a.x() < b.x() : a.y() < b.y(); });
+  return out;
+}
+double largestMismatch(const std::vector<Vec2>& a, const std::vector<Vec2>& b) {
+  double worst = 0;
+  for (const Vec2& p : a) {
+    double nearest = 1e9;
+    for (const Vec2& q : b) nearest = std::min(nearest, (p - q).norm());
+    worst = std::max(worst, nearest);
+  }
+  return worst;
+}
+
+TEST(BreastGeometry, PerturbationMakesTheCutFacesNonMatching) {
+  BreastShape s;
+  const TetMesh matching = generateBreastMesh(s);
+  EXPECT_LT(largestMismatch(faceSection(matching, "cutLeft"), faceSection(matching, "cutRight")), 1e-12);
+  s.perturbation = 0.2;
+  const TetMesh perturbed = generateBreastMesh(s);
+  const double step = s.radius / s.meridianSubdivisions;
+  EXPECT_GT(largestMismatch(faceSection(perturbed, "cutLeft"), faceSection(perturbed, "cutRight")), 0.02 * step);
+  // Suture lines too (their nodes slide along the arc) but they stay on the sphere.
+  std::vector<Vec2> left, right;
+  for (int n : perturbed.region("sutureLeft").nodes) left.emplace_back(rhoOf(perturbed.points.col(n)), perturbed.points(1, n));
+  for (int n : perturbed.region("sutureRight").nodes) right.emplace_back(rhoOf(perturbed.points.col(n)), perturbed.points(1, n));
+  EXPECT_GT(largestMismatch(left, right), 0.02 * step);
+  // Same seed, same mesh; another seed, another mesh.
+  EXPECT_EQ(generateBreastMesh(s).points, perturbed.points);
+  s.seed = 7;
+  EXPECT_NE(generateBreastMesh(s).points, perturbed.points);
+}
+
+TEST(BreastGeometry, RearSectorsFollowTheirParameters) {
+  BreastShape s = frontRear();
+  s.rearRightDeg = 40;
+  s.rearInnerRadius = 0.03;
+  BreastMeshInfo info;
+  const TetMesh m = generateBreastMesh(s, &info);
+  EXPECT_DOUBLE_EQ(info.rearRightDeg, 40);
+  EXPECT_GE(info.rearInnerRadius, 0.03);
+  double maxPhi = -10, minRho = 1;
+  for (int n : m.region("rearRight").nodes) {
+    maxPhi = std::max(maxPhi, phiOf(m.points.col(n)));
+    minRho = std::min(minRho, rhoOf(m.points.col(n)));
+  }
+  EXPECT_NEAR(maxPhi, (s.alphaRightDeg + 40) * kDeg, 1e-9);
+  EXPECT_NEAR(minRho, info.rearInnerRadius, 1e-9);
+  // The back keeps the nodes nearer the axis: it still holds the axis foot.
+  const auto& back = m.region("back").nodes;
+  EXPECT_TRUE(std::find(back.begin(), back.end(), 0) != back.end());
+}
+
+TEST(BreastGeometry, ComponentReportsAndRejectsBadInput) {
+  auto scene = loadSceneFromString(R"(<Scene><BreastGeometry name="breast" alphaL="15" alphaR="45"/></Scene>)");
+  scene->linkAndInit();
+  auto* geometry = dynamic_cast<BreastGeometry*>(scene->components().front());
+  ASSERT_NE(geometry, nullptr);
+  EXPECT_GT(geometry->mesh().tetCount(), 1000);
+  bool reportedDihedral = false;
+  for (const auto& message : scene->messageList()) reportedDihedral |= message.text.find("min dihedral") != std::string::npos;
+  EXPECT_TRUE(reportedDihedral);
+
+  for (const char* bad : {R"(<Scene><BreastGeometry radius="0.05" truncation="0.05"/></Scene>)",
+                          R"(<Scene><BreastGeometry alphaL="130"/></Scene>)",
+                          R"(<Scene><BreastGeometry rearAngleLeft="200" rearAngleRight="100"/></Scene>)",
+                          R"(<Scene><BreastGeometry rearInnerRadius="0.5" rearAngleLeft="10"/></Scene>)",
+                          R"(<Scene><BreastGeometry perturbation="0.5"/></Scene>)"}) {
+    EXPECT_THROW(loadSceneFromString(bad)->linkAndInit(), InputError) << bad;
+  }
+}
+
+}  // namespace
+}  // namespace sutura::breast

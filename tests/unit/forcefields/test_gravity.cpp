@@ -1,0 +1,103 @@
+// GravityTerm: the paper's J3 against closed form (−m a·centroid), derivatives, objectivity
+// (rotating the body and the acceleration together), translation (−m a·t).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "components/forcefields/Gravity.h"
+#include "framework/core/Error.h"
+#include "tests/unit/forcefields/ForceFieldTestSupport.h"
+
+namespace sutura {
+namespace {
+
+using test::DenseMatrix;
+
+TEST(Gravity, EnergyIsMinusMassTimesAccelerationDotCentroid) {
+  std::mt19937 rng(2);
+  const TetMesh mesh = test::makeBox(2, 3, 2, 0.04, 0.06, 0.05);
+  const double rho = 950.0;
+  const Vec3 a(0.3, -1.0, -9.81);
+  const GravityTerm term(mesh, rho, a);
+  EXPECT_NEAR(term.totalMass(), rho * 0.04 * 0.06 * 0.05, 1e-12);
+  // For any affine placement x = F X + t, ∫ρ a·x dV = m a·(F X_c + t), X_c the centroid.
+  std::uniform_real_distribution<double> u(-1, 1);
+  Mat3 F = Mat3::Identity();
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) F(i, j) += 0.3 * u(rng);
+  const Vec3 t(0.1, 0.2, -0.3);
+  Vector x(3 * mesh.nodeCount());
+  for (int n = 0; n < mesh.nodeCount(); ++n) x.segment<3>(3 * n) = F * mesh.points.col(n) + t;
+  const auto r = test::assemble(term, x);
+  const Vec3 centroid(0.02, 0.03, 0.025);
+  EXPECT_NEAR(r.value, -term.totalMass() * a.dot(F * centroid + t), 1e-12 * term.totalMass() * a.norm());
+  // Gradient: the lumped weights; they add up to −m a; the Hessian is zero.
+  Vec3 total = Vec3::Zero();
+  for (int n = 0; n < mesh.nodeCount(); ++n) total += r.gradient.segment<3>(3 * n);
+  EXPECT_LT((total + term.totalMass() * a).norm(), 1e-13 * term.totalMass() * a.norm());
+  EXPECT_EQ(r.hessian.cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_TRUE(term.hasConstantHessian());
+}
+
+TEST(Gravity, DerivativesMatchCentralDifferences) {
+  const TetMesh mesh = test::makeBox(1, 1, 1, 0.02, 0.02, 0.02);
+  const GravityTerm term(mesh, 1000.0);
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> u(-0.005, 0.005);
+  Vector x = test::flatten(mesh.points);
+  for (int i = 0; i < x.size(); ++i) x[i] += u(rng);
+  for (int e = 0; e < term.elementCount(); ++e) {
+    const Vector xe = test::elementPositions(term, e, x);
+    double v = 0;
+    Vector g(12);
+    DenseMatrix H(12, 12);
+    ASSERT_TRUE(term.evaluateElement(e, xe.data(), v, g.data(), H.data()));
+    for (int i = 0; i < 12; ++i) {
+      Vector xp = xe, xm = xe;
+      xp[i] += 1e-6;
+      xm[i] -= 1e-6;
+      double vp = 0, vm = 0;
+      term.evaluateElement(e, xp.data(), vp, nullptr, nullptr);
+      term.evaluateElement(e, xm.data(), vm, nullptr, nullptr);
+      EXPECT_NEAR((vp - vm) / 2e-6, g[i], 1e-9 * g.norm());
+    }
+    EXPECT_EQ(H.cwiseAbs().maxCoeff(), 0.0);
+  }
+}
+
+TEST(Gravity, RotatingBodyAndGravityTogetherChangesNothing) {
+  std::mt19937 rng(6);
+  const TetMesh mesh = test::makeBox(2, 2, 1, 0.03, 0.02, 0.01);
+  const Vec3 a(0, 0, -9.81);
+  const GravityTerm term(mesh, 1000.0, a);
+  Vector x = test::flatten(mesh.points) * 1.1;
+  const auto r = test::assemble(term, x, false);
+  for (int trial = 0; trial < 3; ++trial) {
+    const Mat3 R = test::randomRotation(rng);
+    const GravityTerm rotated(mesh, 1000.0, R * a);
+    const auto s = test::assemble(rotated, test::transformed(x, R, Vec3::Zero()), false);
+    EXPECT_NEAR(s.value, r.value, 1e-12 * std::abs(r.value));
+    EXPECT_LT((s.gradient - test::transformed(r.gradient, R, Vec3::Zero())).norm(), 1e-12 * r.gradient.norm());
+  }
+  // A translation t changes the energy by −m a·t.
+  const Vec3 t(0.0, 0.0, 0.1);
+  const auto moved = test::assemble(term, test::transformed(x, Mat3::Identity(), t), false);
+  EXPECT_NEAR(moved.value - r.value, -term.totalMass() * a.dot(t), 1e-12);
+}
+
+TEST(Gravity, RejectsBadInputAndNonFinitePositions) {
+  const TetMesh mesh = test::makeBox(1, 1, 1);
+  EXPECT_THROW(GravityTerm(mesh, 0.0), InputError);
+  EXPECT_THROW(GravityTerm(mesh, -1.0), InputError);
+  EXPECT_THROW(GravityTerm(mesh, 1.0, Vec3(0, 0, NAN)), InputError);
+  EXPECT_THROW(GravityTerm(mesh, 1.0, Vec3(0, 0, -9.81), "boundary"), InputError);
+  const GravityTerm term(mesh, 1000.0);
+  Vector xe = test::elementPositions(term, 0, test::flatten(mesh.points));
+  xe[5] = INFINITY;
+  double v = 0;
+  EXPECT_FALSE(term.evaluateElement(0, xe.data(), v, nullptr, nullptr));
+}
+
+}  // namespace
+}  // namespace sutura

@@ -1,0 +1,78 @@
+#include "tools/cli/RunCommand.h"
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include "framework/core/SceneLoader.h"
+#include "framework/io/Json.h"
+#include "tools/cli/CommandLine.h"
+#include "tools/cli/DefaultScene.h"
+#include "tools/cli/ExitCodes.h"
+#include "tools/cli/OutputFolder.h"
+
+namespace sutura::cli {
+
+namespace {
+
+// run.json: what was run and whether it converged, so that a results folder explains itself.
+void writeRunRecord(const std::filesystem::path& file, const std::string& scenePath, const std::vector<std::string>& sets,
+                    Scene& scene, const RunContext& context) {
+  JsonObject record;
+  record.set("program", std::string("sutura ") + SUTURA_VERSION);
+  record.set("scene", std::filesystem::absolute(scenePath).lexically_normal().string());
+  JsonArray overrides;
+  for (const auto& s : sets) overrides.emplace_back(s);
+  record.set("overrides", std::move(overrides));
+  record.set("converged", context.converged());
+  JsonArray reasons;
+  for (const auto& r : context.notConvergedReasons()) reasons.emplace_back(r);
+  record.set("notConverged", std::move(reasons));
+  record.set("warnings", scene.messages().count(Severity::Warning));
+  record.set("errors", scene.messages().count(Severity::Error));
+  std::ofstream out(file);
+  out << toJson(JsonValue(std::move(record))) << '\n';
+  if (!out) throw InputError("cannot write " + file.string());
+}
+
+}  // namespace
+
+int runRunCommand(const std::vector<std::string>& args) {
+  AllowedOptions allowed;
+  allowed.out = true;
+  SceneArguments a = parseSceneArguments(args, allowed, "run");
+  std::string scenePath = a.scene;
+  if (scenePath.empty()) {
+    scenePath = defaultScene();
+    std::cout << "sutura: no scene given; running the default scene " << scenePath << '\n';
+  }
+  LoadOptions options;
+  for (const auto& s : a.sets) options.overrides.push_back(parseFieldOverride(s));
+
+  std::unique_ptr<Scene> scene = loadScene(scenePath, options);
+  echoSceneMessages(*scene);
+  scene->link();
+  scene->init();
+
+  std::filesystem::path outDir = a.out ? std::filesystem::path(*a.out)
+                                       : std::filesystem::path("out") / std::filesystem::path(scenePath).stem();
+  OutputFolder folder(outDir);  // removed again unless committed
+  RunContext context(folder.temporary(), scene->messages(), ::isatty(STDERR_FILENO) != 0);
+  scene->run(context);
+  writeRunRecord(folder.temporary() / OutputFolder::kMarkerFile, scenePath, a.sets, *scene, context);
+  folder.commit();
+
+  if (!context.converged()) {
+    std::cerr << "sutura: not converged:";
+    for (const auto& r : context.notConvergedReasons()) std::cerr << "\n  " << r;
+    std::cerr << "\nthe last state was written to " << outDir.string() << " (marked as not converged in "
+              << OutputFolder::kMarkerFile << ")\n";
+    return kNotConverged;
+  }
+  std::cout << "results: " << outDir.string() << '\n';
+  return kSuccess;
+}
+
+}  // namespace sutura::cli

@@ -1,0 +1,36 @@
+#include "tools/cli/Usage.h"
+
+namespace sutura::cli {
+
+std::string usageText() {
+  return R"(sutura: scene-graph simulation of soft tissue (first model: breast reduction surgery)
+
+usage:
+  sutura run [SCENE] [--set PATH.FIELD=VALUE]... [--out DIR]
+        load, check and run a scene. Results go to DIR (default out/<scene name>),
+        written to a temporary folder and renamed into place when the run ends.
+        Without SCENE: the default scene of the source tree.
+  sutura check SCENE [--set PATH.FIELD=VALUE]...
+        parse, link and initialise the scene (meshes are built and their quality
+        printed); solve nothing, write nothing.
+  sutura components [--plugin NAME]...
+        every component, one line each.
+  sutura help COMPONENT [--plugin NAME]...
+        every field of a component: type, default, unit, limits, help.
+  sutura regress [ARGS]...
+        scene regression tests against tests/references/.
+  sutura --help | --version
+
+--set node/component.field=value overrides a field of the scene, e.g.
+  --set sag/NeoHookean.mu=2000   (the path as in the scene: node names, then the
+  component's name, which is its type unless it was given a name)
+
+exit codes: 0 success; 1 scene or input error (the message names file:line);
+  2 usage error; 3 a solver did not converge (the last state is still written);
+  4 internal error (a defect of sutura: please report it).
+)";
+}
+
+std::string versionText() { return std::string("sutura ") + SUTURA_VERSION; }
+
+}  // namespace sutura::cli
