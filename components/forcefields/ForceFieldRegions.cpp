@@ -9,16 +9,7 @@ namespace sutura {
 
 namespace {
 
-const char* kindWord(RegionKind kind) {
-  // Local spelling so this file does not depend on TetMesh.cpp's regionKindName.
-  switch (kind) {
-    case RegionKind::Volume: return "volume";
-    case RegionKind::Surface: return "surface";
-    case RegionKind::Curve: return "curve";
-    case RegionKind::Points: return "points";
-  }
-  return "unknown";
-}
+const char* kindWord(RegionKind kind) { return regionKindName(kind); }
 
 std::string knownRegions(const TetMesh& mesh) {
   if (mesh.regions.empty()) return "the mesh has no named regions";

@@ -53,6 +53,7 @@ struct KinsolRun {
   long energyBacktracks = 0;    // energy strategy: steps halved for lack of energy decrease
   long shiftedSetups = 0;       // energy strategy: factorisations of a shifted Hessian
   double largestShift = 0;      // energy strategy: largest tau used
+  double lastShift = 0;         // energy strategy: tau of the last shifted factorisation
   std::string fallbackNote, lastKinsolError, linearError;
   Stopwatch clock;
   SolveReport* report = nullptr;
@@ -182,11 +183,14 @@ bool factorizeShifted(KinsolRun& r) {
   if (!r.linear.notPositiveDefinite()) return false;  // singular or broken: no shift helps
   SparseMatrix shifted = r.H;
   const Vector diagonal = r.H.diagonal().cwiseAbs().cwiseMax(1e-12 * r.H.diagonal().cwiseAbs().maxCoeff());
-  for (double tau = 1e-4; tau <= 1e4; tau *= 10) {
+  // Start one decade below the last shift that worked: Hessians change slowly between
+  // iterations, and every failed attempt costs a factorisation.
+  for (double tau = std::max(1e-4, 0.1 * r.lastShift); tau <= 1e4; tau *= 10) {
     shifted = r.H;  // same pattern: the symbolic analysis is kept
     for (int i = 0; i < shifted.rows(); ++i) shifted.coeffRef(i, i) += tau * diagonal[i];
     ++r.shiftedSetups;
     if (r.linear.factorize(shifted)) {
+      r.lastShift = tau;
       r.largestShift = std::max(r.largestShift, tau);
       return true;
     }
@@ -385,7 +389,9 @@ SolveReport KinsolNewtonMinimizer::minimizeOnce(MinimizationProblem& problem, Ve
   if (options_.strategy != KinsolStrategy::FixedPoint) msg += ", linear solver " + std::string(toString(options_.linearSolver));
   if (options_.strategy == KinsolStrategy::Energy) {
     msg += ", " + std::to_string(run.energyBacktracks) + " energy backtracks";
-    if (run.largestShift > 0) msg += ", Hessian not positive definite: shifted by up to " + sci(run.largestShift) + " diag|H|";
+    if (run.largestShift > 0)
+      msg += ", Hessian not positive definite: shifted by up to " + sci(run.largestShift) + " diag|H| (" +
+             std::to_string(run.shiftedSetups) + " shifted factorisations)";
   }
   if (!converged && flag == KIN_STEP_LT_STPTOL) msg += "; stalled: step below stepTolerance " + sci(stop.stepTolerance) + " m";
   if (!converged && !run.linearError.empty()) msg += "; " + run.linearError;

@@ -1,5 +1,7 @@
 #include "framework/core/Data.h"
 
+#include "framework/core/PrintableText.h"
+
 #include <cxxabi.h>
 
 #include <charconv>
@@ -23,26 +25,7 @@ std::string_view trim(std::string_view s) {
   return s;
 }
 
-std::string quoted(std::string_view s) {
-  // Keep messages short and printable: binary junk from a broken file is shown escaped.
-  std::string out = "'";
-  std::size_t shown = 0;
-  for (char c : s) {
-    if (++shown > 60) {
-      out += "...";
-      break;
-    }
-    unsigned char u = static_cast<unsigned char>(c);
-    if (u < 0x20 || u == 0x7f) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\x%02x", u);
-      out += buf;
-    } else {
-      out += c;
-    }
-  }
-  return out + "'";
-}
+std::string quoted(std::string_view s) { return "'" + printableText(s) + "'"; }
 
 // Splits a list: elements separated by white space and/or one comma. "1,,2", ",1" and
 // "1," are errors (a missing element).

@@ -1,5 +1,7 @@
 #include "framework/core/SceneLoader.h"
 
+#include "framework/core/PrintableText.h"
+
 #include <tinyxml2.h>
 
 #include <cstring>
@@ -27,24 +29,7 @@ constexpr std::size_t kMaxIncludeDepth = 32;
 constexpr std::size_t kMaxIncludedFiles = 10000;
 
 // Keeps user text short and printable in messages.
-std::string shown(std::string_view text, std::size_t max = 60) {
-  std::string out;
-  for (char c : text) {
-    if (out.size() >= max) {
-      out += "...";
-      break;
-    }
-    unsigned char u = static_cast<unsigned char>(c);
-    if (u < 0x20 || u == 0x7f) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\x%02x", u);
-      out += buf;
-    } else {
-      out += c;
-    }
-  }
-  return out;
-}
+std::string shown(std::string_view text, std::size_t max = 60) { return printableText(text, max); }
 
 bool isBlank(const char* text) {
   for (const char* p = text; p && *p; ++p)

@@ -319,10 +319,13 @@ std::vector<double> ReducedSystem::termEnergies(const Vector& x) const {
   return energies;
 }
 
-std::vector<double> ReducedSystem::elementEnergies(int term, const Vector& x) const {
-  const EnergyTerm& t = *terms_.at(term);
+namespace {
+
+// f(term, e, xe) for every element of a term, at full positions x; in parallel.
+template <class PerElement>
+std::vector<double> perElement(const EnergyTerm& t, const Vector& x, PerElement f) {
   const int k = t.nodesPerElement(), elements = t.elementCount();
-  std::vector<double> out(elements, 0.0);
+  std::vector<double> out(elements);
 #pragma omp parallel if (elements >= kParallelElements)
   {
     std::vector<double> xe(3 * k);
@@ -331,30 +334,26 @@ std::vector<double> ReducedSystem::elementEnergies(int term, const Vector& x) co
       const int* nodes = t.elementNodes(e);
       for (int a = 0; a < k; ++a)
         for (int d = 0; d < 3; ++d) xe[3 * a + d] = x[3 * nodes[a] + d];
-      double v = 0;
-      const bool ok = t.evaluateElement(e, xe.data(), v, nullptr, nullptr);
-      out[e] = ok && std::isfinite(v) ? v : kInfinity;
+      out[e] = f(e, xe.data());
     }
   }
   return out;
 }
 
+}  // namespace
+
+std::vector<double> ReducedSystem::elementEnergies(int term, const Vector& x) const {
+  const EnergyTerm& t = *terms_.at(term);
+  return perElement(t, x, [&](int e, const double* xe) {
+    double v = 0;
+    const bool ok = t.evaluateElement(e, xe, v, nullptr, nullptr);
+    return ok && std::isfinite(v) ? v : kInfinity;
+  });
+}
+
 std::vector<double> ReducedSystem::elementJacobians(int term, const Vector& x) const {
   const EnergyTerm& t = *terms_.at(term);
-  const int k = t.nodesPerElement(), elements = t.elementCount();
-  std::vector<double> out(elements, kInfinity);
-#pragma omp parallel if (elements >= kParallelElements)
-  {
-    std::vector<double> xe(3 * k);
-#pragma omp for schedule(static)
-    for (int e = 0; e < elements; ++e) {
-      const int* nodes = t.elementNodes(e);
-      for (int a = 0; a < k; ++a)
-        for (int d = 0; d < 3; ++d) xe[3 * a + d] = x[3 * nodes[a] + d];
-      out[e] = t.elementJacobian(e, xe.data());
-    }
-  }
-  return out;
+  return perElement(t, x, [&](int e, const double* xe) { return t.elementJacobian(e, xe); });
 }
 
 }  // namespace sutura

@@ -12,6 +12,11 @@
 
 namespace sutura {
 
+RegionKind regionKindOfDimension(int dimension) {
+  static const RegionKind kinds[] = {RegionKind::Points, RegionKind::Curve, RegionKind::Surface, RegionKind::Volume};
+  return kinds[dimension];
+}
+
 const char* regionKindName(RegionKind kind) {
   switch (kind) {
     case RegionKind::Volume: return "volume";

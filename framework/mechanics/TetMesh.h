@@ -13,6 +13,8 @@ namespace sutura {
 enum class RegionKind { Volume, Surface, Curve, Points };
 
 const char* regionKindName(RegionKind kind);
+// The region kind of a mesh-file entity of dimension 0 (points) .. 3 (volume).
+RegionKind regionKindOfDimension(int dimension);
 
 struct Region {
   std::string name;

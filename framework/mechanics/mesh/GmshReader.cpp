@@ -40,15 +40,7 @@ const GmshType* gmshType(long long code) {
   return nullptr;
 }
 
-const char* kindWord(int dim) {
-  static const char* words[] = {"points", "curve", "surface", "volume"};
-  return words[dim];
-}
-
-RegionKind kindOf(int dim) {
-  static const RegionKind kinds[] = {RegionKind::Points, RegionKind::Curve, RegionKind::Surface, RegionKind::Volume};
-  return kinds[dim];
-}
+const char* kindWord(int dim) { return regionKindName(regionKindOfDimension(dim)); }
 
 class GmshParser {
  public:
@@ -207,7 +199,7 @@ class GmshParser {
     for (int tag : tags) {
       auto it = physicalNames_.find({dim, tag});
       const std::string name = it != physicalNames_.end() ? it->second.first : std::string(kindWord(dim)) + "_" + std::to_string(tag);
-      regions.push_back(builder_.region(name, kindOf(dim), it != physicalNames_.end() ? it->second.second : line));
+      regions.push_back(builder_.region(name, regionKindOfDimension(dim), it != physicalNames_.end() ? it->second.second : line));
     }
     return builder_.regionSet(regions);
   }

@@ -35,15 +35,7 @@ VtkCellType vtkCellType(int code) {
 
 namespace {
 
-const char* kindWord(int dim) {
-  static const char* words[] = {"points", "curve", "surface", "volume"};
-  return words[dim];
-}
-
-RegionKind kindOf(int dim) {
-  static const RegionKind kinds[] = {RegionKind::Points, RegionKind::Curve, RegionKind::Surface, RegionKind::Volume};
-  return kinds[dim];
-}
+const char* kindWord(int dim) { return regionKindName(regionKindOfDimension(dim)); }
 
 std::string arrayList(const std::vector<VtkArray>& arrays) {
   if (arrays.empty()) return "the file has none";
@@ -115,7 +107,7 @@ TetMesh buildVtkMesh(const VtkGrid& grid, const VtkReadOptions& options) {
                           " nodes, expected " + std::to_string(type.nodes),
                       {grid.file, cell.line});
     const long long tag = cellTags ? static_cast<long long>(cellTags->values[c]) : 0;
-    const int set = tag != 0 ? builder.regionSet({builder.region(regionName(tag, type.dim), kindOf(type.dim), tagLine)}) : -1;
+    const int set = tag != 0 ? builder.regionSet({builder.region(regionName(tag, type.dim), regionKindOfDimension(type.dim), tagLine)}) : -1;
     if (type.dim == 3) {
       if (cell.type != 10)
         throw MeshError("cell " + std::to_string(c) + " is a VTK " + type.name +
