@@ -18,6 +18,11 @@ option(SUTURA_BUILD_BENCH "Build the benchmark programs" ON)
 option(SUTURA_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 
 add_compile_options(-Wall -Wextra)
+# GCC 12 reports -Wrestrict on plain std::string concatenation inlined from libstdc++
+# (GCC bug 105329, a false positive); it would hide real warnings in the noise.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  add_compile_options(-Wno-restrict)
+endif()
 if(SUTURA_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)

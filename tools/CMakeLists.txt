@@ -4,3 +4,12 @@ if(SUTURA_CLI_SOURCES)
   target_link_libraries(sutura PRIVATE sutura_components)
   set_target_properties(sutura PROPERTIES ENABLE_EXPORTS ON)  # plugins resolve framework symbols from here
 endif()
+
+# Studies of the breast model (mesh convergence, symmetry, incision sweeps): tools/study/,
+# outputs under docs/studies/. Not part of ctest.
+file(GLOB SUTURA_STUDY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/study/*.cpp)
+if(SUTURA_STUDY_SOURCES)
+  add_executable(sutura-study ${SUTURA_STUDY_SOURCES})
+  target_link_libraries(sutura-study PRIVATE sutura_components)
+  target_include_directories(sutura-study PRIVATE ${CMAKE_SOURCE_DIR})
+endif()

@@ -43,6 +43,18 @@ void BreastGeometry::init() {
          "own: widen it or give more angularLayers");
 }
 
+std::vector<ReportedQuantity> BreastGeometry::reportedQuantities() const {
+  const double cap = shape_.capVolume(), incised = shape_.incisedVolume();
+  return {
+      {"preoperativeVolume", cap, "m^3", "exact volume of the truncated sphere before incision, pi h^2 (3R - h) / 3"},
+      {"incisedVolume", incised, "m^3", "exact volume kept after the frontal wedge incision (the rear cut removes nothing)"},
+      {"removedVolume", cap - incised, "m^3", "exact volume of the removed frontal wedge: preoperative minus incised"},
+      {"removedFraction", cap > 0 ? (cap - incised) / cap : 0.0, "", "removed volume over the preoperative volume"},
+      {"meshVolume", mesh_.totalVolume(), "m^3",
+       "volume of the generated mesh (incised; below incisedVolume by the chords of the skin arc)"},
+  };
+}
+
 SUTURA_REGISTER_COMPONENT(BreastGeometry, "BreastGeometry", "loader",
                           "Pre-operative breast (truncated sphere) with frontal wedge and optional rear incision, meshed in memory");
 

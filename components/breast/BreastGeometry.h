@@ -6,12 +6,13 @@
 //   <BreastGeometry name="breast" radius="0.09" truncation="0.02" alphaL="30" alphaR="30"
 //                   resolution="6"/>
 #include "components/breast/BreastMeshGenerator.h"
+#include "components/exporters/GeometryReport.h"
 #include "framework/core/Component.h"
 #include "framework/mechanics/MeshProvider.h"
 
 namespace sutura {
 
-class BreastGeometry : public Component, public MeshProvider {
+class BreastGeometry : public Component, public MeshProvider, public GeometryReport {
  public:
   // Defaults: R = 9 cm, d = 2 cm give 1026 mL before incision, the macromastia volume
   // (~1000 mL, MRI study of 400 women, DESIGN.md §5); base diameter 17.5 cm, projection 7 cm.
@@ -50,6 +51,9 @@ class BreastGeometry : public Component, public MeshProvider {
   const TetMesh& mesh() const override { return mesh_; }
   const breast::BreastShape& shape() const { return shape_; }
   const breast::BreastMeshInfo& meshInfo() const { return info_; }
+  // Exact volumes of BreastShape (pre-operative cap, incised, removed wedge) and the meshed
+  // one, for metrics.json's "geometry".
+  std::vector<ReportedQuantity> reportedQuantities() const override;
 
  private:
   breast::BreastShape shape_;

@@ -8,6 +8,7 @@
 
 #include "components/exporters/ExporterSupport.h"
 #include "components/exporters/GeometricProbes.h"
+#include "components/exporters/GeometryReport.h"
 #include "framework/core/Scene.h"
 #include "framework/io/Json.h"
 #include "framework/io/StageNaming.h"
@@ -199,6 +200,30 @@ JsonObject MetricsExporter::stageMetrics(const MechanicalState& state, std::vect
   return m;
 }
 
+JsonObject MetricsExporter::geometryReports(std::vector<std::string>& lines) const {
+  JsonObject geometry;
+  if (!node() || !node()->scene()) return geometry;
+  for (Component* c : node()->scene()->components()) {
+    const auto* report = dynamic_cast<const GeometryReport*>(c);
+    if (!report) continue;
+    const std::string key = c->path().size() > 1 && c->path().front() == '/' ? c->path().substr(1) : c->path();
+    JsonObject quantities;
+    std::string line = "geometry '" + key + "':";
+    const char* separator = " ";
+    for (const ReportedQuantity& q : report->reportedQuantities()) {
+      quantities.set(q.name, number(q.value));
+      char value[160];
+      std::snprintf(value, sizeof value, "%s%s %.4g%s%s", separator, q.name.c_str(), q.value, q.unit.empty() ? "" : " ",
+                    q.unit.c_str());
+      line += value;
+      separator = ", ";
+    }
+    geometry.set(key, std::move(quantities));
+    lines.push_back(line);
+  }
+  return geometry;
+}
+
 void MetricsExporter::run(RunContext& context) {
   const std::vector<const MechanicalState*> states = selectedStates();
   JsonObject metrics;
@@ -218,12 +243,15 @@ void MetricsExporter::run(RunContext& context) {
   }
   metrics.set("converged", allConverged && context.converged());
   metrics.set("stages", std::move(stageObjects));
+  std::vector<std::string> geometryLines;
+  metrics.set("geometry", geometryReports(geometryLines));
   writeTextFile(context.outputFile(file()), toJson(JsonValue(std::move(metrics))) + "\n");
 
   if (!summary()) return;
   std::cout << "\n" << (scene && !scene->file().empty() ? scene->file() : std::string("scene")) << ": " << file() << "\n"
             << "stage            conv  iter  time[s]  energy[J]    volume[m^3]  vol.chg   min detF  constr[m]\n";
   for (const std::string& l : lines) std::cout << l << '\n';
+  for (const std::string& l : geometryLines) std::cout << l << '\n';
   std::cout.flush();
 }
 

@@ -12,6 +12,9 @@
 // the apex point's position and displacement, the projection (largest coordinate along
 // `projectionDirection`, max y by default: y is anterior, y = 0 the trunk plane), each
 // curve's length and largest deviation from its chord, the largest skin stretch.
+// Top-level "geometry": for every component implementing GeometryReport (GeometryReport.h),
+// keyed by its path without the leading '/', its named scalar quantities (SI units), e.g. a
+// generator's exact volumes ("geometry": {"breast": {"removedVolume": ...}}).
 #include "framework/core/Component.h"
 #include "framework/mechanics/MechanicalState.h"
 
@@ -44,6 +47,8 @@ class MetricsExporter : public Component {
  private:
   std::vector<const MechanicalState*> selectedStates() const;
   JsonObject stageMetrics(const MechanicalState& state, std::vector<std::string>& summaryLines) const;
+  // "geometry": the named quantities of every component that implements GeometryReport.h.
+  JsonObject geometryReports(std::vector<std::string>& summaryLines) const;
 };
 
 }  // namespace sutura

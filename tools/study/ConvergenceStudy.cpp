@@ -1,0 +1,182 @@
+// Mesh convergence: each scene at several resolutions, every metric compared with the
+// finest mesh, and the displacement fields compared node by node (the fine field
+// interpolated at the coarse nodes).
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include "tools/study/FieldComparison.h"
+#include "tools/study/StudyRun.h"
+#include "tools/study/StudyTables.h"
+#include "tools/study/Studies.h"
+
+namespace sutura::study {
+namespace {
+
+std::string readText(const std::string& file) {
+  std::ifstream in(file);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// A BreastGeometry attribute given in the scene file, or -1.
+int sceneAttribute(const std::string& xml, const std::string& name) {
+  const std::regex geometry(R"(<BreastGeometry\b[^>]*>)");
+  std::smatch element;
+  if (!std::regex_search(xml, element, geometry)) return -1;
+  const std::string e = element.str();
+  const std::regex attribute("\\b" + name + "=\"([0-9]+)\"");
+  std::smatch m;
+  if (!std::regex_search(e, m, attribute)) return -1;
+  return std::stoi(m[1].str());
+}
+
+double mm(double m) { return 1e3 * m; }
+
+double sutureLength(const StageNumbers& s) { return s.sutureLeft ? s.sutureLeft->length : NAN; }
+double sutureDeviation(const StageNumbers& s) {
+  double d = NAN;
+  if (s.sutureLeft) d = s.sutureLeft->maxDeviation;
+  if (s.sutureRight) d = std::isnan(d) ? s.sutureRight->maxDeviation : std::max(d, s.sutureRight->maxDeviation);
+  return d;
+}
+
+struct Level {
+  int resolution = 0;
+  int angularLayers = -1;
+  RunResult run;
+};
+
+}  // namespace
+
+int runConvergenceStudy(const StudyOptions& options, const std::string& command) {
+  std::vector<std::string> scenes = options.scenes;
+  if (scenes.empty())
+    scenes = {"scenes/reduction_symmetric.xml", "scenes/reduction_asymmetric.xml", "scenes/reduction_front_rear.xml"};
+  std::vector<int> resolutions = options.resolutions.empty() ? std::vector<int>{4, 6, 8, 10} : options.resolutions;
+  std::sort(resolutions.begin(), resolutions.end());
+  const std::string out = options.out.empty() ? sourcePath("docs/studies/convergence.md") : options.out;
+
+  std::string md = "# Mesh convergence\n\nProduced by\n\n```\n" + command +
+                   "\n```\n\n(`tools/study/ConvergenceStudy.cpp`). Each scene is run at the resolutions " +
+                   "below (BreastGeometry `resolution`; when the scene fixes `angularLayers`, it is scaled in " +
+                   "proportion), both stages, and every figure is compared with the finest mesh. Apex = nipple A; " +
+                   "*u* = displacement of the stage (solved minus the stage's rest); suture line = γL " +
+                   "(length) and the larger deviation from straight of γL and γR. The field columns compare the " +
+                   "whole displacement field of the stage: the finest mesh's field, interpolated at each coarser " +
+                   "mesh's nodes, minus the coarse field; max and RMS over the nodes, in % of the finest field's " +
+                   "largest displacement.\n\n";
+  if (!options.solverElement.empty()) md += "Solver element of every stage replaced by `" + options.solverElement + "`.\n\n";
+  if (!options.overrides.empty()) {
+    md += "Overrides:";
+    for (const auto& o : options.overrides) md += " `" + o + "`";
+    md += "\n\n";
+  }
+
+  bool allConverged = true;
+  std::string verdicts;
+  for (const std::string& scene : scenes) {
+    const std::string xml = readText(scene);
+    const int sceneResolution = sceneAttribute(xml, "resolution");
+    const int sceneLayers = sceneAttribute(xml, "angularLayers");
+    std::vector<Level> levels;
+    for (int r : resolutions) {
+      Level level;
+      level.resolution = r;
+      RunRequest request{scene, options.overrides, options.solverElement};
+      request.overrides.insert(request.overrides.begin(), "breast.resolution=" + std::to_string(r));
+      if (sceneLayers > 0 && sceneResolution > 0) {
+        level.angularLayers = std::max(3, static_cast<int>(std::lround(double(sceneLayers) * r / sceneResolution)));
+        request.overrides.insert(request.overrides.begin() + 1, "breast.angularLayers=" + std::to_string(level.angularLayers));
+      }
+      level.run = runStudyScene(request, std::filesystem::path(scene).stem().string() + " resolution " + std::to_string(r));
+      allConverged = allConverged && level.run.converged();
+      levels.push_back(std::move(level));
+    }
+    md += "## " + scene + "\n\n";
+    const Level& finest = levels.back();
+    if (!finest.run.loaded) {
+      md += "The finest run failed: " + finest.run.error + "\n\n";
+      continue;
+    }
+    for (const StageNumbers& fineStage : finest.run.stages) {
+      const std::string stage = fineStage.name;
+      md += "### Stage " + stage + "\n\n";
+      std::vector<std::vector<std::string>> values, diffs;
+      double worstAtSecondFinest = 0;
+      std::string worstName;
+      for (const Level& level : levels) {
+        const StageNumbers* s = level.run.stage(stage);
+        std::string res = std::to_string(level.resolution) +
+                          (level.angularLayers > 0 ? " (" + std::to_string(level.angularLayers) + " layers)" : "");
+        if (!s) {
+          values.push_back({res, "failed: " + level.run.error});
+          continue;
+        }
+        const Vec3 u = s->apex - s->apexRest;
+        values.push_back({res, std::to_string(s->tets), s->converged ? "yes" : "**NO**", std::to_string(s->iterations),
+                          fmt("%.2f", s->seconds),
+                          fmt("%.2f", mm(u.x())) + ", " + fmt("%.2f", mm(u.y())) + ", " + fmt("%.2f", mm(u.z())),
+                          fmt("%.2f", mm(u.norm())), fmt("%.2f", mm(s->projection)), fmt("%.2f", mm(sutureLength(*s))),
+                          fmt("%.2f", mm(sutureDeviation(*s))), fmt("%.1f", s->volumeAfter * 1e6),
+                          fmt("%.3f", s->minDetF), fmt("%.4e", s->energy)});
+        if (&level == &finest) continue;
+        const Vec3 uf = fineStage.apex - fineStage.apexRest;
+        const double apexDiff = uf.norm() > 0 ? 100 * (u - uf).norm() / uf.norm() : NAN;
+        const Vector coarseU = s->positions - s->restPositions, fineU = fineStage.positions - fineStage.restPositions;
+        const FieldDifference f = compareFields(level.run.originalMesh, coarseU, finest.run.originalMesh, fineU);
+        const double fieldMax = f.maxFineMagnitude > 0 ? 100 * f.maxDifference / f.maxFineMagnitude : NAN;
+        const double fieldRms = f.maxFineMagnitude > 0 ? 100 * f.rmsDifference / f.maxFineMagnitude : NAN;
+        diffs.push_back({res, s->converged ? "yes" : "**NO**", fmt("%.2f %%", apexDiff),
+                         percent(s->projection, fineStage.projection), percent(sutureLength(*s), sutureLength(fineStage)),
+                         percent(sutureDeviation(*s), sutureDeviation(fineStage)),
+                         percent(s->volumeAfter, fineStage.volumeAfter), percent(s->energy, fineStage.energy),
+                         fmt("%.2f %%", fieldMax), fmt("%.2f %%", fieldRms)});
+        if (&level == &levels[levels.size() - 2]) {
+          auto consider = [&](double v, const char* name) {
+            if (std::isfinite(v) && std::abs(v) > worstAtSecondFinest) {
+              worstAtSecondFinest = std::abs(v);
+              worstName = name;
+            }
+          };
+          auto rel = [](double a, double b) { return b != 0 ? 100 * (a - b) / std::abs(b) : NAN; };
+          consider(apexDiff, "apex displacement");
+          consider(rel(s->projection, fineStage.projection), "projection");
+          consider(rel(sutureLength(*s), sutureLength(fineStage)), "suture-line length");
+          consider(rel(sutureDeviation(*s), sutureDeviation(fineStage)), "suture-line deviation");
+          consider(rel(s->volumeAfter, fineStage.volumeAfter), "volume");
+          consider(rel(s->energy, fineStage.energy), "energy");
+          consider(fieldMax, "displacement field (max)");
+        }
+      }
+      md += markdownTable({"resolution", "tets", "converged", "iter", "time s", "apex u (x, y, z) mm", "apex abs(u) mm",
+                           "projection mm", "suture L mm", "suture dev mm", "volume mL", "min det F", "energy J"},
+                          values);
+      md += "\nDifference to the finest mesh (resolution " + std::to_string(finest.resolution) + "):\n\n";
+      md += markdownTable({"resolution", "converged", "apex u", "projection", "suture L", "suture dev", "volume",
+                           "energy", "field max", "field RMS"},
+                          diffs);
+      md += "\n";
+      if (levels.size() >= 2) {
+        const std::string line = "- " + scene + ", " + stage + ": between resolution " +
+                                 std::to_string(levels[levels.size() - 2].resolution) + " and " +
+                                 std::to_string(finest.resolution) + " the largest change is " +
+                                 fmt("%.2f %%", worstAtSecondFinest) + " (" + worstName + ") — " +
+                                 (worstAtSecondFinest < 1 ? "under" : "**not** under") + " the paper's 1 %.\n";
+        verdicts += line;
+      }
+    }
+  }
+  md += "## Verdict (computed)\n\n" + verdicts + "\n";
+  if (!allConverged) md += "Some runs did **not** converge (marked **NO** above): their numbers are the last iterate.\n\n";
+  writeFile(out, md);
+  std::fprintf(stderr, "sutura-study: wrote %s\n", out.c_str());
+  return allConverged ? 0 : 1;
+}
+
+}  // namespace sutura::study

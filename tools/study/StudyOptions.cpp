@@ -1,0 +1,46 @@
+#include "tools/study/StudyOptions.h"
+
+#include <sstream>
+#include <stdexcept>
+
+#include "tools/study/StudyRun.h"
+
+namespace sutura::study {
+
+std::string sourcePath(const std::string& relative) { return std::string(SUTURA_SOURCE_DIR) + "/" + relative; }
+
+StudyOptions parseStudyOptions(const std::vector<std::string>& args) {
+  StudyOptions o;
+  for (size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= args.size()) throw std::invalid_argument(a + " needs a value");
+      return args[++i];
+    };
+    if (a == "--solver") {
+      o.solverElement = solverElementFor(value());
+    } else if (a == "--set") {
+      o.overrides.push_back(value());
+    } else if (a == "--out") {
+      o.out = value();
+    } else if (a == "--resolutions") {
+      std::stringstream s(value());
+      std::string item;
+      while (std::getline(s, item, ',')) {
+        try {
+          o.resolutions.push_back(std::stoi(item));
+        } catch (const std::exception&) {
+          throw std::invalid_argument("--resolutions: '" + item + "' is not a whole number");
+        }
+      }
+      if (o.resolutions.size() < 2) throw std::invalid_argument("--resolutions needs at least two values");
+    } else if (!a.empty() && a[0] == '-') {
+      throw std::invalid_argument("unknown option " + a);
+    } else {
+      o.scenes.push_back(a);
+    }
+  }
+  return o;
+}
+
+}  // namespace sutura::study

@@ -1,0 +1,23 @@
+#pragma once
+// The command line every study subcommand shares:
+//   [SCENE...] [--solver kinsol|dr|cg] [--set node/component.field=value]... [--out FILE]
+//   [--resolutions 4,6,8,10]
+#include <string>
+#include <vector>
+
+namespace sutura::study {
+
+struct StudyOptions {
+  std::vector<std::string> scenes;
+  std::string solverElement;           // "" = the scene's own
+  std::vector<std::string> overrides;  // applied to every run
+  std::string out;                     // "" = the subcommand's default under docs/studies
+  std::vector<int> resolutions;        // convergence only
+};
+
+// Throws std::invalid_argument with a message on a bad argument.
+StudyOptions parseStudyOptions(const std::vector<std::string>& args);
+// SUTURA_SOURCE_DIR/relative
+std::string sourcePath(const std::string& relative);
+
+}  // namespace sutura::study

@@ -1,0 +1,49 @@
+// sutura-study: the breast model's studies (issue 5, "Studies"), as one program.
+//   sutura-study convergence [SCENE...] [--resolutions 4,6,8,10] [--solver kinsol|dr|cg] [--set ...] [--out FILE]
+//   sutura-study symmetry    [SCENE] [--solver ...] [--set ...] [--out FILE]
+//   sutura-study sweep       [SCENE] [--solver ...] [--set ...] [--out FILE]
+// Outputs default to docs/studies/ of the source tree; one progress line per run on stderr.
+#include <cstdio>
+#include <exception>
+#include <string>
+#include <vector>
+
+#include "tools/study/StudyTables.h"
+#include "tools/study/Studies.h"
+
+namespace {
+
+const char* kUsage =
+    "usage: sutura-study convergence|symmetry|sweep [SCENE...] [options]\n"
+    "  convergence  each scene (default: the three paper scenes) at several resolutions, differences to the finest\n"
+    "  symmetry     the symmetric scene mirrored x -> -x onto itself, max error per stage\n"
+    "  sweep        alphaR sweep (alphaL = 30, theta = signed mean) and theta sweep (alphaL = alphaR = 30)\n"
+    "options:\n"
+    "  --resolutions 4,6,8,10   BreastGeometry resolutions (convergence)\n"
+    "  --solver kinsol|dr|cg    replace every stage's solver element\n"
+    "  --set node/comp.field=v  override applied to every run (repeatable)\n"
+    "  --out FILE               report file (default docs/studies/<study>.md)\n"
+    "Scene paths are relative to the working directory.\n";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace sutura::study;
+  if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h") {
+    std::fputs(kUsage, argc < 2 ? stderr : stdout);
+    return argc < 2 ? 2 : 0;
+  }
+  const std::string study = argv[1];
+  try {
+    const StudyOptions options = parseStudyOptions(std::vector<std::string>(argv + 2, argv + argc));
+    const std::string command = commandLine(argc, argv);
+    if (study == "convergence") return runConvergenceStudy(options, command);
+    if (study == "symmetry") return runSymmetryStudy(options, command);
+    if (study == "sweep") return runSweepStudy(options, command);
+    std::fprintf(stderr, "sutura-study: unknown study '%s'\n%s", study.c_str(), kUsage);
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "sutura-study: %s\n", e.what());
+    return 2;
+  }
+}
