@@ -5,6 +5,7 @@ if(NOT TARGET sutura)
 endif()
 set(SUTURA_SCENES ${CMAKE_CURRENT_SOURCE_DIR}/data/scenes)
 set(SUTURA_CLI_OUT ${CMAKE_CURRENT_BINARY_DIR}/cli-out)
+set(SUTURA_SOURCE_SCENES ${CMAKE_SOURCE_DIR}/scenes)
 
 # sutura_cli_test(NAME EXIT CODE ARGS a|b|c [TEXT t] [REGEX r] [FROM scene] [EXISTS f] [MISSING d] [CLEAN d])
 function(sutura_cli_test name)
@@ -81,3 +82,10 @@ sutura_cli_test(run.not_converged EXIT 3 ARGS "run|${SUTURA_SCENES}/not_converge
   TEXT "not converged" CLEAN ${SUTURA_CLI_OUT}/not_converged EXISTS ${SUTURA_CLI_OUT}/not_converged/out.txt)
 sutura_cli_test(run.refuses_foreign_folder EXIT 1 ARGS "run|${SUTURA_SCENES}/plugin_example.xml|--out|${SUTURA_SCENES}/bad"
   TEXT "was not written by sutura")
+
+# Real solvers that cannot finish: exit 3, the last state written and marked.
+sutura_cli_test(run.solver_hits_max_iterations EXIT 3
+  ARGS "run|${SUTURA_SOURCE_SCENES}/block_gravity.xml|--set|gravity/solver.maxIterations=1|--out|${SUTURA_CLI_OUT}/max_iterations"
+  TEXT "NOT CONVERGED" CLEAN ${SUTURA_CLI_OUT}/max_iterations EXISTS ${SUTURA_CLI_OUT}/max_iterations/gravity.vtu)
+sutura_cli_test(run.inverted_start EXIT 3 ARGS "run|${SUTURA_SCENES}/inverted_start.xml|--out|${SUTURA_CLI_OUT}/inverted_start"
+  TEXT "inverts elements" CLEAN ${SUTURA_CLI_OUT}/inverted_start EXISTS ${SUTURA_CLI_OUT}/inverted_start/squash.vtu)

@@ -29,6 +29,13 @@ void SolveProgress::iteration(const IterationRecord& r) {
 }
 
 void SolveProgress::summary(const SolveReport& report, int unknowns) {
+  if (!report.converged && report.iterations == 0 && report.history.empty()) {
+    // Refused before the first iteration: there is no energy or residual to show.
+    out_ << "[" << stage_ << "] " << (report.solver.empty() ? "solver" : report.solver) << ": NOT STARTED, " << unknowns
+         << " unknowns: " << report.message << '\n';
+    out_.flush();
+    return;
+  }
   char line[320];
   std::snprintf(line, sizeof line, "%s: %s after %d iterations, |g| %.3e N, E %.9e J, %d unknowns, %.3f s (assembly %.3f s, linear solves %.3f s)",
                 report.solver.empty() ? "solver" : report.solver.c_str(), report.converged ? "converged" : "NOT CONVERGED",
