@@ -8,16 +8,6 @@
 
 namespace sutura {
 
-double deformedVolume(const TetMesh& rest, const Vector& x) {
-  double volume = 0;
-  for (const auto& t : rest.tets) {
-    Mat3 d;
-    for (int k = 0; k < 3; ++k) d.col(k) = nodeOf(x, t[k + 1]) - nodeOf(x, t[0]);
-    volume += d.determinant() / 6.0;
-  }
-  return volume;
-}
-
 std::vector<double> triangleMaxStretches(const TetMesh& rest, const Vector& x,
                                          const std::vector<std::array<int, 3>>& triangles) {
   std::vector<double> stretch;

@@ -10,8 +10,6 @@
 
 namespace sutura {
 
-// Sum of the signed tetrahedron volumes of `rest`'s connectivity at positions `x` (m^3).
-double deformedVolume(const TetMesh& rest, const Vector& x);
 
 // Largest principal stretch of each triangle: sqrt of the largest eigenvalue of the surface
 // right Cauchy-Green tensor C = F^T F (F maps the rest triangle's plane to the deformed one).

@@ -18,12 +18,6 @@ using Mat43 = Eigen::Matrix<double, 4, 3>;
 using Mat9 = Eigen::Matrix<double, 9, 9>;
 using Mat12 = Eigen::Matrix<double, 12, 12>;
 
-inline Mat3 skew(const Vec3& v) {
-  Mat3 s;
-  s << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return s;
-}
-
 // Shape-function gradients in the rest frame: dF/dx_a = d(a, :) (F = Σ_a x_a d(a, :)).
 inline Mat43 shapeGradients(const Mat3& dmInv) {
   Mat43 d;

@@ -17,12 +17,6 @@ using Mat32 = Eigen::Matrix<double, 3, 2>;
 using Mat6 = Eigen::Matrix<double, 6, 6>;
 using Mat9 = Eigen::Matrix<double, 9, 9>;
 
-inline Mat3 skew(const Vec3& v) {
-  Mat3 s;
-  s << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return s;
-}
-
 }  // namespace
 
 LameParameters membraneLameFromYoungPoisson(double youngModulus, double poissonRatio, double thickness) {

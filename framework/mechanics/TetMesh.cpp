@@ -12,6 +12,16 @@
 
 namespace sutura {
 
+double deformedVolume(const TetMesh& rest, const Vector& x) {
+  double volume = 0;
+  for (const auto& t : rest.tets) {
+    Mat3 d;
+    for (int k = 0; k < 3; ++k) d.col(k) = nodeOf(x, t[k + 1]) - nodeOf(x, t[0]);
+    volume += d.determinant() / 6.0;
+  }
+  return volume;
+}
+
 RegionKind regionKindOfDimension(int dimension) {
   static const RegionKind kinds[] = {RegionKind::Points, RegionKind::Curve, RegionKind::Surface, RegionKind::Volume};
   return kinds[dimension];

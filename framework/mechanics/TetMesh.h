@@ -13,6 +13,9 @@ namespace sutura {
 enum class RegionKind { Volume, Surface, Curve, Points };
 
 const char* regionKindName(RegionKind kind);
+struct TetMesh;
+// Volume enclosed by the tetrahedra of `rest` at positions x (3N, node-major), m³.
+double deformedVolume(const TetMesh& rest, const Vector& x);
 // The region kind of a mesh-file entity of dimension 0 (points) .. 3 (volume).
 RegionKind regionKindOfDimension(int dimension);
 

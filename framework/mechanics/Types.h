@@ -17,4 +17,11 @@ using Triplet = Eigen::Triplet<double, int>;
 // Node positions of a whole mesh are one vector, node-major: x[3*n + k], k = x, y, z.
 inline Vec3 nodeOf(const Vector& x, int n) { return x.segment<3>(3 * n); }
 
+// The cross-product matrix: skew(v) w = v × w.
+inline Mat3 skew(const Vec3& v) {
+  Mat3 s;
+  s << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return s;
+}
+
 }  // namespace sutura

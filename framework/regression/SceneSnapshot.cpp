@@ -39,16 +39,6 @@ std::string oneLine(std::string s) {
   return s;
 }
 
-double volumeAt(const TetMesh& rest, const Vector& x) {
-  double v = 0;
-  for (const auto& t : rest.tets) {
-    Mat3 d;
-    for (int k = 0; k < 3; ++k) d.col(k) = nodeOf(x, t[k + 1]) - nodeOf(x, t[0]);
-    v += d.determinant() / 6.0;
-  }
-  return v;
-}
-
 std::string solverDescription(const MechanicalState& state) {
   if (!state.node()) return "unknown";
   const auto solvers = state.node()->findComponent<SolverComponent>();
@@ -80,7 +70,7 @@ StageSnapshot snapshotStage(const MechanicalState& state) {
   s.positions = state.positions();
   s.scalars.emplace_back("energy.total", r.totalEnergy);
   for (const TermEnergy& e : r.energies) s.scalars.emplace_back(word("energy." + e.component), e.energy);
-  s.scalars.emplace_back("volume", volumeAt(rest, s.positions));
+  s.scalars.emplace_back("volume", deformedVolume(rest, s.positions));
   s.scalars.emplace_back("minDetF", r.minJacobian);
   s.info.emplace_back("iterations", r.solve.iterations);
   s.info.emplace_back("residualNorm", r.solve.residualNorm);
