@@ -1,10 +1,13 @@
 // Solver benchmark: time to solution, iterations and peak memory for a gravity-loaded,
 // base-fixed neo-Hookean box (10 cm soft-tissue cube, E = 3 kPa, nu = 0.45, 1000 kg/m^3,
 // base z = 0 clamped, gravity along -y), for each solver and each KINSOL linear solver.
-// Dynamic relaxation and conjugate gradients are given as ratios to KINSOL (line search,
-// CHOLMOD) measured in the same run.
+// Times are also given as ratios to the first solver of the list (by default KINSOL with the
+// energy line search and CG on a reused CHOLMOD factorisation), measured in the same run.
+// Solver names: kinsol-[reuse-][energy-|none-]{cholmod,klu,ldlt} (KINSOL's own line search
+// unless energy/none; reuse = reuseFactorization), dr-{kinetic,adaptive},
+// cg-{analytic,forwardDifference}; "facts" = numerical factorisations.
 //
-//   bench_solvers [--tets 10000,100000] [--solvers kinsol-cholmod,...] [--force 1e-8]
+//   bench_solvers [--tets 10000,100000] [--solvers kinsol-reuse-energy-cholmod,...] [--force 1e-8]
 //                 [--time-limit 600]
 //
 // Each solve runs in its own forked process, which builds the problem itself (OpenMP is
@@ -38,14 +41,16 @@ namespace {
 
 struct Settings {
   std::vector<int> tets{10000, 100000};
-  std::vector<std::string> solvers{"kinsol-cholmod", "kinsol-klu",  "kinsol-ldlt",          "kinsol-energy-cholmod",
-                                   "dr-kinetic",     "dr-adaptive", "cg-analytic", "cg-forwardDifference"};
+  // The first one is the reference of the ratios and distances.
+  std::vector<std::string> solvers{"kinsol-reuse-energy-cholmod", "kinsol-energy-cholmod", "kinsol-cholmod",
+                                   "kinsol-klu",  "kinsol-ldlt", "dr-kinetic",     "dr-adaptive",
+                                   "cg-analytic", "cg-forwardDifference"};
   double force = 1e-8;       // N
   double timeLimit = 600;    // s, for DR and CG (KINSOL is not interrupted)
 };
 
 struct Outcome {  // what a child sends back (plain data, then the solution)
-  int ok = 0, converged = 0, iterations = 0, unknowns = 0, tets = 0, timedOut = 0;
+  int ok = 0, converged = 0, iterations = 0, unknowns = 0, tets = 0, timedOut = 0, factorizations = 0;
   double seconds = 0, assembly = 0, linear = 0, setupSeconds = 0, residual = 0, energy = 0, minJ = 0;
   double setupRssMb = 0;
   char message[400] = {};
@@ -68,6 +73,11 @@ std::unique_ptr<Minimizer> makeSolver(const std::string& name, const StoppingCri
     KinsolOptions o;
     o.stop = stop;
     std::string kind = name.substr(7);
+    o.reuseFactorization = false;  // kinsol-reuse-...: CG on a reused factorisation
+    if (kind.rfind("reuse-", 0) == 0) {
+      o.reuseFactorization = true;
+      kind = kind.substr(6);
+    }
     if (kind.rfind("energy-", 0) == 0) {
       o.strategy = KinsolStrategy::Energy;
       kind = kind.substr(7);
@@ -143,6 +153,7 @@ bool readAll(int fd, void* data, std::size_t n) {
     out.ok = 1;
     out.converged = r.converged;
     out.iterations = r.iterations;
+    out.factorizations = int(r.factorizations);
     out.seconds = r.seconds;
     out.assembly = r.assemblySeconds;
     out.linear = r.linearSolveSeconds;
@@ -228,7 +239,7 @@ Settings parse(int argc, char** argv) {
       s.timeLimit = std::atof(next().c_str());
     } else {
       std::fprintf(stderr,
-                   "usage: bench_solvers [--tets 10000,100000] [--solvers kinsol-cholmod,kinsol-klu,kinsol-ldlt,"
+                   "usage: bench_solvers [--tets 10000,100000] [--solvers kinsol-reuse-energy-cholmod,kinsol-cholmod,kinsol-klu,kinsol-ldlt,"
                    "kinsol-energy-cholmod,kinsol-none-cholmod,dr-kinetic,dr-adaptive,cg-analytic,cg-forwardDifference] "
                    "[--force N] [--time-limit s]\n");
       std::exit(2);
@@ -242,28 +253,29 @@ Settings parse(int argc, char** argv) {
 int main(int argc, char** argv) {
   const Settings settings = parse(argc, argv);
   std::printf("# gravity-loaded base-fixed neo-Hookean cube 0.1 m, E = 3 kPa, nu = 0.45, rho = 1000 kg/m^3, g = 9.81 m/s^2 along -y\n");
-  std::printf("# forceTolerance %.1e N; DR/CG time limit %.0f s; peak = child's max RSS; ratios = seconds / kinsol-cholmod seconds\n",
-              settings.force, settings.timeLimit);
+  std::printf("# forceTolerance %.1e N; DR/CG time limit %.0f s; peak = child's max RSS; ratios = seconds / %s seconds\n",
+              settings.force, settings.timeLimit, settings.solvers.empty() ? "-" : settings.solvers.front().c_str());
   std::printf("# OpenMP threads %d (OMP_NUM_THREADS)\n", omp_get_max_threads());
   for (int target : settings.tets) {
     const int cells = std::max(1, int(std::lround(std::cbrt(target / 6.0))));
     std::vector<Run> runs;
     runs.reserve(settings.solvers.size());  // `reference` points into it
     const Run* reference = nullptr;
-    std::printf("\n%-22s %7s %8s %4s %7s %9s %9s %9s %8s %8s %9s %10s %10s\n", "solver", "tets", "unknowns", "conv",
-                "iters", "seconds", "assembly", "linear", "setupMB", "peakMB", "vsKINSOL", "residualN", "|x-xK|_m");
+    std::printf("\n%-28s %7s %8s %4s %6s %6s %9s %9s %9s %8s %8s %9s %10s %10s\n", "solver", "tets", "unknowns", "conv",
+                "iters", "facts", "seconds", "assembly", "linear", "setupMB", "peakMB", "vsKINSOL", "residualN", "|x-xK|_m");
     for (const std::string& solver : settings.solvers) {
       runs.push_back(runIsolated(cells, solver, settings));
       const Run& r = runs.back();
-      if (solver == "kinsol-cholmod") reference = &runs.back();
+      if (runs.size() == 1) reference = &runs.back();
       const bool perIteration = solver == "cg-forwardDifference";
       double ratio = NAN, distance = NAN;
       if (reference && reference->out.seconds > 0) {
         ratio = perIteration ? NAN : r.out.seconds / reference->out.seconds;
         if (r.x.size() == reference->x.size() && r.x.size()) distance = (r.x - reference->x).lpNorm<Eigen::Infinity>();
       }
-      std::printf("%-22s %7d %8d %4s %7d %9.3f %9.3f %9.3f %8.1f %8.1f %9.2f %10.2e %10.2e\n", solver.c_str(), r.out.tets,
-                  r.out.unknowns, r.out.converged ? "yes" : (r.out.timedOut ? "time" : "no"), r.out.iterations,
+      std::printf("%-28s %7d %8d %4s %6d %6d %9.3f %9.3f %9.3f %8.1f %8.1f %9.2f %10.2e %10.2e\n", solver.c_str(),
+                  r.out.tets, r.out.unknowns, r.out.converged ? "yes" : (r.out.timedOut ? "time" : "no"), r.out.iterations,
+                  r.out.factorizations,
                   r.out.seconds, r.out.assembly, r.out.linear, r.out.setupRssMb, r.peakMb, ratio, r.out.residual, distance);
       if (perIteration && r.out.iterations > 0) {
         const double perIt = r.out.seconds / r.out.iterations;

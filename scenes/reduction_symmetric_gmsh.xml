@@ -43,10 +43,9 @@
          in above the chest so the back stays in place; it follows the suture plane's angle. -->
     <WedgeClosingGuess name="closing" alphaL="30" alphaR="30" theta="@suturePlane.angle"/>
     <MechanicalState name="state" mesh="@/breast" initialGuess="@closing"/>
-    <!-- KINSOL's own line search: on this mesh the energy strategy of the generated-mesh
-         scenes gives up after its first step (too many infeasible trials in a row), while
-         the default converges. Neither is robust on every mesh: DynamicRelaxationSolver is. -->
-    <KinsolSolver name="solver"/>
+    <!-- Newton (KINSOL) with an energy line search and a diagonal shift where the Hessian is
+         indefinite, as in the generated-mesh scenes. -->
+    <KinsolSolver name="solver" strategy="energy"/>
   </Node>
 
   <!-- Gravity (paper §4-5). The sutured shape is the new stress-free reference (the paper drops
@@ -71,10 +70,9 @@
     <StickConstraint name="stickFaces" mesh="@/breast" slave="cutRight" master="cutLeft" priority="1"/>
 
     <MechanicalState name="state" mesh="@/breast" rest="@/suture/state"/>
-    <!-- KINSOL's own line search: on this mesh the energy strategy of the generated-mesh
-         scenes gives up after its first step (too many infeasible trials in a row), while
-         the default converges. Neither is robust on every mesh: DynamicRelaxationSolver is. -->
-    <KinsolSolver name="solver"/>
+    <!-- Newton (KINSOL) with an energy line search and a diagonal shift where the Hessian is
+         indefinite, as in the generated-mesh scenes. -->
+    <KinsolSolver name="solver" strategy="energy"/>
   </Node>
 
   <!-- Results in the output folder: ParaView files (displacement, region tags, det F, energy

@@ -89,6 +89,7 @@ JsonObject MetricsExporter::stageMetrics(const MechanicalState& state, std::vect
   m.set("solver", r.solve.solver);
   m.set("message", r.solve.message);
   m.set("iterations", r.solve.iterations);
+  m.set("factorizations", static_cast<int>(r.solve.factorizations));
   m.set("residualNorm", number(r.solve.residualNorm));
   JsonObject& time = m.child("seconds");
   time.set("setup", number(r.setupSeconds));

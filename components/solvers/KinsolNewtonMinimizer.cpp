@@ -1,6 +1,8 @@
 #include "components/solvers/KinsolNewtonMinimizer.h"
 
+#include "components/solvers/EnergyLineSearch.h"
 #include "components/solvers/LoadStepping.h"
+#include "components/solvers/NewtonStepSolver.h"
 
 #include <kinsol/kinsol.h>
 #include <nvector/nvector_serial.h>
@@ -29,14 +31,23 @@ namespace {
 // Everything one KINSOL solve needs; KINSOL's user_data.
 struct KinsolRun {
   KinsolRun(MinimizationProblem& p, const KinsolOptions& o, const IterationObserver& obs)
-      : problem(p), options(o), observe(obs), linear(o.linearSolver) {}
+      : problem(p), options(o), observe(obs), step(stepOptions(o)) {}
+  static NewtonStepOptions stepOptions(const KinsolOptions& o) {
+    NewtonStepOptions s;
+    s.kind = o.linearSolver;
+    s.shiftIndefinite = o.strategy == KinsolStrategy::Energy;
+    s.reuseFactorization = o.reuseFactorization;
+    s.maxKrylovIterations = o.maxKrylovIterations;
+    return s;
+  }
   TimedProblem problem;
   const KinsolOptions& options;
   const IterationObserver& observe;
-  SparseDirectSolver linear;
+  NewtonStepSolver step;
   SparseMatrix H;              // the custom SUNMatrix's content
   Vector D;                    // fixed-point diagonal scaling (N/m)
   Vector x, g, solveIn, solveOut;
+  LineSearchResult lastLineSearch;
   // Last feasible evaluation: KINSOL's accepted iterate is the last one it evaluated.
   Vector lastX, lastG;
   double lastE = 0;
@@ -47,14 +58,10 @@ struct KinsolRun {
   Vector previousX;            // iterate of the last record
   bool earlyConverged = false; // fixed point / Picard: stopped by us once the residual test held
   Vector earlySolution;
-  double linearSeconds = 0;
   long setups = 0;
-  int refusedTrials = 0;        // energy strategy: trials refused in the current iteration
-  long energyBacktracks = 0;    // energy strategy: steps halved for lack of energy decrease
-  long shiftedSetups = 0;       // energy strategy: factorisations of a shifted Hessian
-  double largestShift = 0;      // energy strategy: largest tau used
-  double lastShift = 0;         // energy strategy: tau of the last shifted factorisation
-  std::string fallbackNote, lastKinsolError, linearError;
+  long energyBacktracks = 0;    // energy strategy: line-search trials beyond the first
+  long shortenedSteps = 0;      // energy strategy: Newton steps taken with alpha < 1
+  std::string lastKinsolError, linearError;
   Stopwatch clock;
   SolveReport* report = nullptr;
 
@@ -105,25 +112,9 @@ int systemFunction(N_Vector u, N_Vector f, void* data) {
   r.x = view(u);
   double E = 0;
   const bool feasible = r.problem.valueAndGradient(r.x, E, r.g);
-  if (r.options.strategy == KinsolStrategy::Energy && r.haveLast) {
-    // Full Newton (KIN_NONE): every successful call is the next iterate, so the last one is
-    // the current iterate. Refuse a trial without sufficient energy decrease (while
-    // KINSOL still has attempts left) as a recoverable error: KINSOL halves the step.
-    if (!feasible) {
-      ++r.refusedTrials;
-      return 1;
-    }
-    const double slope = r.lastG.dot(r.x - r.lastX);
-    const double slack = 1e-12 * std::abs(r.lastE);
-    if (slope < 0 && E > r.lastE + 1e-4 * slope + slack && r.refusedTrials < 4) {
-      ++r.refusedTrials;
-      ++r.energyBacktracks;
-      return 1;
-    }
-    r.refusedTrials = 0;
-  } else if (!feasible) {
-    return 1;
-  }
+  // Infeasible: recoverable, KINSOL halves the step (the energy strategy's line search has
+  // already checked its step, so it never gets here).
+  if (!feasible) return 1;
   r.lastX = r.x;
   r.lastG = r.g;
   r.lastE = E;
@@ -174,57 +165,40 @@ SUNMatrix makeMatrix(SUNContext ctx, SparseMatrix* H) {
 SUNLinearSolver_Type solverType(SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; }
 SUNLinearSolver_ID solverId(SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; }
 int solverInitialize(SUNLinearSolver) { return SUNLS_SUCCESS; }
-// Energy strategy: a Hessian that is not positive definite gets a growing diagonal shift
-// H + tau diag|H| (tau = 1e-4, 1e-3, ..., 1e4) until Cholesky succeeds, so that the step is
-// a descent direction of the energy (a Levenberg-Marquardt-like modified Newton step);
-// an indefinite Hessian's Newton step can point uphill or far into inverted elements.
-bool factorizeShifted(KinsolRun& r) {
-  if (r.linear.factorize(r.H)) return true;
-  if (!r.linear.notPositiveDefinite()) return false;  // singular or broken: no shift helps
-  SparseMatrix shifted = r.H;
-  const Vector diagonal = r.H.diagonal().cwiseAbs().cwiseMax(1e-12 * r.H.diagonal().cwiseAbs().maxCoeff());
-  // Start one decade below the last shift that worked: Hessians change slowly between
-  // iterations, and every failed attempt costs a factorisation.
-  for (double tau = std::max(1e-4, 0.1 * r.lastShift); tau <= 1e4; tau *= 10) {
-    shifted = r.H;  // same pattern: the symbolic analysis is kept
-    for (int i = 0; i < shifted.rows(); ++i) shifted.coeffRef(i, i) += tau * diagonal[i];
-    ++r.shiftedSetups;
-    if (r.linear.factorize(shifted)) {
-      r.lastShift = tau;
-      r.largestShift = std::max(r.largestShift, tau);
-      return true;
-    }
-  }
-  return false;
-}
-
+// Setup: the Hessian of the new iterate (factorised now, or later if a reused factorisation
+// is allowed). Solve: the Newton step; with the energy strategy, scaled by the energy line
+// search from the current iterate, so that KINSOL's full step (KIN_NONE) is the line
+// search's point.
 int solverSetup(SUNLinearSolver S, SUNMatrix) {
   KinsolRun& r = *static_cast<KinsolRun*>(S->content);
-  Stopwatch w;
-  const bool shift = r.options.strategy == KinsolStrategy::Energy && r.options.linearSolver != LinearSolverKind::Klu;
-  r.linear.setFallback(!shift);
-  const bool ok = shift ? factorizeShifted(r) : r.linear.factorize(r.H);
-  r.linearSeconds += w.seconds();
   ++r.setups;
-  if (r.linear.usedFallback() && r.fallbackNote.empty())
-    r.fallbackNote = std::string(toString(r.options.linearSolver)) +
-                     ": Hessian not positive definite (first at nonlinear iteration " +
-                     std::to_string(r.recorded) + "); factorised by KLU (LU with pivoting) instead";
-  if (!ok) {
-    r.linearError = r.linear.lastError();
+  r.step.setIteration(r.recorded);
+  if (!r.step.setHessian(r.H)) {
+    r.linearError = r.step.lastError();
     return SUNLS_PACKAGE_FAIL_UNREC;
   }
   return SUNLS_SUCCESS;
 }
 int solverSolve(SUNLinearSolver S, SUNMatrix, N_Vector x, N_Vector b, realtype) {
   KinsolRun& r = *static_cast<KinsolRun*>(S->content);
-  Stopwatch w;
   r.solveIn = view(b);
-  const bool ok = r.linear.solve(r.solveIn, r.solveOut);
-  if (ok) view(x) = r.solveOut;
-  r.linearSeconds += w.seconds();
-  if (!ok) r.linearError = "sparse solve failed (" + std::string(toString(r.options.linearSolver)) + ")";
-  return ok ? SUNLS_SUCCESS : SUNLS_PACKAGE_FAIL_UNREC;
+  if (!r.step.solve(r.solveIn, r.solveOut)) {
+    r.linearError = r.step.lastError();
+    return SUNLS_PACKAGE_FAIL_UNREC;
+  }
+  if (r.options.strategy == KinsolStrategy::Energy) {
+    // KIN_NONE with maxSetupCalls 1: the last feasible evaluation is the current iterate.
+    r.lastLineSearch = backtrackOnEnergy(r.problem, r.lastX, r.lastE, r.lastG, r.solveOut);
+    if (!r.lastLineSearch.accepted) {
+      r.linearError = "energy line search: " + r.lastLineSearch.message;
+      return SUNLS_PACKAGE_FAIL_UNREC;
+    }
+    r.energyBacktracks += r.lastLineSearch.trials - 1;
+    if (r.lastLineSearch.alpha < 1) ++r.shortenedSteps;
+    r.solveOut *= r.lastLineSearch.alpha;
+  }
+  view(x) = r.solveOut;
+  return SUNLS_SUCCESS;
 }
 int solverFree(SUNLinearSolver S) {
   SUNLinSolFreeEmpty(S);
@@ -303,11 +277,12 @@ SolveReport KinsolNewtonMinimizer::minimizeOnce(MinimizationProblem& problem, Ve
   auto finish = [&](bool converged, std::string message) {
     report.converged = converged;
     report.message = std::move(message);
-    if (!run.fallbackNote.empty()) report.message += "; " + run.fallbackNote;
+    if (!run.step.fallbackNote().empty()) report.message += "; " + run.step.fallbackNote();
     report.iterations = int(run.recorded);
     report.seconds = run.clock.seconds();
     report.assemblySeconds = run.problem.seconds;
-    report.linearSolveSeconds = run.linearSeconds;
+    report.linearSolveSeconds = run.step.statistics().seconds;
+    report.factorizations = run.step.statistics().factorizations;
     return report;
   };
 
@@ -387,11 +362,19 @@ SolveReport KinsolNewtonMinimizer::minimizeOnce(MinimizationProblem& problem, Ve
                     " iterations: residual " + sci(report.residualNorm) + " N (tolerance " +
                     sci(stop.residualTolerance) + " N), strategy " + toString(options_.strategy);
   if (options_.strategy != KinsolStrategy::FixedPoint) msg += ", linear solver " + std::string(toString(options_.linearSolver));
+  const NewtonStepStatistics& st = run.step.statistics();
+  if (options_.strategy != KinsolStrategy::FixedPoint) {
+    msg += ", " + std::to_string(st.factorizations) + " factorisations";
+    if (options_.reuseFactorization)
+      msg += ", " + std::to_string(st.krylovSolves) + " steps by CG on a reused factorisation (" +
+             std::to_string(st.krylovIterations) + " CG iterations)";
+  }
   if (options_.strategy == KinsolStrategy::Energy) {
-    msg += ", " + std::to_string(run.energyBacktracks) + " energy backtracks";
-    if (run.largestShift > 0)
-      msg += ", Hessian not positive definite: shifted by up to " + sci(run.largestShift) + " diag|H| (" +
-             std::to_string(run.shiftedSetups) + " shifted factorisations)";
+    msg += ", " + std::to_string(run.shortenedSteps) + " steps shortened (" + std::to_string(run.energyBacktracks) +
+           " energy backtracks)";
+    if (st.largestShift > 0)
+      msg += ", Hessian not positive definite: shifted by up to " + sci(st.largestShift) + " diag|H| (" +
+             std::to_string(st.shiftedFactorizations) + " shifted factorisations)";
   }
   if (!converged && flag == KIN_STEP_LT_STPTOL) msg += "; stalled: step below stepTolerance " + sci(stop.stepTolerance) + " m";
   if (!converged && !run.linearError.empty()) msg += "; " + run.linearError;

@@ -11,10 +11,9 @@ namespace sutura {
 enum class KinsolStrategy {
   LineSearch,  // KIN_LINESEARCH: Newton + backtracking on 1/2 |grad E|^2 (default)
   None,        // KIN_NONE: full Newton steps (halved only when a trial point is infeasible)
-  Energy,      // KIN_NONE + backtracking on the energy: a trial point that is infeasible or fails
-               // E(X + p) <= E(X) + 1e-4 grad E . p is refused as a recoverable error, so
-               // KINSOL halves the step (at most 4 times, KINSOL's MAX_RECVR = 5 attempts;
-               // the 5th feasible attempt is taken whatever its energy)
+  Energy,      // KIN_NONE on the Newton step scaled by a backtracking line search on the
+               // energy (EnergyLineSearch.h: feasible, Armijo), the Hessian shifted where it is
+               // not positive definite (NewtonStepSolver.h) so that the step goes downhill
   Picard,      // KIN_PICARD: X <- X - L^-1 grad E(X), Anderson-accelerated; L the Hessian as KINSOL
                // refreshes it (KINSOL 6.4 asked for it every iteration in our tests, whatever maxSetupCalls)
   FixedPoint,  // KIN_FP: X <- X - D^-1 grad E(X), D = Gershgorin diagonal of H(X0), Anderson-accelerated
@@ -34,6 +33,11 @@ struct KinsolOptions {
   // Anderson acceleration depth (KINSetMAA) for Picard and FixedPoint; 0 = none. 10: on
   // the tests' grid problems depth 5 needs 3x the iterations of depth 10 (memory n x depth).
   int andersonDepth = 10;
+  // Newton systems by CG preconditioned with the factorisation of an earlier Hessian,
+  // refactorising only when CG needs more than maxKrylovIterations (NewtonStepSolver.h).
+  // The step is still the Newton step of the current Hessian (to 1e-10 relative).
+  bool reuseFactorization = true;
+  int maxKrylovIterations = 40;
   // Load stepping: solve at load scales 1/n, ..., 1 when the problem has a load scale
   // (LoadScaling); 1 = one solve at full load.
   int loadSteps = 1;

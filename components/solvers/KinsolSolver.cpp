@@ -12,8 +12,9 @@ class KinsolSolver : public Component, public SolverComponent {
  public:
   Data<Choice> strategy{this, "strategy", Choice("linesearch", {"linesearch", "none", "energy", "picard", "fixedpoint"}),
                         "Globalisation: linesearch (Newton with backtracking on |grad E|^2/2), none (full Newton "
-                        "steps, shortened only to stay feasible), energy (Newton steps halved until the energy decreases "
-                        "enough: up to 4 halvings), picard (X - L^-1 grad E with the Hessian L, Anderson-accelerated), "
+                        "steps, shortened only to stay feasible), energy (Newton steps shortened by a "
+                        "backtracking line search until the energy decreases enough, the Hessian shifted where it is "
+                        "not positive definite: robust for hyperelastic minimisation), picard (X - L^-1 grad E with the Hessian L, Anderson-accelerated), "
                         "fixedpoint (X - D^-1 grad E with a Gershgorin diagonal D, Anderson-accelerated)"};
   Data<Choice> linearSolver{this, "linearSolver", Choice("cholmod", {"cholmod", "klu", "ldlt"}),
                             "Sparse direct solver of the Newton systems: cholmod (SuiteSparse Cholesky), klu "
@@ -27,6 +28,15 @@ class KinsolSolver : public Component, public SolverComponent {
   Data<int> andersonDepth{this, "andersonDepth", 10,
                           "Anderson acceleration depth of picard and fixedpoint (0: none); memory grows with it",
                           NonNegative()};
+
+  Data<bool> reuseFactorization{this, "reuseFactorization", true,
+                                 "Solve each Newton system by conjugate gradients preconditioned with the factorisation "
+                                 "of an earlier Hessian, refactorising only when CG needs more than maxKrylovIterations: "
+                                 "the same Newton steps (to 1e-10 relative) with far fewer factorisations on large "
+                                 "meshes; false: factorise every Hessian"};
+  Data<int> maxKrylovIterations{this, "maxKrylovIterations", 40,
+                                "With reuseFactorization: CG iterations allowed before the Hessian is refactorised",
+                                AtLeast(1)};
 
   Data<int> loadSteps{this, "loadSteps", 1,
                       "Load stepping: solve with the loads (gravity, ...) scaled to 1/n, 2/n, ..., 1, each step from "
@@ -47,6 +57,8 @@ class KinsolSolver : public Component, public SolverComponent {
     o.stop = stop.criteria();
     o.maxSetupCalls = maxSetupCalls();
     o.andersonDepth = andersonDepth();
+    o.reuseFactorization = reuseFactorization();
+    o.maxKrylovIterations = maxKrylovIterations();
     return std::make_unique<KinsolNewtonMinimizer>(o);
   }
 };

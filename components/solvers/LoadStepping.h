@@ -44,6 +44,7 @@ SolveReport solveInLoadSteps(MinimizationProblem& problem, Vector& X, int steps,
     merged.seconds = elapsed;
     merged.assemblySeconds += r.assemblySeconds;
     merged.linearSolveSeconds += r.linearSolveSeconds;
+    merged.factorizations += r.factorizations;
     merged.energy = r.energy;
     merged.residualNorm = r.residualNorm;
     merged.converged = r.converged;

@@ -28,6 +28,8 @@ struct SolveReport {
   std::vector<IterationRecord> history;
   // Time split (seconds): assembly of values/gradients/Hessians and linear solves.
   double assemblySeconds = 0, linearSolveSeconds = 0;
+  // Numerical factorisations of a Hessian (solvers that factorise; 0 for the others).
+  long factorizations = 0;
 };
 
 // Called after every iteration: for stderr progress lines and bars.

@@ -1,0 +1,77 @@
+// The energy line search: full Newton steps kept, overshooting steps cut to the exact
+// minimiser of a quadratic, infeasible points avoided, uphill directions refused.
+#include <gtest/gtest.h>
+
+#include "components/solvers/EnergyLineSearch.h"
+#include "tests/unit/solvers/SolverTestProblems.h"
+
+namespace sutura {
+namespace {
+
+struct Quadratic {
+  SparseMatrix A = test::gridMatrix(8, 6, 2.0);
+  Vector b = test::smoothVector(48, 1.0);
+  test::QuadraticProblem problem{A, b};
+  Vector X = Vector::Zero(48);
+  Vector newtonStep() const { return test::QuadraticProblem(A, b).exactMinimizer() - X; }
+};
+
+TEST(EnergyLineSearch, TakesTheFullNewtonStepOfAQuadratic) {
+  Quadratic q;
+  TimedProblem timed(q.problem);
+  Vector g;
+  double E = 0;
+  ASSERT_TRUE(timed.valueAndGradient(q.X, E, g));
+  const LineSearchResult r = backtrackOnEnergy(timed, q.X, E, g, q.newtonStep());
+  ASSERT_TRUE(r.accepted) << r.message;
+  EXPECT_EQ(r.alpha, 1.0);
+  EXPECT_EQ(r.trials, 1);
+}
+
+TEST(EnergyLineSearch, CutsAnOvershootToTheMinimiserAlongTheLine) {
+  // Four times the Newton step: along the line E is a parabola with its minimum at 1/4,
+  // which the quadratic interpolation finds at the second trial.
+  Quadratic q;
+  TimedProblem timed(q.problem);
+  Vector g;
+  double E = 0;
+  ASSERT_TRUE(timed.valueAndGradient(q.X, E, g));
+  const LineSearchResult r = backtrackOnEnergy(timed, q.X, E, g, 4.0 * q.newtonStep());
+  ASSERT_TRUE(r.accepted) << r.message;
+  EXPECT_NEAR(r.alpha, 0.25, 1e-12);
+  EXPECT_EQ(r.trials, 2);
+  EXPECT_LT(r.energy, E);
+}
+
+TEST(EnergyLineSearch, StaysFeasibleAcrossABarrier) {
+  // E = sum k/2 (x - a)^2 - m ln x is infinite for x <= 0; a step to x = -1 must be cut to
+  // a point with x > 0 and lower energy.
+  test::LogBarrierProblem p(10, 100.0, 1e-4);
+  TimedProblem timed(p);
+  const Vector X = p.start();
+  Vector g;
+  double E = 0;
+  ASSERT_TRUE(timed.valueAndGradient(X, E, g));
+  const Vector step = Vector::Constant(10, -1.0) - X;
+  ASSERT_LT(g.dot(step), 0);
+  const LineSearchResult r = backtrackOnEnergy(timed, X, E, g, step);
+  ASSERT_TRUE(r.accepted) << r.message;
+  EXPECT_GT(r.infeasible, 0);
+  EXPECT_GT((X + r.alpha * step).minCoeff(), 0);
+  EXPECT_LE(r.energy, E + 1e-4 * r.alpha * g.dot(step));
+}
+
+TEST(EnergyLineSearch, RefusesAnUphillDirection) {
+  Quadratic q;
+  TimedProblem timed(q.problem);
+  Vector g;
+  double E = 0;
+  ASSERT_TRUE(timed.valueAndGradient(q.X, E, g));
+  const LineSearchResult r = backtrackOnEnergy(timed, q.X, E, g, g);
+  EXPECT_FALSE(r.accepted);
+  EXPECT_NE(r.message.find("not a descent direction"), std::string::npos) << r.message;
+  EXPECT_EQ(r.trials, 0);
+}
+
+}  // namespace
+}  // namespace sutura

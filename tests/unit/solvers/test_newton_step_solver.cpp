@@ -1,0 +1,132 @@
+// NewtonStepSolver: direct solves, CG on a reused factorisation (same steps, fewer
+// factorisations; refactorising when the old factor no longer preconditions well), and the
+// shift of indefinite Hessians.
+#include <gtest/gtest.h>
+
+#include <Eigen/SparseLU>
+
+#include "components/solvers/NewtonStepSolver.h"
+#include "tests/unit/solvers/SolverTestProblems.h"
+
+namespace sutura {
+namespace {
+
+Vector exactSolve(const SparseMatrix& A, const Vector& b) {
+  Eigen::SparseLU<SparseMatrix> lu(A);
+  return lu.solve(b);
+}
+
+// The grid matrix with each spring's stiffness scaled by 1 + amplitude sin(...): a "next
+// Newton iteration" of the same pattern.
+SparseMatrix perturbed(const SparseMatrix& A, double amplitude) {
+  SparseMatrix B = A;
+  for (int k = 0; k < B.outerSize(); ++k)
+    for (SparseMatrix::InnerIterator it(B, k); it; ++it)
+      if (it.row() != it.col()) it.valueRef() *= 1 + amplitude * std::sin(0.9 * (it.row() + it.col()));
+  // Keep the rows diagonally dominant (SPD): diagonal = -sum of the off-diagonal + 1.
+  for (int k = 0; k < B.outerSize(); ++k) {
+    double off = 0;
+    for (SparseMatrix::InnerIterator it(B, k); it; ++it)
+      if (it.row() != it.col()) off -= it.value();
+    B.coeffRef(k, k) = off + 1.0;
+  }
+  return B;
+}
+
+TEST(NewtonStepSolver, DirectSolveIsExact) {
+  const SparseMatrix A = test::gridMatrix(12, 9, 1.0);
+  const Vector b = test::smoothVector(A.rows(), 2.0);
+  for (LinearSolverKind kind : {LinearSolverKind::Cholmod, LinearSolverKind::Klu, LinearSolverKind::Ldlt}) {
+    NewtonStepOptions o;
+    o.kind = kind;
+    NewtonStepSolver s(o);
+    Vector p;
+    ASSERT_TRUE(s.setHessian(A));
+    ASSERT_TRUE(s.solve(b, p));
+    EXPECT_LT((A * p - b).norm(), 1e-12 * b.norm()) << toString(kind);
+    EXPECT_EQ(s.statistics().factorizations, 1);
+    EXPECT_EQ(s.statistics().krylovSolves, 0);
+  }
+}
+
+TEST(NewtonStepSolver, ReusedFactorisationGivesTheSameStepsWithOneFactorisation) {
+  NewtonStepOptions o;
+  o.reuseFactorization = true;
+  NewtonStepSolver s(o);
+  const SparseMatrix A0 = perturbed(test::gridMatrix(20, 15, 0.0), 0.0);
+  const Vector b = test::smoothVector(A0.rows(), 1.0);
+  Vector p;
+  ASSERT_TRUE(s.setHessian(A0));
+  ASSERT_TRUE(s.solve(b, p));
+  EXPECT_EQ(s.statistics().factorizations, 1);
+  // Three further "iterations" whose Hessians drift by up to 10 %.
+  for (int k = 1; k <= 3; ++k) {
+    const SparseMatrix A = perturbed(test::gridMatrix(20, 15, 0.0), 0.03 * k);
+    ASSERT_TRUE(s.setHessian(A));
+    ASSERT_TRUE(s.solve(b, p));
+    const Vector exact = exactSolve(A, b);
+    EXPECT_LT((p - exact).norm(), 1e-8 * exact.norm()) << "iteration " << k;
+  }
+  EXPECT_EQ(s.statistics().factorizations, 1);
+  EXPECT_EQ(s.statistics().krylovSolves, 3);
+  EXPECT_GT(s.statistics().krylovIterations, 3);
+}
+
+TEST(NewtonStepSolver, RefactorisesWhenTheOldFactorNoLongerPreconditions) {
+  NewtonStepOptions o;
+  o.reuseFactorization = true;
+  o.maxKrylovIterations = 5;
+  NewtonStepSolver s(o);
+  const SparseMatrix A0 = test::gridMatrix(30, 20, 1.0, 100.0);
+  const Vector b = test::smoothVector(A0.rows(), 1.0);
+  Vector p;
+  ASSERT_TRUE(s.setHessian(A0));
+  ASSERT_TRUE(s.solve(b, p));
+  // A very different matrix: the stiffness pattern changed by 10x in places.
+  const SparseMatrix A1 = perturbed(test::gridMatrix(30, 20, 1.0, 100.0), 0.9);
+  ASSERT_TRUE(s.setHessian(A1));
+  ASSERT_TRUE(s.solve(b, p));
+  EXPECT_EQ(s.statistics().factorizations, 2);
+  const Vector exact = exactSolve(A1, b);
+  EXPECT_LT((p - exact).norm(), 1e-10 * exact.norm());
+}
+
+TEST(NewtonStepSolver, ShiftsAnIndefiniteHessianIntoADescentStep) {
+  const SparseMatrix A = test::gridMatrix(10, 10, -30.0);  // grid Laplacian minus 30 I: indefinite
+  const Vector b = test::smoothVector(A.rows(), 1.0);       // b = -grad E
+  for (bool reuse : {false, true}) {
+    NewtonStepOptions o;
+    o.shiftIndefinite = true;
+    o.reuseFactorization = reuse;
+    NewtonStepSolver s(o);
+    Vector p;
+    if (reuse) {  // first a positive definite Hessian, so that CG meets the indefinite one
+      const SparseMatrix spd = test::gridMatrix(10, 10, 1.0);
+      ASSERT_TRUE(s.setHessian(spd));
+      ASSERT_TRUE(s.solve(b, p));
+    }
+    ASSERT_TRUE(s.setHessian(A));
+    ASSERT_TRUE(s.solve(b, p));
+    EXPECT_GT(b.dot(p), 0) << "a descent direction of E: grad E . p < 0";
+    EXPECT_GE(s.statistics().shiftedFactorizations, 1);
+    EXPECT_GT(s.statistics().largestShift, 0);
+    // p solves the shifted system H + tau diag|H| for the tau found.
+    SparseMatrix shifted = A;
+    for (int i = 0; i < A.rows(); ++i) shifted.coeffRef(i, i) += s.statistics().largestShift * std::abs(A.coeff(i, i));
+    EXPECT_LT((shifted * p - b).norm(), 1e-10 * b.norm()) << "reuse " << reuse;
+  }
+}
+
+TEST(NewtonStepSolver, WithoutShiftAnIndefiniteHessianGoesToKluAndSaysSo) {
+  const SparseMatrix A = test::gridMatrix(10, 10, -30.0);
+  const Vector b = test::smoothVector(A.rows(), 1.0);
+  NewtonStepSolver s(NewtonStepOptions{});
+  Vector p;
+  ASSERT_TRUE(s.setHessian(A));
+  ASSERT_TRUE(s.solve(b, p));
+  EXPECT_LT((A * p - b).norm(), 1e-10 * b.norm());
+  EXPECT_NE(s.fallbackNote().find("KLU"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace sutura
