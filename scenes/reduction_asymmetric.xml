@@ -11,7 +11,7 @@
 -->
 <Scene>
   <!-- Pre-operative breast: sphere R = 9 cm centred 2 cm behind the trunk plane, 1026 mL before
-       incision (macromastia ~1000 mL, MRI n = 400; DESIGN.md §5). resolution 6 gives 1365
+       incision (macromastia ~1000 mL, MRI n = 400; DESIGN.md §5). resolution 6 gives 1216
        tetrahedra (the paper used 1376). perturbation 0.2: the left and right cut faces get
        NON-matching meshes, the case the knitting method exists for. -->
   <BreastGeometry name="breast" radius="0.09" truncation="0.02" alphaL="15" alphaR="45" resolution="6"

@@ -14,7 +14,7 @@
 -->
 <Scene>
   <!-- Pre-operative breast: sphere R = 9 cm centred 2 cm behind the trunk plane, 1026 mL before
-       incision (macromastia ~1000 mL, MRI n = 400; DESIGN.md §5). resolution 6 gives 1365
+       incision (macromastia ~1000 mL, MRI n = 400; DESIGN.md §5). resolution 6 gives 1216
        tetrahedra (the paper used 1246). Matching left/right meshes here (perturbation 0), so
        the symmetric result can be checked for symmetry. -->
   <BreastGeometry name="breast" radius="0.09" truncation="0.02" alphaL="30" alphaR="30" resolution="6"/>

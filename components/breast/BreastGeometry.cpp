@@ -26,9 +26,9 @@ void BreastGeometry::init() {
 
   char line[400];
   std::snprintf(line, sizeof line,
-                "%d nodes, %d tetrahedra (%d meridian x %d angular layers); volume %.1f mL (exact %.1f mL, before "
-                "incision %.1f mL); min dihedral angle %.1f deg, max %.1f deg",
-                mesh_.nodeCount(), mesh_.tetCount(), info_.meridianSubdivisions, info_.angularLayers,
+                "%d nodes, %d tetrahedra (%d meridian x %d angular layers, %d next to the axis); volume %.1f mL (exact "
+                "%.1f mL, before incision %.1f mL); min dihedral angle %.1f deg, max %.1f deg",
+                mesh_.nodeCount(), mesh_.tetCount(), info_.meridianSubdivisions, info_.angularLayers, info_.axisLayers,
                 mesh_.totalVolume() * 1e6, shape_.incisedVolume() * 1e6, shape_.capVolume() * 1e6,
                 info_.quality.minDihedralDegrees, info_.quality.maxDihedralDegrees);
   info(line);
@@ -39,8 +39,9 @@ void BreastGeometry::init() {
   }
   if (info_.quality.minDihedralDegrees < 10)
     warn("some tetrahedra are flat (min dihedral angle below 10 deg). The tetrahedra along the axis have the angle of "
-         "one angular layer: give fewer angularLayers; a rear sector narrower than a layer makes a thin layer of its "
-         "own: widen it or give more angularLayers");
+         "one layer next to the axis, where layers are merged only as far as angularLayers is divisible by 2, 4, 8... "
+         "(twice that for a mirror-symmetric shape): give angularLayers=\"0\" (automatic) or a multiple of 16; a rear "
+         "sector narrower than a layer makes a thin layer of its own: widen it or give more angularLayers");
 }
 
 std::vector<ReportedQuantity> BreastGeometry::reportedQuantities() const {

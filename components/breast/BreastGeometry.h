@@ -30,7 +30,9 @@ class BreastGeometry : public Component, public MeshProvider, public GeometryRep
       "", InRange(2, 200)};
   Data<int> angularLayers{this, "angularLayers", 0,
       "Element layers in phi over the kept range; 0 = automatic (circumferential spacing at half the base radius "
-      "equal to the meridian spacing)", "", InRange(0, 2000)};
+      "equal to the meridian spacing). Near the axis 2, 4, 8... layers are merged into one where the count allows "
+      "(divisible by them, and by twice them for a mirror-symmetric shape), so the tetrahedra at the axis keep a "
+      "wide angle", "", InRange(0, 2000)};
   Data<double> rearAngleLeft{this, "rearAngleLeft", 0.0,
       "Rear incision, left: the base is cut free from the trunk over phi in [-alphaL - rearAngleLeft, -alphaL] "
       "(region rearLeft, sutured onto the trunk plane instead of fixed); 0 = no rear cut on this side", "deg",

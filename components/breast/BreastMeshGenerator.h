@@ -1,9 +1,14 @@
 #pragma once
 // The embedded breast mesh (no mesh file needed): a structured triangulation of the
 // meridian half-section {ρ >= 0, y >= 0, ρ² + (y + d)² <= R²}, swept around the y axis
-// over the kept range φ in [αR, 2π - αL]. Each prism (meridian triangle × φ layer) is
-// split into 3 tetrahedra by the smallest-global-index rule (Dompierre et al. 1999),
-// which makes shared quadrilateral faces agree; prisms touching the axis γ0 degenerate
+// over the kept range φ in [αR, 2π - αL] in `angularLayers` layers. Near the axis the
+// layers are merged 2, 4, 8... at a time per lattice column (the column's circumferential
+// step then stays near the meridian step), so that the tetrahedra at the axis are not
+// slivers of one layer's angle; columns of different widths meet at 2:1 interfaces, where
+// a swept triangle splits into 5 (one coarse node) or 4 (two coarse nodes) tetrahedra.
+// Prisms are split into 3 tetrahedra by the rule of Dompierre et al. 1999 (each quadrilateral
+// cut along the diagonal through its first node) with an order that is mirror invariant, so a
+// mirror-symmetric shape gets a mirror-symmetric mesh; prisms touching the axis γ0 degenerate
 // to a pyramid (2 tetrahedra) or one tetrahedron.
 //
 // Regions (names used by the scenes; DESIGN.md §1 symbols):
@@ -26,7 +31,9 @@ namespace sutura::breast {
 // What the generator chose (automatic values, rounding to whole layers).
 struct BreastMeshInfo {
   int meridianSubdivisions = 0;
-  int angularLayers = 0;
+  int angularLayers = 0;                        // φ layers of the outer (fine) columns
+  int axisLayers = 0;                           // φ layers of the column next to the axis
+  int coarseColumns = 0;                        // lattice columns with merged layers
   int rearLayersLeft = 0, rearLayersRight = 0;  // φ layers under each rear face
   double rearLeftDeg = 0, rearRightDeg = 0;     // rear sector angles as meshed
   double rearInnerRadius = 0;                   // m, as meshed (a meridian node radius)
@@ -38,7 +45,8 @@ struct BreastMeshInfo {
 std::vector<std::pair<std::string, std::string>> shapeProblems(const BreastShape& shape);
 
 // Layers in φ chosen when shape.angularLayers == 0: the circumferential spacing at half
-// the base radius matches the meridian spacing.
+// the base radius matches the meridian spacing, rounded to a multiple of the widest merged
+// layer near the axis (twice that for a mirror-symmetric shape, whose count is then even).
 int automaticAngularLayers(const BreastShape& shape);
 
 // Throws std::invalid_argument when shapeProblems() is not empty.

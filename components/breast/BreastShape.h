@@ -35,6 +35,11 @@ struct BreastShape {
   double baseRadius() const { return std::sqrt(radius * radius - truncation * truncation); }  // a
   double keptAngle() const { return 2 * std::numbers::pi - (alphaLeftDeg + alphaRightDeg) * degree; }  // Θ, rad
   bool hasRearCut() const { return rearLeftDeg > 0 || rearRightDeg > 0; }
+  // Mirror symmetric under x -> -x (the plane φ = π halves the kept range): equal wedge and
+  // rear angles, no perturbation.
+  bool mirrorSymmetric() const {
+    return alphaLeftDeg == alphaRightDeg && rearLeftDeg == rearRightDeg && perturbation == 0;
+  }
   // Volume of the truncated sphere (a spherical cap of height h): π h² (3R - h) / 3.
   double capVolume() const {
     const double h = apexHeight();

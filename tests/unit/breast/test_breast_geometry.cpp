@@ -2,7 +2,9 @@
 // element quality, non-matching cut faces, and the component's checks.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <map>
 #include <numbers>
 #include <set>
 
@@ -27,25 +29,42 @@ double phiOf(const Vec3& p) { return std::atan2(-p.x(), -p.z()); }
 double rhoOf(const Vec3& p) { return std::hypot(p.x(), p.z()); }
 
 TEST(BreastGeometry, DefaultTetCountIsNearThePapers) {
-  // The paper's meshes have 1246, 1376 and 1539 tetrahedra (§6.2-6.4).
-  for (const BreastShape& s : {BreastShape{}, frontRear()}) {
+  // The paper's meshes have 1246, 1376 and 1539 tetrahedra (§6.2-6.4); ours 1216 at n = 6
+  // (16 layers, 8 next to the axis).
+  BreastShape asym;
+  asym.alphaLeftDeg = 15;
+  asym.alphaRightDeg = 45;
+  for (const BreastShape& s : {BreastShape{}, frontRear(), asym}) {
     const TetMesh m = generateBreastMesh(s);
     EXPECT_GE(m.tetCount(), 1100);
     EXPECT_LE(m.tetCount(), 1700);
   }
-  BreastShape asym;
-  asym.alphaLeftDeg = 15;
-  asym.alphaRightDeg = 45;
-  EXPECT_NEAR(generateBreastMesh(asym).tetCount(), 1376, 150);
+  // The same kept angle, the same layers: the asymmetric wedge only turns the mesh.
+  EXPECT_EQ(generateBreastMesh(asym).tetCount(), generateBreastMesh(BreastShape{}).tetCount());
 }
 
 TEST(BreastGeometry, TetCountFollowsTheConstruction) {
-  // Per φ layer: 3 tets per prism away from the axis, 2 per pyramid, 1 per axis tet.
+  // Per φ layer: 3 tets per prism away from the axis, 2 per pyramid, 1 per axis tet. An odd
+  // layer count leaves nothing to merge near the axis.
   BreastShape s;
   s.meridianSubdivisions = 5;
   s.angularLayers = 7;
   const int n = 5;
-  EXPECT_EQ(generateBreastMesh(s).tetCount(), 7 * (3 * (n - 1) * (n - 1) + 2 * (n - 1) + n));
+  BreastMeshInfo info;
+  EXPECT_EQ(generateBreastMesh(s, &info).tetCount(), 7 * (3 * (n - 1) * (n - 1) + 2 * (n - 1) + n));
+  EXPECT_EQ(info.axisLayers, 7);
+  EXPECT_EQ(info.coarseColumns, 0);
+  // 16 layers at n = 6: column 1 (next to the axis) gets 8, the others 16. Per layer of
+  // column 1: 1 tet per axis triangle (n), 2 per pyramid (n - 1), and at the 2:1 interface
+  // with column 2, 4 per lower triangle (two coarse nodes, n - 1) and 5 per upper one (n - 2);
+  // the (n - 2)² triangles of columns >= 2 make 3 tets per fine layer.
+  s.meridianSubdivisions = 6;
+  s.angularLayers = 16;
+  const int m = 6;
+  const TetMesh mesh = generateBreastMesh(s, &info);
+  ASSERT_EQ(info.axisLayers, 8);
+  ASSERT_EQ(info.coarseColumns, 1);
+  EXPECT_EQ(mesh.tetCount(), 8 * (m + 2 * (m - 1) + 4 * (m - 1) + 5 * (m - 2)) + 16 * 3 * (m - 2) * (m - 2));
 }
 
 TEST(BreastGeometry, EveryRegionIsPresentAndNonEmpty) {
@@ -162,7 +181,7 @@ TEST(BreastGeometry, VolumeConvergesToTheIncisedSphericalCap) {
 TEST(BreastGeometry, TetrahedraAreNotFlat) {
   BreastMeshInfo info;
   generateBreastMesh(BreastShape{}, &info);
-  EXPECT_GT(info.quality.minDihedralDegrees, 15.0);
+  EXPECT_GT(info.quality.minDihedralDegrees, 20.0);  // 26.7° (18.6° with one layer at the axis)
   EXPECT_LT(info.quality.maxDihedralDegrees, 150.0);
   EXPECT_LT(info.quality.maxAspectRatio, 3.0);
   BreastShape perturbed = frontRear();
@@ -171,6 +190,178 @@ TEST(BreastGeometry, TetrahedraAreNotFlat) {
   generateBreastMesh(perturbed, &info);
   EXPECT_GT(info.quality.minDihedralDegrees, 10.0);
   EXPECT_GT(info.quality.minVolume, 0.0);
+}
+
+// Conformity: every face of a tetrahedron is shared with exactly one other tetrahedron or
+// lies on the boundary, and every boundary triangle is classified; no overlaps or gaps: the
+// tetrahedra's volumes sum to the volume the boundary encloses (divergence theorem).
+void expectConforming(const BreastShape& s, const std::string& what) {
+  const TetMesh m = generateBreastMesh(s);
+  std::map<std::array<int, 3>, int> faces;
+  for (const auto& t : m.tets)
+    for (int f = 0; f < 4; ++f) {
+      std::array<int, 3> face{t[(f + 1) % 4], t[(f + 2) % 4], t[(f + 3) % 4]};
+      std::sort(face.begin(), face.end());
+      ++faces[face];
+    }
+  std::set<std::array<int, 3>> boundary;
+  for (const auto& [face, count] : faces) {
+    ASSERT_LE(count, 2) << what << ": a face of more than two tetrahedra";
+    if (count == 1) boundary.insert(face);
+  }
+  std::set<std::array<int, 3>> classified;
+  for (const char* region : {"skin", "chassaignac", "cutFaces"})
+    for (auto tri : m.region(region).triangles) {
+      std::sort(tri.begin(), tri.end());
+      EXPECT_TRUE(classified.insert(tri).second) << what << ": " << region << " repeats a triangle";
+    }
+  EXPECT_EQ(classified, boundary) << what;
+  double enclosed = 0;
+  for (const auto& tri : m.boundaryTriangles()) enclosed += mesh::areaVector(m, tri).dot(m.points.col(tri[0])) / 3;
+  EXPECT_NEAR(m.totalVolume(), enclosed, 1e-12 * enclosed) << what;
+  EXPECT_NEAR(m.totalVolume(), s.incisedVolume(), 2.0 / (s.meridianSubdivisions * s.meridianSubdivisions) * s.incisedVolume())
+      << what;
+  EXPECT_GT(m.quality().minVolume, 0.0) << what;
+}
+
+TEST(BreastGeometry, MeshIsConforming) {
+  for (int n : {2, 3, 6, 11, 25}) {
+    BreastShape s;
+    s.meridianSubdivisions = n;
+    expectConforming(s, "symmetric n = " + std::to_string(n));
+    BreastShape rear = frontRear();
+    rear.meridianSubdivisions = n;
+    rear.rearInnerRadius = n > 3 ? 0.03 : 0;
+    expectConforming(rear, "front + rear n = " + std::to_string(n));
+    BreastShape asym = rear;
+    asym.alphaLeftDeg = 15;
+    asym.alphaRightDeg = 45;
+    asym.rearRightDeg = 10;
+    asym.perturbation = 0.2;
+    expectConforming(asym, "asymmetric n = " + std::to_string(n));
+  }
+  BreastShape odd;
+  odd.angularLayers = 17;
+  expectConforming(odd, "17 layers");
+  odd.angularLayers = 24;
+  odd.meridianSubdivisions = 12;
+  expectConforming(odd, "12 x 24 layers");
+}
+
+TEST(BreastGeometry, CoreNearTheAxisIsCoarsenedAgainstSlivers) {
+  // One angular layer is Θ/layers, 5° at n = 25: merging layers near the axis keeps every
+  // dihedral angle above 18° at every resolution (BreastGeometry warns below 10°; 21° measured).
+  for (int n = 2; n <= 30; ++n) {
+    BreastShape s;
+    s.meridianSubdivisions = n;
+    BreastMeshInfo info;
+    const TetMesh m = generateBreastMesh(s, &info);
+    EXPECT_GE(info.quality.minDihedralDegrees, 18.0) << "n = " << n;
+    EXPECT_LE(info.quality.maxDihedralDegrees, 150.0) << "n = " << n;
+    // The angle at the axis is one layer of column 1: between 20° and 90°.
+    const double axisAngle = s.keptAngle() / info.axisLayers / kDeg;
+    EXPECT_GE(axisAngle, 20.0) << "n = " << n;
+    EXPECT_LE(axisAngle, 90.0) << "n = " << n;
+    if (n >= 12) {
+      EXPECT_LT(info.axisLayers, info.angularLayers / 2) << "n = " << n;
+    }
+    if (n == 25) {
+      EXPECT_GT(m.tetCount(), 80000);
+      EXPECT_LT(m.tetCount(), 130000);
+    }
+  }
+  // With a rear cut up to the axis the merged layers keep the rear sectors' edges (19° measured);
+  // the asymmetric perturbed shape (16.5° measured at n = 25).
+  BreastShape rear = frontRear();
+  rear.meridianSubdivisions = 20;
+  BreastMeshInfo info;
+  generateBreastMesh(rear, &info);
+  EXPECT_GE(info.quality.minDihedralDegrees, 15.0);
+  EXPECT_GT(info.coarseColumns, 0);
+  BreastShape asym;
+  asym.alphaLeftDeg = 15;
+  asym.alphaRightDeg = 45;
+  asym.perturbation = 0.2;
+  for (int n : {6, 12, 25}) {
+    asym.meridianSubdivisions = n;
+    generateBreastMesh(asym, &info);
+    EXPECT_GE(info.quality.minDihedralDegrees, 15.0) << "asymmetric n = " << n;
+    EXPECT_GT(info.coarseColumns, 0) << "asymmetric n = " << n;
+  }
+}
+
+// The node at each node's mirror position x -> -x (-1 when none).
+std::vector<int> mirrorNodes(const TetMesh& m) {
+  std::map<std::array<long long, 3>, int> byPosition;
+  auto key = [](const Vec3& p) {
+    return std::array<long long, 3>{std::llround(p.x() * 1e9), std::llround(p.y() * 1e9), std::llround(p.z() * 1e9)};
+  };
+  for (int g = 0; g < m.nodeCount(); ++g) byPosition[key(m.points.col(g))] = g;
+  std::vector<int> mirror(m.nodeCount(), -1);
+  for (int g = 0; g < m.nodeCount(); ++g) {
+    Vec3 p = m.points.col(g);
+    p.x() = -p.x();
+    if (auto it = byPosition.find(key(p)); it != byPosition.end()) mirror[g] = it->second;
+  }
+  return mirror;
+}
+
+std::set<std::array<int, 4>> mirroredTets(const TetMesh& m, const std::vector<int>& mirror, bool apply) {
+  std::set<std::array<int, 4>> out;
+  for (auto t : m.tets) {
+    if (apply)
+      for (int& g : t) g = mirror[g];
+    std::sort(t.begin(), t.end());
+    out.insert(t);
+  }
+  return out;
+}
+
+TEST(BreastGeometry, SymmetricShapeGetsAMirrorSymmetricMesh) {
+  BreastShape rear = frontRear();
+  rear.rearInnerRadius = 0.03;
+  for (BreastShape s : {BreastShape{}, rear})
+    for (int n : {6, 13}) {
+      s.meridianSubdivisions = n;
+      BreastMeshInfo info;
+      const TetMesh m = generateBreastMesh(s, &info);
+      EXPECT_EQ(info.angularLayers % 2, 0);
+      const std::vector<int> mirror = mirrorNodes(m);
+      ASSERT_EQ(std::count(mirror.begin(), mirror.end(), -1), 0) << "n = " << n;
+      EXPECT_EQ(mirroredTets(m, mirror, true), mirroredTets(m, mirror, false)) << "n = " << n;
+      // The regions map onto their mirror images.
+      for (const auto& [a, b] : std::vector<std::pair<std::string, std::string>>{
+               {"cutLeft", "cutRight"}, {"sutureLeft", "sutureRight"}, {"skin", "skin"}, {"back", "back"}}) {
+        std::vector<int> image;
+        for (int g : m.region(a).nodes) image.push_back(mirror[g]);
+        std::sort(image.begin(), image.end());
+        EXPECT_EQ(image, m.region(b).nodes) << a << " n = " << n;
+      }
+      if (s.hasRearCut()) {
+        std::vector<int> image;
+        for (int g : m.region("rearLeft").nodes) image.push_back(mirror[g]);
+        std::sort(image.begin(), image.end());
+        EXPECT_EQ(image, m.region("rearRight").nodes) << "n = " << n;
+      }
+    }
+}
+
+TEST(BreastGeometry, RearFacesCoverTheirSectors) {
+  // The rear faces are the base sectors φ in [αR, αR + βR], ρ in [r_in, a] (and the left one),
+  // up to the chords of the rim, wherever the layers near the axis are merged.
+  for (int n : {6, 20}) {
+    BreastShape s = frontRear();
+    s.meridianSubdivisions = n;
+    s.rearRightDeg = 40;
+    s.rearInnerRadius = 0.02;
+    BreastMeshInfo info;
+    const TetMesh m = generateBreastMesh(s, &info);
+    const double a = s.baseRadius(), r = info.rearInnerRadius;
+    for (const auto& [face, beta] : {std::pair{"rearRight", 40.0}, std::pair{"rearLeft", 30.0}}) {
+      const double exact = 0.5 * beta * kDeg * (a * a - r * r);
+      EXPECT_NEAR(mesh::surfaceArea(m, m.region(face).triangles), exact, 0.03 * exact) << face << " n = " << n;
+    }
+  }
 }
 
 // The (ρ, y) coordinates of a face's nodes, sorted: equal for matching faces.
