@@ -1,8 +1,14 @@
 #include "components/solvers/NewtonStepSolver.h"
 
+#include <algorithm>
+
 #include "components/solvers/SolverSupport.h"
 
 namespace sutura {
+
+namespace {
+constexpr double kSmallestShift = 1e-4, kLargestShift = 1e4;
+}
 
 NewtonStepSolver::NewtonStepSolver(NewtonStepOptions options) : options_(options), direct_(options.kind) {}
 
@@ -10,8 +16,10 @@ bool NewtonStepSolver::setHessian(const SparseMatrix& H) {
   Stopwatch w;
   H_ = &H;
   factorIsCurrent_ = false;
+  const double largest = H.rows() ? H.diagonal().cwiseAbs().maxCoeff() : 0.0;
+  diagonal_ = H.diagonal().cwiseAbs().cwiseMax(1e-12 * largest);
   bool ok = true;
-  if (!options_.reuseFactorization || !haveFactor_ || refactorNext_) ok = factorizeCurrent();
+  if (!options_.reuseFactorization || !haveFactor_ || refactorNext_) ok = factorize(nextShiftToTry());
   stats_.seconds += w.seconds();
   return ok;
 }
@@ -19,13 +27,20 @@ bool NewtonStepSolver::setHessian(const SparseMatrix& H) {
 bool NewtonStepSolver::solve(const Vector& b, Vector& p) {
   Stopwatch w;
   lastError_.clear();
+  if (firstRhsNorm_ == 0) firstRhsNorm_ = b.norm();
   bool ok = true;
   if (!factorIsCurrent_) {
-    if (preconditionedCg(b, p)) {
+    // Try a decade less shift than last time; CG's curvature test says if it is too little.
+    const double tau = options_.shiftIndefinite ? nextShiftToTry() : 0.0;
+    const CgOutcome outcome = preconditionedCg(b, tau, p);
+    if (outcome == CgOutcome::Converged) {
+      shift_ = tau;
       stats_.seconds += w.seconds();
       return true;
     }
-    ok = factorizeCurrent();
+    // Non-positive curvature proved tau too small: the factorisation starts above it.
+    const bool tooSmall = outcome == CgOutcome::NonPositiveCurvature && options_.shiftIndefinite;
+    ok = factorize(tooSmall ? (tau == 0 ? kSmallestShift : 10 * tau) : tau);
   }
   if (ok) {
     ok = direct_.solve(b, p);
@@ -35,81 +50,91 @@ bool NewtonStepSolver::solve(const Vector& b, Vector& p) {
   return ok;
 }
 
-bool NewtonStepSolver::factorizeCurrent() {
+bool NewtonStepSolver::factorizeWith(double tau) {
+  ++stats_.factorizations;
+  if (tau == 0) return direct_.factorize(*H_);
+  ++stats_.shiftedFactorizations;
+  shifted_ = *H_;  // same pattern: the symbolic analysis is kept
+  for (int i = 0; i < shifted_.rows(); ++i) shifted_.coeffRef(i, i) += tau * diagonal_[i];
+  return direct_.factorize(shifted_);
+}
+
+double NewtonStepSolver::nextShiftToTry() const { return shift_ > kSmallestShift ? 0.1 * shift_ : 0.0; }
+
+bool NewtonStepSolver::factorize(double from) {
   const bool shift = options_.shiftIndefinite && options_.kind != LinearSolverKind::Klu;
   direct_.setFallback(!shift);
-  ++stats_.factorizations;
-  const bool ok = shift ? factorizeShifted() : direct_.factorize(*H_);
-  if (direct_.usedFallback() && fallbackNote_.empty())
-    fallbackNote_ = std::string(toString(options_.kind)) + ": Hessian not positive definite (first at nonlinear iteration " +
-                    std::to_string(iteration_) + "); factorised by KLU (LU with pivoting) instead";
-  if (!ok) {
-    if (lastError_.empty()) lastError_ = direct_.lastError();
-    haveFactor_ = false;
-    return false;
-  }
-  haveFactor_ = factorIsCurrent_ = true;
-  refactorNext_ = false;
-  return true;
-}
-
-bool NewtonStepSolver::factorizeShifted() {
-  const SparseMatrix& H = *H_;
-  if (direct_.factorize(H)) return true;
-  if (!direct_.notPositiveDefinite()) return false;  // singular or broken: no shift helps
-  const Vector diagonal = H.diagonal().cwiseAbs().cwiseMax(1e-12 * H.diagonal().cwiseAbs().maxCoeff());
-  SparseMatrix shifted;
-  // Start one decade below the last shift that worked: Hessians change slowly between
-  // iterations, and every failed attempt costs a factorisation.
-  for (double tau = std::max(1e-4, 0.1 * lastShift_); tau <= 1e4; tau *= 10) {
-    shifted = H;  // same pattern: the symbolic analysis is kept
-    for (int i = 0; i < shifted.rows(); ++i) shifted.coeffRef(i, i) += tau * diagonal[i];
-    ++stats_.factorizations;
-    ++stats_.shiftedFactorizations;
-    if (direct_.factorize(shifted)) {
-      lastShift_ = tau;
+  bool ok = false;
+  if (!shift) {
+    shift_ = 0;
+    ok = factorizeWith(0);
+    if (direct_.usedFallback() && fallbackNote_.empty())
+      fallbackNote_ = std::string(toString(options_.kind)) +
+                      ": Hessian not positive definite (first at nonlinear iteration " + std::to_string(iteration_) +
+                      "); factorised by KLU (LU with pivoting) instead";
+    if (!ok) lastError_ = direct_.lastError();
+  } else {
+    // From a decade below the last shift that worked (0 first), or above what CG proved too
+    // small: Hessians change slowly between iterations, and every failed attempt costs a
+    // factorisation.
+    double tau = from;
+    while (true) {
+      ok = factorizeWith(tau);
+      if (ok || !direct_.notPositiveDefinite()) break;  // done, or singular: no shift helps
+      tau = tau == 0 ? kSmallestShift : 10 * tau;
+      if (tau > kLargestShift) break;
+    }
+    if (ok) {
+      shift_ = tau;
       stats_.largestShift = std::max(stats_.largestShift, tau);
-      return true;
+    } else {
+      lastError_ = direct_.notPositiveDefinite()
+                       ? std::string(toString(options_.kind)) + ": Hessian not positive definite even shifted by 1e4 diag|H|"
+                       : direct_.lastError();
     }
   }
-  lastError_ = std::string(toString(options_.kind)) + ": Hessian not positive definite even shifted by 1e4 diag|H|";
-  return false;
+  haveFactor_ = factorIsCurrent_ = ok;
+  if (ok) refactorNext_ = false;
+  return ok;
 }
 
-bool NewtonStepSolver::preconditionedCg(const Vector& b, Vector& p) {
+NewtonStepSolver::CgOutcome NewtonStepSolver::preconditionedCg(const Vector& b, double tau, Vector& p) {
   const SparseMatrix& H = *H_;
   const double bNorm = b.norm();
   p.setZero(b.size());
-  if (bNorm == 0) return true;
-  Vector r = b, z, d, Hd;
-  if (!direct_.solve(r, z)) return false;
+  if (bNorm == 0) return CgOutcome::Converged;
+  double eta = options_.krylovTolerance;
+  if (options_.inexact && firstRhsNorm_ > 0) eta = std::max(eta, std::min(1e-3, bNorm / firstRhsNorm_));
+  Vector r = b, z, d, Ad;
+  if (!direct_.solve(r, z)) return CgOutcome::Failed;
   d = z;
   double rz = r.dot(z);
   for (int k = 1; k <= options_.maxKrylovIterations; ++k) {
-    Hd.noalias() = H * d;  // both triangles are stored
-    const double curvature = d.dot(Hd);
-    // Non-positive curvature: H is not positive definite along d; a factorisation (shifted,
-    // or KLU) decides what to do with it.
+    Ad.noalias() = H * d;  // both triangles are stored
+    if (tau > 0) Ad.noalias() += tau * diagonal_.cwiseProduct(d);
+    const double curvature = d.dot(Ad);
+    // Non-positive curvature: the (shifted) Hessian is not positive definite along d; a
+    // factorisation (shifted, or KLU) decides what to do with it.
     if (!(curvature > 0) || !(rz > 0)) {
       stats_.krylovIterations += k;
-      return false;
+      return CgOutcome::NonPositiveCurvature;
     }
     const double a = rz / curvature;
     p.noalias() += a * d;
-    r.noalias() -= a * Hd;
-    if (r.norm() <= options_.krylovTolerance * bNorm) {
+    r.noalias() -= a * Ad;
+    if (r.norm() <= eta * bNorm) {
       stats_.krylovIterations += k;
       ++stats_.krylovSolves;
       if (2 * k > options_.maxKrylovIterations) refactorNext_ = true;  // the factor is getting stale
-      return true;
+      return CgOutcome::Converged;
     }
-    if (!direct_.solve(r, z)) return false;
+    if (!direct_.solve(r, z)) return CgOutcome::Failed;
     const double rzNext = r.dot(z);
     d = z + (rzNext / rz) * d;
     rz = rzNext;
   }
   stats_.krylovIterations += options_.maxKrylovIterations;
-  return false;
+  return CgOutcome::TooManyIterations;
 }
 
 }  // namespace sutura

@@ -1,18 +1,23 @@
 #pragma once
-// Solves the Newton system H p = b of one nonlinear iteration, given the Hessian H of the
-// current iterate, in one of two ways:
+// Solves the Newton system of one nonlinear iteration, given the Hessian H of the current
+// iterate, in one of two ways:
 //   - direct: factorise H (CHOLMOD, KLU or LDLT; the symbolic analysis is kept per
 //     pattern) and solve;
 //   - reused factorisation: conjugate gradients on H preconditioned by the factorisation of
 //     an earlier Hessian, refactorising only when CG does not reach its tolerance within
 //     `maxKrylovIterations` or meets non-positive curvature. Hessians change slowly
-//     between Newton iterations, so a factor of a nearby H is a very good preconditioner,
-//     and a CG iteration (one triangular solve pair and one product with H) costs a few
-//     percent of a factorisation of a 3D stiffness matrix (at 57k unknowns: 0.05 s against
-//     2.6 s).
-// With `shiftIndefinite`, a Hessian that is not positive definite is factorised as
-// H + tau diag|H| with the smallest tau in 1e-4, 1e-3, ..., 1e4 that makes Cholesky succeed,
-// so that p is a descent direction (a Levenberg-Marquardt-like modified Newton step).
+//     between Newton iterations, so a factor of a nearby H is a good preconditioner, and a
+//     CG iteration (a triangular solve pair and a product with H) costs a few percent of a
+//     factorisation of a 3D stiffness matrix. The CG tolerance follows the residual
+//     (inexact Newton, Dembo-Eisenstat-Steihaug): |H p - b| <= eta |b| with
+//     eta = min(1e-3, |b| / |b_first|), floored at krylovTolerance, so that steps are
+//     cheap far from the solution and exact near it (superlinear convergence).
+// With `shiftIndefinite`, the system is (H + tau diag|H|) p = b with the smallest tau in
+// 0, 1e-4, 1e-3, ..., 1e4 that makes it positive definite (a Levenberg-Marquardt-like
+// modified Newton step), so that p is a descent direction of the energy. With a reused
+// factorisation, tau is first tried a decade below the last one by CG itself (non-positive
+// curvature tells that it is too small), so that an indefinite stretch of iterations costs
+// no failed factorisations.
 #include <string>
 
 #include "components/solvers/SparseDirectSolver.h"
@@ -23,7 +28,9 @@ struct NewtonStepOptions {
   LinearSolverKind kind = LinearSolverKind::Cholmod;
   bool shiftIndefinite = false;
   bool reuseFactorization = false;
-  // Reused factorisation: CG stops when |H p - b|_2 <= krylovTolerance |b|_2.
+  // Reused factorisation: CG stops at |H p - b|_2 <= eta |b|_2, eta as above when
+  // `inexact`, else eta = krylovTolerance.
+  bool inexact = true;
   double krylovTolerance = 1e-10;
   int maxKrylovIterations = 40;
 };
@@ -44,8 +51,9 @@ class NewtonStepSolver {
   // (solve() multiplies by it). Factorises it now unless a reused factorisation may do.
   // Returns false when it cannot be factorised; lastError() says why.
   bool setHessian(const SparseMatrix& H);
-  // p with H p = b (or (H + tau diag|H|) p = b after a shifted factorisation).
+  // p with (H + shift() diag|H|) p = b.
   bool solve(const Vector& b, Vector& p);
+  double shift() const { return shift_; }
 
   const NewtonStepStatistics& statistics() const { return stats_; }
   const std::string& lastError() const { return lastError_; }
@@ -54,18 +62,24 @@ class NewtonStepSolver {
   void setIteration(long k) { iteration_ = k; }  // for the fallback note
 
  private:
-  bool factorizeCurrent();
-  bool factorizeShifted();
-  // CG on H preconditioned by the current factor; false when it must be refactorised.
-  bool preconditionedCg(const Vector& b, Vector& p);
+  // H + tau diag|H| with tau searched upwards from `from` (shiftIndefinite), or H.
+  bool factorize(double from);
+  bool factorizeWith(double tau);
+  // CG on H + tau diag|H| preconditioned by the current factor.
+  enum class CgOutcome { Converged, NonPositiveCurvature, TooManyIterations, Failed };
+  CgOutcome preconditionedCg(const Vector& b, double tau, Vector& p);
+  double nextShiftToTry() const;
 
   NewtonStepOptions options_;
   SparseDirectSolver direct_;
   const SparseMatrix* H_ = nullptr;
-  bool factorIsCurrent_ = false;  // the factor is of *H_ (possibly shifted)
+  Vector diagonal_;                // diag|H| of the current Hessian (the shift's scale)
+  SparseMatrix shifted_;
+  bool factorIsCurrent_ = false;   // the factor is of the current H (+ shift)
   bool haveFactor_ = false;
-  bool refactorNext_ = false;     // the last CG was slow: refactorise at the next Hessian
-  double lastShift_ = 0;
+  bool refactorNext_ = false;      // the last CG was slow: refactorise at the next Hessian
+  double shift_ = 0;               // tau of the current system
+  double firstRhsNorm_ = 0;
   long iteration_ = 0;
   NewtonStepStatistics stats_;
   std::string lastError_, fallbackNote_;

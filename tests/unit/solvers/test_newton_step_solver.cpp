@@ -52,6 +52,7 @@ TEST(NewtonStepSolver, DirectSolveIsExact) {
 TEST(NewtonStepSolver, ReusedFactorisationGivesTheSameStepsWithOneFactorisation) {
   NewtonStepOptions o;
   o.reuseFactorization = true;
+  o.inexact = false;
   NewtonStepSolver s(o);
   const SparseMatrix A0 = perturbed(test::gridMatrix(20, 15, 0.0), 0.0);
   const Vector b = test::smoothVector(A0.rows(), 1.0);
@@ -75,6 +76,7 @@ TEST(NewtonStepSolver, ReusedFactorisationGivesTheSameStepsWithOneFactorisation)
 TEST(NewtonStepSolver, RefactorisesWhenTheOldFactorNoLongerPreconditions) {
   NewtonStepOptions o;
   o.reuseFactorization = true;
+  o.inexact = false;
   o.maxKrylovIterations = 5;
   NewtonStepSolver s(o);
   const SparseMatrix A0 = test::gridMatrix(30, 20, 1.0, 100.0);
@@ -98,6 +100,7 @@ TEST(NewtonStepSolver, ShiftsAnIndefiniteHessianIntoADescentStep) {
     NewtonStepOptions o;
     o.shiftIndefinite = true;
     o.reuseFactorization = reuse;
+    o.inexact = false;
     NewtonStepSolver s(o);
     Vector p;
     if (reuse) {  // first a positive definite Hessian, so that CG meets the indefinite one
@@ -110,11 +113,61 @@ TEST(NewtonStepSolver, ShiftsAnIndefiniteHessianIntoADescentStep) {
     EXPECT_GT(b.dot(p), 0) << "a descent direction of E: grad E . p < 0";
     EXPECT_GE(s.statistics().shiftedFactorizations, 1);
     EXPECT_GT(s.statistics().largestShift, 0);
-    // p solves the shifted system H + tau diag|H| for the tau found.
+    // p solves the shifted system H + tau diag|H| for the tau in use.
+    EXPECT_GT(s.shift(), 0);
     SparseMatrix shifted = A;
-    for (int i = 0; i < A.rows(); ++i) shifted.coeffRef(i, i) += s.statistics().largestShift * std::abs(A.coeff(i, i));
+    for (int i = 0; i < A.rows(); ++i) shifted.coeffRef(i, i) += s.shift() * std::abs(A.coeff(i, i));
     EXPECT_LT((shifted * p - b).norm(), 1e-10 * b.norm()) << "reuse " << reuse;
   }
+}
+
+TEST(NewtonStepSolver, InexactStepsFollowTheResidual) {
+  // eta = min(1e-3, |b| / |b_first|): a right-hand side 1e-5 of the first one is solved to
+  // 1e-5 relative, the first ones to 1e-3.
+  NewtonStepOptions o;
+  o.reuseFactorization = true;
+  NewtonStepSolver s(o);
+  const Vector b = test::smoothVector(600, 1.0);
+  Vector p;
+  ASSERT_TRUE(s.setHessian(perturbed(test::gridMatrix(30, 20, 0.0), 0.0)));
+  ASSERT_TRUE(s.solve(b, p));  // direct
+  const SparseMatrix A1 = perturbed(test::gridMatrix(30, 20, 0.0), 0.2);
+  ASSERT_TRUE(s.setHessian(A1));
+  ASSERT_TRUE(s.solve(b, p));
+  const double r1 = (A1 * p - b).norm() / b.norm();
+  EXPECT_LE(r1, 1e-3);
+  const long iterationsAtFirst = s.statistics().krylovIterations;
+  ASSERT_TRUE(s.setHessian(A1));
+  ASSERT_TRUE(s.solve(1e-5 * b, p));
+  EXPECT_LE((A1 * p - 1e-5 * b).norm() / (1e-5 * b.norm()), 1e-5);
+  EXPECT_GT(s.statistics().krylovIterations - iterationsAtFirst, iterationsAtFirst - 0) << "tighter: more iterations";
+  EXPECT_EQ(s.statistics().factorizations, 1);
+}
+
+TEST(NewtonStepSolver, ReusedShiftIsLoweredByCgWithoutFactorising) {
+  // An indefinite Hessian needs a shift; the next one, positive definite, is solved by CG
+  // with a decade less shift, without a new factorisation.
+  NewtonStepOptions o;
+  o.shiftIndefinite = true;
+  o.reuseFactorization = true;
+  o.inexact = false;
+  NewtonStepSolver s(o);
+  const Vector b = test::smoothVector(100, 1.0);
+  Vector p;
+  const SparseMatrix indefinite = test::gridMatrix(10, 10, -30.0);
+  ASSERT_TRUE(s.setHessian(indefinite));
+  ASSERT_TRUE(s.solve(b, p));
+  const double first = s.shift();
+  ASSERT_GT(first, 0);
+  const long factorizations = s.statistics().factorizations;
+  const SparseMatrix spd = test::gridMatrix(10, 10, 1.0);
+  ASSERT_TRUE(s.setHessian(spd));
+  ASSERT_TRUE(s.solve(b, p));
+  EXPECT_EQ(s.statistics().factorizations, factorizations);
+  EXPECT_DOUBLE_EQ(s.shift(), first > 1e-4 ? 0.1 * first : 0.0);
+  SparseMatrix shifted = spd;
+  for (int i = 0; i < spd.rows(); ++i) shifted.coeffRef(i, i) += s.shift() * std::abs(spd.coeff(i, i));
+  EXPECT_LT((shifted * p - b).norm(), 1e-9 * b.norm());
 }
 
 TEST(NewtonStepSolver, WithoutShiftAnIndefiniteHessianGoesToKluAndSaysSo) {
