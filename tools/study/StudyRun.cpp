@@ -63,6 +63,25 @@ std::optional<CurveNumbers> curve(const TetMesh& rest, const Vector& x, const st
   return CurveNumbers{p.length, p.maxChordDeviation.value_or(0.0)};
 }
 
+std::optional<Vec3> meanDisplacementInBall(const TetMesh& rest, const Vector& x, const Vec3& centre, double radius) {
+  const Eigen::Map<const Eigen::Matrix3Xd> solved(x.data(), 3, rest.nodeCount());
+  double volume = 0;
+  Vec3 sum = Vec3::Zero();
+  for (int t = 0; t < rest.tetCount(); ++t) {
+    Vec3 centroid = Vec3::Zero(), u = Vec3::Zero();
+    for (int n : rest.tets[t]) {
+      centroid += 0.25 * rest.points.col(n);
+      u += 0.25 * (solved.col(n) - rest.points.col(n));
+    }
+    if ((centroid - centre).norm() >= radius) continue;
+    const double v = rest.tetVolume(t);
+    volume += v;
+    sum += v * u;
+  }
+  if (!(volume > 0)) return std::nullopt;
+  return Vec3(sum / volume);
+}
+
 StageNumbers numbersOf(const MechanicalState& state) {
   StageNumbers s;
   const TetMesh& rest = state.mesh();
@@ -79,6 +98,7 @@ StageNumbers numbersOf(const MechanicalState& state) {
     s.hasApex = true;
     s.apexRest = regionCentre(rest.positions(), rest.region("apex"));
     s.apex = regionCentre(x, rest.region("apex"));
+    s.apexBallDisplacement = meanDisplacementInBall(rest, x, s.apexRest, StageNumbers::kApexBallRadius);
   }
   const Eigen::Map<const Eigen::Matrix3Xd> solved(x.data(), 3, rest.nodeCount());
   s.projection = rest.nodeCount() ? solved.row(1).maxCoeff() : 0.0;

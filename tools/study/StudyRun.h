@@ -32,6 +32,12 @@ struct StageNumbers {
   int nodes = 0, tets = 0;
   bool hasApex = false;
   Vec3 apexRest = Vec3::Zero(), apex = Vec3::Zero();  // m
+  // Volume-weighted mean displacement of the tetrahedra whose rest centroid lies within
+  // kApexBallRadius of the apex (when the ball holds one): a regional figure that converges
+  // under refinement where the apex node's own displacement, a point value, need not
+  // (docs/studies/corner.md).
+  std::optional<Vec3> apexBallDisplacement;  // m
+  static constexpr double kApexBallRadius = 0.02;  // m
   double projection = 0;                              // max y of the solved nodes, m
   std::optional<CurveNumbers> sutureLeft, sutureRight;
   double volumeBefore = 0, volumeAfter = 0;  // m^3
