@@ -17,7 +17,14 @@
        incision (macromastia ~1000 mL, MRI n = 400; DESIGN.md §5). resolution 6 gives 1216
        tetrahedra (the paper used 1246). Matching left/right meshes here (perturbation 0), so
        the symmetric result can be checked for symmetry. -->
-  <BreastGeometry name="breast" radius="0.09" truncation="0.02" alphaL="30" alphaR="30" resolution="6"/>
+  <!-- The base is RELEASED next to each cut face over 30 deg (BreastGeometry's rear sectors from
+       the rim to the axis: removed from the fixed back, they slide on the trunk plane, held by
+       the Chassaignac layer below). Our choice where the paper is silent: with the back fixed
+       right up to the cut faces (eq. 2 literally; rearAngleLeft = rearAngleRight = 0) the base
+       lines jump onto Pi_theta next to fixed nodes, and the suture energy grows without bound
+       under refinement (docs/studies/corner.md, docs/model.md). -->
+  <BreastGeometry name="breast" radius="0.09" truncation="0.02" alphaL="30" alphaR="30" resolution="6"
+                  rearAngleLeft="30" rearAngleRight="30" rearInnerRadius="0"/>
 
   <Node name="suture">
     <!-- Breast fat + gland: E = 3.0 kPa (in vivo aspiration, 7 volunteers, Payan group; DESIGN.md §5);
@@ -32,12 +39,15 @@
     <!-- Trunk plane y = 0 on the whole base Gamma_C (agrees with the fixed back; it is what keeps
          the cut faces' base lines on the chest where the back loses, see below). -->
     <PlaneConstraint name="trunk" mesh="@/breast" region="chassaignac" point="0 0 0" normal="0 1 0" priority="1"/>
+    <!-- The released base sectors slide against the retro-mammary (Chassaignac) layer, as in the
+         gravity stage (c = 500 Pa; on the fixed back it does nothing). -->
+    <ChassaignacLayer name="chassaignac" mesh="@/breast" region="chassaignac" coefficient="500"/>
     <!-- Both cut faces pressed onto the suture plane Pi_theta: x = tan(theta) z (paper eq. 4).
          AMBIGUOUS IN THE PAPER: where the back meets a cut face (the faces' base lines) the nodes
          cannot be both fixed and on Pi_theta. Our choice: the cut-face plane wins (priority 1 >
-         back's 0), and with the trunk plane those nodes slide on the line Pi_theta ∩ {y = 0}.
-         For the other choice (back wins: the wedge stays open at the chest), give the back
-         priority 2. -->
+         back's 0), and with the trunk plane those nodes slide on the line Pi_theta ∩ {y = 0};
+         the base next to each cut face is released (BreastGeometry rearAngle*, see above), so
+         those nodes slide beside sliding neighbours. -->
     <PlaneConstraint name="suturePlane" mesh="@/breast" region="cutFaces" angle="0" priority="1"/>
     <!-- Knitting (paper eq. 5, §6.1): each node of gamma_R follows the point of gamma_L at the same
          relative arc length from the apex A. -->

@@ -33,7 +33,7 @@ void BreastGeometry::init() {
                 info_.quality.minDihedralDegrees, info_.quality.maxDihedralDegrees);
   info(line);
   if (shape_.hasRearCut()) {
-    std::snprintf(line, sizeof line, "rear incision: left %.1f deg (%d layers), right %.1f deg (%d layers), from the rim to %.4f m from the axis",
+    std::snprintf(line, sizeof line, "rear sectors (base cut free from the trunk, sliding on it): left %.1f deg (%d layers), right %.1f deg (%d layers), from the rim to %.4f m from the axis",
                   info_.rearLeftDeg, info_.rearLayersLeft, info_.rearRightDeg, info_.rearLayersRight, info_.rearInnerRadius);
     info(line);
   }
