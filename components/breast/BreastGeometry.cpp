@@ -2,6 +2,8 @@
 
 #include <cstdio>
 #include <stdexcept>
+#include <string>
+#include <utility>
 
 namespace sutura {
 
@@ -36,6 +38,13 @@ void BreastGeometry::init() {
     std::snprintf(line, sizeof line, "rear sectors (base cut free from the trunk, sliding on it): left %.1f deg (%d layers), right %.1f deg (%d layers), from the rim to %.4f m from the axis",
                   info_.rearLeftDeg, info_.rearLayersLeft, info_.rearRightDeg, info_.rearLayersRight, info_.rearInnerRadius);
     info(line);
+    // A one-layer sector has no nodes of its own: its nodes lie on the cut face or on the
+    // fixed back's edge, so it releases nothing.
+    for (auto [side, layers] : {std::pair{"Left", info_.rearLayersLeft}, std::pair{"Right", info_.rearLayersRight}})
+      if (layers == 1)
+        warn(std::string("the rear sector rearAngle") + side +
+             " spans one angular layer: all its nodes lie on the cut face or on the fixed back, so it frees none; "
+             "widen it or give more angularLayers (a sector needs at least 2 layers)");
   }
   if (info_.quality.minDihedralDegrees < 10)
     warn("some tetrahedra are flat (min dihedral angle below 10 deg). The tetrahedra along the axis have the angle of "

@@ -420,6 +420,22 @@ TEST(BreastGeometry, RearSectorsFollowTheirParameters) {
   EXPECT_TRUE(std::find(back.begin(), back.end(), 0) != back.end());
 }
 
+// A rear sector of one angular layer frees no node (they all lie on the cut face or on the
+// fixed back's edge): the component says so; two layers free some and it does not.
+TEST(BreastGeometry, WarnsWhenARearSectorSpansOneLayer) {
+  auto warnings = [](const std::string& xml) {
+    auto scene = loadSceneFromString(xml);
+    scene->linkAndInit();
+    int n = 0;
+    for (const auto& message : scene->messageList())
+      n += message.severity == Severity::Warning && message.text.find("spans one angular layer") != std::string::npos;
+    return n;
+  };
+  // 16 layers of 18.75 deg: 10 deg rounds to one layer, 30 deg to two.
+  EXPECT_EQ(warnings(R"(<Scene><BreastGeometry rearAngleLeft="10" rearAngleRight="30" rearInnerRadius="0"/></Scene>)"), 1);
+  EXPECT_EQ(warnings(R"(<Scene><BreastGeometry rearAngleLeft="30" rearAngleRight="30" rearInnerRadius="0"/></Scene>)"), 0);
+}
+
 TEST(BreastGeometry, ComponentReportsAndRejectsBadInput) {
   auto scene = loadSceneFromString(R"(<Scene><BreastGeometry name="breast" alphaL="15" alphaR="45"/></Scene>)");
   scene->linkAndInit();
