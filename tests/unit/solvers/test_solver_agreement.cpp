@@ -26,11 +26,12 @@ struct NamedSolver {
 };
 
 std::vector<NamedSolver> allSolvers() {
-  auto kinsol = [](KinsolStrategy s, LinearSolverKind k) {
+  auto kinsol = [](KinsolStrategy s, LinearSolverKind k, bool reuse = true) {
     return [=](const StoppingCriteria& stop) {
       KinsolOptions o;
       o.strategy = s;
       o.linearSolver = k;
+      o.reuseFactorization = reuse;
       o.stop = stop;
       return std::unique_ptr<Minimizer>(new KinsolNewtonMinimizer(o));
     };
@@ -55,6 +56,7 @@ std::vector<NamedSolver> allSolvers() {
           {"kinsol-linesearch-ldlt", kinsol(KinsolStrategy::LineSearch, LinearSolverKind::Ldlt)},
           {"kinsol-none-cholmod", kinsol(KinsolStrategy::None, LinearSolverKind::Cholmod)},
           {"kinsol-energy-cholmod", kinsol(KinsolStrategy::Energy, LinearSolverKind::Cholmod)},
+          {"kinsol-energy-cholmod-direct", kinsol(KinsolStrategy::Energy, LinearSolverKind::Cholmod, false)},
           {"relaxation-kinetic", relaxation(RelaxationDamping::Kinetic)},
           {"relaxation-adaptive", relaxation(RelaxationDamping::Adaptive)},
           {"conjugate-gradients", cg}};
@@ -151,6 +153,26 @@ TEST_F(SmallBlock, GravityLoadedNeoHookeanWithItsBaseFixedGivesOneEquilibrium) {
   EXPECT_LT(meanDy, 0);
   for (std::size_t k = 1; k < solutions.size(); ++k)
     EXPECT_LT(maxDifference(solutions[k], solutions[0]), 1e-8) << names[k] << " vs " << names[0];
+}
+
+TEST_F(SmallBlock, ReusedFactorisationReachesTheSameEquilibriumWithFewerFactorisations) {
+  // The same Newton iterations, the systems solved by CG on an earlier factor: fewer
+  // factorisations, the same minimiser (to the force tolerance over the stiffness).
+  auto block = test::HyperelasticBlock::gravityLoaded(Vec3(0.1, 0.1, 0.1), {6, 6, 6});
+  KinsolOptions o;
+  o.strategy = KinsolStrategy::Energy;
+  o.stop = criteria(1e-10);
+  Vector direct = block->start, reused = block->start;
+  o.reuseFactorization = false;
+  const SolveReport a = KinsolNewtonMinimizer(o).minimize(*block->system, direct, {});
+  o.reuseFactorization = true;
+  const SolveReport b = KinsolNewtonMinimizer(o).minimize(*block->system, reused, {});
+  ASSERT_TRUE(a.converged) << a.message;
+  ASSERT_TRUE(b.converged) << b.message;
+  EXPECT_GE(a.factorizations, a.iterations) << a.message;
+  EXPECT_LT(b.factorizations, a.factorizations) << b.message;
+  EXPECT_NE(b.message.find("steps by CG on a reused factorisation"), std::string::npos) << b.message;
+  EXPECT_LT(maxDifference(block->positions(reused), block->positions(direct)), 1e-9);
 }
 
 }  // namespace
