@@ -8,35 +8,30 @@
 namespace sutura {
 namespace {
 
-struct Quadratic {
+// E = 1/2 X^T A X - b^T X from X = 0, with its energy and gradient there.
+class QuadraticLine : public ::testing::Test {
+ protected:
+  void SetUp() override { ASSERT_TRUE(timed.valueAndGradient(X, E, g)); }
+  Vector newtonStep() const { return test::QuadraticProblem(A, b).exactMinimizer() - X; }
   SparseMatrix A = test::gridMatrix(8, 6, 2.0);
   Vector b = test::smoothVector(48, 1.0);
   test::QuadraticProblem problem{A, b};
-  Vector X = Vector::Zero(48);
-  Vector newtonStep() const { return test::QuadraticProblem(A, b).exactMinimizer() - X; }
+  TimedProblem timed{problem};
+  Vector X = Vector::Zero(48), g;
+  double E = 0;
 };
 
-TEST(EnergyLineSearch, TakesTheFullNewtonStepOfAQuadratic) {
-  Quadratic q;
-  TimedProblem timed(q.problem);
-  Vector g;
-  double E = 0;
-  ASSERT_TRUE(timed.valueAndGradient(q.X, E, g));
-  const LineSearchResult r = backtrackOnEnergy(timed, q.X, E, g, q.newtonStep());
+TEST_F(QuadraticLine, TakesTheFullNewtonStep) {
+  const LineSearchResult r = backtrackOnEnergy(timed, X, E, g, newtonStep());
   ASSERT_TRUE(r.accepted) << r.message;
   EXPECT_EQ(r.alpha, 1.0);
   EXPECT_EQ(r.trials, 1);
 }
 
-TEST(EnergyLineSearch, CutsAnOvershootToTheMinimiserAlongTheLine) {
+TEST_F(QuadraticLine, CutsAnOvershootToTheMinimiserAlongTheLine) {
   // Four times the Newton step: along the line E is a parabola with its minimum at 1/4,
   // which the quadratic interpolation finds at the second trial.
-  Quadratic q;
-  TimedProblem timed(q.problem);
-  Vector g;
-  double E = 0;
-  ASSERT_TRUE(timed.valueAndGradient(q.X, E, g));
-  const LineSearchResult r = backtrackOnEnergy(timed, q.X, E, g, 4.0 * q.newtonStep());
+  const LineSearchResult r = backtrackOnEnergy(timed, X, E, g, 4.0 * newtonStep());
   ASSERT_TRUE(r.accepted) << r.message;
   EXPECT_NEAR(r.alpha, 0.25, 1e-12);
   EXPECT_EQ(r.trials, 2);
@@ -61,13 +56,8 @@ TEST(EnergyLineSearch, StaysFeasibleAcrossABarrier) {
   EXPECT_LE(r.energy, E + 1e-4 * r.alpha * g.dot(step));
 }
 
-TEST(EnergyLineSearch, RefusesAnUphillDirection) {
-  Quadratic q;
-  TimedProblem timed(q.problem);
-  Vector g;
-  double E = 0;
-  ASSERT_TRUE(timed.valueAndGradient(q.X, E, g));
-  const LineSearchResult r = backtrackOnEnergy(timed, q.X, E, g, g);
+TEST_F(QuadraticLine, RefusesAnUphillDirection) {
+  const LineSearchResult r = backtrackOnEnergy(timed, X, E, g, g);
   EXPECT_FALSE(r.accepted);
   EXPECT_NE(r.message.find("not a descent direction"), std::string::npos) << r.message;
   EXPECT_EQ(r.trials, 0);
