@@ -3,7 +3,8 @@
   Breast reduction, the paper's symmetric case (§6.2) on a Gmsh mesh instead of the generated
   one: tests/data/meshes/breast_symmetric.msh (from breast_symmetric.geo, Gmsh 4.8, same region
   names as <BreastGeometry>), frontal wedge alphaL = alphaR = 30 deg, suture plane theta = 0,
-  no rear cut. Everything but the mesh is the same as reduction_symmetric.xml. Stage 1 sutures the cut faces, stage 2 lets the sutured
+  no rear cut. Everything but the mesh is the same as reduction_symmetric.xml (including the
+  base released next to the cut faces). Stage 1 sutures the cut faces, stage 2 lets the sutured
   breast hang in gravity (standing patient). The model and every choice: docs/model.md.
 
   Coordinates (DESIGN.md §1): x lateral, y anterior (out of the chest), z up; trunk plane y = 0.
@@ -11,8 +12,9 @@
   frontal picture); the right cut face lies at phi = +alphaR, the left one at phi = -alphaL.
 -->
 <Scene>
-  <!-- Same breast as reduction_symmetric.xml (R = 9 cm, d = 2 cm, wedge 30/30 deg), meshed by
-       Gmsh (unstructured, ~1400 tetrahedra, in metres). -->
+  <!-- Same breast as reduction_symmetric.xml (R = 9 cm, d = 2 cm, wedge 30/30 deg, the base
+       released over 30 deg next to each cut face), meshed by Gmsh (unstructured, 1520
+       tetrahedra, in metres). -->
   <GmshLoader name="breast" file="../tests/data/meshes/breast_symmetric.msh"/>
 
   <Node name="suture">
@@ -28,12 +30,15 @@
     <!-- Trunk plane y = 0 on the whole base Gamma_C (agrees with the fixed back; it is what keeps
          the cut faces' base lines on the chest where the back loses, see below). -->
     <PlaneConstraint name="trunk" mesh="@/breast" region="chassaignac" point="0 0 0" normal="0 1 0" priority="1"/>
+    <!-- The released base sectors slide against the retro-mammary (Chassaignac) layer, as in the
+         gravity stage (c = 500 Pa; on the fixed back it does nothing). -->
+    <ChassaignacLayer name="chassaignac" mesh="@/breast" region="chassaignac" coefficient="500"/>
     <!-- Both cut faces pressed onto the suture plane Pi_theta: x = tan(theta) z (paper eq. 4).
          AMBIGUOUS IN THE PAPER: where the back meets a cut face (the faces' base lines) the nodes
          cannot be both fixed and on Pi_theta. Our choice: the cut-face plane wins (priority 1 >
-         back's 0), and with the trunk plane those nodes slide on the line Pi_theta ∩ {y = 0}.
-         For the other choice (back wins: the wedge stays open at the chest), give the back
-         priority 2. -->
+         back's 0), and with the trunk plane those nodes slide on the line Pi_theta ∩ {y = 0};
+         the base next to each cut face is released (the mesh's rearLeft/rearRight sectors, 30 deg,
+         are not part of "back"), so those nodes slide beside sliding neighbours. -->
     <PlaneConstraint name="suturePlane" mesh="@/breast" region="cutFaces" angle="0" priority="1"/>
     <!-- Knitting (paper eq. 5, §6.1): each node of gamma_R follows the point of gamma_L at the same
          relative arc length from the apex A. -->

@@ -21,15 +21,50 @@ Plane Surface(101) = {101};
 wedge[] = Extrude {0, 0.3, 0} { Surface{101}; };
 BooleanDifference(20) = { Volume{3}; Delete; }{ Volume{wedge[1]}; Delete; };
 
-// Regions by bounding boxes.
-back[] = Surface In BoundingBox{-1, -tol, -1, 1, tol, 1};
-cutLeft[] = Surface In BoundingBox{-tol, -tol, -1, 1, 1, tol};
-cutRight[] = Surface In BoundingBox{-1, -tol, -1, tol, 1, tol};
-all[] = Surface{:};
-skin[] = {};
-For i In {0 : #all[] - 1}
-  s = all[i];
-  If (s != back[0] && s != cutLeft[0] && s != cutRight[0])
+// The base released next to each cut face over beta (docs/model.md): half-planes through the
+// y axis at phi = alphaR + beta and phi = -(alphaL + beta) split the body, so that the base
+// sectors between them and the cut faces are regions of their own (rearRight, rearLeft).
+beta = 30 * Pi / 180;
+pR = aR + beta; pL = -(aL + beta);
+Point(201) = {0, -0.1, 0}; Point(202) = {0, 0.3, 0};
+Point(203) = {-L * Sin(pR), 0.3, -L * Cos(pR)}; Point(204) = {-L * Sin(pR), -0.1, -L * Cos(pR)};
+Point(205) = {-L * Sin(pL), 0.3, -L * Cos(pL)}; Point(206) = {-L * Sin(pL), -0.1, -L * Cos(pL)};
+Line(201) = {201, 202}; Line(202) = {202, 203}; Line(203) = {203, 204}; Line(204) = {204, 201};
+Line(205) = {202, 205}; Line(206) = {205, 206}; Line(207) = {206, 201};
+Curve Loop(201) = {201, 202, 203, 204}; Plane Surface(201) = {201};
+Curve Loop(202) = {201, 205, 206, 207}; Plane Surface(202) = {202};
+BooleanFragments{ Volume{20}; Delete; }{ Surface{201, 202}; Delete; }
+body[] = Volume{:};
+// The parts of the two half-planes outside the body (they reach below y = 0) are not mesh.
+loose[] = Surface{:};
+For i In {0 : #loose[] - 1}
+  bb[] = BoundingBox Surface{loose[i]};
+  If (bb[1] < -tol)
+    Recursive Delete { Surface{loose[i]}; }
+  EndIf
+EndFor
+
+// Regions, surface by surface from their bounding boxes (xmin ymin zmin xmax ymax zmax).
+// A planar face through the y axis at angle phi spans x in [0, -a sin phi] (or [-a sin phi, 0])
+// and z in [-a cos phi, 0]: |xmax| or |xmin| tells the four such faces apart.
+back[] = {}; rearLeft[] = {}; rearRight[] = {}; cutLeft[] = {}; cutRight[] = {}; skin[] = {};
+boundary[] = Abs(Boundary{ Volume{body[]}; });
+For i In {0 : #boundary[] - 1}
+  s = boundary[i];
+  bb[] = BoundingBox Surface{s};
+  If (bb[4] < tol)                      // on the trunk plane y = 0
+    If (bb[3] > 0.5 * a * Sin(aL + beta) + tol && bb[0] > -tol)
+      rearLeft[] += s;                  // x >= 0 up to a sin(60 deg), z <= 0: phi in [-alphaL - beta, -alphaL]
+    ElseIf (bb[0] < -0.5 * a * Sin(aR + beta) - tol && bb[3] < tol)
+      rearRight[] += s;
+    Else
+      back[] += s;
+    EndIf
+  ElseIf (bb[5] < tol && bb[0] > -tol && bb[3] < a * Sin(aL) + tol && bb[1] < tol)
+    cutLeft[] += s;                     // the plane phi = -alphaL: x in [0, a sin alphaL]
+  ElseIf (bb[5] < tol && bb[3] < tol && bb[0] > -a * Sin(aR) - tol && bb[1] < tol)
+    cutRight[] += s;
+  Else
     skin[] += s;
   EndIf
 EndFor
@@ -37,26 +72,28 @@ axis[] = Curve In BoundingBox{-tol, -tol, -tol, tol, 1, tol};
 sutureLeft[] = {};
 sutureRight[] = {};
 fold[] = {};
-curves[] = Curve{:};
+curves[] = Abs(Boundary{ Surface{skin[]}; });
 For i In {0 : #curves[] - 1}
   c = curves[i];
-  bb[] = BoundingBox Curve{c};  // xmin ymin zmin xmax ymax zmax
-  If (bb[4] < tol && bb[5] > 0.01)
-    fold[] += c;
+  bb[] = BoundingBox Curve{c};
+  If (bb[4] < tol && !(bb[0] < tol && bb[3] > -tol && bb[5] < tol))
+    fold[] += c;                        // skin meets the trunk plane (not a base line from O)
   EndIf
-  If (bb[4] > 0.01 && bb[5] < tol && bb[0] > -tol && bb[3] > 0.001)
+  If (bb[4] > 0.01 && bb[5] < tol && bb[0] > -tol && bb[3] > 0.001 && bb[3] < a * Sin(aL) + tol)
     sutureLeft[] += c;
   EndIf
-  If (bb[4] > 0.01 && bb[5] < tol && bb[3] < tol && bb[0] < -0.001)
+  If (bb[4] > 0.01 && bb[5] < tol && bb[3] < tol && bb[0] < -0.001 && bb[0] > -a * Sin(aR) - tol)
     sutureRight[] += c;
   EndIf
 EndFor
 apex[] = Point In BoundingBox{-tol, h - tol, -tol, tol, h + tol, tol};
 
-Physical Volume("all") = {20};
+Physical Volume("all") = {body[]};
 Physical Surface("skin") = {skin[]};
 Physical Surface("back") = {back[]};
-Physical Surface("chassaignac") = {back[]};
+Physical Surface("rearLeft") = {rearLeft[]};
+Physical Surface("rearRight") = {rearRight[]};
+Physical Surface("chassaignac") = {back[], rearLeft[], rearRight[]};
 Physical Surface("cutLeft") = {cutLeft[]};
 Physical Surface("cutRight") = {cutRight[]};
 Physical Surface("cutFaces") = {cutLeft[], cutRight[]};
@@ -69,4 +106,3 @@ Physical Point("apex") = {apex[]};
 Mesh.CharacteristicLengthMax = 0.016;
 Mesh.CharacteristicLengthMin = 0.01;
 Mesh.Optimize = 1;
-Mesh.OptimizeNetgen = 1;
