@@ -10,5 +10,6 @@ namespace sutura::study {
 int runConvergenceStudy(const StudyOptions& options, const std::string& command);
 int runSymmetryStudy(const StudyOptions& options, const std::string& command);
 int runSweepStudy(const StudyOptions& options, const std::string& command);
+int runSpeedStudy(const StudyOptions& options, const std::string& command);
 
 }  // namespace sutura::study

@@ -92,6 +92,12 @@ StageNumbers numbersOf(const MechanicalState& state) {
   s.message = r.solve.message;
   s.iterations = r.solve.iterations;
   s.seconds = r.setupSeconds + r.solve.seconds;
+  s.setupSeconds = r.setupSeconds;
+  s.solveSeconds = r.solve.seconds;
+  s.assemblySeconds = r.solve.assemblySeconds;
+  s.linearSeconds = r.solve.linearSolveSeconds;
+  s.factorizations = r.solve.factorizations;
+  s.unknowns = r.unknowns;
   s.nodes = rest.nodeCount();
   s.tets = rest.tetCount();
   if (rest.hasRegion("apex")) {

@@ -29,6 +29,11 @@ struct StageNumbers {
   std::string message;
   int iterations = 0;
   double seconds = 0;  // setup + solve
+  // The split (s): the stage's setup (terms, constraint map, scatter plan), the solve, and
+  // within the solve assembly (energies, gradients, Hessians) and linear solves.
+  double setupSeconds = 0, solveSeconds = 0, assemblySeconds = 0, linearSeconds = 0;
+  long factorizations = 0;
+  int unknowns = 0;
   int nodes = 0, tets = 0;
   bool hasApex = false;
   Vec3 apexRest = Vec3::Zero(), apex = Vec3::Zero();  // m

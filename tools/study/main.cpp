@@ -2,6 +2,7 @@
 //   sutura-study convergence [SCENE...] [--resolutions 4,6,8,10] [--solver kinsol|dr|cg] [--set ...] [--out FILE]
 //   sutura-study symmetry    [SCENE] [--solver ...] [--set ...] [--out FILE]
 //   sutura-study sweep       [SCENE] [--solver ...] [--set ...] [--out FILE]
+//   sutura-study speed       [SCENE...] [--resolutions 6,27] [--solver ...] [--set ...] [--out FILE]
 // Outputs default to docs/studies/ of the source tree; one progress line per run on stderr.
 #include <cstdio>
 #include <exception>
@@ -14,12 +15,14 @@
 namespace {
 
 const char* kUsage =
-    "usage: sutura-study convergence|symmetry|sweep [SCENE...] [options]\n"
+    "usage: sutura-study convergence|symmetry|sweep|speed [SCENE...] [options]\n"
     "  convergence  each scene (default: the three paper scenes) at several resolutions, differences to the finest\n"
     "  symmetry     the symmetric scene mirrored x -> -x onto itself, max error per stage\n"
     "  sweep        alphaR sweep (alphaL = 30, theta = signed mean) and theta sweep (alphaL = alphaR = 30)\n"
+    "  speed        each scene (default: the three paper scenes) at its own resolution and at ~100k tetrahedra\n"
+    "               (resolutions 0,27; 0 = the scene's own): time per stage split into setup, assembly, linear solves\n"
     "options:\n"
-    "  --resolutions 4,6,8,10   BreastGeometry resolutions (convergence)\n"
+    "  --resolutions 4,6,8,10   BreastGeometry resolutions (convergence, speed)\n"
     "  --solver kinsol|dr|cg    replace every stage's solver element\n"
     "  --set node/comp.field=v  override applied to every run (repeatable)\n"
     "  --out FILE               report file (default docs/studies/<study>.md)\n"
@@ -40,6 +43,7 @@ int main(int argc, char** argv) {
     if (study == "convergence") return runConvergenceStudy(options, command);
     if (study == "symmetry") return runSymmetryStudy(options, command);
     if (study == "sweep") return runSweepStudy(options, command);
+    if (study == "speed") return runSpeedStudy(options, command);
     std::fprintf(stderr, "sutura-study: unknown study '%s'\n%s", study.c_str(), kUsage);
     return 2;
   } catch (const std::exception& e) {
