@@ -37,6 +37,9 @@ struct KinsolRun {
     s.kind = o.linearSolver;
     s.shiftIndefinite = o.strategy == KinsolStrategy::Energy;
     s.reuseFactorization = o.reuseFactorization;
+    // KINSOL's line search and Picard assume exact linear solves; inexact steps only where
+    // the step is ours (energy) or taken as it is (none).
+    s.inexact = o.strategy == KinsolStrategy::Energy || o.strategy == KinsolStrategy::None;
     s.maxKrylovIterations = o.maxKrylovIterations;
     return s;
   }
