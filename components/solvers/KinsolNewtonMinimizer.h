@@ -35,7 +35,8 @@ struct KinsolOptions {
   int andersonDepth = 10;
   // Newton systems by CG preconditioned with the factorisation of an earlier Hessian,
   // refactorising only when CG needs more than maxKrylovIterations (NewtonStepSolver.h).
-  // The step is still the Newton step of the current Hessian (to 1e-10 relative).
+  // CG's tolerance follows the residual for energy and none (NewtonStepSolver.h), and is
+  // 1e-10 for linesearch and Picard, where KINSOL assumes exact solves.
   bool reuseFactorization = true;
   int maxKrylovIterations = 40;
   // Load stepping: solve at load scales 1/n, ..., 1 when the problem has a load scale

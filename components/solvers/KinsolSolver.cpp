@@ -14,7 +14,8 @@ class KinsolSolver : public Component, public SolverComponent {
                         "Globalisation: linesearch (Newton with backtracking on |grad E|^2/2), none (full Newton "
                         "steps, shortened only to stay feasible), energy (Newton steps shortened by a "
                         "backtracking line search until the energy decreases enough, the Hessian shifted where it is "
-                        "not positive definite: robust for hyperelastic minimisation), picard (X - L^-1 grad E with the Hessian L, Anderson-accelerated), "
+                        "not positive definite: the robust choice for hyperelastic minimisation, used by every scene "
+                        "of sutura; the default linesearch works on |grad E|^2 and stalls or crawls there), picard (X - L^-1 grad E with the Hessian L, Anderson-accelerated), "
                         "fixedpoint (X - D^-1 grad E with a Gershgorin diagonal D, Anderson-accelerated)"};
   Data<Choice> linearSolver{this, "linearSolver", Choice("cholmod", {"cholmod", "klu", "ldlt"}),
                             "Sparse direct solver of the Newton systems: cholmod (SuiteSparse Cholesky), klu "
@@ -32,8 +33,11 @@ class KinsolSolver : public Component, public SolverComponent {
   Data<bool> reuseFactorization{this, "reuseFactorization", true,
                                  "Solve each Newton system by conjugate gradients preconditioned with the factorisation "
                                  "of an earlier Hessian, refactorising only when CG needs more than maxKrylovIterations: "
-                                 "the same Newton steps (to 1e-10 relative) with far fewer factorisations on large "
-                                 "meshes; false: factorise every Hessian"};
+                                 "far fewer factorisations on large meshes. CG stops at a relative residual of "
+                                 "min(1e-3, |grad E| / |grad E at the start|), at least 1e-10, with energy and none "
+                                 "(inexact Newton: cheap steps far from the solution, exact near it), and at 1e-10 "
+                                 "with linesearch and picard (KINSOL assumes exact solves there); false: factorise "
+                                 "every Hessian"};
   Data<int> maxKrylovIterations{this, "maxKrylovIterations", 40,
                                 "With reuseFactorization: CG iterations allowed before the Hessian is refactorised",
                                 AtLeast(1)};
