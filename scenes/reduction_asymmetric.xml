@@ -2,7 +2,7 @@
 <!--
   Breast reduction, the paper's asymmetric case (§6.3): frontal wedge alphaL = 15 deg,
   alphaR = 45 deg, suture plane at the signed mean theta = (alphaR - alphaL) / 2 = 15 deg (the
-  paper's theta0 = (-15 + 45) / 2), no rear cut. Stage 1 sutures the cut faces, stage 2 lets the sutured
+  paper's theta0 = (-15 + 45) / 2), no rear incision (the base next to each cut face released). Stage 1 sutures the cut faces, stage 2 lets the sutured
   breast hang in gravity (standing patient). The model and every choice: docs/model.md.
 
   Coordinates (DESIGN.md §1): x lateral, y anterior (out of the chest), z up; trunk plane y = 0.

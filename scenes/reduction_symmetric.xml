@@ -1,7 +1,8 @@
 <?xml version="1.0"?>
 <!--
   Breast reduction, the paper's symmetric case (§6.2): frontal wedge alphaL = alphaR = 30 deg,
-  suture plane theta = 0, no rear cut. Stage 1 sutures the cut faces, stage 2 lets the sutured
+  suture plane theta = 0, no rear incision (the base next to each cut face is released from the
+  chest, see below). Stage 1 sutures the cut faces, stage 2 lets the sutured
   breast hang in gravity (standing patient). The model and every choice: docs/model.md.
 
   Coordinates (DESIGN.md §1): x lateral, y anterior (out of the chest), z up; trunk plane y = 0.

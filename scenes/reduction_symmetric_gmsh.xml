@@ -3,8 +3,8 @@
   Breast reduction, the paper's symmetric case (§6.2) on a Gmsh mesh instead of the generated
   one: tests/data/meshes/breast_symmetric.msh (from breast_symmetric.geo, Gmsh 4.8, same region
   names as <BreastGeometry>), frontal wedge alphaL = alphaR = 30 deg, suture plane theta = 0,
-  no rear cut. Everything but the mesh is the same as reduction_symmetric.xml (including the
-  base released next to the cut faces). Stage 1 sutures the cut faces, stage 2 lets the sutured
+  no rear incision (the base next to each cut face is released from the chest, not cut:
+  docs/model.md). Everything but the mesh is the same as reduction_symmetric.xml. Stage 1 sutures the cut faces, stage 2 lets the sutured
   breast hang in gravity (standing patient). The model and every choice: docs/model.md.
 
   Coordinates (DESIGN.md §1): x lateral, y anterior (out of the chest), z up; trunk plane y = 0.

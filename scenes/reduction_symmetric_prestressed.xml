@@ -1,11 +1,11 @@
 <?xml version="1.0"?>
 <!--
-  Breast reduction, symmetric case (alphaL = alphaR = 30 deg, theta = 0, no rear cut), with a
+  Breast reduction, symmetric case (alphaL = alphaR = 30 deg, theta = 0, no rear incision, base released next to the cuts), with a
   gravity stage that KEEPS THE SUTURE'S STRESSES. This goes beyond the paper: the paper's
   gravity stage (reduction_symmetric.xml) takes the sutured shape as a new stress-free
   reference and drops the suture stresses. Here the gravity stage is the suture problem
-  itself (same rest shape = the incised mesh, same suture plane and knitting) with gravity,
-  the Chassaignac layer and the fixed fold added, started from the solved suture state.
+  itself (same rest shape = the incised mesh, same fixed back, released sectors, suture plane
+  and knitting) with gravity added, started from the solved suture state.
   The model and every choice: docs/model.md, "Beyond the paper".
 
   Coordinates (DESIGN.md §1): x lateral, y anterior (out of the chest), z up; trunk plane y = 0.
@@ -66,18 +66,17 @@
   <!-- Gravity with the suture's stresses kept. Rest shape: the incised mesh (no rest link), so
        the tissue and skin still carry the stresses of closing the wedge. Starts from the solved
        suture state (already on the suture plane, knitted, no inverted element).
-       Constraint set (our choice, docs/model.md "Beyond the paper"):
-         - back NOT fixed: as in the paper's gravity stage, the whole base Gamma_C slides on the
-           trunk plane, held by the Chassaignac layer (measured from the incised mesh);
-         - fold gamma_D fixed (priority 0): the rim is where the skin meets the chest;
+       Constraint set (our choice, docs/model.md "Beyond the paper"): the suture stage's own, so
+       that without load this stage is the suture equilibrium (a test checks it):
+         - back Gamma_B fixed (priority 0), the released sectors next to the cut faces sliding on
+           the trunk plane, held by the Chassaignac layer (measured from the incised mesh). Fixing
+           the fold instead (the paper's gravity stage) would pull the rim nodes of the released
+           sectors back to their open, incised positions (24 mm);
          - cut faces on the suture plane Pi_theta and knitting of gamma_R onto gamma_L, as in the
            suture stage. They replace the paper's stick conditions, which need a reference in
            which the faces touch. With theta = 0 and a symmetric case under standing, supine or
            prone gravity, x = 0 is a plane of symmetry, so keeping the faces on it restricts
-           nothing that the symmetric solution does not already satisfy.
-       Where the fold's two end nodes (on the cut faces, at their OPEN incised positions) meet the
-       suture plane, the plane wins (priority 1 > 0) and with the trunk plane they slide on the
-       line Pi_theta ∩ {y = 0}, exactly as in the suture stage; the fold is fixed everywhere else. -->
+           nothing that the symmetric solution does not already satisfy. -->
   <Node name="gravity">
     <NeoHookean name="tissue" mesh="@/breast" youngModulus="3000" poissonRatio="0.45"/>
     <SkinMembrane name="skin" mesh="@/breast" region="skin" youngModulus="56e3" thickness="1.55e-3" poissonRatio="0.5"/>
@@ -88,7 +87,7 @@
          (no published value; weight per area of a 5 cm tissue column). -->
     <ChassaignacLayer name="chassaignac" mesh="@/breast" region="chassaignac" coefficient="500"/>
 
-    <FixedConstraint name="fold" mesh="@/breast" region="fold" priority="0"/>
+    <FixedConstraint name="back" mesh="@/breast" region="back" priority="0"/>
     <PlaneConstraint name="trunk" mesh="@/breast" region="chassaignac" point="0 0 0" normal="0 1 0" priority="1"/>
     <PlaneConstraint name="suturePlane" mesh="@/breast" region="cutFaces" angle="@/suture/suturePlane.angle" priority="1"/>
     <KnittingConstraint name="knitting" mesh="@/breast" slave="sutureRight" master="sutureLeft" startRegion="apex"/>

@@ -98,6 +98,12 @@ TEST(GravityPrestressed, KeepsTheIncisedRestAndConvergesNearThePaperStyleStage) 
   EXPECT_LT(a.z(), prestressed->apex("suture").z() - 5e-3);
   EXPECT_NEAR(a.x(), 0.0, 1e-12);
 
+  // Without load the stage is the suture problem itself: it stays at the suture equilibrium.
+  auto unloaded = runScene("reduction_symmetric_prestressed", "0 0 0");
+  ASSERT_TRUE(unloaded->converged);
+  EXPECT_LT((unloaded->state("gravity").positions() - unloaded->state("suture").positions()).lpNorm<Eigen::Infinity>(),
+            1e-9);
+
   auto paper = runScene("reduction_symmetric", "0 0 -9.81");
   ASSERT_TRUE(paper->converged);
   const double sag = (paper->apex("gravity") - paper->apex("suture")).norm();
