@@ -37,9 +37,25 @@ std::string withoutExporters(const std::string& xml) {
   return std::regex_replace(xml, exporter, "");
 }
 
+// Each solver element replaced by `element`, keeping only the attributes every solver has
+// with the same meaning (name and the tolerances; maxIterations differs in scale between
+// Newton and the first-order solvers, a strategy belongs to one solver).
 std::string withSolver(const std::string& xml, const std::string& element) {
-  static const std::regex solver(R"(<(KinsolSolver|DynamicRelaxationSolver|ConjugateGradientSolver)\b)");
-  return std::regex_replace(xml, solver, "<" + element);
+  static const std::regex solver(R"(<(KinsolSolver|DynamicRelaxationSolver|ConjugateGradientSolver)\b([^>]*?)/>)");
+  static const std::regex attribute(R"re(\b(name|forceTolerance|stepTolerance)\s*=\s*"[^"]*")re");
+  std::string out;
+  auto begin = std::sregex_iterator(xml.begin(), xml.end(), solver);
+  std::size_t last = 0;
+  for (auto it = begin; it != std::sregex_iterator(); ++it) {
+    const std::smatch& m = *it;
+    out += xml.substr(last, m.position() - last) + "<" + element;
+    const std::string attributes = m[2].str();
+    for (auto a = std::sregex_iterator(attributes.begin(), attributes.end(), attribute); a != std::sregex_iterator(); ++a)
+      out += " " + a->str();
+    out += "/>";
+    last = m.position() + m.length();
+  }
+  return out + xml.substr(last);
 }
 
 // Silences std::cout and std::cerr while alive (solver progress, summaries).
