@@ -1,6 +1,7 @@
 #include "framework/io/SvgViewRenderer.h"
 
 #include <algorithm>
+#include <sstream>
 #include <cmath>
 #include <cstdio>
 #include <numeric>
@@ -133,8 +134,10 @@ std::string renderSvgView(const Eigen::Matrix3Xd& points, const std::vector<std:
   // Picture layout: title band on top, scale bar band at the bottom, legend on the right.
   const double W = options.widthPx, H = options.heightPx;
   const double top = options.warning.empty() ? 44 : 64, bottom = 48, left = 24;
-  const double right = coloured || std::any_of(polylines.begin(), polylines.end(), [](auto& l) { return !l.label.empty(); })
-                           ? 120 : 24;
+  // The legend band fits its longest label (12 px sans-serif: about 7 px a character).
+  std::size_t longestLabel = 0;
+  for (const auto& line : polylines) longestLabel = std::max(longestLabel, line.label.size());
+  const double right = coloured || longestLabel > 0 ? std::max(120.0, 12 + 24 + 7.0 * double(longestLabel) + 8) : 24;
   const double drawW = std::max(10.0, W - left - right), drawH = std::max(10.0, H - top - bottom);
 
   // Bounds of everything drawn, in picture coordinates (right, up).
@@ -228,13 +231,22 @@ std::string renderSvgView(const Eigen::Matrix3Xd& points, const std::vector<std:
     legendY += 20;
   }
   if (coloured) {
-    double barTop = legendY + 24, barHeight = std::min(200.0, H - bottom - barTop - 20);
+    // The colour label, wrapped at spaces to the legend band (it can be a list of tags).
+    const std::size_t perLine = std::max<std::size_t>(8, static_cast<std::size_t>((right - 20) / 7.0));
+    std::vector<std::string> labelLines{""};
+    std::istringstream words(options.colourLabel);
+    for (std::string word; words >> word;) {
+      if (!labelLines.back().empty() && labelLines.back().size() + 1 + word.size() > perLine) labelLines.emplace_back();
+      labelLines.back() += (labelLines.back().empty() ? "" : " ") + word;
+    }
+    double barTop = legendY + 24 + 15.0 * double(labelLines.size() - 1), barHeight = std::min(200.0, H - bottom - barTop - 20);
     out += "  <defs><linearGradient id=\"colourmap\" x1=\"0\" y1=\"1\" x2=\"0\" y2=\"0\">";
     for (int i = 0; i <= 10; ++i)
       out += "<stop offset=\"" + px(i / 10.0) + "\" stop-color=\"" + css(viridis(i / 10.0)) + "\"/>";
     out += "</linearGradient></defs>\n";
-    out += "  <text x=\"" + px(legendX) + "\" y=\"" + px(barTop - 8) + "\" font-family=\"sans-serif\" font-size=\"12\">" +
-           xmlText(options.colourLabel) + "</text>\n";
+    for (std::size_t k = 0; k < labelLines.size(); ++k)
+      out += "  <text x=\"" + px(legendX) + "\" y=\"" + px(barTop - 8 - 15.0 * double(labelLines.size() - 1 - k)) +
+             "\" font-family=\"sans-serif\" font-size=\"12\">" + xmlText(labelLines[k]) + "</text>\n";
     out += "  <rect id=\"colourbar\" x=\"" + px(legendX) + "\" y=\"" + px(barTop) + "\" width=\"16\" height=\"" +
            px(barHeight) + "\" fill=\"url(#colourmap)\" stroke=\"#000000\" stroke-width=\"0.5\"/>\n";
     out += "  <text x=\"" + px(legendX + 22) + "\" y=\"" + px(barTop + 10) + "\" font-family=\"sans-serif\" font-size=\"11\">" +

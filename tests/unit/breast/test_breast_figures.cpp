@@ -86,7 +86,7 @@ void save(const std::string& name, const std::string& svg) {
 TEST(BreastFigures, DrawTheIncisedBreastAndItsClosingGuess) {
   BreastShape s;
   s.rearLeftDeg = s.rearRightDeg = 30;
-  s.angularLayers = 17;
+  s.angularLayers = 24;  // as scenes/reduction_front_rear.xml
   const TetMesh m = generateBreastMesh(s);
   const SvgView rear{"rear", Vec3(0, 1, 0), Vec3(0, 0, 1)};
   const std::string front = draw(m, m.points, SvgView::frontal(), "front + rear incision: frontal view");
@@ -106,6 +106,7 @@ TEST(BreastFigures, DrawTheIncisedBreastAndItsClosingGuess) {
   asym.alphaLeftDeg = 15;
   asym.alphaRightDeg = 45;
   asym.perturbation = 0.2;
+  asym.rearLeftDeg = asym.rearRightDeg = 30;  // the base released next to the cuts, as in the scene
   const TetMesh a = generateBreastMesh(asym);
   ClosingNodes nodes{a.region("cutLeft").nodes, a.region("cutRight").nodes, {}, {}};
   WedgeClosing closing{15, 45, 15, 0};
