@@ -22,6 +22,8 @@ struct SweepPoint {
 
 std::string deg(double v) { return fmt("%g", v); }
 
+constexpr int kSweepAngularLayers = 16;
+
 std::vector<SweepPoint> runSweep(const StudyOptions& options, const std::string& scene, const std::string& name,
                                  const std::vector<double>& values, double alphaLFixed, bool sweepAlphaR) {
   std::vector<SweepPoint> points;
@@ -32,8 +34,13 @@ std::vector<SweepPoint> runSweep(const StudyOptions& options, const std::string&
     p.alphaR = sweepAlphaR ? v : 30.0;
     p.theta = sweepAlphaR ? (p.alphaR - p.alphaL) / 2 : v;
     RunRequest request{scene, options.overrides, options.solverElement};
-    request.overrides.insert(request.overrides.begin(), {"breast.alphaL=" + deg(p.alphaL), "breast.alphaR=" + deg(p.alphaR),
-                                                         "suture/suturePlane.angle=" + deg(p.theta)});
+    // One angular layer count for the whole sweep (the default mesh's 16): the automatic
+    // count follows the kept angle and would jump (16 -> 14 between alphaR = 35 and 40 deg),
+    // a kink of the mesh, not of the surgery. A user's own breast.angularLayers comes later
+    // and wins.
+    request.overrides.insert(request.overrides.begin(),
+                             {"breast.angularLayers=" + std::to_string(kSweepAngularLayers), "breast.alphaL=" + deg(p.alphaL),
+                              "breast.alphaR=" + deg(p.alphaR), "suture/suturePlane.angle=" + deg(p.theta)});
     p.run = runStudyScene(request, name + " alphaL " + deg(p.alphaL) + " alphaR " + deg(p.alphaR) + " theta " + deg(p.theta));
     points.push_back(std::move(p));
   }
@@ -120,7 +127,9 @@ int runSweepStudy(const StudyOptions& options, const std::string& command) {
   std::string md = "# Error analysis: incision asymmetry and suture plane angle\n\nProduced by\n\n```\n" + command +
                    "\n```\n\n(`tools/study/SweepStudy.cpp`) on `" + scene +
                    "`, overriding `breast.alphaL`, `breast.alphaR` and `suture/suturePlane.angle` (θ; the "
-                   "closing guess follows it). Apex = nipple A (rest position on the axis, x = z = 0); x lateral "
+                   "closing guess follows it), with `breast.angularLayers=" + std::to_string(kSweepAngularLayers) +
+                   "` for every run (the automatic count follows the kept angle and would put a mesh kink in the "
+                   "curves). Apex = nipple A (rest position on the axis, x = z = 0); x lateral "
                    "(+x = the side of the left cut face at φ = −αL and of γL), y anterior, z up. The suture-line deviation is the larger "
                    "of γL's and γR's largest distance from their chord.\n\n";
   for (const auto& [name, points, svg] :
