@@ -14,6 +14,13 @@ foreach(src ${SUTURA_UNIT_TESTS})
   target_link_libraries(${name} PRIVATE sutura_test_support GTest::gtest_main)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
 endforeach()
+# Tests of the study tool's pieces (tools/study, library sutura_study).
+foreach(src ${SUTURA_UNIT_TESTS})
+  if(src MATCHES "/unit/study/")
+    get_filename_component(name ${src} NAME_WE)
+    target_link_libraries(${name} PRIVATE sutura_study)
+  endif()
+endforeach()
 # Scene-level tests (command line, bad inputs, regression) register themselves here.
 file(GLOB SUTURA_TEST_CMAKE CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)
 foreach(f ${SUTURA_TEST_CMAKE})

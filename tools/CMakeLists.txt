@@ -7,9 +7,13 @@ endif()
 
 # Studies of the breast model (mesh convergence, symmetry, incision sweeps): tools/study/,
 # outputs under docs/studies/. Not part of ctest.
+# The studies' pieces are a library (tests/unit/study tests some of them), the program its main.
 file(GLOB SUTURA_STUDY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/study/*.cpp)
+list(REMOVE_ITEM SUTURA_STUDY_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/study/main.cpp)
 if(SUTURA_STUDY_SOURCES)
-  add_executable(sutura-study ${SUTURA_STUDY_SOURCES})
-  target_link_libraries(sutura-study PRIVATE sutura_components)
-  target_include_directories(sutura-study PRIVATE ${CMAKE_SOURCE_DIR})
+  add_library(sutura_study STATIC ${SUTURA_STUDY_SOURCES})
+  target_link_libraries(sutura_study PUBLIC sutura_components)
+  target_include_directories(sutura_study PUBLIC ${CMAKE_SOURCE_DIR})
+  add_executable(sutura-study ${CMAKE_CURRENT_SOURCE_DIR}/study/main.cpp)
+  target_link_libraries(sutura-study PRIVATE sutura_study)
 endif()
