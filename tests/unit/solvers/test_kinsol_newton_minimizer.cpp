@@ -203,6 +203,38 @@ TEST(KinsolNewtonMinimizer, EnergyStrategyShiftsAnIndefiniteHessianToGoDownhill)
   }
 }
 
+// A gradient that does not belong to its energy (here: of the opposite sign): every Newton
+// step goes uphill in energy, the line search finds no step length, and the solve stops
+// not converged at a feasible iterate, saying why, instead of wandering.
+class InconsistentGradient : public MinimizationProblem {
+ public:
+  int size() const override { return 4; }
+  double value(const Vector& X) override { return X.squaredNorm(); }
+  bool gradient(const Vector& X, Vector& g) override {
+    g = -2 * X;
+    return true;
+  }
+  bool hessian(const Vector&, SparseMatrix& H) override {
+    H.resize(4, 4);
+    H.setIdentity();
+    H *= 2;
+    H.makeCompressed();
+    return true;
+  }
+  double minJacobian(const Vector&) override { return test::kInf; }
+};
+
+TEST(KinsolNewtonMinimizer, EnergyLineSearchFailureIsReportedNotHidden) {
+  InconsistentGradient p;
+  Vector X = Vector::Constant(4, 0.1);
+  const Vector start = X;
+  const SolveReport r = KinsolNewtonMinimizer(options(KinsolStrategy::Energy)).minimize(p, X, {});
+  EXPECT_FALSE(r.converged);
+  EXPECT_NE(r.message.find("energy line search"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("no step length"), std::string::npos) << r.message;
+  EXPECT_LE(p.value(X), p.value(start)) << "never a worse iterate than the start";
+}
+
 TEST(KinsolNewtonMinimizer, NonConvergenceIsReportedWithTheLastIterate) {
   const double mu = 10, lambda = 40;
   BarrierBarProblem p(20, 0.01, mu, lambda, -3 * (2 * mu + lambda));
