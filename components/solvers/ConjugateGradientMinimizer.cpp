@@ -182,11 +182,9 @@ SearchResult valueSearch(Line& line, const LinePoint& origin, double alpha0, int
 ConjugateGradientMinimizer::ConjugateGradientMinimizer(ConjugateGradientOptions options) : options_(options) {}
 
 SolveReport ConjugateGradientMinimizer::minimize(MinimizationProblem& original, Vector& X, const IterationObserver& observe) {
-  SolveReport report;
-  report.solver = "ConjugateGradientSolver";
-  Stopwatch clock;
-  TimedProblem problem(original);
-  IterationLog log(problem, report, observe, clock);
+  MinimizerRun run("ConjugateGradientSolver", original, observe);
+  TimedProblem& problem = run.problem;
+  IterationLog& log = run.log;
   const StoppingCriteria& stop = options_.stop;
   const bool analytic = options_.gradient == GradientMode::Analytic;
   const int n = int(X.size());
@@ -221,9 +219,6 @@ SolveReport ConjugateGradientMinimizer::minimize(MinimizationProblem& original, 
   double E = problem.value(X);
   Vector g;
   auto finish = [&](bool converged, std::string message) {
-    report.converged = converged;
-    report.energy = E;
-    report.residualNorm = g.size() ? maxNorm(g) : kInf;
     std::string detail = " (gradient " + std::string(toString(options_.gradient)) + ", " + std::to_string(restarts) +
                          " steepest-descent restarts, " + std::to_string(lineEvaluations) + " line-search evaluations)";
     if (!analytic && g.size()) {
@@ -231,11 +226,7 @@ SolveReport ConjugateGradientMinimizer::minimize(MinimizationProblem& original, 
       Vector exact;
       if (problem.gradient(X, exact)) detail += "; exact-gradient residual " + sci(maxNorm(exact)) + " N";
     }
-    report.message = std::move(message) + detail;
-    if (!converged) report.message += lastResiduals(report);
-    report.seconds = clock.seconds();
-    report.assemblySeconds = problem.seconds;
-    return report;
+    return run.finish(converged, std::move(message) + detail, E, g);
   };
   if (!(E < kInf) || !gradientAt(X, E, g)) {
     g.resize(0);

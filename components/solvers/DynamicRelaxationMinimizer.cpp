@@ -28,11 +28,9 @@ bool gershgorinMass(TimedProblem& problem, const Vector& X, double safety, Vecto
 DynamicRelaxationMinimizer::DynamicRelaxationMinimizer(DynamicRelaxationOptions options) : options_(options) {}
 
 SolveReport DynamicRelaxationMinimizer::minimize(MinimizationProblem& original, Vector& X, const IterationObserver& observe) {
-  SolveReport report;
-  report.solver = "DynamicRelaxationSolver";
-  Stopwatch clock;
-  TimedProblem problem(original);
-  IterationLog log(problem, report, observe, clock);
+  MinimizerRun run("DynamicRelaxationSolver", original, observe);
+  TimedProblem& problem = run.problem;
+  IterationLog& log = run.log;
   const StoppingCriteria& stop = options_.stop;
   const bool kinetic = options_.damping == RelaxationDamping::Kinetic;
   int restarts = 0, massUpdates = 0, stepCuts = 0;
@@ -40,16 +38,11 @@ SolveReport DynamicRelaxationMinimizer::minimize(MinimizationProblem& original, 
   double E = 0;
   Vector g;
   auto finish = [&](bool converged, std::string message) {
-    report.converged = converged;
-    report.energy = E;
-    report.residualNorm = g.size() ? maxNorm(g) : std::numeric_limits<double>::infinity();
-    report.message = std::move(message) + " (damping " + toString(options_.damping) + ", " + std::to_string(restarts) +
-                     " kinetic restarts, " + std::to_string(massUpdates) + " mass updates, " + std::to_string(stepCuts) +
-                     " steps shortened to stay feasible)";
-    if (!converged) report.message += lastResiduals(report);
-    report.seconds = clock.seconds();
-    report.assemblySeconds = problem.seconds;
-    return report;
+    return run.finish(converged,
+                      std::move(message) + " (damping " + toString(options_.damping) + ", " + std::to_string(restarts) +
+                          " kinetic restarts, " + std::to_string(massUpdates) + " mass updates, " +
+                          std::to_string(stepCuts) + " steps shortened to stay feasible)",
+                      E, g);
   };
 
   if (!problem.valueAndGradient(X, E, g)) {

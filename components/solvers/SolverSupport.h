@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <limits>
 #include <string>
+#include <utility>
 
 #include "framework/mechanics/Minimizer.h"
 
@@ -129,5 +130,31 @@ inline std::string lastResiduals(const SolveReport& report) {
   for (std::size_t k = from; k < n; ++k) s += (s.empty() ? "" : ", ") + sci(report.history[k].residualNorm);
   return s.empty() ? s : "; last residuals " + s + " N";
 }
+
+// What the first-order minimisers (conjugate gradients, dynamic relaxation) set up first,
+// and how their solves end: the report named after the solver, its clock, the timed
+// problem and the iteration log.
+struct MinimizerRun {
+  MinimizerRun(const char* solver, MinimizationProblem& p, const IterationObserver& observe)
+      : problem(p), log(problem, report, observe, clock) {
+    report.solver = solver;
+  }
+  // The report of a solve that ends at energy E with gradient g (empty: none, residual
+  // +infinity); a solve that did not converge also gets its last residuals.
+  SolveReport finish(bool converged, std::string message, double E, const Vector& g) {
+    report.converged = converged;
+    report.energy = E;
+    report.residualNorm = g.size() ? maxNorm(g) : std::numeric_limits<double>::infinity();
+    report.message = std::move(message);
+    if (!converged) report.message += lastResiduals(report);
+    report.seconds = clock.seconds();
+    report.assemblySeconds = problem.seconds;
+    return report;
+  }
+  SolveReport report;
+  Stopwatch clock;
+  TimedProblem problem;  // declared after report and clock: the log refers to all three
+  IterationLog log;
+};
 
 }  // namespace sutura
