@@ -30,7 +30,9 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
+double seconds(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
 
 double peakMegabytes() {
   rusage usage{};
@@ -68,13 +70,15 @@ void run(long long targetTets) {
   Vector x = mesh.positions();
   for (int i = 0; i < mesh.nodeCount(); ++i) {
     const Vec3 p = mesh.points.col(i);
-    x.segment<3>(3 * i) += 0.01 * Vec3(std::sin(20 * p.y()), 0.5 * std::sin(20 * p.z()), 0.3 * std::sin(20 * p.x())) * p.x();
+    x.segment<3>(3 * i) +=
+        0.01 * Vec3(std::sin(20 * p.y()), 0.5 * std::sin(20 * p.z()), 0.3 * std::sin(20 * p.x())) * p.x();
   }
   const Vector X = map.reduce(x);
   Vector g;
   SparseMatrix H;
   if (!system.gradient(X, g)) {
-    std::printf("%9d tets: the benchmark configuration is infeasible (an inverted element)\n", mesh.tetCount());
+    std::printf("%9d tets: the benchmark configuration is infeasible (an inverted element)\n",
+                mesh.tetCount());
     return;
   }
   const auto h0 = Clock::now();
@@ -86,14 +90,16 @@ void run(long long targetTets) {
   const double tGradient = best(reps, [&] { system.gradient(X, g); });
   const double tHessian = best(reps, [&] { system.hessian(X, H); });
   const double tets = mesh.tetCount();
-  std::printf("%9d tets %8d nodes %8d unknowns %10lld Hessian nonzeros | setup: mesh + term %.3f s, constraints %.3f s, "
-              "reduced system %.3f s; first Hessian %.3f s\n",
-              mesh.tetCount(), mesh.nodeCount(), system.size(), static_cast<long long>(H.nonZeros()), seconds(t0, t1),
-              seconds(t1, t2), seconds(t2, t3), firstHessian);
+  std::printf(
+      "%9d tets %8d nodes %8d unknowns %10lld Hessian nonzeros | setup: mesh + term %.3f s, constraints %.3f s, "
+      "reduced system %.3f s; first Hessian %.3f s\n",
+      mesh.tetCount(), mesh.nodeCount(), system.size(), static_cast<long long>(H.nonZeros()), seconds(t0, t1),
+      seconds(t1, t2), seconds(t2, t3), firstHessian);
   std::printf("          value    %.4f s  %12.0f elements/s\n", tValue, tets / tValue);
   std::printf("          gradient %.4f s  %12.0f elements/s\n", tGradient, tets / tGradient);
   std::printf("          Hessian  %.4f s  %12.0f elements/s\n", tHessian, tets / tHessian);
-  std::printf("          energy %.6e J, |g| %.3e, peak memory so far %.0f MB\n", value, g.norm(), peakMegabytes());
+  std::printf("          energy %.6e J, |g| %.3e, peak memory so far %.0f MB\n", value, g.norm(),
+              peakMegabytes());
   std::fflush(stdout);
 }
 

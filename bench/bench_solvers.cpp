@@ -42,11 +42,17 @@ namespace {
 struct Settings {
   std::vector<int> tets{10000, 100000};
   // The first one is the reference of the ratios and distances.
-  std::vector<std::string> solvers{"kinsol-reuse-energy-cholmod", "kinsol-energy-cholmod", "kinsol-cholmod",
-                                   "kinsol-klu",  "kinsol-ldlt", "dr-kinetic",     "dr-adaptive",
-                                   "cg-analytic", "cg-forwardDifference"};
-  double force = 1e-8;       // N
-  double timeLimit = 600;    // s, for DR and CG (KINSOL is not interrupted)
+  std::vector<std::string> solvers{"kinsol-reuse-energy-cholmod",
+                                   "kinsol-energy-cholmod",
+                                   "kinsol-cholmod",
+                                   "kinsol-klu",
+                                   "kinsol-ldlt",
+                                   "dr-kinetic",
+                                   "dr-adaptive",
+                                   "cg-analytic",
+                                   "cg-forwardDifference"};
+  double force = 1e-8;     // N
+  double timeLimit = 600;  // s, for DR and CG (KINSOL is not interrupted)
 };
 
 struct Outcome {  // what a child sends back (plain data, then the solution)
@@ -85,7 +91,9 @@ std::unique_ptr<Minimizer> makeSolver(const std::string& name, const StoppingCri
       o.strategy = KinsolStrategy::None;
       kind = kind.substr(5);
     }
-    o.linearSolver = kind == "klu" ? LinearSolverKind::Klu : kind == "ldlt" ? LinearSolverKind::Ldlt : LinearSolverKind::Cholmod;
+    o.linearSolver = kind == "klu"    ? LinearSolverKind::Klu
+                     : kind == "ldlt" ? LinearSolverKind::Ldlt
+                                      : LinearSolverKind::Cholmod;
     return std::make_unique<KinsolNewtonMinimizer>(o);
   }
   if (name.rfind("dr-", 0) == 0) {
@@ -205,7 +213,8 @@ Run runIsolated(int cells, const std::string& solver, const Settings& settings) 
   std::memset(&usage, 0, sizeof usage);
   wait4(pid, &status, 0, &usage);
   run.peakMb = usage.ru_maxrss / 1024.0;  // ru_maxrss is in KiB on Linux
-  if (!run.out.ok && !run.out.message[0]) std::snprintf(run.out.message, sizeof run.out.message, "child failed (status %d)", status);
+  if (!run.out.ok && !run.out.message[0])
+    std::snprintf(run.out.message, sizeof run.out.message, "child failed (status %d)", status);
   return run;
 }
 
@@ -238,10 +247,11 @@ Settings parse(int argc, char** argv) {
     } else if (a == "--time-limit") {
       s.timeLimit = std::atof(next().c_str());
     } else {
-      std::fprintf(stderr,
-                   "usage: bench_solvers [--tets 10000,100000] [--solvers kinsol-reuse-energy-cholmod,kinsol-cholmod,kinsol-klu,kinsol-ldlt,"
-                   "kinsol-energy-cholmod,kinsol-none-cholmod,dr-kinetic,dr-adaptive,cg-analytic,cg-forwardDifference] "
-                   "[--force N] [--time-limit s]\n");
+      std::fprintf(
+          stderr,
+          "usage: bench_solvers [--tets 10000,100000] [--solvers kinsol-reuse-energy-cholmod,kinsol-cholmod,kinsol-klu,kinsol-ldlt,"
+          "kinsol-energy-cholmod,kinsol-none-cholmod,dr-kinetic,dr-adaptive,cg-analytic,cg-forwardDifference] "
+          "[--force N] [--time-limit s]\n");
       std::exit(2);
     }
   }
@@ -252,17 +262,20 @@ Settings parse(int argc, char** argv) {
 
 int main(int argc, char** argv) {
   const Settings settings = parse(argc, argv);
-  std::printf("# gravity-loaded base-fixed neo-Hookean cube 0.1 m, E = 3 kPa, nu = 0.45, rho = 1000 kg/m^3, g = 9.81 m/s^2 along -y\n");
-  std::printf("# forceTolerance %.1e N; DR/CG time limit %.0f s; peak = child's max RSS; ratios = seconds / %s seconds\n",
-              settings.force, settings.timeLimit, settings.solvers.empty() ? "-" : settings.solvers.front().c_str());
+  std::printf(
+      "# gravity-loaded base-fixed neo-Hookean cube 0.1 m, E = 3 kPa, nu = 0.45, rho = 1000 kg/m^3, g = 9.81 m/s^2 along -y\n");
+  std::printf(
+      "# forceTolerance %.1e N; DR/CG time limit %.0f s; peak = child's max RSS; ratios = seconds / %s seconds\n",
+      settings.force, settings.timeLimit, settings.solvers.empty() ? "-" : settings.solvers.front().c_str());
   std::printf("# OpenMP threads %d (OMP_NUM_THREADS)\n", omp_get_max_threads());
   for (int target : settings.tets) {
     const int cells = std::max(1, int(std::lround(std::cbrt(target / 6.0))));
     std::vector<Run> runs;
     runs.reserve(settings.solvers.size());  // `reference` points into it
     const Run* reference = nullptr;
-    std::printf("\n%-28s %7s %8s %4s %6s %6s %9s %9s %9s %8s %8s %9s %10s %10s\n", "solver", "tets", "unknowns", "conv",
-                "iters", "facts", "seconds", "assembly", "linear", "setupMB", "peakMB", "vsKINSOL", "residualN", "|x-xK|_m");
+    std::printf("\n%-28s %7s %8s %4s %6s %6s %9s %9s %9s %8s %8s %9s %10s %10s\n", "solver", "tets",
+                "unknowns", "conv", "iters", "facts", "seconds", "assembly", "linear", "setupMB", "peakMB",
+                "vsKINSOL", "residualN", "|x-xK|_m");
     for (const std::string& solver : settings.solvers) {
       runs.push_back(runIsolated(cells, solver, settings));
       const Run& r = runs.back();
@@ -271,12 +284,14 @@ int main(int argc, char** argv) {
       double ratio = NAN, distance = NAN;
       if (reference && reference->out.seconds > 0) {
         ratio = perIteration ? NAN : r.out.seconds / reference->out.seconds;
-        if (r.x.size() == reference->x.size() && r.x.size()) distance = (r.x - reference->x).lpNorm<Eigen::Infinity>();
+        if (r.x.size() == reference->x.size() && r.x.size())
+          distance = (r.x - reference->x).lpNorm<Eigen::Infinity>();
       }
-      std::printf("%-28s %7d %8d %4s %6d %6d %9.3f %9.3f %9.3f %8.1f %8.1f %9.2f %10.2e %10.2e\n", solver.c_str(),
-                  r.out.tets, r.out.unknowns, r.out.converged ? "yes" : (r.out.timedOut ? "time" : "no"), r.out.iterations,
-                  r.out.factorizations,
-                  r.out.seconds, r.out.assembly, r.out.linear, r.out.setupRssMb, r.peakMb, ratio, r.out.residual, distance);
+      std::printf("%-28s %7d %8d %4s %6d %6d %9.3f %9.3f %9.3f %8.1f %8.1f %9.2f %10.2e %10.2e\n",
+                  solver.c_str(), r.out.tets, r.out.unknowns,
+                  r.out.converged ? "yes" : (r.out.timedOut ? "time" : "no"), r.out.iterations,
+                  r.out.factorizations, r.out.seconds, r.out.assembly, r.out.linear, r.out.setupRssMb,
+                  r.peakMb, ratio, r.out.residual, distance);
       if (perIteration && r.out.iterations > 0) {
         const double perIt = r.out.seconds / r.out.iterations;
         const Run* cg = nullptr;
@@ -284,9 +299,10 @@ int main(int argc, char** argv) {
           if (o.solver == "cg-analytic") cg = &o;
         std::printf("    forward differences: %.3f s per iteration", perIt);
         if (cg && cg->out.iterations > 0)
-          std::printf(", %.0fx an analytic-gradient CG iteration; at the analytic CG's %d iterations: ~%.0f s = %.0fx KINSOL",
-                      perIt / (cg->out.seconds / cg->out.iterations), cg->out.iterations, perIt * cg->out.iterations,
-                      reference ? perIt * cg->out.iterations / reference->out.seconds : NAN);
+          std::printf(
+              ", %.0fx an analytic-gradient CG iteration; at the analytic CG's %d iterations: ~%.0f s = %.0fx KINSOL",
+              perIt / (cg->out.seconds / cg->out.iterations), cg->out.iterations, perIt * cg->out.iterations,
+              reference ? perIt * cg->out.iterations / reference->out.seconds : NAN);
         std::printf("\n");
       }
       if (!r.out.converged && !perIteration) std::printf("    %s\n", r.out.message);

@@ -21,7 +21,11 @@ constexpr double kPi = std::numbers::pi;
 struct Meridian {
   double R, d, a, h, psiB;
   explicit Meridian(const BreastShape& s)
-      : R(s.radius), d(s.truncation), a(s.baseRadius()), h(s.apexHeight()), psiB(std::asin(s.truncation / s.radius)) {}
+      : R(s.radius),
+        d(s.truncation),
+        a(s.baseRadius()),
+        h(s.apexHeight()),
+        psiB(std::asin(s.truncation / s.radius)) {}
   double arcLength() const { return R * (kPi / 2 - psiB); }
   // (ρ, y) of the lattice point.
   Vec2 map(double lB, double lA) const {
@@ -64,14 +68,16 @@ std::vector<std::pair<std::string, std::string>> shapeProblems(const BreastShape
   auto finite = [](double v) { return std::isfinite(v); };
   if (!finite(s.radius) || s.radius <= 0) p.push_back({"radius", "must be a positive length (m)"});
   if (!finite(s.truncation) || s.truncation < 0 || !(s.truncation < 0.95 * s.radius))
-    p.push_back({"truncation", "must be in [0, 0.95 radius): the sphere centre lies at or behind the trunk plane and "
-                               "the breast keeps some height"});
+    p.push_back({"truncation",
+                 "must be in [0, 0.95 radius): the sphere centre lies at or behind the trunk plane and "
+                 "the breast keeps some height"});
   if (!finite(s.alphaLeftDeg) || s.alphaLeftDeg < 0 || s.alphaLeftDeg > 120)
     p.push_back({"alphaL", "must be in [0, 120] degrees"});
   if (!finite(s.alphaRightDeg) || s.alphaRightDeg < 0 || s.alphaRightDeg > 120)
     p.push_back({"alphaR", "must be in [0, 120] degrees"});
   if (finite(s.alphaLeftDeg) && finite(s.alphaRightDeg) && s.alphaLeftDeg + s.alphaRightDeg > 240)
-    p.push_back({"alphaR", "alphaL + alphaR must not exceed 240 degrees (at least a third of the breast is kept)"});
+    p.push_back(
+        {"alphaR", "alphaL + alphaR must not exceed 240 degrees (at least a third of the breast is kept)"});
   if (s.meridianSubdivisions < 2 || s.meridianSubdivisions > 200)
     p.push_back({"resolution", "must be an integer in [2, 200]"});
   if (s.angularLayers != 0 && (s.angularLayers < 3 || s.angularLayers > 2000))
@@ -80,8 +86,9 @@ std::vector<std::pair<std::string, std::string>> shapeProblems(const BreastShape
   if (!finite(s.rearRightDeg) || s.rearRightDeg < 0) p.push_back({"rearAngleRight", "must be >= 0 degrees"});
   if (finite(s.rearLeftDeg) && finite(s.rearRightDeg) && finite(s.alphaLeftDeg) && finite(s.alphaRightDeg) &&
       s.rearLeftDeg + s.rearRightDeg > 0.8 * degrees(s.keptAngle()))
-    p.push_back({"rearAngleLeft", "rearAngleLeft + rearAngleRight must leave a fixed back: at most 80% of the kept "
-                                  "angle 360 - alphaL - alphaR"});
+    p.push_back({"rearAngleLeft",
+                 "rearAngleLeft + rearAngleRight must leave a fixed back: at most 80% of the kept "
+                 "angle 360 - alphaL - alphaR"});
   if (!finite(s.rearInnerRadius) || s.rearInnerRadius < 0 ||
       (s.radius > 0 && s.truncation >= 0 && s.truncation < s.radius && !(s.rearInnerRadius < s.baseRadius())))
     p.push_back({"rearInnerRadius", "must be in [0, base radius sqrt(radius² - truncation²)) m"});
@@ -128,7 +135,8 @@ int symmetryTwos(const BreastShape& s) { return s.mirrorSymmetric() ? 1 : 0; }
 
 int automaticAngularLayers(const BreastShape& s) {
   const Meridian m(s);
-  const int wanted = std::max(3, static_cast<int>(std::lround(s.keptAngle() * 0.5 * m.a / meridianSpacing(s))));
+  const int wanted =
+      std::max(3, static_cast<int>(std::lround(s.keptAngle() * 0.5 * m.a / meridianSpacing(s))));
   // A multiple of the widest merged layer near the axis (times 2 for a symmetric shape), if
   // that is within 1/8 of the wanted count; else merge fewer.
   const std::vector<int> level = wantedLevels(s, wanted);
@@ -148,7 +156,8 @@ TetMesh generateBreastMesh(const BreastShape& s, BreastMeshInfo* info) {
   const int layers = s.angularLayers > 0 ? s.angularLayers : automaticAngularLayers(s);
   const double theta = s.keptAngle();
   const double phiStart = s.alphaRightDeg * BreastShape::degree;
-  const int iInner = std::clamp(static_cast<int>(std::ceil(s.rearInnerRadius / (mer.a / n) - 1e-9)), 0, n - 1);
+  const int iInner =
+      std::clamp(static_cast<int>(std::ceil(s.rearInnerRadius / (mer.a / n) - 1e-9)), 0, n - 1);
 
   // Coarsening levels per column, limited by what the layer count allows.
   std::vector<int> level = wantedLevels(s, layers);
@@ -193,9 +202,12 @@ TetMesh generateBreastMesh(const BreastShape& s, BreastMeshInfo* info) {
   std::vector<double> phi(layers + 1);
   const int mid = layers - mR - mL;
   for (int k = 0; k <= layers; ++k) {
-    if (k <= mR && mR > 0) phi[k] = phiStart + betaR * k / mR;
-    else if (k >= layers - mL && mL > 0) phi[k] = phiStart + theta - betaL * (layers - k) / mL;
-    else phi[k] = phiStart + betaR + (theta - betaR - betaL) * (k - mR) / mid;
+    if (k <= mR && mR > 0)
+      phi[k] = phiStart + betaR * k / mR;
+    else if (k >= layers - mL && mL > 0)
+      phi[k] = phiStart + theta - betaL * (layers - k) / mL;
+    else
+      phi[k] = phiStart + betaR + (theta - betaR - betaL) * (k - mR) / mid;
   }
 
   // Lattice nodes (i, j), i + j <= n: i along the base O->B, j along the axis O->A.
@@ -225,9 +237,12 @@ TetMesh generateBreastMesh(const BreastShape& s, BreastMeshInfo* info) {
       for (int j = 0; i + j <= n; ++j) {
         const double u = random(), v = random();
         Vec2 o(u, v);
-        if (i == n && j == 0) o.setZero();          // rim corner B
-        else if (j == 0) o = Vec2(u, 0);            // base: slide along the base
-        else if (i + j == n) o = Vec2(u, -u) * 0.5;  // skin: slide along the arc
+        if (i == n && j == 0)
+          o.setZero();  // rim corner B
+        else if (j == 0)
+          o = Vec2(u, 0);  // base: slide along the base
+        else if (i + j == n)
+          o = Vec2(u, -u) * 0.5;  // skin: slide along the arc
         offset[lat(i, j)] = o * (s.perturbation / n);
       }
   }
@@ -310,7 +325,8 @@ TetMesh generateBreastMesh(const BreastShape& s, BreastMeshInfo* info) {
   using Lattice = std::array<int, 2>;
   auto elementWidth = [&](const std::array<Lattice, 3>& tri) {
     int w = 0;
-    for (const Lattice& p : tri) if (p[0] > 0) w = std::max(w, width[p[0]]);
+    for (const Lattice& p : tri)
+      if (p[0] > 0) w = std::max(w, width[p[0]]);
     return w;
   };
   auto sweep = [&](std::array<Lattice, 3> tri, int k) {
@@ -323,11 +339,14 @@ TetMesh generateBreastMesh(const BreastShape& s, BreastMeshInfo* info) {
     }
     if (onAxis > 0) {
       // Next to the axis (the other nodes in column 1): axis nodes first.
-      while (tri[0][0] != 0 || (onAxis == 2 && tri[1][0] != 0)) std::rotate(tri.begin(), tri.begin() + 1, tri.end());
+      while (tri[0][0] != 0 || (onAxis == 2 && tri[1][0] != 0))
+        std::rotate(tri.begin(), tri.begin() + 1, tri.end());
       if (onAxis == 2) return addTet({at(tri[0], 0), at(tri[1], 0), at(tri[2], 0), at(tri[2], w)});
       return pyramid(at(tri[0], 0), at(tri[1], 0), at(tri[2], 0), at(tri[2], w), at(tri[1], w));
     }
-    if (coarse == 3) return prism({at(tri[0], 0), at(tri[1], 0), at(tri[2], 0)}, {at(tri[0], w), at(tri[1], w), at(tri[2], w)});
+    if (coarse == 3)
+      return prism({at(tri[0], 0), at(tri[1], 0), at(tri[2], 0)},
+                   {at(tri[0], w), at(tri[1], w), at(tri[2], w)});
     // A 2:1 interface: coarse nodes on k and k + w only, fine ones also on k + w/2.
     const int h = w / 2;
     if (coarse == 1) {
@@ -357,9 +376,12 @@ TetMesh generateBreastMesh(const BreastShape& s, BreastMeshInfo* info) {
   Region all = makeRegion("all", RegionKind::Volume);
   for (int t = 0; t < mesh.tetCount(); ++t) all.tets.push_back(t);
   Region skin = makeRegion("skin", RegionKind::Surface), back = makeRegion("back", RegionKind::Surface),
-         cutL = makeRegion("cutLeft", RegionKind::Surface), cutR = makeRegion("cutRight", RegionKind::Surface),
-         cuts = makeRegion("cutFaces", RegionKind::Surface), rearL = makeRegion("rearLeft", RegionKind::Surface),
-         rearR = makeRegion("rearRight", RegionKind::Surface), chassaignac = makeRegion("chassaignac", RegionKind::Surface);
+         cutL = makeRegion("cutLeft", RegionKind::Surface),
+         cutR = makeRegion("cutRight", RegionKind::Surface),
+         cuts = makeRegion("cutFaces", RegionKind::Surface),
+         rearL = makeRegion("rearLeft", RegionKind::Surface),
+         rearR = makeRegion("rearRight", RegionKind::Surface),
+         chassaignac = makeRegion("chassaignac", RegionKind::Surface);
   for (const auto& tri : mesh::boundaryOfMesh(mesh)) {
     bool base = true, sphere = true, right = true, left = true, inner = true;
     int kMin = layers, kMax = 0;
@@ -373,13 +395,20 @@ TetMesh generateBreastMesh(const BreastShape& s, BreastMeshInfo* info) {
     }
     if (base) {
       chassaignac.triangles.push_back(tri);
-      if (mR > 0 && inner && kMax <= mR) rearR.triangles.push_back(tri);
-      else if (mL > 0 && inner && kMin >= layers - mL) rearL.triangles.push_back(tri);
-      else back.triangles.push_back(tri);
-    } else if (sphere) skin.triangles.push_back(tri);
-    else if (right) cutR.triangles.push_back(tri), cuts.triangles.push_back(tri);
-    else if (left) cutL.triangles.push_back(tri), cuts.triangles.push_back(tri);
-    else throw std::logic_error("generateBreastMesh: unclassified boundary triangle");
+      if (mR > 0 && inner && kMax <= mR)
+        rearR.triangles.push_back(tri);
+      else if (mL > 0 && inner && kMin >= layers - mL)
+        rearL.triangles.push_back(tri);
+      else
+        back.triangles.push_back(tri);
+    } else if (sphere)
+      skin.triangles.push_back(tri);
+    else if (right)
+      cutR.triangles.push_back(tri), cuts.triangles.push_back(tri);
+    else if (left)
+      cutL.triangles.push_back(tri), cuts.triangles.push_back(tri);
+    else
+      throw std::logic_error("generateBreastMesh: unclassified boundary triangle");
   }
 
   // Curves, in chain order.
@@ -423,7 +452,8 @@ TetMesh generateBreastMesh(const BreastShape& s, BreastMeshInfo* info) {
     info->rearRightDeg = mR > 0 ? s.rearRightDeg : 0;
     info->rearInnerRadius = s.hasRearCut() ? iInner * mer.a / n : 0;
     info->axisLayers = layers / width[1];
-    info->coarseColumns = static_cast<int>(std::count_if(level.begin() + 1, level.end(), [](int m) { return m > 0; }));
+    info->coarseColumns =
+        static_cast<int>(std::count_if(level.begin() + 1, level.end(), [](int m) { return m > 0; }));
     info->quality = mesh.quality();
   }
   return mesh;

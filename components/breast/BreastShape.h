@@ -18,22 +18,24 @@
 namespace sutura::breast {
 
 struct BreastShape {
-  double radius = 0.09;        // R, m
-  double truncation = 0.02;    // d, m: sphere centre at (0, -d, 0)
-  double alphaLeftDeg = 30;    // αL, degrees: left cut face at φ = -αL
-  double alphaRightDeg = 30;   // αR, degrees: right cut face at φ = +αR
+  double radius = 0.09;          // R, m
+  double truncation = 0.02;      // d, m: sphere centre at (0, -d, 0)
+  double alphaLeftDeg = 30;      // αL, degrees: left cut face at φ = -αL
+  double alphaRightDeg = 30;     // αR, degrees: right cut face at φ = +αR
   int meridianSubdivisions = 6;  // n: element layers along each side of the meridian section
   int angularLayers = 0;         // layers in φ over the kept range; 0 = automatic
-  double rearLeftDeg = 0;      // βL, degrees (0: no rear cut on the left)
-  double rearRightDeg = 0;     // βR, degrees
-  double rearInnerRadius = 0;  // m: the rear slit runs from the rim inward to this radius
-  double perturbation = 0;     // fraction of a meridian step; left and right faces then differ
-  unsigned seed = 1;           // of the perturbation
+  double rearLeftDeg = 0;        // βL, degrees (0: no rear cut on the left)
+  double rearRightDeg = 0;       // βR, degrees
+  double rearInnerRadius = 0;    // m: the rear slit runs from the rim inward to this radius
+  double perturbation = 0;       // fraction of a meridian step; left and right faces then differ
+  unsigned seed = 1;             // of the perturbation
 
   static constexpr double degree = std::numbers::pi / 180.0;
-  double apexHeight() const { return radius - truncation; }  // h = R - d
+  double apexHeight() const { return radius - truncation; }                                   // h = R - d
   double baseRadius() const { return std::sqrt(radius * radius - truncation * truncation); }  // a
-  double keptAngle() const { return 2 * std::numbers::pi - (alphaLeftDeg + alphaRightDeg) * degree; }  // Θ, rad
+  double keptAngle() const {
+    return 2 * std::numbers::pi - (alphaLeftDeg + alphaRightDeg) * degree;
+  }  // Θ, rad
   bool hasRearCut() const { return rearLeftDeg > 0 || rearRightDeg > 0; }
   // Mirror symmetric under x -> -x (the plane φ = π halves the kept range): equal wedge and
   // rear angles, no perturbation.

@@ -12,17 +12,20 @@ void WedgeClosingGuess::init() {
   if (alphaL() + alphaR() >= 300) fail(alphaR, "alphaL + alphaR must be below 300 degrees");
   const double th = thetaDegrees();
   if (!(th >= -alphaL() && th <= alphaR()))
-    fail(theta, "the suture plane must lie inside the wedge, in [-alphaL, alphaR] = [" + std::to_string(-alphaL()) +
-                    ", " + std::to_string(alphaR()) + "] degrees");
+    fail(theta, "the suture plane must lie inside the wedge, in [-alphaL, alphaR] = [" +
+                    std::to_string(-alphaL()) + ", " + std::to_string(alphaR()) + "] degrees");
 }
 
-double WedgeClosingGuess::thetaDegrees() const { return theta.isSet() ? theta() : 0.5 * (alphaR() - alphaL()); }
+double WedgeClosingGuess::thetaDegrees() const {
+  return theta.isSet() ? theta() : 0.5 * (alphaR() - alphaL());
+}
 
 Vector WedgeClosingGuess::initialPositions(const TetMesh& rest) const {
   auto nodesOf = [&](const Data<std::string>& field, bool required) -> std::vector<int> {
     if (!rest.hasRegion(field())) {
       if (required || field.isSet())
-        fail(field, "the mesh has no region '" + field() + "'" + (rest.source.empty() ? std::string() : " (" + rest.source + ")"));
+        fail(field, "the mesh has no region '" + field() + "'" +
+                        (rest.source.empty() ? std::string() : " (" + rest.source + ")"));
       return {};
     }
     return rest.region(field()).nodes;
@@ -38,12 +41,14 @@ Vector WedgeClosingGuess::initialPositions(const TetMesh& rest) const {
   closing.alphaRightDeg = alphaR();
   closing.thetaDeg = thetaDegrees();
   try {
-    closing.blendHeight = blendHeight() > 0 ? blendHeight() : breast::automaticBlendHeight(rest, closing, nodes);
+    closing.blendHeight =
+        blendHeight() > 0 ? blendHeight() : breast::automaticBlendHeight(rest, closing, nodes);
     Vector x = breast::closeWedge(rest, closing, nodes);
     const double j = breast::minJacobian(rest, x);
     char line[200];
-    std::snprintf(line, sizeof line, "closing guess onto theta = %.2f deg, blend height %.4f m: min det F %.3f", closing.thetaDeg,
-                  closing.blendHeight, j);
+    std::snprintf(line, sizeof line,
+                  "closing guess onto theta = %.2f deg, blend height %.4f m: min det F %.3f",
+                  closing.thetaDeg, closing.blendHeight, j);
     info(line);
     if (!(j > 0)) warn("the closing guess inverts elements; try a larger blendHeight");
     return x;
@@ -52,7 +57,8 @@ Vector WedgeClosingGuess::initialPositions(const TetMesh& rest) const {
   }
 }
 
-SUTURA_REGISTER_COMPONENT(WedgeClosingGuess, "WedgeClosingGuess", "mechanics",
-                          "First guess of the suture: turns the kept breast around the y axis to close the frontal wedge");
+SUTURA_REGISTER_COMPONENT(
+    WedgeClosingGuess, "WedgeClosingGuess", "mechanics",
+    "First guess of the suture: turns the kept breast around the y axis to close the frontal wedge");
 
 }  // namespace sutura

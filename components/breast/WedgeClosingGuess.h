@@ -13,23 +13,33 @@ namespace sutura {
 
 class WedgeClosingGuess : public Component, public InitialGuessSource {
  public:
-  Data<double> alphaL{this, "alphaL", 30.0, "Left wedge angle: the left cut face lies at phi = -alphaL", "deg",
-                      InRange(0, 179)};
-  Data<double> alphaR{this, "alphaR", 30.0, "Right wedge angle: the right cut face lies at phi = +alphaR", "deg",
-                      InRange(0, 179)};
-  Data<double> theta{this, "theta", 0.0,
+  Data<double> alphaL{this,  "alphaL",
+                      30.0,  "Left wedge angle: the left cut face lies at phi = -alphaL",
+                      "deg", InRange(0, 179)};
+  Data<double> alphaR{this,  "alphaR",
+                      30.0,  "Right wedge angle: the right cut face lies at phi = +alphaR",
+                      "deg", InRange(0, 179)};
+  Data<double> theta{
+      this, "theta", 0.0,
       "Angle of the suture plane the faces are turned onto, in [-alphaL, alphaR]; default (when not given) the "
-      "signed mean (alphaR - alphaL) / 2", "deg"};
+      "signed mean (alphaR - alphaL) / 2",
+      "deg"};
   Data<std::string> cutLeft{this, "cutLeft", "cutLeft", "Surface region of the left cut face"};
   Data<std::string> cutRight{this, "cutRight", "cutRight", "Surface region of the right cut face"};
-  Data<std::string> slidingLeft{this, "slidingLeft", "rearLeft",
+  Data<std::string> slidingLeft{
+      this, "slidingLeft", "rearLeft",
       "Rear face next to the left cut face (turned with the closing, fading out across its sector); a missing "
       "region is skipped unless this field is given"};
   Data<std::string> slidingRight{this, "slidingRight", "rearRight", "Rear face next to the right cut face"};
-  Data<double> blendHeight{this, "blendHeight", 0.0,
+  Data<double> blendHeight{
+      this,
+      "blendHeight",
+      0.0,
       "Height above the trunk plane over which the closing fades in (the back stays in place); 0 = automatic: "
       "the first of 1, 1.5, 2, 3, 4 times the mesh height whose guess has min det F >= 0.3 (taller blends keep "
-      "the fold corners unfolded when a face turns far, shorter ones give Newton a smoother start)", "m", NonNegative()};
+      "the fold corners unfolded when a face turns far, shorter ones give Newton a smoother start)",
+      "m",
+      NonNegative()};
 
   void init() override;
   double thetaDegrees() const;

@@ -1,8 +1,8 @@
 #include "components/breast/WedgeClosingMap.h"
 
 #include <algorithm>
-#include <limits>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 
@@ -42,7 +42,8 @@ double automaticBlendHeight(const TetMesh& rest, WedgeClosing closing, const Clo
                             double minJacobianWanted) {
   double height = 0;
   for (int n = 0; n < rest.nodeCount(); ++n) height = std::max(height, rest.points(1, n));
-  if (!(height > 0)) throw std::invalid_argument("wedge closing: the mesh has no height above the trunk plane y = 0");
+  if (!(height > 0))
+    throw std::invalid_argument("wedge closing: the mesh has no height above the trunk plane y = 0");
   double best = height, bestJacobian = -std::numeric_limits<double>::infinity();
   for (double factor : {1.0, 1.5, 2.0, 3.0, 4.0}) {
     closing.blendHeight = factor * height;
@@ -85,7 +86,10 @@ Vector closeWedge(const TetMesh& rest, const WedgeClosing& c, const ClosingNodes
     s.inner = std::numeric_limits<double>::infinity();
     for (int n : list) {
       const double r = radius(n);
-      if (r <= axisTolerance) { s.inner = 0; continue; }
+      if (r <= axisTolerance) {
+        s.inner = 0;
+        continue;
+      }
       s.present = true;
       s.width = std::max(s.width, right ? keptAngle(n) - aR : 2 * kPi - aL - keptAngle(n));
       s.inner = std::min(s.inner, r);

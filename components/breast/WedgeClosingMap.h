@@ -37,8 +37,6 @@ struct WedgeClosing {
   double blendHeight = 0.02;  // m, > 0
 };
 
-
-
 // Which nodes play which part (indices into the mesh).
 struct ClosingNodes {
   std::vector<int> cutLeft, cutRight;          // turned fully onto Πθ

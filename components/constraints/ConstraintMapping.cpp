@@ -11,11 +11,12 @@ void ConstraintMapping::begin(ConstraintSet& set, const TetMesh& rest) const {
   set.setPrecedence(label(), priority());
 }
 
-const Region& ConstraintMapping::findRegion(const TetMesh& m, const std::string& name, const std::string& field,
-                                        std::vector<RegionKind> kinds) const {
+const Region& ConstraintMapping::findRegion(const TetMesh& m, const std::string& name,
+                                            const std::string& field, std::vector<RegionKind> kinds) const {
   auto known = [&] {
     std::string s;
-    for (const auto& [n, r] : m.regions) s += (s.empty() ? "" : ", ") + ("'" + n + "' (") + regionKindName(r.kind) + ")";
+    for (const auto& [n, r] : m.regions)
+      s += (s.empty() ? "" : ", ") + ("'" + n + "' (") + regionKindName(r.kind) + ")";
     return s.empty() ? std::string("the mesh has no regions") : "known regions: " + s;
   };
   auto it = m.regions.find(name);

@@ -15,9 +15,10 @@ namespace sutura {
 class ConstraintMapping : public Component, public ConstraintComponent {
  public:
   RequiredLink<MeshProvider> mesh{this, "mesh", "Mesh whose regions the constraint names, e.g. @/breast"};
-  Data<int> priority{this, "priority", 0,
-                     "Precedence where this constraint conflicts with another on a node: the higher wins; equal "
-                     "priorities that conflict are an error"};
+  Data<int> priority{
+      this, "priority", 0,
+      "Precedence where this constraint conflicts with another on a node: the higher wins; equal "
+      "priorities that conflict are an error"};
 
  protected:
   const TetMesh& linkedMesh() const;
@@ -26,7 +27,7 @@ class ConstraintMapping : public Component, public ConstraintComponent {
   // The region `name` (field `field`), of one of `kinds` (empty: any kind); errors list the
   // mesh's regions.
   const Region& findRegion(const TetMesh& mesh, const std::string& name, const std::string& field,
-                       std::vector<RegionKind> kinds = {}) const;
+                           std::vector<RegionKind> kinds = {}) const;
   template <class F>
   auto guarded(const std::string& field, F&& f) const -> decltype(f()) {
     try {

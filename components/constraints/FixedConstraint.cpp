@@ -2,8 +2,9 @@
 
 namespace sutura {
 
-SUTURA_REGISTER_COMPONENT(FixedConstraint, "FixedConstraint", "constraint",
-                          "Fixes the nodes of a region at their rest positions, or at a prescribed displacement");
+SUTURA_REGISTER_COMPONENT(
+    FixedConstraint, "FixedConstraint", "constraint",
+    "Fixes the nodes of a region at their rest positions, or at a prescribed displacement");
 
 void FixedConstraint::init() { findRegion(linkedMesh(), region(), "region"); }
 

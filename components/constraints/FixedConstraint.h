@@ -11,7 +11,8 @@ namespace sutura {
 class FixedConstraint : public ConstraintMapping {
  public:
   RequiredData<std::string> region{this, "region", "Region whose nodes are fixed (any kind)", NonEmpty()};
-  Data<Vec3> displacement{this, "displacement", Vec3::Zero(), "Prescribed displacement from the rest position", "m"};
+  Data<Vec3> displacement{this, "displacement", Vec3::Zero(),
+                          "Prescribed displacement from the rest position", "m"};
 
   void init() override;
   void addConditions(ConstraintSet& set, const TetMesh& rest) const override;

@@ -5,12 +5,14 @@
 
 namespace sutura {
 
-SUTURA_REGISTER_COMPONENT(KnittingConstraint, "KnittingConstraint", "constraint",
-                          "Suture: nodes of a slave curve follow the master curve at the same relative arc length");
+SUTURA_REGISTER_COMPONENT(
+    KnittingConstraint, "KnittingConstraint", "constraint",
+    "Suture: nodes of a slave curve follow the master curve at the same relative arc length");
 
 void KnittingConstraint::init() {
   if (start.isSet() == !startRegion().empty())
-    fail(start.isSet() ? "startRegion" : "start", "give the start point either as start or as startRegion (one of them)");
+    fail(start.isSet() ? "startRegion" : "start",
+         "give the start point either as start or as startRegion (one of them)");
   if (slave() == master()) fail(master, "the slave and master curves must differ");
   const TetMesh& m = linkedMesh();
   findRegion(m, slave(), "slave", {RegionKind::Curve});

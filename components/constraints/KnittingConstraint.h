@@ -14,11 +14,14 @@ namespace sutura {
 
 class KnittingConstraint : public ConstraintMapping {
  public:
-  RequiredData<std::string> slave{this, "slave", "Curve region whose nodes follow the master curve", NonEmpty()};
+  RequiredData<std::string> slave{this, "slave", "Curve region whose nodes follow the master curve",
+                                  NonEmpty()};
   RequiredData<std::string> master{this, "master", "Curve region followed", NonEmpty()};
-  Data<Vec3> start{this, "start", Vec3::Zero(), "Start point of the arc lengths (the paper's A); give it or startRegion", "m"};
-  Data<std::string> startRegion{this, "startRegion", "",
-                                "Region whose node (the mean of its nodes, at rest) is the start point; give it or start"};
+  Data<Vec3> start{this, "start", Vec3::Zero(),
+                   "Start point of the arc lengths (the paper's A); give it or startRegion", "m"};
+  Data<std::string> startRegion{
+      this, "startRegion", "",
+      "Region whose node (the mean of its nodes, at rest) is the start point; give it or start"};
 
   void init() override;
   void addConditions(ConstraintSet& set, const TetMesh& rest) const override;

@@ -15,14 +15,18 @@ namespace sutura {
 
 class PlaneConstraint : public ConstraintMapping {
  public:
-  RequiredData<std::string> region{this, "region", "Region whose nodes slide on the plane (any kind)", NonEmpty()};
+  RequiredData<std::string> region{this, "region", "Region whose nodes slide on the plane (any kind)",
+                                   NonEmpty()};
   Data<Vec3> point{this, "point", Vec3::Zero(), "A point of the plane (with normal)", "m"};
   Data<Vec3> normal{this, "normal", Vec3::UnitY(), "Normal of the plane (any length; give it, or angle)"};
-  Data<double> angle{this, "angle", 0.0, "Angle φ of the half-plane around the axis, from the reference direction (give it, or normal)",
-                     "deg"};
+  Data<double> angle{
+      this, "angle", 0.0,
+      "Angle φ of the half-plane around the axis, from the reference direction (give it, or normal)", "deg"};
   Data<Vec3> axisPoint{this, "axisPoint", Vec3::Zero(), "A point of the axis (with angle)", "m"};
-  Data<Vec3> axis{this, "axis", Vec3::UnitY(), "Direction of the axis (with angle); φ turns counter-clockwise seen from its tip"};
-  Data<Vec3> reference{this, "reference", Vec3(0.0, 0.0, -1.0), "Direction where φ = 0 (with angle; made orthogonal to the axis)"};
+  Data<Vec3> axis{this, "axis", Vec3::UnitY(),
+                  "Direction of the axis (with angle); φ turns counter-clockwise seen from its tip"};
+  Data<Vec3> reference{this, "reference", Vec3(0.0, 0.0, -1.0),
+                       "Direction where φ = 0 (with angle; made orthogonal to the axis)"};
 
   void init() override;
   void addConditions(ConstraintSet& set, const TetMesh& rest) const override;

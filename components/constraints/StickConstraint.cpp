@@ -7,8 +7,9 @@
 
 namespace sutura {
 
-SUTURA_REGISTER_COMPONENT(StickConstraint, "StickConstraint", "constraint",
-                          "Nodes of a region keep their barycentric positions in the triangles or edges of another");
+SUTURA_REGISTER_COMPONENT(
+    StickConstraint, "StickConstraint", "constraint",
+    "Nodes of a region keep their barycentric positions in the triangles or edges of another");
 
 void StickConstraint::init() {
   if (slave() == master()) fail(master, "the slave and master regions must differ");
@@ -23,8 +24,9 @@ std::vector<constraints::FollowPoint> StickConstraint::followPoints(const TetMes
   const bool surface = m.kind == RegionKind::Surface;
   if (surface ? m.triangles.empty() : m.edges.empty())
     fail(master, "region '" + master() + "' has no " + (surface ? "triangles" : "edges"));
-  std::vector<constraints::FollowPoint> follows = surface ? constraints::stickToTriangles(s.nodes, m.triangles, rest.points)
-                                                          : constraints::stickToEdges(s.nodes, m.edges, rest.points);
+  std::vector<constraints::FollowPoint> follows =
+      surface ? constraints::stickToTriangles(s.nodes, m.triangles, rest.points)
+              : constraints::stickToEdges(s.nodes, m.edges, rest.points);
   for (const auto& f : follows) {
     double longest = 0;
     const int* element = surface ? m.triangles[f.element].data() : m.edges[f.element].data();
@@ -36,9 +38,9 @@ std::vector<constraints::FollowPoint> StickConstraint::followPoints(const TetMes
       std::ostringstream msg;
       msg.precision(6);
       msg << "node " << f.node << " of '" << slave() << "' (rest position " << rest.points(0, f.node) << ", "
-          << rest.points(1, f.node) << ", " << rest.points(2, f.node) << ") is " << f.distance << " m from the nearest "
-          << (surface ? "triangle" : "edge") << " of '" << master() << "', more than maxGap = " << maxGap()
-          << " times its longest edge (" << longest << " m)";
+          << rest.points(1, f.node) << ", " << rest.points(2, f.node) << ") is " << f.distance
+          << " m from the nearest " << (surface ? "triangle" : "edge") << " of '" << master()
+          << "', more than maxGap = " << maxGap() << " times its longest edge (" << longest << " m)";
       fail(slave, msg.str());
     }
   }
@@ -48,7 +50,8 @@ std::vector<constraints::FollowPoint> StickConstraint::followPoints(const TetMes
 void StickConstraint::addConditions(ConstraintSet& set, const TetMesh& rest) const {
   begin(set, rest);
   const auto follows = followPoints(rest);
-  if (follows.empty()) warn("every node of '" + slave() + "' is a node of '" + master() + "': the constraint does nothing");
+  if (follows.empty())
+    warn("every node of '" + slave() + "' is a node of '" + master() + "': the constraint does nothing");
   guarded("slave", [&] {
     for (const auto& f : follows) set.follow(f.node, f.masterNodes(), f.masterWeights(), label());
   });

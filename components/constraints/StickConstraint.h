@@ -15,12 +15,18 @@ namespace sutura {
 
 class StickConstraint : public ConstraintMapping {
  public:
-  RequiredData<std::string> slave{this, "slave", "Region whose nodes stick to the master (surface, curve or points)", NonEmpty()};
-  RequiredData<std::string> master{this, "master", "Surface region (triangles) or curve region (edges) stuck to", NonEmpty()};
-  Data<double> maxGap{this, "maxGap", 0.5,
-                      "Largest distance from a slave node to the master, relative to the longest edge of the nearest "
-                      "master element",
-                      "", NonNegative()};
+  RequiredData<std::string> slave{
+      this, "slave", "Region whose nodes stick to the master (surface, curve or points)", NonEmpty()};
+  RequiredData<std::string> master{this, "master",
+                                   "Surface region (triangles) or curve region (edges) stuck to", NonEmpty()};
+  Data<double> maxGap{
+      this,
+      "maxGap",
+      0.5,
+      "Largest distance from a slave node to the master, relative to the longest edge of the nearest "
+      "master element",
+      "",
+      NonNegative()};
 
   void init() override;
   void addConditions(ConstraintSet& set, const TetMesh& rest) const override;

@@ -10,7 +10,8 @@ const MechanicalState& solvedState(const Component& exporter, const Link<Mechani
   const MechanicalState* state = link.get();
   if (!state) exporter.fail(link, "no state linked");
   if (!state->solved())
-    exporter.fail(link, "state " + state->path() + " has not been solved: the exporter must come after it in the scene");
+    exporter.fail(link, "state " + state->path() +
+                            " has not been solved: the exporter must come after it in the scene");
   return *state;
 }
 
@@ -20,7 +21,8 @@ SkinSurface skinSurface(const Component& exporter, const TetMesh& mesh, const Da
   if (!name.empty() && mesh.hasRegion(name)) {
     const Region& region = mesh.region(name);
     if (region.kind != RegionKind::Surface)
-      exporter.fail(field, "region '" + name + "' is a " + regionKindName(region.kind) + " region, not a surface");
+      exporter.fail(field,
+                    "region '" + name + "' is a " + regionKindName(region.kind) + " region, not a surface");
     skin.triangles = region.triangles;
     skin.isRegion = true;
     return skin;
@@ -29,7 +31,8 @@ SkinSurface skinSurface(const Component& exporter, const TetMesh& mesh, const Da
     std::string known;
     for (const auto& [n, r] : mesh.regions)
       if (r.kind == RegionKind::Surface) known += (known.empty() ? "" : ", ") + n;
-    exporter.fail(field, "the mesh has no region '" + name + "' (surface regions: " + (known.empty() ? "none" : known) + ")");
+    exporter.fail(field, "the mesh has no region '" + name +
+                             "' (surface regions: " + (known.empty() ? "none" : known) + ")");
   }
   skin.triangles = mesh.boundaryTriangles();
   return skin;
@@ -45,7 +48,8 @@ void writeTextFile(const std::filesystem::path& path, const std::string& text) {
 std::string expandStagePattern(const std::string& pattern, const std::string& stageStem) {
   std::string result = pattern;
   const std::string key = "{stage}";
-  for (std::size_t at = result.find(key); at != std::string::npos; at = result.find(key, at + stageStem.size()))
+  for (std::size_t at = result.find(key); at != std::string::npos;
+       at = result.find(key, at + stageStem.size()))
     result.replace(at, key.size(), stageStem);
   return result;
 }

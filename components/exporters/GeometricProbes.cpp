@@ -38,7 +38,8 @@ std::vector<double> triangleMaxStretches(const TetMesh& rest, const Vector& x,
 
 CurveProbe probeCurve(const TetMesh& rest, const Vector& x, const Region& curve) {
   if (curve.kind != RegionKind::Curve)
-    throw MeshError("region '" + curve.name + "' is a " + regionKindName(curve.kind) + " region, not a curve");
+    throw MeshError("region '" + curve.name + "' is a " + regionKindName(curve.kind) +
+                    " region, not a curve");
   CurveProbe probe;
   probe.nodeCount = static_cast<int>(curve.nodes.size());
   for (const auto& e : curve.edges) {
@@ -46,7 +47,8 @@ CurveProbe probeCurve(const TetMesh& rest, const Vector& x, const Region& curve)
     probe.length += (nodeOf(x, e[1]) - nodeOf(x, e[0])).norm();
   }
   auto chains = mesh::orderIntoChains(curve.edges);
-  if (!chains || chains->size() != 1 || chains->front().closed || chains->front().nodes.size() < 2) return probe;
+  if (!chains || chains->size() != 1 || chains->front().closed || chains->front().nodes.size() < 2)
+    return probe;
   const std::vector<int>& nodes = chains->front().nodes;
   const Vec3 a = nodeOf(x, nodes.front()), b = nodeOf(x, nodes.back());
   probe.chordLength = (b - a).norm();

@@ -10,7 +10,6 @@
 
 namespace sutura {
 
-
 // Largest principal stretch of each triangle: sqrt of the largest eigenvalue of the surface
 // right Cauchy-Green tensor C = F^T F (F maps the rest triangle's plane to the deformed one).
 // 1 for a rigid motion. A degenerate rest triangle gives 1 (it carries no stretch).
@@ -18,9 +17,9 @@ std::vector<double> triangleMaxStretches(const TetMesh& rest, const Vector& x,
                                          const std::vector<std::array<int, 3>>& triangles);
 
 struct CurveProbe {
-  double restLength = 0;      // m, along the curve in the rest shape
-  double length = 0;          // m, along the curve at x
-  double chordLength = 0;     // m, between the two ends at x (0 for a closed curve)
+  double restLength = 0;   // m, along the curve in the rest shape
+  double length = 0;       // m, along the curve at x
+  double chordLength = 0;  // m, between the two ends at x (0 for a closed curve)
   // Largest distance of a curve node from the straight line through its two ends, at x (m):
   // how far the curve is from straight. Empty for a closed curve or one that is not a chain.
   std::optional<double> maxChordDeviation;

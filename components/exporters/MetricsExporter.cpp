@@ -34,8 +34,8 @@ std::string mm3(const Vec3& v) {
 
 // The region `name` of `kind` when the mesh has it; nullptr when it does not and the field
 // kept its default; an error on `field` otherwise.
-const Region* optionalRegion(const Component& owner, const TetMesh& mesh, const BaseData& field, const std::string& name,
-                             RegionKind kind) {
+const Region* optionalRegion(const Component& owner, const TetMesh& mesh, const BaseData& field,
+                             const std::string& name, RegionKind kind) {
   if (name.empty()) return nullptr;
   if (!mesh.hasRegion(name)) {
     if (!field.isSet()) return nullptr;
@@ -55,7 +55,8 @@ const Region* optionalRegion(const Component& owner, const TetMesh& mesh, const 
 }  // namespace
 
 void MetricsExporter::init() {
-  if (!(projectionDirection().norm() > 0)) fail(projectionDirection, "the projection direction must not be zero");
+  if (!(projectionDirection().norm() > 0))
+    fail(projectionDirection, "the projection direction must not be zero");
 }
 
 std::vector<const MechanicalState*> MetricsExporter::selectedStates() const {
@@ -69,7 +70,8 @@ std::vector<const MechanicalState*> MetricsExporter::selectedStates() const {
   std::vector<std::string> known;
   for (const auto* s : all) known.push_back(stageName(*s));
   for (const std::string& wanted : stages()) {
-    auto it = std::find_if(all.begin(), all.end(), [&](const MechanicalState* s) { return stageName(*s) == wanted; });
+    auto it = std::find_if(all.begin(), all.end(),
+                           [&](const MechanicalState* s) { return stageName(*s) == wanted; });
     if (it == all.end())
       fail(stages, "no stage '" + wanted + "' in the scene" + didYouMean(wanted, known) +
                        (known.empty() ? " (the scene has no MechanicalState)" : ""));
@@ -78,7 +80,8 @@ std::vector<const MechanicalState*> MetricsExporter::selectedStates() const {
   return chosen;
 }
 
-JsonObject MetricsExporter::stageMetrics(const MechanicalState& state, std::vector<std::string>& lines) const {
+JsonObject MetricsExporter::stageMetrics(const MechanicalState& state,
+                                         std::vector<std::string>& lines) const {
   const TetMesh& rest = state.mesh();
   const Vector& x = state.positions();
   const StageResults& r = state.results();
@@ -136,9 +139,10 @@ JsonObject MetricsExporter::stageMetrics(const MechanicalState& state, std::vect
   m.set("initialGuessResidual", number(r.initialGuessResidual));
 
   char line[256];
-  std::snprintf(line, sizeof line, "%-16s %-4s %5d %8.2f  %11.4e  %11.4e  %+8.3f%%  %8.4f  %9.2e", stage.c_str(),
-                state.converged() ? "yes" : "NO", r.solve.iterations, r.setupSeconds + r.solve.seconds, r.totalEnergy,
-                after, before > 0 ? 100 * (after - before) / before : 0.0, r.minJacobian, r.constraints.maxResidual);
+  std::snprintf(line, sizeof line, "%-16s %-4s %5d %8.2f  %11.4e  %11.4e  %+8.3f%%  %8.4f  %9.2e",
+                stage.c_str(), state.converged() ? "yes" : "NO", r.solve.iterations,
+                r.setupSeconds + r.solve.seconds, r.totalEnergy, after,
+                before > 0 ? 100 * (after - before) / before : 0.0, r.minJacobian, r.constraints.maxResidual);
   lines.push_back(line);
 
   JsonObject& probes = m.child("probes");
@@ -184,8 +188,9 @@ JsonObject MetricsExporter::stageMetrics(const MechanicalState& state, std::vect
     e.set("maxChordDeviation", c.maxChordDeviation ? number(*c.maxChordDeviation) : JsonValue(nullptr));
     curveMetrics.set(name, std::move(e));
     if (!curves().empty())  // every curve of a mesh can be many lines: only the named ones
-      lines.push_back("    curve '" + name + "' length " + mm(c.length) + " (rest " + mm(c.restLength) + ")" +
-                      (c.maxChordDeviation ? ", off straight by " + mm(*c.maxChordDeviation) : std::string()));
+      lines.push_back(
+          "    curve '" + name + "' length " + mm(c.length) + " (rest " + mm(c.restLength) + ")" +
+          (c.maxChordDeviation ? ", off straight by " + mm(*c.maxChordDeviation) : std::string()));
   }
   probes.set("curves", std::move(curveMetrics));
   if (const Region* skin = optionalRegion(*this, rest, skinRegion, skinRegion(), RegionKind::Surface)) {
@@ -207,15 +212,16 @@ JsonObject MetricsExporter::geometryReports(std::vector<std::string>& lines) con
   for (Component* c : node()->scene()->components()) {
     const auto* report = dynamic_cast<const GeometryReport*>(c);
     if (!report) continue;
-    const std::string key = c->path().size() > 1 && c->path().front() == '/' ? c->path().substr(1) : c->path();
+    const std::string key =
+        c->path().size() > 1 && c->path().front() == '/' ? c->path().substr(1) : c->path();
     JsonObject quantities;
     std::string line = "geometry '" + key + "':";
     const char* separator = " ";
     for (const ReportedQuantity& q : report->reportedQuantities()) {
       quantities.set(q.name, number(q.value));
       char value[160];
-      std::snprintf(value, sizeof value, "%s%s %.4g%s%s", separator, q.name.c_str(), q.value, q.unit.empty() ? "" : " ",
-                    q.unit.c_str());
+      std::snprintf(value, sizeof value, "%s%s %.4g%s%s", separator, q.name.c_str(), q.value,
+                    q.unit.empty() ? "" : " ", q.unit.c_str());
       line += value;
       separator = ", ";
     }
@@ -236,7 +242,8 @@ void MetricsExporter::run(RunContext& context) {
   JsonObject stageObjects;
   for (const MechanicalState* s : states) {
     if (!s->solved()) {
-      warn("stage " + stageName(*s) + " was not solved (it comes after this exporter, or the run stopped before it)");
+      warn("stage " + stageName(*s) +
+           " was not solved (it comes after this exporter, or the run stopped before it)");
       continue;
     }
     allConverged = allConverged && s->converged();
@@ -249,15 +256,18 @@ void MetricsExporter::run(RunContext& context) {
   writeTextFile(context.outputFile(file()), toJson(JsonValue(std::move(metrics))) + "\n");
 
   if (!summary()) return;
-  std::cout << "\n" << (scene && !scene->file().empty() ? scene->file() : std::string("scene")) << ": " << file() << "\n"
-            << "stage            conv  iter  time[s]  energy[J]    volume[m^3]  vol.chg   min detF  constr[m]\n";
+  std::cout
+      << "\n"
+      << (scene && !scene->file().empty() ? scene->file() : std::string("scene")) << ": " << file() << "\n"
+      << "stage            conv  iter  time[s]  energy[J]    volume[m^3]  vol.chg   min detF  constr[m]\n";
   for (const std::string& l : lines) std::cout << l << '\n';
   for (const std::string& l : geometryLines) std::cout << l << '\n';
   std::cout.flush();
 }
 
-SUTURA_REGISTER_COMPONENT(MetricsExporter, "MetricsExporter", "exporter",
-                          "Writes metrics.json (volumes, energies, residuals, iterations, apex, projection, curve "
-                          "lengths, skin stretch per stage) and prints a summary");
+SUTURA_REGISTER_COMPONENT(
+    MetricsExporter, "MetricsExporter", "exporter",
+    "Writes metrics.json (volumes, energies, residuals, iterations, apex, projection, curve "
+    "lengths, skin stretch per stage) and prints a summary");
 
 }  // namespace sutura

@@ -28,9 +28,10 @@ class MetricsExporter : public Component {
   Data<std::vector<std::string>> stages{this, "stages", std::vector<std::string>{},
                                         "Stages to report, by stage name (the state's node path without the "
                                         "leading '/'; empty: every MechanicalState of the scene)"};
-  Data<std::string> apexRegion{this, "apexRegion", "apex",
-                               "Points region whose position and displacement are reported (its mean when it has "
-                               "several nodes)"};
+  Data<std::string> apexRegion{
+      this, "apexRegion", "apex",
+      "Points region whose position and displacement are reported (its mean when it has "
+      "several nodes)"};
   Data<Vec3> projectionDirection{this, "projectionDirection", Vec3(0, 1, 0),
                                  "Projection = largest coordinate of the solved nodes along this direction "
                                  "(default +y, anterior)"};

@@ -13,7 +13,8 @@ namespace {
 
 // Distinct line colours for the curves, dark enough on the skin colour.
 const char* curveColour(std::size_t i) {
-  static const char* palette[] = {"#c0142a", "#1f4fb4", "#12803c", "#8a2be2", "#d2691e", "#008b8b", "#444444"};
+  static const char* palette[] = {"#c0142a", "#1f4fb4", "#12803c", "#8a2be2",
+                                  "#d2691e", "#008b8b", "#444444"};
   return palette[i % (sizeof palette / sizeof palette[0])];
 }
 
@@ -58,7 +59,8 @@ void SvgViewExporter::run(RunContext& context) {
       std::string known;
       for (const auto& [n, r] : rest.regions)
         if (r.kind == RegionKind::Curve) known += (known.empty() ? "" : ", ") + n;
-      fail(curves, "the mesh has no region '" + names[i] + "' (curve regions: " + (known.empty() ? "none" : known) + ")");
+      fail(curves, "the mesh has no region '" + names[i] +
+                       "' (curve regions: " + (known.empty() ? "none" : known) + ")");
     }
     const Region& region = rest.region(names[i]);
     if (region.kind != RegionKind::Curve)
@@ -79,7 +81,8 @@ void SvgViewExporter::run(RunContext& context) {
   options.heightPx = height();
   options.pixelsPerMetre = pixelsPerMetre();
   if (!s.converged())
-    options.warning = "NOT CONVERGED" + (s.results().solve.message.empty() ? std::string() : ": " + s.results().solve.message);
+    options.warning = "NOT CONVERGED" +
+                      (s.results().solve.message.empty() ? std::string() : ": " + s.results().solve.message);
   if (colourBy().is("stretch")) {
     options.triangleValues = triangleMaxStretches(rest, x, surface);
     options.colourLabel = "skin stretch";

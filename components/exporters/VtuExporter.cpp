@@ -26,7 +26,8 @@ void addNodeData(VtuWriter& vtu, const TetMesh& rest, const Vector& x) {
 void addRunData(VtuWriter& vtu, const MechanicalState& state) {
   const SolveReport& solve = state.results().solve;
   vtu.addFieldInt("converged", state.converged() ? 1 : 0);
-  if (!state.converged()) vtu.addFieldString("NotConverged", solve.message.empty() ? "not converged" : solve.message);
+  if (!state.converged())
+    vtu.addFieldString("NotConverged", solve.message.empty() ? "not converged" : solve.message);
   vtu.addFieldString("stage", stageName(state));
   vtu.addFieldString("solver", solve.solver);
   vtu.addFieldInt("iterations", solve.iterations);
@@ -51,7 +52,8 @@ void VtuExporter::run(RunContext& context) {
   std::vector<int> infeasible(rest.tetCount(), 0);
   for (int t = 0; t < rest.tetCount(); ++t) {
     const double j = t < static_cast<int>(results.tetJacobian.size()) ? results.tetJacobian[t] : NAN;
-    const double w = t < static_cast<int>(results.tetEnergyDensity.size()) ? results.tetEnergyDensity[t] : 0.0;
+    const double w =
+        t < static_cast<int>(results.tetEnergyDensity.size()) ? results.tetEnergyDensity[t] : 0.0;
     const bool bad = !(j > 0) || !std::isfinite(j) || !std::isfinite(w);
     infeasible[t] = bad ? 1 : 0;
     detF[t] = std::isfinite(j) ? j : 0.0;
@@ -87,8 +89,9 @@ void VtuExporter::run(RunContext& context) {
   surface.write(context.outputFile(expandStagePattern(surfaceFile(), stem)).string(), how);
 }
 
-SUTURA_REGISTER_COMPONENT(VtuExporter, "VtuExporter", "exporter",
-                          "Writes a solved stage as VTU files for ParaView (displacement, regions, det F, energy "
-                          "density, skin stretch, converged flag)");
+SUTURA_REGISTER_COMPONENT(
+    VtuExporter, "VtuExporter", "exporter",
+    "Writes a solved stage as VTU files for ParaView (displacement, regions, det F, energy "
+    "density, skin stretch, converged flag)");
 
 }  // namespace sutura

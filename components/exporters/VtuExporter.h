@@ -24,14 +24,18 @@ class VtuExporter : public Component {
  public:
   RequiredLink<MechanicalState> state{this, "state", "Solved stage to write, e.g. @/gravity/state"};
   Data<std::string> file{this, "file", "{stage}.vtu",
-                         "Volume file name in the output folder; {stage} is replaced by the stage name", NonEmpty()};
-  Data<std::string> surfaceFile{this, "surfaceFile", "{stage}_skin.vtu",
-                                "Skin surface file name in the output folder (empty: none); {stage} as in file"};
-  Data<std::string> skinRegion{this, "skinRegion", "skin",
-                               "Surface region written as the skin (default 'skin'; when the mesh has no region "
-                               "of that name and the field was not set, the boundary surface)"};
-  Data<Choice> encoding{this, "encoding", Choice("base64", {"base64", "ascii"}),
-                        "base64: compact binary inline data; ascii: readable text, every double at full precision"};
+                         "Volume file name in the output folder; {stage} is replaced by the stage name",
+                         NonEmpty()};
+  Data<std::string> surfaceFile{
+      this, "surfaceFile", "{stage}_skin.vtu",
+      "Skin surface file name in the output folder (empty: none); {stage} as in file"};
+  Data<std::string> skinRegion{
+      this, "skinRegion", "skin",
+      "Surface region written as the skin (default 'skin'; when the mesh has no region "
+      "of that name and the field was not set, the boundary surface)"};
+  Data<Choice> encoding{
+      this, "encoding", Choice("base64", {"base64", "ascii"}),
+      "base64: compact binary inline data; ascii: readable text, every double at full precision"};
 
   void run(RunContext& context) override;
 };

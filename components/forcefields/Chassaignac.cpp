@@ -10,7 +10,8 @@
 
 namespace sutura {
 
-ChassaignacTerm::ChassaignacTerm(const TetMesh& rest, const std::string& region, double coefficient, double epsilon)
+ChassaignacTerm::ChassaignacTerm(const TetMesh& rest, const std::string& region, double coefficient,
+                                 double epsilon)
     : coefficient_(coefficient), epsilon_(epsilon) {
   requireNonNegative(coefficient, "ChassaignacLayer", "coefficient");
   requirePositive(epsilon, "ChassaignacLayer", "epsilon");
@@ -26,21 +27,23 @@ ChassaignacTerm::ChassaignacTerm(const TetMesh& rest, const std::string& region,
     const double twiceArea = e1.cross(e2).norm();
     if (!(twiceArea > 1e-14 * (e1.squaredNorm() + e2.squaredNorm())) || !std::isfinite(twiceArea)) {
       std::ostringstream s;
-      s << "triangle " << e << " of region '" << region << "' (nodes " << tri[0] << ", " << tri[1] << ", " << tri[2]
-        << ") has zero rest area";
+      s << "triangle " << e << " of region '" << region << "' (nodes " << tri[0] << ", " << tri[1] << ", "
+        << tri[2] << ") has zero rest area";
       throw MeshError(s.str(), {}, "ChassaignacLayer", "region");
     }
     area_[e] = 0.5 * twiceArea;
   }
 }
 
-bool ChassaignacTerm::evaluateElement(int e, const double* xe, double& value, double* grad, double* hess) const {
+bool ChassaignacTerm::evaluateElement(int e, const double* xe, double& value, double* grad,
+                                      double* hess) const {
   const double w = area_[e] / 3.0 * coefficient_;  // weight of each node's φ
   const double eps2 = epsilon_ * epsilon_;
   if (hess) Eigen::Map<Eigen::Matrix<double, 9, 9>>(hess).setZero();
   value = 0;
   for (int a = 0; a < 3; ++a) {
-    const Vec3 u = Eigen::Map<const Vec3>(xe + 3 * a) - Eigen::Map<const Vec3>(restPositions_[e].data() + 3 * a);
+    const Vec3 u =
+        Eigen::Map<const Vec3>(xe + 3 * a) - Eigen::Map<const Vec3>(restPositions_[e].data() + 3 * a);
     const double u2 = u.squaredNorm();
     const double s = std::sqrt(u2 + eps2);
     // φ = s − ε written as |u|²/(s + ε): no cancellation when |u| << ε.

@@ -4,8 +4,9 @@
 
 namespace sutura {
 
-SUTURA_REGISTER_COMPONENT(ChassaignacLayerForceField, "ChassaignacLayer", "forcefield",
-                          "Retro-mammary sliding layer on a surface region: the paper's J4 with a smoothed norm");
+SUTURA_REGISTER_COMPONENT(
+    ChassaignacLayerForceField, "ChassaignacLayer", "forcefield",
+    "Retro-mammary sliding layer on a surface region: the paper's J4 with a smoothed norm");
 
 void ChassaignacLayerForceField::init() {
   const TetMesh& m = linkedMesh();

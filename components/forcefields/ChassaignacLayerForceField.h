@@ -13,15 +13,21 @@ namespace sutura {
 
 class ChassaignacLayerForceField : public ForceFieldComponent {
  public:
-  RequiredData<std::string> region{this, "region", "Surface region that slides on the chest (the paper's Γ_C)", NonEmpty()};
-  RequiredData<double> coefficient{this, "coefficient",
-                                   "Chassaignac coefficient c: tangential traction opposing a sliding larger than epsilon "
-                                   "(no published value; the weight of a 5 cm tissue column is about 500 Pa)",
-                                   "Pa", NonNegative()};
-  Data<double> epsilon{this, "epsilon", ChassaignacTerm::kDefaultEpsilon,
-                       "Smoothing length ε of the norm sqrt(|u|^2 + ε^2) - ε (default 0.1 mm, far below the stage's "
-                       "displacements)",
-                       "m", Positive()};
+  RequiredData<std::string> region{this, "region",
+                                   "Surface region that slides on the chest (the paper's Γ_C)", NonEmpty()};
+  RequiredData<double> coefficient{
+      this, "coefficient",
+      "Chassaignac coefficient c: tangential traction opposing a sliding larger than epsilon "
+      "(no published value; the weight of a 5 cm tissue column is about 500 Pa)",
+      "Pa", NonNegative()};
+  Data<double> epsilon{
+      this,
+      "epsilon",
+      ChassaignacTerm::kDefaultEpsilon,
+      "Smoothing length ε of the norm sqrt(|u|^2 + ε^2) - ε (default 0.1 mm, far below the stage's "
+      "displacements)",
+      "m",
+      Positive()};
 
   void init() override;
   std::unique_ptr<EnergyTerm> makeTerm(const TetMesh& rest) const override;

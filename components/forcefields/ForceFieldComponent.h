@@ -13,7 +13,8 @@ namespace sutura {
 
 class ForceFieldComponent : public Component, public EnergyComponent {
  public:
-  RequiredLink<MeshProvider> mesh{this, "mesh", "Mesh the energy acts on (its regions name where), e.g. @/breast"};
+  RequiredLink<MeshProvider> mesh{this, "mesh",
+                                  "Mesh the energy acts on (its regions name where), e.g. @/breast"};
 
  protected:
   // The linked mesh, ready to read (fails when it is not).

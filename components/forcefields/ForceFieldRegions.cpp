@@ -32,26 +32,28 @@ std::string number(double v) {
 
 }  // namespace
 
-const Region& requireRegion(const TetMesh& mesh, const std::string& name, RegionKind kind, const std::string& component,
-                            const std::string& field) {
+const Region& requireRegion(const TetMesh& mesh, const std::string& name, RegionKind kind,
+                            const std::string& component, const std::string& field) {
   auto it = mesh.regions.find(name);
   if (it == mesh.regions.end())
     throw InputError("no region '" + name + "' in the mesh; " + knownRegions(mesh), {}, component, field);
   if (it->second.kind != kind)
-    throw InputError("region '" + name + "' is a " + kindWord(it->second.kind) + " region, a " + kindWord(kind) +
-                         " region is needed; " + knownRegions(mesh),
+    throw InputError("region '" + name + "' is a " + kindWord(it->second.kind) + " region, a " +
+                         kindWord(kind) + " region is needed; " + knownRegions(mesh),
                      {}, component, field);
   return it->second;
 }
 
-std::vector<int> selectTetrahedra(const TetMesh& mesh, const std::string& name, const std::string& component) {
+std::vector<int> selectTetrahedra(const TetMesh& mesh, const std::string& name,
+                                  const std::string& component) {
   std::vector<int> tets;
   if (name.empty()) {
     tets.resize(mesh.tets.size());
     for (size_t t = 0; t < tets.size(); ++t) tets[t] = static_cast<int>(t);
   } else {
     tets = requireRegion(mesh, name, RegionKind::Volume, component).tets;
-    if (tets.empty()) throw InputError("volume region '" + name + "' has no tetrahedra", {}, component, "region");
+    if (tets.empty())
+      throw InputError("volume region '" + name + "' has no tetrahedra", {}, component, "region");
   }
   for (int t : tets)
     if (t < 0 || t >= mesh.tetCount())
@@ -61,29 +63,35 @@ std::vector<int> selectTetrahedra(const TetMesh& mesh, const std::string& name, 
   return tets;
 }
 
-std::vector<std::array<int, 3>> selectTriangles(const TetMesh& mesh, const std::string& name, const std::string& component) {
-  if (name.empty()) throw InputError("a surface region is required; " + knownRegions(mesh), {}, component, "region");
+std::vector<std::array<int, 3>> selectTriangles(const TetMesh& mesh, const std::string& name,
+                                                const std::string& component) {
+  if (name.empty())
+    throw InputError("a surface region is required; " + knownRegions(mesh), {}, component, "region");
   const Region& region = requireRegion(mesh, name, RegionKind::Surface, component);
-  if (region.triangles.empty()) throw InputError("surface region '" + name + "' has no triangles", {}, component, "region");
+  if (region.triangles.empty())
+    throw InputError("surface region '" + name + "' has no triangles", {}, component, "region");
   for (const auto& tri : region.triangles)
     for (int n : tri)
       if (n < 0 || n >= mesh.nodeCount())
-        throw MeshError("surface region '" + name + "' refers to node " + std::to_string(n) + " (the mesh has " +
-                            std::to_string(mesh.nodeCount()) + " nodes)",
+        throw MeshError("surface region '" + name + "' refers to node " + std::to_string(n) +
+                            " (the mesh has " + std::to_string(mesh.nodeCount()) + " nodes)",
                         {}, component, "region");
   return region.triangles;
 }
 
 void requireFinite(double value, const std::string& component, const std::string& field) {
-  if (!std::isfinite(value)) throw InputError("must be a finite number, got " + number(value), {}, component, field);
+  if (!std::isfinite(value))
+    throw InputError("must be a finite number, got " + number(value), {}, component, field);
 }
 
 void requirePositive(double value, const std::string& component, const std::string& field) {
-  if (!(std::isfinite(value) && value > 0)) throw InputError("must be > 0, got " + number(value), {}, component, field);
+  if (!(std::isfinite(value) && value > 0))
+    throw InputError("must be > 0, got " + number(value), {}, component, field);
 }
 
 void requireNonNegative(double value, const std::string& component, const std::string& field) {
-  if (!(std::isfinite(value) && value >= 0)) throw InputError("must be >= 0, got " + number(value), {}, component, field);
+  if (!(std::isfinite(value) && value >= 0))
+    throw InputError("must be >= 0, got " + number(value), {}, component, field);
 }
 
 }  // namespace sutura

@@ -20,7 +20,8 @@ const Region& requireRegion(const TetMesh& mesh, const std::string& name, Region
 std::vector<int> selectTetrahedra(const TetMesh& mesh, const std::string& name, const std::string& component);
 
 // Triangles of a Surface region (node triples); the region must exist and be non-empty.
-std::vector<std::array<int, 3>> selectTriangles(const TetMesh& mesh, const std::string& name, const std::string& component);
+std::vector<std::array<int, 3>> selectTriangles(const TetMesh& mesh, const std::string& name,
+                                                const std::string& component);
 
 // Parameter checks: throw InputError naming `component` and `field` with the value
 // received. Non-finite values are rejected by all of them.

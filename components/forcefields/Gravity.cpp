@@ -10,7 +10,8 @@
 
 namespace sutura {
 
-GravityTerm::GravityTerm(const TetMesh& rest, double density, const Vec3& acceleration, const std::string& region)
+GravityTerm::GravityTerm(const TetMesh& rest, double density, const Vec3& acceleration,
+                         const std::string& region)
     : density_(density), acceleration_(acceleration) {
   requirePositive(density, "Gravity", "density");
   for (int k = 0; k < 3; ++k) requireFinite(acceleration[k], "Gravity", "acceleration");
@@ -29,7 +30,8 @@ GravityTerm::GravityTerm(const TetMesh& rest, double density, const Vec3& accele
     const double volume = dm.determinant() / 6.0;
     if (!(volume > 0) || !std::isfinite(volume)) {
       std::ostringstream s;
-      s << "tetrahedron " << tets[e] << " has non-positive rest volume " << volume << " m^3 (inverted or degenerate)";
+      s << "tetrahedron " << tets[e] << " has non-positive rest volume " << volume
+        << " m^3 (inverted or degenerate)";
       throw MeshError(s.str(), {}, "Gravity", "");
     }
     nodes_[e] = tet;
@@ -38,9 +40,7 @@ GravityTerm::GravityTerm(const TetMesh& rest, double density, const Vec3& accele
   }
 }
 
-double GravityTerm::totalMass() const {
-  return density_ * totalVolume_;
-}
+double GravityTerm::totalMass() const { return density_ * totalVolume_; }
 
 bool GravityTerm::evaluateElement(int e, const double* xe, double& value, double* grad, double* hess) const {
   const Eigen::Map<const Eigen::Matrix<double, 3, 4>> x(xe);

@@ -4,8 +4,9 @@
 
 namespace sutura {
 
-SUTURA_REGISTER_COMPONENT(GravityForceField, "Gravity", "forcefield",
-                          "Gravity on a volume region: the paper's J3 (density in kg/m^3, acceleration in m/s^2)");
+SUTURA_REGISTER_COMPONENT(
+    GravityForceField, "Gravity", "forcefield",
+    "Gravity on a volume region: the paper's J3 (density in kg/m^3, acceleration in m/s^2)");
 
 void GravityForceField::init() {
   const TetMesh& m = linkedMesh();

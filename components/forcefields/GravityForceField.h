@@ -14,10 +14,12 @@ namespace sutura {
 class GravityForceField : public ForceFieldComponent {
  public:
   Data<std::string> region{this, "region", "", "Volume region of the mesh (empty: every tetrahedron)"};
-  Data<double> density{this, "density", 1000.0, "Mass density ρ per unit rest volume (default: DESIGN.md §5)", "kg/m^3",
-                       Positive()};
+  Data<double> density{this,     "density",
+                       1000.0,   "Mass density ρ per unit rest volume (default: DESIGN.md §5)",
+                       "kg/m^3", Positive()};
   Data<Vec3> acceleration{this, "acceleration", Vec3(0.0, 0.0, -9.81),
-                          "Gravitational acceleration a_g (standing patient: 0 0 -9.81; supine: 0 -9.81 0)", "m/s^2"};
+                          "Gravitational acceleration a_g (standing patient: 0 0 -9.81; supine: 0 -9.81 0)",
+                          "m/s^2"};
 
   void init() override;
   std::unique_ptr<EnergyTerm> makeTerm(const TetMesh& rest) const override;

@@ -55,8 +55,8 @@ NeoHookeanTerm::NeoHookeanTerm(const TetMesh& rest, double mu, double lambda, co
     const auto& tet = rest.tets[t];
     for (int n : tet)
       if (n < 0 || n >= rest.nodeCount())
-        throw MeshError("tetrahedron " + std::to_string(t) + " refers to node " + std::to_string(n) + " (the mesh has " +
-                            std::to_string(rest.nodeCount()) + " nodes)",
+        throw MeshError("tetrahedron " + std::to_string(t) + " refers to node " + std::to_string(n) +
+                            " (the mesh has " + std::to_string(rest.nodeCount()) + " nodes)",
                         {}, "NeoHookean", "");
     nodes_[e] = tet;
     Mat3 dm;
@@ -64,7 +64,8 @@ NeoHookeanTerm::NeoHookeanTerm(const TetMesh& rest, double mu, double lambda, co
     const double det = dm.determinant();
     if (!(det > 0) || !std::isfinite(det)) {
       std::ostringstream s;
-      s << "tetrahedron " << t << " has non-positive rest volume " << det / 6.0 << " m^3 (inverted or degenerate)";
+      s << "tetrahedron " << t << " has non-positive rest volume " << det / 6.0
+        << " m^3 (inverted or degenerate)";
       throw MeshError(s.str(), {}, "NeoHookean", "");
     }
     volume_[e] = det / 6.0;
@@ -88,7 +89,8 @@ double NeoHookeanTerm::elementJacobian(int e, const double* xe) const {
   return std::isfinite(J) ? J : -std::numeric_limits<double>::infinity();
 }
 
-bool NeoHookeanTerm::evaluateElement(int e, const double* xe, double& value, double* grad, double* hess) const {
+bool NeoHookeanTerm::evaluateElement(int e, const double* xe, double& value, double* grad,
+                                     double* hess) const {
   const Eigen::Map<const Mat34> x(xe);
   const Eigen::Map<const Mat3> dmInv(dmInv_[e].data());
   Mat3 ds;
@@ -138,7 +140,8 @@ bool NeoHookeanTerm::evaluateElement(int e, const double* xe, double& value, dou
     Eigen::Map<Mat12> H(hess);
     for (int a = 0; a < 4; ++a)
       for (int i = 0; i < 3; ++i)
-        H.col(3 * a + i) = V * (d(a, 0) * T.row(i) + d(a, 1) * T.row(i + 3) + d(a, 2) * T.row(i + 6)).transpose();
+        H.col(3 * a + i) =
+            V * (d(a, 0) * T.row(i) + d(a, 1) * T.row(i + 3) + d(a, 2) * T.row(i + 6)).transpose();
     // Exact symmetry (the two triangles are rounded differently otherwise).
     for (int c = 0; c < 12; ++c)
       for (int r = c + 1; r < 12; ++r) H(r, c) = H(c, r);

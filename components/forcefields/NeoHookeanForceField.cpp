@@ -4,8 +4,9 @@
 
 namespace sutura {
 
-SUTURA_REGISTER_COMPONENT(NeoHookeanForceField, "NeoHookean", "forcefield",
-                          "Compressible neo-Hookean tetrahedra: the paper's breast energy W_br (mu, lambda or E, nu)");
+SUTURA_REGISTER_COMPONENT(
+    NeoHookeanForceField, "NeoHookean", "forcefield",
+    "Compressible neo-Hookean tetrahedra: the paper's breast energy W_br (mu, lambda or E, nu)");
 
 void NeoHookeanForceField::init() {
   const bool lame = mu.isSet() || lambda.isSet();
@@ -24,7 +25,8 @@ void NeoHookeanForceField::init() {
 
 std::unique_ptr<EnergyTerm> NeoHookeanForceField::makeTerm(const TetMesh& rest) const {
   checkRest(rest);
-  return guarded([&] { return std::make_unique<NeoHookeanTerm>(rest, parameters_.mu, parameters_.lambda, region()); });
+  return guarded(
+      [&] { return std::make_unique<NeoHookeanTerm>(rest, parameters_.mu, parameters_.lambda, region()); });
 }
 
 }  // namespace sutura

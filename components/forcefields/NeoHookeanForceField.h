@@ -20,15 +20,31 @@ class NeoHookeanForceField : public ForceFieldComponent {
   static constexpr double kDefaultPoissonRatio = 0.45;
 
   Data<std::string> region{this, "region", "", "Volume region of the mesh (empty: every tetrahedron)"};
-  Data<double> mu{this, "mu", lameFromYoungPoisson(kDefaultYoungModulus, kDefaultPoissonRatio).mu,
-                  "Shear modulus μ (set together with lambda, instead of youngModulus/poissonRatio)", "Pa", Positive()};
-  Data<double> lambda{this, "lambda", lameFromYoungPoisson(kDefaultYoungModulus, kDefaultPoissonRatio).lambda,
-                      "First Lamé parameter λ (set together with mu)", "Pa", NonNegative()};
-  Data<double> youngModulus{this, "youngModulus", kDefaultYoungModulus,
-                            "Young's modulus E (instead of mu/lambda; default: in vivo breast tissue, DESIGN.md §5)", "Pa",
-                            Positive()};
-  Data<double> poissonRatio{this, "poissonRatio", kDefaultPoissonRatio,
-                            "Poisson's ratio ν, in (-1, 0.5) (instead of mu/lambda)", "", OpenInterval(-1.0, 0.5)};
+  Data<double> mu{this,
+                  "mu",
+                  lameFromYoungPoisson(kDefaultYoungModulus, kDefaultPoissonRatio).mu,
+                  "Shear modulus μ (set together with lambda, instead of youngModulus/poissonRatio)",
+                  "Pa",
+                  Positive()};
+  Data<double> lambda{this,
+                      "lambda",
+                      lameFromYoungPoisson(kDefaultYoungModulus, kDefaultPoissonRatio).lambda,
+                      "First Lamé parameter λ (set together with mu)",
+                      "Pa",
+                      NonNegative()};
+  Data<double> youngModulus{
+      this,
+      "youngModulus",
+      kDefaultYoungModulus,
+      "Young's modulus E (instead of mu/lambda; default: in vivo breast tissue, DESIGN.md §5)",
+      "Pa",
+      Positive()};
+  Data<double> poissonRatio{this,
+                            "poissonRatio",
+                            kDefaultPoissonRatio,
+                            "Poisson's ratio ν, in (-1, 0.5) (instead of mu/lambda)",
+                            "",
+                            OpenInterval(-1.0, 0.5)};
 
   void init() override;
   std::unique_ptr<EnergyTerm> makeTerm(const TetMesh& rest) const override;

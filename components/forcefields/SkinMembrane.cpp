@@ -50,8 +50,8 @@ SkinMembraneTerm::SkinMembraneTerm(const TetMesh& rest, const std::string& regio
     // Relative test: a sliver whose area is round-off of its edge lengths is degenerate.
     if (!(twiceArea > 1e-14 * e1.squaredNorm() + 1e-14 * e2.squaredNorm()) || !std::isfinite(twiceArea)) {
       std::ostringstream s;
-      s << "triangle " << e << " of region '" << region << "' (nodes " << tri[0] << ", " << tri[1] << ", " << tri[2]
-        << ") has zero rest area";
+      s << "triangle " << e << " of region '" << region << "' (nodes " << tri[0] << ", " << tri[1] << ", "
+        << tri[2] << ") has zero rest area";
       throw MeshError(s.str(), {}, "SkinMembrane", "region");
     }
     // Orthonormal frame (t1, t2) of the rest triangle; Dm = rest edges in that frame.
@@ -83,7 +83,8 @@ double SkinMembraneTerm::elementJacobian(int e, const double* xe) const {
   return std::isfinite(J) ? J : -std::numeric_limits<double>::infinity();
 }
 
-bool SkinMembraneTerm::evaluateElement(int e, const double* xe, double& value, double* grad, double* hess) const {
+bool SkinMembraneTerm::evaluateElement(int e, const double* xe, double& value, double* grad,
+                                       double* hess) const {
   const Eigen::Map<const Mat3> x(xe);
   const Eigen::Map<const Mat2> dmInv(dmInv_[e].data());
   Mat32 ds;
@@ -137,7 +138,8 @@ bool SkinMembraneTerm::evaluateElement(int e, const double* xe, double& value, d
       for (int k = 0; k < 3; ++k) T.col(3 * b + k) = d(b, 0) * Aff.col(k) + d(b, 1) * Aff.col(k + 3);
     Eigen::Map<Mat9> H(hess);
     for (int a = 0; a < 3; ++a)
-      for (int i = 0; i < 3; ++i) H.col(3 * a + i) = A * (d(a, 0) * T.row(i) + d(a, 1) * T.row(i + 3)).transpose();
+      for (int i = 0; i < 3; ++i)
+        H.col(3 * a + i) = A * (d(a, 0) * T.row(i) + d(a, 1) * T.row(i + 3)).transpose();
     for (int c = 0; c < 9; ++c)
       for (int r = c + 1; r < 9; ++r) H(r, c) = H(c, r);
   }

@@ -17,23 +17,40 @@ namespace sutura {
 
 class SkinMembraneForceField : public ForceFieldComponent {
  public:
-  static constexpr double kDefaultYoungModulus = 56e3;   // Pa
-  static constexpr double kDefaultThickness = 1.55e-3;   // m
+  static constexpr double kDefaultYoungModulus = 56e3;  // Pa
+  static constexpr double kDefaultThickness = 1.55e-3;  // m
   static constexpr double kDefaultPoissonRatio = 0.5;
 
-  RequiredData<std::string> region{this, "region", "Surface region of the mesh that carries the skin", NonEmpty()};
-  Data<double> mu{this, "mu",
-                  membraneLameFromYoungPoisson(kDefaultYoungModulus, kDefaultPoissonRatio, kDefaultThickness).mu,
-                  "Membrane shear modulus μs (set together with lambda, instead of youngModulus/thickness)", "N/m",
-                  Positive()};
-  Data<double> lambda{this, "lambda",
-                      membraneLameFromYoungPoisson(kDefaultYoungModulus, kDefaultPoissonRatio, kDefaultThickness).lambda,
-                      "Membrane first Lamé parameter λs (set together with mu)", "N/m", NonNegative()};
-  Data<double> youngModulus{this, "youngModulus", kDefaultYoungModulus,
-                            "Young's modulus E of the skin (instead of mu/lambda; default: in vivo aspiration, DESIGN.md §5)",
-                            "Pa", Positive()};
-  Data<double> thickness{this, "thickness", kDefaultThickness, "Skin thickness h (with youngModulus)", "m", Positive()};
-  Data<double> poissonRatio{this, "poissonRatio", kDefaultPoissonRatio, "Poisson's ratio ν of the skin, in (-1, 0.5]", "",
+  RequiredData<std::string> region{this, "region", "Surface region of the mesh that carries the skin",
+                                   NonEmpty()};
+  Data<double> mu{
+      this,
+      "mu",
+      membraneLameFromYoungPoisson(kDefaultYoungModulus, kDefaultPoissonRatio, kDefaultThickness).mu,
+      "Membrane shear modulus μs (set together with lambda, instead of youngModulus/thickness)",
+      "N/m",
+      Positive()};
+  Data<double> lambda{
+      this,
+      "lambda",
+      membraneLameFromYoungPoisson(kDefaultYoungModulus, kDefaultPoissonRatio, kDefaultThickness).lambda,
+      "Membrane first Lamé parameter λs (set together with mu)",
+      "N/m",
+      NonNegative()};
+  Data<double> youngModulus{
+      this,
+      "youngModulus",
+      kDefaultYoungModulus,
+      "Young's modulus E of the skin (instead of mu/lambda; default: in vivo aspiration, DESIGN.md §5)",
+      "Pa",
+      Positive()};
+  Data<double> thickness{this, "thickness", kDefaultThickness, "Skin thickness h (with youngModulus)",
+                         "m",  Positive()};
+  Data<double> poissonRatio{this,
+                            "poissonRatio",
+                            kDefaultPoissonRatio,
+                            "Poisson's ratio ν of the skin, in (-1, 0.5]",
+                            "",
                             HalfOpenInterval(-1.0, 0.5)};
 
   void init() override;

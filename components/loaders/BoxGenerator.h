@@ -12,8 +12,11 @@ class BoxGenerator : public MeshSource {
  public:
   Data<Vec3> size{this, "size", Vec3(1.0, 1.0, 1.0), "Side lengths along x, y and z", "m", Positive()};
   Data<Vec3> origin{this, "origin", Vec3::Zero(), "Corner of smallest coordinates", "m"};
-  Data<std::vector<int>> divisions{this, "divisions", std::vector<int>{1, 1, 1},
-                                   "Cells along x, y and z (each cell is split into 6 tetrahedra)", "",
+  Data<std::vector<int>> divisions{this,
+                                   "divisions",
+                                   std::vector<int>{1, 1, 1},
+                                   "Cells along x, y and z (each cell is split into 6 tetrahedra)",
+                                   "",
                                    Length(3) & AtLeast(1)};
 
   void init() override;

@@ -4,8 +4,9 @@
 
 namespace sutura {
 
-SUTURA_REGISTER_COMPONENT(GmshLoader, "GmshLoader", "loader",
-                          "Tetrahedral mesh from a Gmsh MSH 4.1 or 2.2 ASCII file, physical groups as regions");
+SUTURA_REGISTER_COMPONENT(
+    GmshLoader, "GmshLoader", "loader",
+    "Tetrahedral mesh from a Gmsh MSH 4.1 or 2.2 ASCII file, physical groups as regions");
 
 void GmshLoader::init() {
   const std::string path = file().resolved();

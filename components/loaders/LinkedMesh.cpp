@@ -16,8 +16,8 @@ const TetMesh& linkedMesh(const Component& owner, const Link<MeshProvider>& link
 void requireSameTopology(const Component& owner, const Link<MeshProvider>& link, const TetMesh& rest) {
   const TetMesh& mesh = linkedMesh(owner, link);
   if (mesh.nodeCount() != rest.nodeCount() || mesh.tetCount() != rest.tetCount())
-    owner.fail(link, "the stage's rest configuration has " + std::to_string(rest.nodeCount()) + " nodes and " +
-                         std::to_string(rest.tetCount()) + " tetrahedra, the linked mesh " +
+    owner.fail(link, "the stage's rest configuration has " + std::to_string(rest.nodeCount()) +
+                         " nodes and " + std::to_string(rest.tetCount()) + " tetrahedra, the linked mesh " +
                          std::to_string(mesh.nodeCount()) + " and " + std::to_string(mesh.tetCount()) +
                          ": link the mesh the stage's MechanicalState moves");
 }

@@ -6,8 +6,9 @@
 
 namespace sutura {
 
-SUTURA_REGISTER_COMPONENT(VtkLoader, "VtkLoader", "loader",
-                          "Tetrahedral mesh from a VTK legacy (.vtk) or XML (.vtu) ASCII unstructured grid, tag arrays as regions");
+SUTURA_REGISTER_COMPONENT(
+    VtkLoader, "VtkLoader", "loader",
+    "Tetrahedral mesh from a VTK legacy (.vtk) or XML (.vtu) ASCII unstructured grid, tag arrays as regions");
 
 void VtkLoader::init() {
   mesh::VtkReadOptions options;

@@ -12,13 +12,17 @@ namespace sutura {
 
 class VtkLoader : public MeshSource {
  public:
-  RequiredData<FilePath> file{this, "file", "Legacy .vtk or XML .vtu file (relative to the scene file)", NonEmpty()};
-  Data<double> scale{this, "scale", 1.0, "Factor from the file's length unit to metres (0.001 for mm)", "", Positive()};
-  Data<std::string> cellTags{this, "cellTags", "",
-                             "Integer cell array of region tags (default: the file's first integer cell array, if any)"};
+  RequiredData<FilePath> file{this, "file", "Legacy .vtk or XML .vtu file (relative to the scene file)",
+                              NonEmpty()};
+  Data<double> scale{this, "scale",   1.0, "Factor from the file's length unit to metres (0.001 for mm)",
+                     "",   Positive()};
+  Data<std::string> cellTags{
+      this, "cellTags", "",
+      "Integer cell array of region tags (default: the file's first integer cell array, if any)"};
   Data<std::string> pointTags{this, "pointTags", "", "Integer point array of node-set tags (default: none)"};
-  Data<std::vector<std::string>> regionNames{this, "regionNames", std::vector<std::string>{},
-                                             "Names of tagged regions, as tag=name words, e.g. \"1=breast 2=skin\""};
+  Data<std::vector<std::string>> regionNames{
+      this, "regionNames", std::vector<std::string>{},
+      "Names of tagged regions, as tag=name words, e.g. \"1=breast 2=skin\""};
 
   void init() override;
 };

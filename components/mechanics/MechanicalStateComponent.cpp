@@ -3,6 +3,7 @@
 #include "framework/mechanics/MechanicalState.h"
 
 namespace sutura {
-SUTURA_REGISTER_COMPONENT(MechanicalState, "MechanicalState", "mechanics",
-                          "Positions a stage solves for: rest shape, initial guess, solved state (solved by the node's solver)");
+SUTURA_REGISTER_COMPONENT(
+    MechanicalState, "MechanicalState", "mechanics",
+    "Positions a stage solves for: rest shape, initial guess, solved state (solved by the node's solver)");
 }  // namespace sutura

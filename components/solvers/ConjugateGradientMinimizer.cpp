@@ -6,7 +6,9 @@
 
 namespace sutura {
 
-const char* toString(GradientMode m) { return m == GradientMode::Analytic ? "analytic" : "forwardDifference"; }
+const char* toString(GradientMode m) {
+  return m == GradientMode::Analytic ? "analytic" : "forwardDifference";
+}
 
 namespace {
 
@@ -79,10 +81,13 @@ struct SearchResult {
 // allow a round-off slack `slack` (J), since near convergence energy differences are
 // below the rounding of the energy itself and only the slope still tells (Hager & Zhang,
 // "approximate Wolfe conditions", SIAM J Optim 16, 2005). Infeasible points are "too far".
-SearchResult wolfeSearch(Line& line, const LinePoint& origin, double alpha0, double slack, int maxEvaluations) {
+SearchResult wolfeSearch(Line& line, const LinePoint& origin, double alpha0, double slack,
+                         int maxEvaluations) {
   const double c1 = 1e-4, c2 = 0.1;
   const double phi0 = origin.value, dphi0 = origin.slope;
-  auto sufficient = [&](const LinePoint& p) { return p.feasible() && p.value <= phi0 + c1 * p.alpha * dphi0 + slack; };
+  auto sufficient = [&](const LinePoint& p) {
+    return p.feasible() && p.value <= phi0 + c1 * p.alpha * dphi0 + slack;
+  };
   auto curvature = [&](const LinePoint& p) { return std::abs(p.slope) <= -c2 * dphi0; };
 
   auto zoom = [&](LinePoint lo, LinePoint hi) -> SearchResult {
@@ -112,7 +117,8 @@ SearchResult wolfeSearch(Line& line, const LinePoint& origin, double alpha0, dou
     if (p.slope >= 0) return zoom(p, previous);
     // Still going down: extrapolate (secant on the slope), between 2x and 8x.
     double next = 4 * alpha;
-    if (p.slope > previous.slope) next = alpha - p.slope * (alpha - previous.alpha) / (p.slope - previous.slope);
+    if (p.slope > previous.slope)
+      next = alpha - p.slope * (alpha - previous.alpha) / (p.slope - previous.slope);
     next = std::clamp(next, 2 * alpha, 8 * alpha);
     previous = p;
     alpha = next;
@@ -156,21 +162,29 @@ SearchResult valueSearch(Line& line, const LinePoint& origin, double alpha0, int
   for (int k = 0; k < 6 && line.evaluations < maxEvaluations; ++k) {
     double t = -1;
     if (c.feasible()) {
-      const double r = (b.alpha - a.alpha) * (b.value - c.value), q = (b.alpha - c.alpha) * (b.value - a.value);
+      const double r = (b.alpha - a.alpha) * (b.value - c.value),
+                   q = (b.alpha - c.alpha) * (b.value - a.value);
       const double den = 2 * (q - r);
       if (den != 0) t = b.alpha - ((b.alpha - c.alpha) * q - (b.alpha - a.alpha) * r) / den;
     }
     const double lo = a.alpha + 0.05 * (c.alpha - a.alpha), hi = c.alpha - 0.05 * (c.alpha - a.alpha);
     if (!(t > lo && t < hi) || std::abs(t - b.alpha) < 1e-3 * b.alpha) {
       // Golden section into the larger side.
-      t = (c.alpha - b.alpha > b.alpha - a.alpha) ? b.alpha + 0.382 * (c.alpha - b.alpha) : b.alpha - 0.382 * (b.alpha - a.alpha);
+      t = (c.alpha - b.alpha > b.alpha - a.alpha) ? b.alpha + 0.382 * (c.alpha - b.alpha)
+                                                  : b.alpha - 0.382 * (b.alpha - a.alpha);
     }
     LinePoint q = line.at(t);
     if (q.feasible() && q.value < b.value) {
-      if (t > b.alpha) a = b; else c = b;
+      if (t > b.alpha)
+        a = b;
+      else
+        c = b;
       b = q;
     } else {
-      if (t > b.alpha) c = q; else a = q;
+      if (t > b.alpha)
+        c = q;
+      else
+        a = q;
     }
     if ((c.alpha - a.alpha) < 1e-3 * b.alpha) break;
   }
@@ -179,9 +193,11 @@ SearchResult valueSearch(Line& line, const LinePoint& origin, double alpha0, int
 
 }  // namespace
 
-ConjugateGradientMinimizer::ConjugateGradientMinimizer(ConjugateGradientOptions options) : options_(options) {}
+ConjugateGradientMinimizer::ConjugateGradientMinimizer(ConjugateGradientOptions options)
+    : options_(options) {}
 
-SolveReport ConjugateGradientMinimizer::minimize(MinimizationProblem& original, Vector& X, const IterationObserver& observe) {
+SolveReport ConjugateGradientMinimizer::minimize(MinimizationProblem& original, Vector& X,
+                                                 const IterationObserver& observe) {
   MinimizerRun run("ConjugateGradientSolver", original, observe);
   TimedProblem& problem = run.problem;
   IterationLog& log = run.log;
@@ -219,8 +235,9 @@ SolveReport ConjugateGradientMinimizer::minimize(MinimizationProblem& original, 
   double E = problem.value(X);
   Vector g;
   auto finish = [&](bool converged, std::string message) {
-    std::string detail = " (gradient " + std::string(toString(options_.gradient)) + ", " + std::to_string(restarts) +
-                         " steepest-descent restarts, " + std::to_string(lineEvaluations) + " line-search evaluations)";
+    std::string detail = " (gradient " + std::string(toString(options_.gradient)) + ", " +
+                         std::to_string(restarts) + " steepest-descent restarts, " +
+                         std::to_string(lineEvaluations) + " line-search evaluations)";
     if (!analytic && g.size()) {
       // Say how far the forward-difference residual is from the exact one.
       Vector exact;
@@ -230,7 +247,8 @@ SolveReport ConjugateGradientMinimizer::minimize(MinimizationProblem& original, 
   };
   if (!(E < kInf) || !gradientAt(X, E, g)) {
     g.resize(0);
-    return finish(false, "conjugate gradients not started: the starting point is infeasible (some det F <= 0)");
+    return finish(false,
+                  "conjugate gradients not started: the starting point is infeasible (some det F <= 0)");
   }
   if (maxNorm(g) <= stop.residualTolerance)
     return finish(true, "converged at the starting point: residual " + sci(maxNorm(g)) + " N");
@@ -261,7 +279,8 @@ SolveReport ConjugateGradientMinimizer::minimize(MinimizationProblem& original, 
       }
       if (alpha0 == 0) alpha0 = tau;  // every probe inverted an element: start tiny
     } else {
-      alpha0 = previousAlpha > 0 ? previousAlpha * previousSlope / slope : 1e-4 * std::max(1e-2, maxNorm(X)) / dmax;
+      alpha0 = previousAlpha > 0 ? previousAlpha * previousSlope / slope
+                                 : 1e-4 * std::max(1e-2, maxNorm(X)) / dmax;
     }
 
     LinePoint origin;
@@ -269,8 +288,9 @@ SolveReport ConjugateGradientMinimizer::minimize(MinimizationProblem& original, 
     origin.slope = slope;
     Line line(problem, X, d, analytic);
     const double slack = 1e-12 * std::abs(E) + 1e-300;
-    SearchResult found = analytic ? wolfeSearch(line, origin, alpha0, slack, options_.maxLineSearchEvaluations)
-                                  : valueSearch(line, origin, alpha0, options_.maxLineSearchEvaluations);
+    SearchResult found = analytic
+                             ? wolfeSearch(line, origin, alpha0, slack, options_.maxLineSearchEvaluations)
+                             : valueSearch(line, origin, alpha0, options_.maxLineSearchEvaluations);
     lineEvaluations += line.evaluations;
     const bool usable = line.best.feasible() && line.best.value <= E + slack && line.best.alpha > 0;
     if (!found.ok || !usable) {
@@ -282,8 +302,9 @@ SolveReport ConjugateGradientMinimizer::minimize(MinimizationProblem& original, 
         --it;
         continue;
       }
-      return finish(false, "not converged: line search failed at iteration " + std::to_string(it) + " (no lower energy along steepest descent), residual " +
-                               sci(maxNorm(g)) + " N (tolerance " + sci(stop.residualTolerance) + " N)");
+      return finish(false, "not converged: line search failed at iteration " + std::to_string(it) +
+                               " (no lower energy along steepest descent), residual " + sci(maxNorm(g)) +
+                               " N (tolerance " + sci(stop.residualTolerance) + " N)");
     }
     // The accepted point: the search's answer for analytic mode (strong Wolfe), the lowest
     // energy seen otherwise.
@@ -305,7 +326,8 @@ SolveReport ConjugateGradientMinimizer::minimize(MinimizationProblem& original, 
       alpha = line.best.alpha;
       Xnew = line.bestX;
       Enew = line.best.value;
-      if (!gradientAt(Xnew, Enew, gNew)) return finish(false, "forward-difference gradient infeasible at a feasible iterate");
+      if (!gradientAt(Xnew, Enew, gNew))
+        return finish(false, "forward-difference gradient infeasible at a feasible iterate");
     }
     const double step = alpha * dmax;
     // Polak-Ribiere+, restarted every restartEvery iterations.
@@ -324,15 +346,17 @@ SolveReport ConjugateGradientMinimizer::minimize(MinimizationProblem& original, 
     const double residual = maxNorm(g);
     log.record(it, X, E, residual, step);
     if (residual <= stop.residualTolerance)
-      return finish(true, "converged after " + std::to_string(it) + " iterations: residual " + sci(residual) + " N (tolerance " +
-                              sci(stop.residualTolerance) + " N)");
+      return finish(true, "converged after " + std::to_string(it) + " iterations: residual " + sci(residual) +
+                              " N (tolerance " + sci(stop.residualTolerance) + " N)");
     if (step <= stop.stepTolerance)
-      return finish(false, "not converged: stalled after " + std::to_string(it) + " iterations, step " + sci(step) +
-                               " m below stepTolerance " + sci(stop.stepTolerance) + " m, residual " + sci(residual) +
-                               " N (tolerance " + sci(stop.residualTolerance) + " N)");
+      return finish(false, "not converged: stalled after " + std::to_string(it) + " iterations, step " +
+                               sci(step) + " m below stepTolerance " + sci(stop.stepTolerance) +
+                               " m, residual " + sci(residual) + " N (tolerance " +
+                               sci(stop.residualTolerance) + " N)");
   }
-  return finish(false, "not converged after " + std::to_string(stop.maxIterations) + " iterations (maxIterations): residual " +
-                           sci(maxNorm(g)) + " N (tolerance " + sci(stop.residualTolerance) + " N)");
+  return finish(false, "not converged after " + std::to_string(stop.maxIterations) +
+                           " iterations (maxIterations): residual " + sci(maxNorm(g)) + " N (tolerance " +
+                           sci(stop.residualTolerance) + " N)");
 }
 
 }  // namespace sutura

@@ -25,9 +25,11 @@ bool gershgorinMass(TimedProblem& problem, const Vector& X, double safety, Vecto
 
 }  // namespace
 
-DynamicRelaxationMinimizer::DynamicRelaxationMinimizer(DynamicRelaxationOptions options) : options_(options) {}
+DynamicRelaxationMinimizer::DynamicRelaxationMinimizer(DynamicRelaxationOptions options)
+    : options_(options) {}
 
-SolveReport DynamicRelaxationMinimizer::minimize(MinimizationProblem& original, Vector& X, const IterationObserver& observe) {
+SolveReport DynamicRelaxationMinimizer::minimize(MinimizationProblem& original, Vector& X,
+                                                 const IterationObserver& observe) {
   MinimizerRun run("DynamicRelaxationSolver", original, observe);
   TimedProblem& problem = run.problem;
   IterationLog& log = run.log;
@@ -39,21 +41,23 @@ SolveReport DynamicRelaxationMinimizer::minimize(MinimizationProblem& original, 
   Vector g;
   auto finish = [&](bool converged, std::string message) {
     return run.finish(converged,
-                      std::move(message) + " (damping " + toString(options_.damping) + ", " + std::to_string(restarts) +
-                          " kinetic restarts, " + std::to_string(massUpdates) + " mass updates, " +
-                          std::to_string(stepCuts) + " steps shortened to stay feasible)",
+                      std::move(message) + " (damping " + toString(options_.damping) + ", " +
+                          std::to_string(restarts) + " kinetic restarts, " + std::to_string(massUpdates) +
+                          " mass updates, " + std::to_string(stepCuts) + " steps shortened to stay feasible)",
                       E, g);
   };
 
   if (!problem.valueAndGradient(X, E, g)) {
     g.resize(0);
-    return finish(false, "dynamic relaxation not started: the starting point is infeasible (some det F <= 0)");
+    return finish(false,
+                  "dynamic relaxation not started: the starting point is infeasible (some det F <= 0)");
   }
   if (maxNorm(g) <= stop.residualTolerance)
     return finish(true, "converged at the starting point: residual " + sci(maxNorm(g)) + " N");
 
   Vector mass;
-  if (!gershgorinMass(problem, X, options_.massSafety, mass)) return finish(false, "dynamic relaxation not started: Hessian infeasible");
+  if (!gershgorinMass(problem, X, options_.massSafety, mass))
+    return finish(false, "dynamic relaxation not started: Hessian infeasible");
   ++massUpdates;
 
   const int n = int(X.size());
@@ -85,7 +89,8 @@ SolveReport DynamicRelaxationMinimizer::minimize(MinimizationProblem& original, 
         kineticBefore = 0;
         ++restarts;
         if (options_.massUpdateInterval > 0 && sinceMassUpdate >= options_.massUpdateInterval) {
-          if (!gershgorinMass(problem, X, options_.massSafety, mass)) return finish(false, "Hessian infeasible at a feasible iterate");
+          if (!gershgorinMass(problem, X, options_.massSafety, mass))
+            return finish(false, "Hessian infeasible at a feasible iterate");
           ++massUpdates;
           sinceMassUpdate = 0;
         }
@@ -106,8 +111,9 @@ SolveReport DynamicRelaxationMinimizer::minimize(MinimizationProblem& original, 
       feasible = problem.valueAndGradient(Xnew, Enew, gNew);
       ++cuts;
     }
-    if (!feasible) return finish(false, "dynamic relaxation stopped at iteration " + std::to_string(it) +
-                                            ": no feasible step (every shortened step inverts an element)");
+    if (!feasible)
+      return finish(false, "dynamic relaxation stopped at iteration " + std::to_string(it) +
+                               ": no feasible step (every shortened step inverts an element)");
     if (cuts > 0) {
       mass *= 2.0;
       ++stepCuts;
@@ -127,7 +133,8 @@ SolveReport DynamicRelaxationMinimizer::minimize(MinimizationProblem& original, 
       const double omega2 = (num > 0 && den > 0) ? num / den : 0.0;
       damping = std::min(2.0 * std::sqrt(omega2), 1.9);
       if (options_.massUpdateInterval > 0 && sinceMassUpdate >= options_.massUpdateInterval) {
-        if (!gershgorinMass(problem, Xnew, options_.massSafety, mass)) return finish(false, "Hessian infeasible at a feasible iterate");
+        if (!gershgorinMass(problem, Xnew, options_.massSafety, mass))
+          return finish(false, "Hessian infeasible at a feasible iterate");
         ++massUpdates;
         sinceMassUpdate = 0;
       }
@@ -146,12 +153,14 @@ SolveReport DynamicRelaxationMinimizer::minimize(MinimizationProblem& original, 
       return finish(true, "converged after " + std::to_string(it) + " iterations: residual " + sci(residual) +
                               " N (tolerance " + sci(stop.residualTolerance) + " N)");
     if (step <= stop.stepTolerance)
-      return finish(false, "not converged: stalled after " + std::to_string(it) + " iterations, step " + sci(step) +
-                               " m below stepTolerance " + sci(stop.stepTolerance) + " m, residual " + sci(residual) +
-                               " N (tolerance " + sci(stop.residualTolerance) + " N)");
+      return finish(false, "not converged: stalled after " + std::to_string(it) + " iterations, step " +
+                               sci(step) + " m below stepTolerance " + sci(stop.stepTolerance) +
+                               " m, residual " + sci(residual) + " N (tolerance " +
+                               sci(stop.residualTolerance) + " N)");
   }
-  return finish(false, "not converged after " + std::to_string(stop.maxIterations) + " iterations (maxIterations): residual " +
-                           sci(maxNorm(g)) + " N (tolerance " + sci(stop.residualTolerance) + " N)");
+  return finish(false, "not converged after " + std::to_string(stop.maxIterations) +
+                           " iterations (maxIterations): residual " + sci(maxNorm(g)) + " N (tolerance " +
+                           sci(stop.residualTolerance) + " N)");
 }
 
 }  // namespace sutura

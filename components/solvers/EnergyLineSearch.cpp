@@ -5,8 +5,8 @@
 
 namespace sutura {
 
-LineSearchResult backtrackOnEnergy(TimedProblem& problem, const Vector& X, double energy, const Vector& gradient,
-                                   const Vector& p, double minAlpha) {
+LineSearchResult backtrackOnEnergy(TimedProblem& problem, const Vector& X, double energy,
+                                   const Vector& gradient, const Vector& p, double minAlpha) {
   constexpr double c1 = 1e-4;
   LineSearchResult result;
   const double slope = gradient.dot(p);
@@ -37,8 +37,9 @@ LineSearchResult backtrackOnEnergy(TimedProblem& problem, const Vector& X, doubl
     const double next = -slope * alpha * alpha / (2 * curvature);
     alpha = std::clamp(next, 0.1 * alpha, 0.5 * alpha);
   }
-  result.message = "no step length >= " + sci(minAlpha) + " gives a feasible point with enough energy decrease (" +
-                   std::to_string(result.trials) + " trials, " + std::to_string(result.infeasible) + " infeasible)";
+  result.message = "no step length >= " + sci(minAlpha) +
+                   " gives a feasible point with enough energy decrease (" + std::to_string(result.trials) +
+                   " trials, " + std::to_string(result.infeasible) + " infeasible)";
   return result;
 }
 

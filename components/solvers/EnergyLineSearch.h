@@ -15,13 +15,13 @@ namespace sutura {
 struct LineSearchResult {
   bool accepted = false;
   double alpha = 0;
-  double energy = 0;      // E at the accepted point
-  int trials = 0;         // energy evaluations
-  int infeasible = 0;     // of which infeasible
-  std::string message;    // why it failed
+  double energy = 0;    // E at the accepted point
+  int trials = 0;       // energy evaluations
+  int infeasible = 0;   // of which infeasible
+  std::string message;  // why it failed
 };
 
-LineSearchResult backtrackOnEnergy(TimedProblem& problem, const Vector& X, double energy, const Vector& gradient,
-                                   const Vector& p, double minAlpha = 1e-10);
+LineSearchResult backtrackOnEnergy(TimedProblem& problem, const Vector& X, double energy,
+                                   const Vector& gradient, const Vector& p, double minAlpha = 1e-10);
 
 }  // namespace sutura

@@ -17,11 +17,16 @@ namespace sutura {
 
 const char* toString(KinsolStrategy s) {
   switch (s) {
-    case KinsolStrategy::LineSearch: return "linesearch";
-    case KinsolStrategy::None: return "none";
-    case KinsolStrategy::Energy: return "energy";
-    case KinsolStrategy::Picard: return "picard";
-    case KinsolStrategy::FixedPoint: return "fixedpoint";
+    case KinsolStrategy::LineSearch:
+      return "linesearch";
+    case KinsolStrategy::None:
+      return "none";
+    case KinsolStrategy::Energy:
+      return "energy";
+    case KinsolStrategy::Picard:
+      return "picard";
+    case KinsolStrategy::FixedPoint:
+      return "fixedpoint";
   }
   return "?";
 }
@@ -47,8 +52,8 @@ struct KinsolRun {
   const KinsolOptions& options;
   const IterationObserver& observe;
   NewtonStepSolver step;
-  SparseMatrix H;              // the custom SUNMatrix's content
-  Vector D;                    // fixed-point diagonal scaling (N/m)
+  SparseMatrix H;  // the custom SUNMatrix's content
+  Vector D;        // fixed-point diagonal scaling (N/m)
   Vector x, g, solveIn, solveOut;
   LineSearchResult lastLineSearch;
   // Last feasible evaluation: KINSOL's accepted iterate is the last one it evaluated.
@@ -56,14 +61,14 @@ struct KinsolRun {
   double lastE = 0;
   bool haveLast = false;
   void* mem = nullptr;
-  long recorded = 0;           // iterations recorded so far
+  long recorded = 0;  // iterations recorded so far
   long funcCalls = 0;
-  Vector previousX;            // iterate of the last record
-  bool earlyConverged = false; // fixed point / Picard: stopped by us once the residual test held
+  Vector previousX;             // iterate of the last record
+  bool earlyConverged = false;  // fixed point / Picard: stopped by us once the residual test held
   Vector earlySolution;
   long setups = 0;
-  long energyBacktracks = 0;    // energy strategy: line-search trials beyond the first
-  long shortenedSteps = 0;      // energy strategy: Newton steps taken with alpha < 1
+  long energyBacktracks = 0;  // energy strategy: line-search trials beyond the first
+  long shortenedSteps = 0;    // energy strategy: Newton steps taken with alpha < 1
   std::string lastKinsolError, linearError;
   Stopwatch clock;
   SolveReport* report = nullptr;
@@ -131,7 +136,7 @@ int systemFunction(N_Vector u, N_Vector f, void* data) {
     const long k = r.funcCalls++;
     if (k > 0) r.record(k, r.x, E, r.g);
     if (k > 0 && maxNorm(r.g) <= r.options.stop.residualTolerance) {
-      r.earlyConverged = true;   // KINSOL's own test is on the Anderson-mixed update; ours on grad E
+      r.earlyConverged = true;  // KINSOL's own test is on the Anderson-mixed update; ours on grad E
       r.earlySolution = r.x;
       return -1;
     }
@@ -234,11 +239,16 @@ std::string flagName(int flag) {
 
 int kinsolStrategy(KinsolStrategy s) {
   switch (s) {
-    case KinsolStrategy::LineSearch: return KIN_LINESEARCH;
-    case KinsolStrategy::None: return KIN_NONE;
-    case KinsolStrategy::Energy: return KIN_NONE;
-    case KinsolStrategy::Picard: return KIN_PICARD;
-    case KinsolStrategy::FixedPoint: return KIN_FP;
+    case KinsolStrategy::LineSearch:
+      return KIN_LINESEARCH;
+    case KinsolStrategy::None:
+      return KIN_NONE;
+    case KinsolStrategy::Energy:
+      return KIN_NONE;
+    case KinsolStrategy::Picard:
+      return KIN_PICARD;
+    case KinsolStrategy::FixedPoint:
+      return KIN_FP;
   }
   return KIN_LINESEARCH;
 }
@@ -264,12 +274,16 @@ struct SundialsObjects {
 
 KinsolNewtonMinimizer::KinsolNewtonMinimizer(KinsolOptions options) : options_(options) {}
 
-SolveReport KinsolNewtonMinimizer::minimize(MinimizationProblem& problem, Vector& X, const IterationObserver& observe) {
+SolveReport KinsolNewtonMinimizer::minimize(MinimizationProblem& problem, Vector& X,
+                                            const IterationObserver& observe) {
   return solveInLoadSteps(problem, X, options_.loadSteps, observe,
-                          [this](MinimizationProblem& p, Vector& Y, const IterationObserver& o) { return minimizeOnce(p, Y, o); });
+                          [this](MinimizationProblem& p, Vector& Y, const IterationObserver& o) {
+                            return minimizeOnce(p, Y, o);
+                          });
 }
 
-SolveReport KinsolNewtonMinimizer::minimizeOnce(MinimizationProblem& problem, Vector& X, const IterationObserver& observe) {
+SolveReport KinsolNewtonMinimizer::minimizeOnce(MinimizationProblem& problem, Vector& X,
+                                                const IterationObserver& observe) {
   SolveReport report;
   report.solver = "KinsolSolver";
   KinsolRun run(problem, options_, observe);
@@ -303,7 +317,8 @@ SolveReport KinsolNewtonMinimizer::minimizeOnce(MinimizationProblem& problem, Ve
     // Gershgorin bound of the Hessian rows: D^-1 H has spectral radius <= 1, so the damped
     // gradient iteration X - D^-1 grad E is stable; Anderson acceleration speeds it up.
     SparseMatrix H0;
-    if (!run.problem.hessian(X, H0)) return finish(false, "KINSOL not started: Hessian infeasible at the start");
+    if (!run.problem.hessian(X, H0))
+      return finish(false, "KINSOL not started: Hessian infeasible at the start");
     run.D = Vector::Zero(n);
     for (int c = 0; c < H0.outerSize(); ++c)
       for (SparseMatrix::InnerIterator it(H0, c); it; ++it) run.D[it.row()] += std::abs(it.value());
@@ -324,7 +339,8 @@ SolveReport KinsolNewtonMinimizer::minimizeOnce(MinimizationProblem& problem, Ve
     N_VConst(1.0, s.fscale);
   s.mem = KINCreate(s.ctx);
   run.mem = s.mem;
-  const bool accelerated = options_.strategy == KinsolStrategy::Picard || options_.strategy == KinsolStrategy::FixedPoint;
+  const bool accelerated =
+      options_.strategy == KinsolStrategy::Picard || options_.strategy == KinsolStrategy::FixedPoint;
   if (accelerated && options_.andersonDepth > 0) KINSetMAA(s.mem, std::min<long>(options_.andersonDepth, n));
   int flag = KINInit(s.mem, systemFunction, s.u);
   if (flag != KIN_SUCCESS) return finish(false, "KINInit failed: " + flagName(flag));
@@ -361,10 +377,12 @@ SolveReport KinsolNewtonMinimizer::minimizeOnce(MinimizationProblem& problem, Ve
   if (run.usesNewtonRecording() && nni > run.recorded) run.record(nni, X, E, g);  // the last iteration
   const bool converged = report.residualNorm <= stop.residualTolerance;
   std::string how = run.earlyConverged ? std::string("residual test met") : flagName(flag);
-  std::string msg = (converged ? "converged (" : "not converged (") + how + ") after " + std::to_string(run.recorded) +
-                    " iterations: residual " + sci(report.residualNorm) + " N (tolerance " +
-                    sci(stop.residualTolerance) + " N), strategy " + toString(options_.strategy);
-  if (options_.strategy != KinsolStrategy::FixedPoint) msg += ", linear solver " + std::string(toString(options_.linearSolver));
+  std::string msg = (converged ? "converged (" : "not converged (") + how + ") after " +
+                    std::to_string(run.recorded) + " iterations: residual " + sci(report.residualNorm) +
+                    " N (tolerance " + sci(stop.residualTolerance) + " N), strategy " +
+                    toString(options_.strategy);
+  if (options_.strategy != KinsolStrategy::FixedPoint)
+    msg += ", linear solver " + std::string(toString(options_.linearSolver));
   const NewtonStepStatistics& st = run.step.statistics();
   if (options_.strategy != KinsolStrategy::FixedPoint) {
     msg += ", " + std::to_string(st.factorizations) + " factorisations";
@@ -373,13 +391,14 @@ SolveReport KinsolNewtonMinimizer::minimizeOnce(MinimizationProblem& problem, Ve
              std::to_string(st.krylovIterations) + " CG iterations)";
   }
   if (options_.strategy == KinsolStrategy::Energy) {
-    msg += ", " + std::to_string(run.shortenedSteps) + " steps shortened (" + std::to_string(run.energyBacktracks) +
-           " energy backtracks)";
+    msg += ", " + std::to_string(run.shortenedSteps) + " steps shortened (" +
+           std::to_string(run.energyBacktracks) + " energy backtracks)";
     if (st.largestShift > 0)
       msg += ", Hessian not positive definite: shifted by up to " + sci(st.largestShift) + " diag|H| (" +
              std::to_string(st.shiftedFactorizations) + " shifted factorisations)";
   }
-  if (!converged && flag == KIN_STEP_LT_STPTOL) msg += "; stalled: step below stepTolerance " + sci(stop.stepTolerance) + " m";
+  if (!converged && flag == KIN_STEP_LT_STPTOL)
+    msg += "; stalled: step below stepTolerance " + sci(stop.stepTolerance) + " m";
   if (!converged && !run.linearError.empty()) msg += "; " + run.linearError;
   if (!converged && !run.lastKinsolError.empty()) msg += "; KINSOL said: " + run.lastKinsolError;
   if (!converged) msg += lastResiduals(report);

@@ -10,42 +10,47 @@ namespace sutura {
 
 class KinsolSolver : public Component, public SolverComponent {
  public:
-  Data<Choice> strategy{this, "strategy", Choice("linesearch", {"linesearch", "none", "energy", "picard", "fixedpoint"}),
-                        "Globalisation: linesearch (Newton with backtracking on |grad E|^2/2), none (full Newton "
-                        "steps, shortened only to stay feasible), energy (Newton steps shortened by a "
-                        "backtracking line search until the energy decreases enough, the Hessian shifted where it is "
-                        "not positive definite: the robust choice for hyperelastic minimisation, used by every scene "
-                        "of sutura; the default linesearch works on |grad E|^2 and stalls or crawls there), picard (X - L^-1 grad E with the Hessian L, Anderson-accelerated), "
-                        "fixedpoint (X - D^-1 grad E with a Gershgorin diagonal D, Anderson-accelerated)"};
-  Data<Choice> linearSolver{this, "linearSolver", Choice("cholmod", {"cholmod", "klu", "ldlt"}),
-                            "Sparse direct solver of the Newton systems: cholmod (SuiteSparse Cholesky), klu "
-                            "(SuiteSparse LU), ldlt (Eigen SimplicialLDLT). A Hessian that is not positive definite "
-                            "is factorised by KLU instead (and said so)"};
+  Data<Choice> strategy{
+      this, "strategy", Choice("linesearch", {"linesearch", "none", "energy", "picard", "fixedpoint"}),
+      "Globalisation: linesearch (Newton with backtracking on |grad E|^2/2), none (full Newton "
+      "steps, shortened only to stay feasible), energy (Newton steps shortened by a "
+      "backtracking line search until the energy decreases enough, the Hessian shifted where it is "
+      "not positive definite: the robust choice for hyperelastic minimisation, used by every scene "
+      "of sutura; the default linesearch works on |grad E|^2 and stalls or crawls there), picard (X - L^-1 grad E with the Hessian L, Anderson-accelerated), "
+      "fixedpoint (X - D^-1 grad E with a Gershgorin diagonal D, Anderson-accelerated)"};
+  Data<Choice> linearSolver{
+      this, "linearSolver", Choice("cholmod", {"cholmod", "klu", "ldlt"}),
+      "Sparse direct solver of the Newton systems: cholmod (SuiteSparse Cholesky), klu "
+      "(SuiteSparse LU), ldlt (Eigen SimplicialLDLT). A Hessian that is not positive definite "
+      "is factorised by KLU instead (and said so)"};
   StoppingFields stop{this, 200};
-  Data<int> maxSetupCalls{this, "maxSetupCalls", 1,
-                          "Nonlinear iterations between Hessian refreshes: 1 = full Newton; KINSOL's own default is "
-                          "10 (modified Newton)",
-                          AtLeast(1)};
-  Data<int> andersonDepth{this, "andersonDepth", 10,
-                          "Anderson acceleration depth of picard and fixedpoint (0: none); memory grows with it",
-                          NonNegative()};
+  Data<int> maxSetupCalls{
+      this, "maxSetupCalls", 1,
+      "Nonlinear iterations between Hessian refreshes: 1 = full Newton; KINSOL's own default is "
+      "10 (modified Newton)",
+      AtLeast(1)};
+  Data<int> andersonDepth{
+      this, "andersonDepth", 10,
+      "Anderson acceleration depth of picard and fixedpoint (0: none); memory grows with it", NonNegative()};
 
-  Data<bool> reuseFactorization{this, "reuseFactorization", true,
-                                 "Solve each Newton system by conjugate gradients preconditioned with the factorisation "
-                                 "of an earlier Hessian, refactorising only when CG needs more than maxKrylovIterations: "
-                                 "far fewer factorisations on large meshes. CG stops at a relative residual of "
-                                 "min(1e-3, |grad E| / |grad E at the start|), at least 1e-10, with energy and none "
-                                 "(inexact Newton: cheap steps far from the solution, exact near it), and at 1e-10 "
-                                 "with linesearch and picard (KINSOL assumes exact solves there); false: factorise "
-                                 "every Hessian"};
-  Data<int> maxKrylovIterations{this, "maxKrylovIterations", 40,
-                                "With reuseFactorization: CG iterations allowed before the Hessian is refactorised",
-                                AtLeast(1)};
+  Data<bool> reuseFactorization{
+      this, "reuseFactorization", true,
+      "Solve each Newton system by conjugate gradients preconditioned with the factorisation "
+      "of an earlier Hessian, refactorising only when CG needs more than maxKrylovIterations: "
+      "far fewer factorisations on large meshes. CG stops at a relative residual of "
+      "min(1e-3, |grad E| / |grad E at the start|), at least 1e-10, with energy and none "
+      "(inexact Newton: cheap steps far from the solution, exact near it), and at 1e-10 "
+      "with linesearch and picard (KINSOL assumes exact solves there); false: factorise "
+      "every Hessian"};
+  Data<int> maxKrylovIterations{
+      this, "maxKrylovIterations", 40,
+      "With reuseFactorization: CG iterations allowed before the Hessian is refactorised", AtLeast(1)};
 
-  Data<int> loadSteps{this, "loadSteps", 1,
-                      "Load stepping: solve with the loads (gravity, ...) scaled to 1/n, 2/n, ..., 1, each step from "
-                      "the previous solution (for hard problems); 1 = one solve at full load",
-                      AtLeast(1)};
+  Data<int> loadSteps{
+      this, "loadSteps", 1,
+      "Load stepping: solve with the loads (gravity, ...) scaled to 1/n, 2/n, ..., 1, each step from "
+      "the previous solution (for hard problems); 1 = one solve at full load",
+      AtLeast(1)};
 
   std::unique_ptr<Minimizer> makeMinimizer() const override {
     KinsolOptions o;
@@ -57,7 +62,9 @@ class KinsolSolver : public Component, public SolverComponent {
                  : s == "fixedpoint" ? KinsolStrategy::FixedPoint
                                      : KinsolStrategy::LineSearch;
     const std::string& l = linearSolver().value();
-    o.linearSolver = l == "klu" ? LinearSolverKind::Klu : l == "ldlt" ? LinearSolverKind::Ldlt : LinearSolverKind::Cholmod;
+    o.linearSolver = l == "klu"    ? LinearSolverKind::Klu
+                     : l == "ldlt" ? LinearSolverKind::Ldlt
+                                   : LinearSolverKind::Cholmod;
     o.stop = stop.criteria();
     o.maxSetupCalls = maxSetupCalls();
     o.andersonDepth = andersonDepth();
@@ -67,7 +74,8 @@ class KinsolSolver : public Component, public SolverComponent {
   }
 };
 
-SUTURA_REGISTER_COMPONENT(KinsolSolver, "KinsolSolver", "solver",
-                          "Newton's method on grad E = 0 (SUNDIALS KINSOL) with CHOLMOD/KLU/LDLT sparse direct solves");
+SUTURA_REGISTER_COMPONENT(
+    KinsolSolver, "KinsolSolver", "solver",
+    "Newton's method on grad E = 0 (SUNDIALS KINSOL) with CHOLMOD/KLU/LDLT sparse direct solves");
 
 }  // namespace sutura

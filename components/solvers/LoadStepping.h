@@ -13,8 +13,8 @@ namespace sutura {
 // report numbers iterations (and their elapsed time) continuously over the steps;
 // converged only when every step converged; a failing step ends the continuation.
 template <class SolveOnce>
-SolveReport solveInLoadSteps(MinimizationProblem& problem, Vector& X, int steps, const IterationObserver& observe,
-                             SolveOnce&& solveOnce) {
+SolveReport solveInLoadSteps(MinimizationProblem& problem, Vector& X, int steps,
+                             const IterationObserver& observe, SolveOnce&& solveOnce) {
   auto* scaling = dynamic_cast<LoadScaling*>(&problem);
   if (steps <= 1 || !scaling) {
     SolveReport r = solveOnce(problem, X, observe);

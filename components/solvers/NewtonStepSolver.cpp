@@ -70,8 +70,8 @@ bool NewtonStepSolver::factorize(double from) {
     ok = factorizeWith(0);
     if (direct_.usedFallback() && fallbackNote_.empty())
       fallbackNote_ = std::string(toString(options_.kind)) +
-                      ": Hessian not positive definite (first at nonlinear iteration " + std::to_string(iteration_) +
-                      "); factorised by KLU (LU with pivoting) instead";
+                      ": Hessian not positive definite (first at nonlinear iteration " +
+                      std::to_string(iteration_) + "); factorised by KLU (LU with pivoting) instead";
     if (!ok) lastError_ = direct_.lastError();
   } else {
     // From a decade below the last shift that worked (0 first), or above what CG proved too
@@ -89,7 +89,8 @@ bool NewtonStepSolver::factorize(double from) {
       stats_.largestShift = std::max(stats_.largestShift, tau);
     } else {
       lastError_ = direct_.notPositiveDefinite()
-                       ? std::string(toString(options_.kind)) + ": Hessian not positive definite even shifted by 1e4 diag|H|"
+                       ? std::string(toString(options_.kind)) +
+                             ": Hessian not positive definite even shifted by 1e4 diag|H|"
                        : direct_.lastError();
     }
   }

@@ -73,12 +73,12 @@ class NewtonStepSolver {
   NewtonStepOptions options_;
   SparseDirectSolver direct_;
   const SparseMatrix* H_ = nullptr;
-  Vector diagonal_;                // diag|H| of the current Hessian (the shift's scale)
+  Vector diagonal_;  // diag|H| of the current Hessian (the shift's scale)
   SparseMatrix shifted_;
-  bool factorIsCurrent_ = false;   // the factor is of the current H (+ shift)
+  bool factorIsCurrent_ = false;  // the factor is of the current H (+ shift)
   bool haveFactor_ = false;
-  bool refactorNext_ = false;      // the last CG was slow: refactorise at the next Hessian
-  double shift_ = 0;               // tau of the current system
+  bool refactorNext_ = false;  // the last CG was slow: refactorise at the next Hessian
+  double shift_ = 0;           // tau of the current system
   double firstRhsNorm_ = 0;
   long iteration_ = 0;
   NewtonStepStatistics stats_;

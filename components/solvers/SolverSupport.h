@@ -30,7 +30,9 @@ inline bool allFinite(const Vector& v) { return v.allFinite(); }
 class Stopwatch {
  public:
   Stopwatch() : start_(std::chrono::steady_clock::now()) {}
-  double seconds() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count(); }
+  double seconds() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
 
  private:
   std::chrono::steady_clock::time_point start_;
@@ -70,7 +72,10 @@ class TimedProblem {
     if (ok) {
       if (!H.isCompressed()) H.makeCompressed();
       for (int k = 0; k < H.nonZeros(); ++k)
-        if (!std::isfinite(H.valuePtr()[k])) { ok = false; break; }
+        if (!std::isfinite(H.valuePtr()[k])) {
+          ok = false;
+          break;
+        }
     }
     seconds += w.seconds();
     ++hessianCalls;
@@ -93,7 +98,8 @@ class TimedProblem {
 // the observer: what every minimiser does after each iteration.
 class IterationLog {
  public:
-  IterationLog(TimedProblem& problem, SolveReport& report, const IterationObserver& observe, const Stopwatch& clock)
+  IterationLog(TimedProblem& problem, SolveReport& report, const IterationObserver& observe,
+               const Stopwatch& clock)
       : problem_(problem), report_(report), observe_(observe), clock_(clock) {}
   void record(int iteration, const Vector& X, double energy, double residualNorm, double stepNorm) {
     IterationRecord r;

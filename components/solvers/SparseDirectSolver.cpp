@@ -13,9 +13,12 @@ namespace sutura {
 
 const char* toString(LinearSolverKind k) {
   switch (k) {
-    case LinearSolverKind::Cholmod: return "cholmod";
-    case LinearSolverKind::Klu: return "klu";
-    case LinearSolverKind::Ldlt: return "ldlt";
+    case LinearSolverKind::Cholmod:
+      return "cholmod";
+    case LinearSolverKind::Klu:
+      return "klu";
+    case LinearSolverKind::Ldlt:
+      return "ldlt";
   }
   return "?";
 }
@@ -42,8 +45,8 @@ struct SparseDirectSolver::Cholmod {
   Pattern pattern;
   Cholmod() {
     cholmod_start(&c);
-    c.print = 0;                          // failures are reported by us, not printed by CHOLMOD
-    c.quick_return_if_not_posdef = 1;     // indefinite: stop early, we fall back to KLU
+    c.print = 0;                       // failures are reported by us, not printed by CHOLMOD
+    c.quick_return_if_not_posdef = 1;  // indefinite: stop early, we fall back to KLU
     // Orderings: AMD and METIS nested dissection, the one with less fill kept. CHOLMOD's
     // default tries METIS only when AMD's flops/nnz(L) >= 500; a 10k-tetrahedron box gave
     // 496, and METIS then needs 30% fewer flops (0.59e9 against 0.85e9).
@@ -91,9 +94,7 @@ struct SparseDirectSolver::Klu {
   klu_symbolic* symbolic = nullptr;
   klu_numeric* numeric = nullptr;
   Pattern pattern;
-  Klu() {
-    klu_defaults(&c);
-  }
+  Klu() { klu_defaults(&c); }
   ~Klu() {
     if (numeric) klu_free_numeric(&numeric, &c);
     if (symbolic) klu_free_symbolic(&symbolic, &c);
@@ -115,7 +116,8 @@ struct SparseDirectSolver::Klu {
     }
     if (numeric) {
       // Same pivot order as before; redo the factorisation with pivoting when it degrades.
-      if (klu_refactor(Ap, Ai, Ax, symbolic, numeric, &c) && klu_rcond(symbolic, numeric, &c) && c.rcond > 1e-12)
+      if (klu_refactor(Ap, Ai, Ax, symbolic, numeric, &c) && klu_rcond(symbolic, numeric, &c) &&
+          c.rcond > 1e-12)
         return true;
       klu_free_numeric(&numeric, &c);
     }

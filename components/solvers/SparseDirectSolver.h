@@ -33,9 +33,9 @@ class SparseDirectSolver {
   bool notPositiveDefinite() const { return notPositiveDefinite_; }
 
   LinearSolverKind kind() const { return kind_; }
-  bool usedFallback() const { return usedFallback_; }          // last factorisation
-  int fallbackCount() const { return fallbackCount_; }          // since construction
-  int symbolicAnalyses() const { return analyses_; }            // pattern analyses done
+  bool usedFallback() const { return usedFallback_; }   // last factorisation
+  int fallbackCount() const { return fallbackCount_; }  // since construction
+  int symbolicAnalyses() const { return analyses_; }    // pattern analyses done
   const std::string& lastError() const { return lastError_; }
 
  private:

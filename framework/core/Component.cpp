@@ -6,12 +6,18 @@ namespace sutura {
 
 const char* componentStateName(ComponentState state) {
   switch (state) {
-    case ComponentState::Created: return "created";
-    case ComponentState::Parsed: return "parsed";
-    case ComponentState::Linked: return "linked";
-    case ComponentState::Initialized: return "initialized";
-    case ComponentState::Ran: return "ran";
-    case ComponentState::Failed: return "failed";
+    case ComponentState::Created:
+      return "created";
+    case ComponentState::Parsed:
+      return "parsed";
+    case ComponentState::Linked:
+      return "linked";
+    case ComponentState::Initialized:
+      return "initialized";
+    case ComponentState::Ran:
+      return "ran";
+    case ComponentState::Failed:
+      return "failed";
   }
   return "?";
 }
@@ -19,7 +25,9 @@ const char* componentStateName(ComponentState state) {
 Component::Component() = default;
 Component::~Component() = default;
 
-std::string Component::className() const { return className_.empty() ? readableTypeName(typeid(*this)) : className_; }
+std::string Component::className() const {
+  return className_.empty() ? readableTypeName(typeid(*this)) : className_;
+}
 
 std::string Component::path() const {
   std::string own = name().empty() ? className() : name();

@@ -88,7 +88,8 @@ class Component {
   ComponentState state_ = ComponentState::Created;
 
  protected:
-  Data<std::string> name_{this, "name", "", "Name of this component, unique in its node (default: the component's type)"};
+  Data<std::string> name_{this, "name", "",
+                          "Name of this component, unique in its node (default: the component's type)"};
 };
 
 }  // namespace sutura

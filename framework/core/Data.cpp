@@ -106,7 +106,8 @@ std::string checkNumbers(const Range& values, const Constraint& c) {
 
 // ---- Choice, FilePath ----
 
-Choice::Choice(std::string value, std::vector<std::string> allowed) : value_(std::move(value)), allowed_(std::move(allowed)) {}
+Choice::Choice(std::string value, std::vector<std::string> allowed)
+    : value_(std::move(value)), allowed_(std::move(allowed)) {}
 
 bool Choice::allows(std::string_view word) const {
   for (const auto& a : allowed_)
@@ -116,7 +117,10 @@ bool Choice::allows(std::string_view word) const {
 
 std::string Choice::allowedText() const {
   std::string s;
-  for (const auto& a : allowed_) { if (!s.empty()) s += "|"; s += a; }
+  for (const auto& a : allowed_) {
+    if (!s.empty()) s += "|";
+    s += a;
+  }
   return s;
 }
 
@@ -137,17 +141,21 @@ std::string FilePath::resolved() const {
 std::string Constraint::describe() const {
   std::vector<std::string> parts;
   if (min && max) {
-    parts.push_back(std::string("in ") + (minExclusive ? "(" : "[") + formatBound(*min) + ", " + formatBound(*max) +
-                    (maxExclusive ? ")" : "]"));
+    parts.push_back(std::string("in ") + (minExclusive ? "(" : "[") + formatBound(*min) + ", " +
+                    formatBound(*max) + (maxExclusive ? ")" : "]"));
   } else if (min) {
     parts.push_back(std::string(minExclusive ? "> " : ">= ") + formatBound(*min));
   } else if (max) {
     parts.push_back(std::string(maxExclusive ? "< " : "<= ") + formatBound(*max));
   }
   if (length) parts.push_back(std::to_string(*length) + " elements");
-  if (minLength) parts.push_back("at least " + std::to_string(*minLength) + (*minLength == 1 ? " element" : " elements"));
+  if (minLength)
+    parts.push_back("at least " + std::to_string(*minLength) + (*minLength == 1 ? " element" : " elements"));
   std::string s;
-  for (const auto& p : parts) { if (!s.empty()) s += ", "; s += p; }
+  for (const auto& p : parts) {
+    if (!s.empty()) s += ", ";
+    s += p;
+  }
   return s;
 }
 
@@ -159,7 +167,8 @@ std::string Constraint::checkNumber(double v) const {
   if (!bad) return {};
   std::string range;
   if (min && max)
-    range = std::string("in ") + (minExclusive ? "(" : "[") + formatBound(*min) + ", " + formatBound(*max) + (maxExclusive ? ")" : "]");
+    range = std::string("in ") + (minExclusive ? "(" : "[") + formatBound(*min) + ", " + formatBound(*max) +
+            (maxExclusive ? ")" : "]");
   else if (min)
     range = std::string(minExclusive ? "> " : ">= ") + formatBound(*min);
   else
@@ -171,8 +180,8 @@ std::string Constraint::checkLength(std::size_t n) const {
   if (length && n != *length)
     return "expected " + std::to_string(*length) + " elements, got " + std::to_string(n);
   if (minLength && n < *minLength)
-    return "expected at least " + std::to_string(*minLength) + (*minLength == 1 ? " element" : " elements") + ", got " +
-           std::to_string(n);
+    return "expected at least " + std::to_string(*minLength) + (*minLength == 1 ? " element" : " elements") +
+           ", got " + std::to_string(n);
   return {};
 }
 
@@ -235,11 +244,13 @@ Constraint operator&(Constraint a, const Constraint& b) {
 
 // ---- traits ----
 
-std::optional<std::string> DataTraits<double>::parse(std::string_view text, double& out, const ParseContext&) {
+std::optional<std::string> DataTraits<double>::parse(std::string_view text, double& out,
+                                                     const ParseContext&) {
   // Numbers of a scene are finite unless the field says otherwise; the check is redone by
   // Constraint, so parse accepts inf/nan words here and lets check() decide.
   std::string_view s = trim(text);
-  if (s.find_first_of(" \t\n\r,") != std::string_view::npos) return "expected one number, got " + quoted(text);
+  if (s.find_first_of(" \t\n\r,") != std::string_view::npos)
+    return "expected one number, got " + quoted(text);
   return parseDouble(s, out, true);
 }
 std::string DataTraits<double>::print(const double& v) { return printDouble(v); }
@@ -250,7 +261,8 @@ std::string DataTraits<double>::check(const double& v, const Constraint& c) {
 
 std::optional<std::string> DataTraits<int>::parse(std::string_view text, int& out, const ParseContext&) {
   std::string_view s = trim(text);
-  if (s.find_first_of(" \t\n\r,") != std::string_view::npos) return "expected one integer, got " + quoted(text);
+  if (s.find_first_of(" \t\n\r,") != std::string_view::npos)
+    return "expected one integer, got " + quoted(text);
   return parseInt(s, out);
 }
 std::string DataTraits<int>::print(const int& v) { return std::to_string(v); }
@@ -258,13 +270,17 @@ std::string DataTraits<int>::check(const int& v, const Constraint& c) { return c
 
 std::optional<std::string> DataTraits<bool>::parse(std::string_view text, bool& out, const ParseContext&) {
   std::string_view s = trim(text);
-  if (s == "true" || s == "1") out = true;
-  else if (s == "false" || s == "0") out = false;
-  else return quoted(text) + " is not a boolean (true, false, 1 or 0)";
+  if (s == "true" || s == "1")
+    out = true;
+  else if (s == "false" || s == "0")
+    out = false;
+  else
+    return quoted(text) + " is not a boolean (true, false, 1 or 0)";
   return std::nullopt;
 }
 
-std::optional<std::string> DataTraits<std::string>::parse(std::string_view text, std::string& out, const ParseContext&) {
+std::optional<std::string> DataTraits<std::string>::parse(std::string_view text, std::string& out,
+                                                          const ParseContext&) {
   out = std::string(text);
   return std::nullopt;
 }
@@ -276,22 +292,27 @@ std::string DataTraits<std::string>::check(const std::string& v, const Constrain
 std::optional<std::string> DataTraits<Vec3>::parse(std::string_view text, Vec3& out, const ParseContext&) {
   std::vector<std::string_view> items;
   if (auto e = splitList(text, items)) return e;
-  if (items.size() != 3) return "expected 3 numbers, got " + std::to_string(items.size()) + " in " + quoted(text);
+  if (items.size() != 3)
+    return "expected 3 numbers, got " + std::to_string(items.size()) + " in " + quoted(text);
   Vec3 v;
   for (int k = 0; k < 3; ++k)
     if (auto e = parseDouble(items[k], v[k], true)) return e;
   out = v;
   return std::nullopt;
 }
-std::string DataTraits<Vec3>::print(const Vec3& v) { return printDouble(v[0]) + " " + printDouble(v[1]) + " " + printDouble(v[2]); }
+std::string DataTraits<Vec3>::print(const Vec3& v) {
+  return printDouble(v[0]) + " " + printDouble(v[1]) + " " + printDouble(v[2]);
+}
 std::string DataTraits<Vec3>::check(const Vec3& v, const Constraint& c) {
   for (int k = 0; k < 3; ++k)
-    if (!std::isfinite(v[k]) && !c.allowNonFinite) return "element " + std::to_string(k) + ": expected a finite number";
+    if (!std::isfinite(v[k]) && !c.allowNonFinite)
+      return "element " + std::to_string(k) + ": expected a finite number";
   std::vector<double> values(v.data(), v.data() + 3);
   return checkNumbers(values, c);
 }
 
-std::optional<std::string> DataTraits<std::vector<double>>::parse(std::string_view text, std::vector<double>& out,
+std::optional<std::string> DataTraits<std::vector<double>>::parse(std::string_view text,
+                                                                  std::vector<double>& out,
                                                                   const ParseContext&) {
   std::vector<std::string_view> items;
   if (auto e = splitList(text, items)) return e;
@@ -303,13 +324,17 @@ std::optional<std::string> DataTraits<std::vector<double>>::parse(std::string_vi
 }
 std::string DataTraits<std::vector<double>>::print(const std::vector<double>& v) {
   std::string s;
-  for (double x : v) { if (!s.empty()) s += " "; s += printDouble(x); }
+  for (double x : v) {
+    if (!s.empty()) s += " ";
+    s += printDouble(x);
+  }
   return s;
 }
 std::string DataTraits<std::vector<double>>::check(const std::vector<double>& v, const Constraint& c) {
   if (auto why = c.checkLength(v.size()); !why.empty()) return why;
   for (std::size_t i = 0; i < v.size(); ++i)
-    if (!std::isfinite(v[i]) && !c.allowNonFinite) return "element " + std::to_string(i) + ": expected a finite number";
+    if (!std::isfinite(v[i]) && !c.allowNonFinite)
+      return "element " + std::to_string(i) + ": expected a finite number";
   return checkNumbers(v, c);
 }
 
@@ -325,7 +350,10 @@ std::optional<std::string> DataTraits<std::vector<int>>::parse(std::string_view 
 }
 std::string DataTraits<std::vector<int>>::print(const std::vector<int>& v) {
   std::string s;
-  for (int x : v) { if (!s.empty()) s += " "; s += std::to_string(x); }
+  for (int x : v) {
+    if (!s.empty()) s += " ";
+    s += std::to_string(x);
+  }
   return s;
 }
 std::string DataTraits<std::vector<int>>::check(const std::vector<int>& v, const Constraint& c) {
@@ -333,7 +361,8 @@ std::string DataTraits<std::vector<int>>::check(const std::vector<int>& v, const
   return checkNumbers(v, c);
 }
 
-std::optional<std::string> DataTraits<std::vector<std::string>>::parse(std::string_view text, std::vector<std::string>& out,
+std::optional<std::string> DataTraits<std::vector<std::string>>::parse(std::string_view text,
+                                                                       std::vector<std::string>& out,
                                                                        const ParseContext&) {
   std::vector<std::string_view> items;
   if (auto e = splitList(text, items)) return e;
@@ -342,14 +371,19 @@ std::optional<std::string> DataTraits<std::vector<std::string>>::parse(std::stri
 }
 std::string DataTraits<std::vector<std::string>>::print(const std::vector<std::string>& v) {
   std::string s;
-  for (const auto& x : v) { if (!s.empty()) s += " "; s += x; }
+  for (const auto& x : v) {
+    if (!s.empty()) s += " ";
+    s += x;
+  }
   return s;
 }
-std::string DataTraits<std::vector<std::string>>::check(const std::vector<std::string>& v, const Constraint& c) {
+std::string DataTraits<std::vector<std::string>>::check(const std::vector<std::string>& v,
+                                                        const Constraint& c) {
   return c.checkLength(v.size());
 }
 
-std::optional<std::string> DataTraits<Choice>::parse(std::string_view text, Choice& out, const ParseContext&) {
+std::optional<std::string> DataTraits<Choice>::parse(std::string_view text, Choice& out,
+                                                     const ParseContext&) {
   std::string_view word = trim(text);
   if (!out.allows(word)) {
     std::string msg = quoted(word) + " is not one of " + out.allowedText();
@@ -360,7 +394,8 @@ std::optional<std::string> DataTraits<Choice>::parse(std::string_view text, Choi
 }
 std::string DataTraits<Choice>::check(const Choice&, const Constraint&) { return {}; }
 
-std::optional<std::string> DataTraits<FilePath>::parse(std::string_view text, FilePath& out, const ParseContext& context) {
+std::optional<std::string> DataTraits<FilePath>::parse(std::string_view text, FilePath& out,
+                                                       const ParseContext& context) {
   std::string_view s = trim(text);
   if (s.find('\0') != std::string_view::npos) return "a file path cannot contain a NUL character";
   out = FilePath(std::string(s), context.baseDir);
@@ -373,8 +408,13 @@ std::string DataTraits<FilePath>::check(const FilePath& v, const Constraint& c) 
 
 // ---- BaseData ----
 
-BaseData::BaseData(Component* owner, std::string name, std::string help, std::string unit, bool required, Constraint constraint)
-    : owner_(owner), name_(std::move(name)), help_(std::move(help)), unit_(std::move(unit)), required_(required),
+BaseData::BaseData(Component* owner, std::string name, std::string help, std::string unit, bool required,
+                   Constraint constraint)
+    : owner_(owner),
+      name_(std::move(name)),
+      help_(std::move(help)),
+      unit_(std::move(unit)),
+      required_(required),
       constraint_(std::move(constraint)) {
   if (owner_) owner_->addField(this);
 }
@@ -401,7 +441,8 @@ void BaseData::read(const std::string& text, const SourceLocation& where, const 
 
 std::string readableTypeName(const std::type_info& type) {
   int status = 0;
-  std::unique_ptr<char, void (*)(void*)> demangled(abi::__cxa_demangle(type.name(), nullptr, nullptr, &status), std::free);
+  std::unique_ptr<char, void (*)(void*)> demangled(
+      abi::__cxa_demangle(type.name(), nullptr, nullptr, &status), std::free);
   std::string name = (status == 0 && demangled) ? demangled.get() : type.name();
   for (std::size_t p; (p = name.find("sutura::")) != std::string::npos;) name.erase(p, 8);
   return name;

@@ -36,7 +36,7 @@ class Choice {
   bool allows(std::string_view word) const;
   bool is(std::string_view word) const { return value_ == word; }
   bool operator==(std::string_view word) const { return value_ == word; }
-  std::string allowedText() const;  // "a|b|c"
+  std::string allowedText() const;                              // "a|b|c"
   void setWord(std::string word) { value_ = std::move(word); }  // no check: callers check allows()
 
  private:
@@ -51,7 +51,8 @@ class FilePath {
  public:
   FilePath() = default;
   FilePath(const char* text) : text_(text) {}  // NOLINT: implicit, for defaults
-  FilePath(std::string text, std::string baseDir = {}) : text_(std::move(text)), baseDir_(std::move(baseDir)) {}
+  FilePath(std::string text, std::string baseDir = {})
+      : text_(std::move(text)), baseDir_(std::move(baseDir)) {}
   const std::string& text() const { return text_; }
   const std::string& baseDir() const { return baseDir_; }
   bool empty() const { return text_.empty(); }
@@ -74,9 +75,9 @@ struct Constraint {
   bool allowNonFinite = false;           // accept "inf", "-inf", "nan" for numbers
 
   bool empty() const { return !min && !max && !length && !minLength; }
-  std::string describe() const;                    // "> 0", "in [0, 1]", "3 elements"
-  std::string checkNumber(double v) const;         // "" when fine, else why not
-  std::string checkLength(std::size_t n) const;    // "" when fine, else why not
+  std::string describe() const;                  // "> 0", "in [0, 1]", "3 elements"
+  std::string checkNumber(double v) const;       // "" when fine, else why not
+  std::string checkLength(std::size_t n) const;  // "" when fine, else why not
 };
 Constraint Positive();                     // > 0
 Constraint NonNegative();                  // >= 0
@@ -96,67 +97,79 @@ struct ParseContext {
 
 // How a value type is parsed, printed and checked. Specialise for more types.
 //   static std::string typeName();
-//   static std::optional<std::string> parse(std::string_view text, T& out, const ParseContext&);  // error or nullopt
-//   static std::string print(const T&);
-//   static std::string check(const T&, const Constraint&);  // "" when fine
+//   static std::optional<std::string> parse(std::string_view text, T& out, const ParseContext&);  // error or
+//   nullopt static std::string print(const T&); static std::string check(const T&, const Constraint&);  // ""
+//   when fine
 template <class T>
 struct DataTraits;
 
-template <> struct DataTraits<double> {
+template <>
+struct DataTraits<double> {
   static std::string typeName() { return "number"; }
   static std::optional<std::string> parse(std::string_view text, double& out, const ParseContext&);
   static std::string print(const double& v);
   static std::string check(const double& v, const Constraint& c);
 };
-template <> struct DataTraits<int> {
+template <>
+struct DataTraits<int> {
   static std::string typeName() { return "integer"; }
   static std::optional<std::string> parse(std::string_view text, int& out, const ParseContext&);
   static std::string print(const int& v);
   static std::string check(const int& v, const Constraint& c);
 };
-template <> struct DataTraits<bool> {
+template <>
+struct DataTraits<bool> {
   static std::string typeName() { return "boolean (true/false/1/0)"; }
   static std::optional<std::string> parse(std::string_view text, bool& out, const ParseContext&);
   static std::string print(const bool& v) { return v ? "true" : "false"; }
   static std::string check(const bool&, const Constraint&) { return {}; }
 };
-template <> struct DataTraits<std::string> {
+template <>
+struct DataTraits<std::string> {
   static std::string typeName() { return "text"; }
   static std::optional<std::string> parse(std::string_view text, std::string& out, const ParseContext&);
   static std::string print(const std::string& v) { return v; }
   static std::string check(const std::string& v, const Constraint& c);
 };
-template <> struct DataTraits<Vec3> {
+template <>
+struct DataTraits<Vec3> {
   static std::string typeName() { return "3 numbers"; }
   static std::optional<std::string> parse(std::string_view text, Vec3& out, const ParseContext&);
   static std::string print(const Vec3& v);
   static std::string check(const Vec3& v, const Constraint& c);
 };
-template <> struct DataTraits<std::vector<double>> {
+template <>
+struct DataTraits<std::vector<double>> {
   static std::string typeName() { return "list of numbers"; }
-  static std::optional<std::string> parse(std::string_view text, std::vector<double>& out, const ParseContext&);
+  static std::optional<std::string> parse(std::string_view text, std::vector<double>& out,
+                                          const ParseContext&);
   static std::string print(const std::vector<double>& v);
   static std::string check(const std::vector<double>& v, const Constraint& c);
 };
-template <> struct DataTraits<std::vector<int>> {
+template <>
+struct DataTraits<std::vector<int>> {
   static std::string typeName() { return "list of integers"; }
   static std::optional<std::string> parse(std::string_view text, std::vector<int>& out, const ParseContext&);
   static std::string print(const std::vector<int>& v);
   static std::string check(const std::vector<int>& v, const Constraint& c);
 };
-template <> struct DataTraits<std::vector<std::string>> {
+template <>
+struct DataTraits<std::vector<std::string>> {
   static std::string typeName() { return "list of words"; }
-  static std::optional<std::string> parse(std::string_view text, std::vector<std::string>& out, const ParseContext&);
+  static std::optional<std::string> parse(std::string_view text, std::vector<std::string>& out,
+                                          const ParseContext&);
   static std::string print(const std::vector<std::string>& v);
   static std::string check(const std::vector<std::string>& v, const Constraint& c);
 };
-template <> struct DataTraits<Choice> {
+template <>
+struct DataTraits<Choice> {
   static std::string typeName() { return "choice"; }
   static std::optional<std::string> parse(std::string_view text, Choice& out, const ParseContext&);
   static std::string print(const Choice& v) { return v.value(); }
   static std::string check(const Choice& v, const Constraint& c);
 };
-template <> struct DataTraits<FilePath> {
+template <>
+struct DataTraits<FilePath> {
   static std::string typeName() { return "file path"; }
   static std::optional<std::string> parse(std::string_view text, FilePath& out, const ParseContext&);
   static std::string print(const FilePath& v) { return v.text(); }
@@ -166,7 +179,8 @@ template <> struct DataTraits<FilePath> {
 // The untyped face of a field: what the loader, linker and documentation use.
 class BaseData {
  public:
-  BaseData(Component* owner, std::string name, std::string help, std::string unit, bool required, Constraint constraint);
+  BaseData(Component* owner, std::string name, std::string help, std::string unit, bool required,
+           Constraint constraint);
   virtual ~BaseData() = default;
   BaseData(const BaseData&) = delete;
   BaseData& operator=(const BaseData&) = delete;
@@ -180,7 +194,7 @@ class BaseData {
   Component* owner() const { return owner_; }
   const Constraint& constraint() const { return constraint_; }
 
-  virtual std::string typeName() const = 0;   // "number", "link to MeshProvider", ...
+  virtual std::string typeName() const = 0;     // "number", "link to MeshProvider", ...
   virtual std::string defaultText() const = 0;  // "" when the field has no default
   virtual std::string valueText() const = 0;
   virtual bool hasDefault() const = 0;
@@ -223,9 +237,12 @@ class BaseData {
 template <class T>
 class Data : public BaseData {
  public:
-  Data(Component* owner, const char* name, T defaultValue, std::string help, std::string unit = {}, Constraint constraint = {})
+  Data(Component* owner, const char* name, T defaultValue, std::string help, std::string unit = {},
+       Constraint constraint = {})
       : BaseData(owner, name, std::move(help), std::move(unit), false, std::move(constraint)),
-        value_(defaultValue), default_(std::move(defaultValue)), hasDefault_(true) {}
+        value_(defaultValue),
+        default_(std::move(defaultValue)),
+        hasDefault_(true) {}
   Data(Component* owner, const char* name, T defaultValue, std::string help, Constraint constraint)
       : Data(owner, name, std::move(defaultValue), std::move(help), std::string(), std::move(constraint)) {}
 
@@ -248,10 +265,14 @@ class Data : public BaseData {
   }
 
   std::string typeName() const override {
-    if constexpr (std::is_same_v<T, Choice>) return "one of " + default_.allowedText();
-    else return DataTraits<T>::typeName();
+    if constexpr (std::is_same_v<T, Choice>)
+      return "one of " + default_.allowedText();
+    else
+      return DataTraits<T>::typeName();
   }
-  std::string defaultText() const override { return hasDefault_ ? DataTraits<T>::print(default_) : std::string(); }
+  std::string defaultText() const override {
+    return hasDefault_ ? DataTraits<T>::print(default_) : std::string();
+  }
   std::string valueText() const override { return DataTraits<T>::print(value()); }
   bool hasDefault() const override { return hasDefault_; }
   const BaseData* source() const override { return source_; }
@@ -274,8 +295,11 @@ class Data : public BaseData {
 
  protected:
   struct NoDefault {};
-  Data(Component* owner, const char* name, NoDefault, std::string help, std::string unit, Constraint constraint)
-      : BaseData(owner, name, std::move(help), std::move(unit), true, std::move(constraint)), value_(zero()), default_(zero()) {}
+  Data(Component* owner, const char* name, NoDefault, std::string help, std::string unit,
+       Constraint constraint)
+      : BaseData(owner, name, std::move(help), std::move(unit), true, std::move(constraint)),
+        value_(zero()),
+        default_(zero()) {}
   std::optional<std::string> parseValue(std::string_view text, const ParseContext& context) override {
     T parsed = value_;
     if constexpr (std::is_same_v<T, Choice>) parsed = default_;  // keeps the allowed words
@@ -287,8 +311,10 @@ class Data : public BaseData {
 
  private:
   static T zero() {
-    if constexpr (std::is_same_v<T, Vec3>) return Vec3::Zero();
-    else return T{};
+    if constexpr (std::is_same_v<T, Vec3>)
+      return Vec3::Zero();
+    else
+      return T{};
   }
   T value_;
   T default_;
@@ -300,8 +326,10 @@ class Data : public BaseData {
 template <class T>
 class RequiredData : public Data<T> {
  public:
-  RequiredData(Component* owner, const char* name, std::string help, std::string unit = {}, Constraint constraint = {})
-      : Data<T>(owner, name, typename Data<T>::NoDefault{}, std::move(help), std::move(unit), std::move(constraint)) {}
+  RequiredData(Component* owner, const char* name, std::string help, std::string unit = {},
+               Constraint constraint = {})
+      : Data<T>(owner, name, typename Data<T>::NoDefault{}, std::move(help), std::move(unit),
+                std::move(constraint)) {}
   RequiredData(Component* owner, const char* name, std::string help, Constraint constraint)
       : RequiredData(owner, name, std::move(help), std::string(), std::move(constraint)) {}
 };

@@ -9,28 +9,37 @@ namespace sutura {
 struct SourceLocation {
   std::string file;  // empty when not from a file (command line, generated)
   int line = 0;      // 1-based; 0 when unknown
-  std::string text() const { return file.empty() ? std::string() : (line > 0 ? file + ":" + std::to_string(line) : file); }
+  std::string text() const {
+    return file.empty() ? std::string() : (line > 0 ? file + ":" + std::to_string(line) : file);
+  }
 };
 
 // Bad input: scenes, meshes, parameters. Exit code 1.
 class InputError : public std::runtime_error {
  public:
   // `component` is how the component is named in messages (Component::label(), or a path).
-  InputError(std::string message, SourceLocation where = {}, std::string component = {}, std::string field = {})
+  InputError(std::string message, SourceLocation where = {}, std::string component = {},
+             std::string field = {})
       : std::runtime_error(compose(message, where, component, field)),
-        message_(std::move(message)), where_(std::move(where)), component_(std::move(component)), field_(std::move(field)) {}
+        message_(std::move(message)),
+        where_(std::move(where)),
+        component_(std::move(component)),
+        field_(std::move(field)) {}
   const std::string& message() const { return message_; }
   const SourceLocation& where() const { return where_; }
   const std::string& component() const { return component_; }
   const std::string& field() const { return field_; }
 
  private:
-  static std::string compose(const std::string& m, const SourceLocation& w, const std::string& c, const std::string& f) {
+  static std::string compose(const std::string& m, const SourceLocation& w, const std::string& c,
+                             const std::string& f) {
     std::string s;
     if (!w.text().empty()) s += w.text() + ": ";
     // "scene.xml:12: NeoHookean 'tissue' field 'mu': '1e-3x' is not a number"
-    if (!c.empty()) s += c + (f.empty() ? std::string() : " field '" + f + "'") + ": ";
-    else if (!f.empty()) s += "field '" + f + "': ";
+    if (!c.empty())
+      s += c + (f.empty() ? std::string() : " field '" + f + "'") + ": ";
+    else if (!f.empty())
+      s += "field '" + f + "': ";
     return s + m;
   }
   std::string message_;

@@ -16,8 +16,8 @@ void Factory::add(ComponentInfo info) {
   info.library = currentLibrary_;
   for (const auto& c : components_)
     if (c.name == info.name) {
-      conflicts_.push_back("component '" + info.name + "' is registered by library '" + c.library + "' and by library '" +
-                           info.library + "'");
+      conflicts_.push_back("component '" + info.name + "' is registered by library '" + c.library +
+                           "' and by library '" + info.library + "'");
       return;
     }
   components_.push_back(std::move(info));
@@ -56,12 +56,14 @@ std::vector<FieldDoc> Factory::fieldDocs(const ComponentInfo& info) {
   std::unique_ptr<Component> c = info.create();
   std::vector<FieldDoc> docs;
   for (const BaseData* f : c->fields())
-    docs.push_back({f->name(), f->typeName(), f->defaultText(), f->unit(), f->help(), f->constraint().describe(), f->isRequired()});
+    docs.push_back({f->name(), f->typeName(), f->defaultText(), f->unit(), f->help(),
+                    f->constraint().describe(), f->isRequired()});
   return docs;
 }
 
 void Factory::addLibrary(std::string name) {
-  if (std::find(libraries_.begin(), libraries_.end(), name) == libraries_.end()) libraries_.push_back(std::move(name));
+  if (std::find(libraries_.begin(), libraries_.end(), name) == libraries_.end())
+    libraries_.push_back(std::move(name));
 }
 
 std::size_t editDistance(std::string_view a, std::string_view b) {
@@ -72,7 +74,8 @@ std::size_t editDistance(std::string_view a, std::string_view b) {
     row[0] = i;
     for (std::size_t j = 1; j <= b.size(); ++j) {
       std::size_t up = row[j];
-      bool same = std::tolower(static_cast<unsigned char>(a[i - 1])) == std::tolower(static_cast<unsigned char>(b[j - 1]));
+      bool same = std::tolower(static_cast<unsigned char>(a[i - 1])) ==
+                  std::tolower(static_cast<unsigned char>(b[j - 1]));
       row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (same ? 0 : 1)});
       diagonal = up;
     }
@@ -80,7 +83,8 @@ std::size_t editDistance(std::string_view a, std::string_view b) {
   return row[b.size()];
 }
 
-std::vector<std::string> closestWords(std::string_view word, const std::vector<std::string>& candidates, std::size_t max) {
+std::vector<std::string> closestWords(std::string_view word, const std::vector<std::string>& candidates,
+                                      std::size_t max) {
   // Close means: at most a third of the longer word changed (at least 2 edits allowed), or
   // one word contains the other ("Hookean" for "NeoHookean").
   auto lower = [](std::string_view s) {
@@ -97,7 +101,8 @@ std::vector<std::string> closestWords(std::string_view word, const std::vector<s
     bool contains = w.size() >= 3 && (lc.find(w) != std::string::npos || w.find(lc) != std::string::npos);
     if (d <= limit || contains) scored.emplace_back(d, c);
   }
-  std::stable_sort(scored.begin(), scored.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::stable_sort(scored.begin(), scored.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
   std::vector<std::string> out;
   for (const auto& [d, c] : scored) {
     if (out.size() >= max) break;
@@ -110,7 +115,10 @@ std::string didYouMean(std::string_view word, const std::vector<std::string>& ca
   std::vector<std::string> close = closestWords(word, candidates);
   if (close.empty()) return {};
   std::string s;
-  for (const auto& c : close) { if (!s.empty()) s += ", "; s += c; }
+  for (const auto& c : close) {
+    if (!s.empty()) s += ", ";
+    s += c;
+  }
   return " (did you mean " + s + "?)";
 }
 

@@ -66,7 +66,8 @@ class Factory {
 template <class C>
 struct ComponentRegistrar {
   ComponentRegistrar(const char* xmlName, const char* category, const char* description) {
-    Factory::instance().add({xmlName, category, description, {}, [] { return std::unique_ptr<Component>(new C()); }});
+    Factory::instance().add(
+        {xmlName, category, description, {}, [] { return std::unique_ptr<Component>(new C()); }});
   }
 };
 
@@ -76,7 +77,8 @@ struct LibraryRegistrar {
 
 // Edit distance (Levenshtein, case-insensitive) and the closest candidates to a word.
 std::size_t editDistance(std::string_view a, std::string_view b);
-std::vector<std::string> closestWords(std::string_view word, const std::vector<std::string>& candidates, std::size_t max = 3);
+std::vector<std::string> closestWords(std::string_view word, const std::vector<std::string>& candidates,
+                                      std::size_t max = 3);
 // " (did you mean a, b?)" or "" when nothing is close.
 std::string didYouMean(std::string_view word, const std::vector<std::string>& candidates);
 
@@ -85,10 +87,13 @@ std::string didYouMean(std::string_view word, const std::vector<std::string>& ca
 #define SUTURA_CONCAT_IMPL(a, b) a##b
 #define SUTURA_CONCAT(a, b) SUTURA_CONCAT_IMPL(a, b)
 
-#define SUTURA_REGISTER_COMPONENT(Class, xmlName, category, description) \
-  static const ::sutura::ComponentRegistrar<Class> SUTURA_CONCAT(suturaComponentRegistrar_, __COUNTER__)(xmlName, category, description)
+#define SUTURA_REGISTER_COMPONENT(Class, xmlName, category, description)                                  \
+  static const ::sutura::ComponentRegistrar<Class> SUTURA_CONCAT(suturaComponentRegistrar_, __COUNTER__)( \
+      xmlName, category, description)
 
 // The entry point of a component library: its name, found with dlsym by the plugin loader.
-#define SUTURA_COMPONENT_LIBRARY(libraryName)                                                                 \
-  extern "C" __attribute__((visibility("default"))) const char* sutura_component_library_name() { return libraryName; } \
+#define SUTURA_COMPONENT_LIBRARY(libraryName)                                                     \
+  extern "C" __attribute__((visibility("default"))) const char* sutura_component_library_name() { \
+    return libraryName;                                                                           \
+  }                                                                                               \
   static const ::sutura::LibraryRegistrar SUTURA_CONCAT(suturaLibraryRegistrar_, __COUNTER__)(libraryName)

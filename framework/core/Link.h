@@ -51,7 +51,8 @@ class BaseLink : public BaseData {
 template <class T>
 class Link : public BaseLink {
  public:
-  Link(Component* owner, const char* name, std::string help) : BaseLink(owner, name, std::move(help), false) {}
+  Link(Component* owner, const char* name, std::string help)
+      : BaseLink(owner, name, std::move(help), false) {}
 
   T* get() const { return target_; }
   T* operator->() const { return target_; }
@@ -74,7 +75,8 @@ class Link : public BaseLink {
   bool isBound() const override { return target_ != nullptr; }
 
  protected:
-  Link(Component* owner, const char* name, std::string help, bool required) : BaseLink(owner, name, std::move(help), required) {}
+  Link(Component* owner, const char* name, std::string help, bool required)
+      : BaseLink(owner, name, std::move(help), required) {}
 
  private:
   T* target_ = nullptr;
@@ -83,7 +85,8 @@ class Link : public BaseLink {
 template <class T>
 class RequiredLink : public Link<T> {
  public:
-  RequiredLink(Component* owner, const char* name, std::string help) : Link<T>(owner, name, std::move(help), true) {}
+  RequiredLink(Component* owner, const char* name, std::string help)
+      : Link<T>(owner, name, std::move(help), true) {}
 };
 
 }  // namespace sutura

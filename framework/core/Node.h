@@ -15,7 +15,8 @@ class Scene;
 
 class Node {
  public:
-  Node(std::string name, Node* parent, Scene* scene) : name_(std::move(name)), parent_(parent), scene_(scene) {}
+  Node(std::string name, Node* parent, Scene* scene)
+      : name_(std::move(name)), parent_(parent), scene_(scene) {}
   Node(const Node&) = delete;
   Node& operator=(const Node&) = delete;
 
@@ -31,7 +32,7 @@ class Node {
   using Entry = std::variant<Component*, Node*>;
   const std::vector<Entry>& entries() const { return entries_; }
 
-  Node* child(std::string_view name) const;          // nullptr when none
+  Node* child(std::string_view name) const;           // nullptr when none
   Component* component(std::string_view name) const;  // by name(), nullptr when none
 
   // Every component of this node (not of its children, not of its parents) that is a T.

@@ -82,7 +82,9 @@ bool isPluginLoaded(const std::string& name) {
 std::string loadPlugin(const std::string& name, const std::string& sceneDir, const SourceLocation& where) {
   std::lock_guard<std::mutex> lock(pluginMutex());
   if (!validPluginName(name))
-    throw InputError("plugin name '" + name + "' is not valid: letters, digits, '_' and '-' only (the library is libNAME.so)", where);
+    throw InputError("plugin name '" + name +
+                         "' is not valid: letters, digits, '_' and '-' only (the library is libNAME.so)",
+                     where);
   if (auto it = loadedPlugins().find(name); it != loadedPlugins().end()) return it->second;
 
   std::vector<std::string> dirs = pluginSearchPath(sceneDir);
@@ -114,7 +116,8 @@ std::string loadPlugin(const std::string& name, const std::string& sceneDir, con
   }
   if (!handle) {
     const char* why = dlerror();
-    throw InputError("cannot load plugin '" + name + "' from " + file + ": " + (why ? why : "unknown error"), where);
+    throw InputError("cannot load plugin '" + name + "' from " + file + ": " + (why ? why : "unknown error"),
+                     where);
   }
   // Never dlclose: components it registered point into it.
   using NameFunction = const char* (*)();
@@ -130,8 +133,10 @@ std::string loadPlugin(const std::string& name, const std::string& sceneDir, con
                      where);
   if (factory.conflicts().size() > conflictsBefore) {
     std::string text;
-    for (std::size_t k = conflictsBefore; k < factory.conflicts().size(); ++k) text += (k > conflictsBefore ? "; " : "") + factory.conflicts()[k];
-    throw InputError("plugin '" + name + "' (" + file + ") registers names that already exist: " + text, where);
+    for (std::size_t k = conflictsBefore; k < factory.conflicts().size(); ++k)
+      text += (k > conflictsBefore ? "; " : "") + factory.conflicts()[k];
+    throw InputError("plugin '" + name + "' (" + file + ") registers names that already exist: " + text,
+                     where);
   }
   loadedPlugins().emplace(name, file);
   return file;

@@ -5,12 +5,14 @@
 namespace sutura {
 
 RequiredPlugin::RequiredPlugin() {
-  name_.setHelp("The component library to load: libNAME.so, searched in SUTURA_PLUGIN_PATH, the scene's folder, "
-                "then the lib/ folder of the sutura build");
+  name_.setHelp(
+      "The component library to load: libNAME.so, searched in SUTURA_PLUGIN_PATH, the scene's folder, "
+      "then the lib/ folder of the sutura build");
 }
 
 void RequiredPlugin::load(const std::string& sceneDir) {
-  if (!nameField().isSet()) fail("name", "which plugin? e.g. <RequiredPlugin name=\"myplugin\"/> loads libmyplugin.so");
+  if (!nameField().isSet())
+    fail("name", "which plugin? e.g. <RequiredPlugin name=\"myplugin\"/> loads libmyplugin.so");
   try {
     loadedFile_ = loadPlugin(name(), sceneDir, location());
   } catch (const InputError& e) {
@@ -23,7 +25,8 @@ void RequiredPlugin::init() {
   if (loadedFile_.empty()) load({});
 }
 
-SUTURA_REGISTER_COMPONENT(RequiredPlugin, "RequiredPlugin", "core",
-                          "Loads the component library libNAME.so, so that the elements after it can use its components");
+SUTURA_REGISTER_COMPONENT(
+    RequiredPlugin, "RequiredPlugin", "core",
+    "Loads the component library libNAME.so, so that the elements after it can use its components");
 
 }  // namespace sutura

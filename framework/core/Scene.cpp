@@ -13,8 +13,10 @@ namespace {
 
 void collect(const Node& node, std::vector<Component*>& out) {
   for (const Node::Entry& e : node.entries()) {
-    if (auto* c = std::get_if<Component*>(&e)) out.push_back(*c);
-    else collect(*std::get<Node*>(e), out);
+    if (auto* c = std::get_if<Component*>(&e))
+      out.push_back(*c);
+    else
+      collect(*std::get<Node*>(e), out);
   }
 }
 
@@ -57,9 +59,11 @@ std::vector<Node*> Scene::nodes() const {
   return out;
 }
 
-Scene::Target Scene::resolve(const Node& from, const std::string& path, const SourceLocation& where, const std::string& owner,
-                             const std::string& field) const {
-  auto failure = [&](const std::string& why) -> InputError { return InputError("link @" + path + ": " + why, where, owner, field); };
+Scene::Target Scene::resolve(const Node& from, const std::string& path, const SourceLocation& where,
+                             const std::string& owner, const std::string& field) const {
+  auto failure = [&](const std::string& why) -> InputError {
+    return InputError("link @" + path + ": " + why, where, owner, field);
+  };
   Node* node = const_cast<Node*>(&from);
   std::string rest = path;
   if (!rest.empty() && rest.front() == '/') {
@@ -92,7 +96,8 @@ Scene::Target Scene::resolve(const Node& from, const std::string& path, const So
     if (last) {
       if (Component* c = node->component(s)) return {nullptr, c};
       if (Node* n = node->child(s)) return {n, nullptr};
-      throw failure("no component or node '" + s + "' in " + nodeLabel(*node) + didYouMean(s, namesIn(*node)));
+      throw failure("no component or node '" + s + "' in " + nodeLabel(*node) +
+                    didYouMean(s, namesIn(*node)));
     }
     Node* next = node->child(s);
     if (!next) {
@@ -115,15 +120,19 @@ void checkUniqueNames(const Node& node) {
   auto check = [&](const std::string& name, const SourceLocation& where, const std::string& what) {
     auto [it, inserted] = seen.emplace(name, where);
     if (!inserted) {
-      std::string first = it->second.text().empty() ? std::string() : " (first used at " + it->second.text() + ")";
-      throw InputError("duplicate name '" + name + "' in " + nodeLabel(node) + ": " + what + " has the same name as another" +
-                           " component or node" + first + "; names must be unique among siblings",
+      std::string first =
+          it->second.text().empty() ? std::string() : " (first used at " + it->second.text() + ")";
+      throw InputError("duplicate name '" + name + "' in " + nodeLabel(node) + ": " + what +
+                           " has the same name as another" + " component or node" + first +
+                           "; names must be unique among siblings",
                        where);
     }
   };
   for (const Node::Entry& e : node.entries()) {
-    if (auto* c = std::get_if<Component*>(&e)) check((*c)->name(), (*c)->location(), "this " + (*c)->className());
-    else check(std::get<Node*>(e)->name(), std::get<Node*>(e)->location(), "this node");
+    if (auto* c = std::get_if<Component*>(&e))
+      check((*c)->name(), (*c)->location(), "this " + (*c)->className());
+    else
+      check(std::get<Node*>(e)->name(), std::get<Node*>(e)->location(), "this node");
   }
 }
 
@@ -136,8 +145,8 @@ void Scene::link() {
   for (Component* c : all)
     for (BaseData* f : c->fields())
       if (f->isRequired() && !f->isSet())
-        throw InputError("missing required field '" + f->name() + "' (" + f->typeName() + "): " + f->help(), c->location(),
-                         c->label(), f->name());
+        throw InputError("missing required field '" + f->name() + "' (" + f->typeName() + "): " + f->help(),
+                         c->location(), c->label(), f->name());
   dependsOn_.clear();
   std::map<const Component*, std::vector<std::pair<Component*, const BaseLink*>>> linksTo;
   for (Component* c : all) {
@@ -146,7 +155,8 @@ void Scene::link() {
         if (link->linkPath().empty()) continue;
         Target t = resolve(*c->node(), link->linkPath(), link->givenAt(), c->label(), f->name());
         std::string why = link->bind(t.component, t.node);
-        if (!why.empty()) throw InputError("link @" + link->linkPath() + " " + why, link->givenAt(), c->label(), f->name());
+        if (!why.empty())
+          throw InputError("link @" + link->linkPath() + " " + why, link->givenAt(), c->label(), f->name());
         if (t.component) {
           linksTo[c].emplace_back(t.component, link);
           if (t.component != c) dependsOn_[c].push_back(t.component);
@@ -160,15 +170,18 @@ void Scene::link() {
       std::size_t lastStart = slash == std::string::npos ? 0 : slash + 1;
       std::size_t dot = text.rfind('.');
       std::string lastSegment = text.substr(lastStart);
-      if (dot == std::string::npos || dot < lastStart || lastSegment == ".." || lastSegment == "." || dot + 1 == text.size() ||
-          dot == lastStart)
-        throw InputError("a field is linked to another field, e.g. @component.field or @/node/component.field; got @" + text,
-                         f->givenAt(), c->label(), f->name());
+      if (dot == std::string::npos || dot < lastStart || lastSegment == ".." || lastSegment == "." ||
+          dot + 1 == text.size() || dot == lastStart)
+        throw InputError(
+            "a field is linked to another field, e.g. @component.field or @/node/component.field; got @" +
+                text,
+            f->givenAt(), c->label(), f->name());
       std::string objectPath = text.substr(0, dot), fieldName = text.substr(dot + 1);
       Target t = resolve(*c->node(), objectPath, f->givenAt(), c->label(), f->name());
       if (!t.component)
-        throw InputError("link @" + text + ": '" + objectPath + "' is a node; a field link names a component's field",
-                         f->givenAt(), c->label(), f->name());
+        throw InputError(
+            "link @" + text + ": '" + objectPath + "' is a node; a field link names a component's field",
+            f->givenAt(), c->label(), f->name());
       BaseData* source = t.component->findField(fieldName);
       if (!source) {
         std::vector<std::string> names;
@@ -177,10 +190,12 @@ void Scene::link() {
                              didYouMean(fieldName, names),
                          f->givenAt(), c->label(), f->name());
       }
-      if (source == f) throw InputError("link @" + text + ": a field cannot link to itself", f->givenAt(), c->label(), f->name());
+      if (source == f)
+        throw InputError("link @" + text + ": a field cannot link to itself", f->givenAt(), c->label(),
+                         f->name());
       if (source->isComponentLink() || !f->bindSource(*source))
-        throw InputError("link @" + text + ": type mismatch: this field is a " + f->typeName() + ", but " + t.component->label() +
-                             " field '" + fieldName + "' is a " + source->typeName(),
+        throw InputError("link @" + text + ": type mismatch: this field is a " + f->typeName() + ", but " +
+                             t.component->label() + " field '" + fieldName + "' is a " + source->typeName(),
                          f->givenAt(), c->label(), f->name());
       if (t.component != c) dependsOn_[c].push_back(t.component);
     }
@@ -194,7 +209,10 @@ void Scene::link() {
         chain.push_back(s);
         if (!seen.insert(s).second) {
           std::string text;
-          for (const BaseData* g : chain) { if (!text.empty()) text += " -> "; text += g->owner()->path() + "." + g->name(); }
+          for (const BaseData* g : chain) {
+            if (!text.empty()) text += " -> ";
+            text += g->owner()->path() + "." + g->name();
+          }
           throw InputError("field links form a cycle: " + text, f->givenAt(), c->label(), f->name());
         }
       }
@@ -215,7 +233,8 @@ void Scene::link() {
           for (std::size_t k = first; k < stack.size(); ++k)
             text += stack[k].first->path() + "." + stack[k].second->name() + " -> ";
           text += target->path();
-          throw InputError("component links form a cycle: " + text, link->givenAt(), c->label(), link->name());
+          throw InputError("component links form a cycle: " + text, link->givenAt(), c->label(),
+                           link->name());
         }
         if (mark[target] == Mark::None) visit(target);
         stack.pop_back();
@@ -257,7 +276,8 @@ void Scene::init() {
     for (BaseData* f : c->fields()) {
       std::string why = f->checkValue();
       if (why.empty()) continue;
-      if (const BaseData* s = f->source()) why += " (value linked from " + s->owner()->path() + "." + s->name() + ")";
+      if (const BaseData* s = f->source())
+        why += " (value linked from " + s->owner()->path() + "." + s->name() + ")";
       c->setState(ComponentState::Failed);
       SourceLocation where = f->givenAt().text().empty() ? c->location() : f->givenAt();
       throw InputError(why, where, c->label(), f->name());
@@ -290,8 +310,8 @@ void Scene::run(RunContext& context) {
     } catch (const ConvergenceError& e) {
       c->setState(ComponentState::Failed);
       context.markNotConverged(c->path() + ": " + e.what());
-      messages_.error(std::string("did not converge: ") + e.what() + "; the components after it were not run", c->location(),
-                      c->label());
+      messages_.error(std::string("did not converge: ") + e.what() + "; the components after it were not run",
+                      c->location(), c->label());
       return;
     } catch (const std::exception& e) {
       c->setState(ComponentState::Failed);
@@ -302,7 +322,8 @@ void Scene::run(RunContext& context) {
   }
 }
 
-Component& Scene::create(Node& node, const std::string& className, const std::vector<std::pair<std::string, std::string>>& fields) {
+Component& Scene::create(Node& node, const std::string& className,
+                         const std::vector<std::pair<std::string, std::string>>& fields) {
   std::unique_ptr<Component> made = Factory::instance().create(className);
   if (!made)
     throw InputError("unknown component '" + className + "'" + didYouMean(className, [] {

@@ -46,11 +46,15 @@ class Scene {
   // Calls run(), document order. A ConvergenceError thrown by a component marks the context
   // as not converged and stops the remaining components.
   void run(RunContext& context);
-  void linkAndInit() { link(); init(); }
+  void linkAndInit() {
+    link();
+    init();
+  }
 
   // Creates a component by its XML name in `node` (programmatic scenes, tests); fields are
   // then given with `read` or setValue. Throws InputError for an unknown name.
-  Component& create(Node& node, const std::string& className, const std::vector<std::pair<std::string, std::string>>& fields = {});
+  Component& create(Node& node, const std::string& className,
+                    const std::vector<std::pair<std::string, std::string>>& fields = {});
 
   // Resolves "@..." text (without '@') as seen from `from`: a node or a component.
   struct Target {
@@ -58,8 +62,8 @@ class Scene {
     Component* component = nullptr;
   };
   // Throws InputError (naming `where`, `owner` and `field`) when it names nothing.
-  Target resolve(const Node& from, const std::string& path, const SourceLocation& where, const std::string& owner,
-                 const std::string& field) const;
+  Target resolve(const Node& from, const std::string& path, const SourceLocation& where,
+                 const std::string& owner, const std::string& field) const;
 
  private:
   std::unique_ptr<Node> root_;

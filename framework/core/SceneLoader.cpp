@@ -47,17 +47,40 @@ std::string describeXmlError(const tinyxml2::XMLDocument& doc) {
   using namespace tinyxml2;
   std::string what;
   switch (doc.ErrorID()) {
-    case XML_ERROR_PARSING_ELEMENT: what = "malformed element (a tag that is not closed, or a stray '<' or '>'?)"; break;
-    case XML_ERROR_PARSING_ATTRIBUTE: what = "malformed attribute (attributes are written name=\"value\", each name once)"; break;
-    case XML_ERROR_PARSING_TEXT: what = "malformed text (a stray '&' or '<'?)"; break;
-    case XML_ERROR_PARSING_CDATA: what = "malformed CDATA section"; break;
-    case XML_ERROR_PARSING_COMMENT: what = "malformed comment (comments are <!-- ... -->)"; break;
-    case XML_ERROR_PARSING_DECLARATION: what = "malformed <?...?> declaration"; break;
-    case XML_ERROR_PARSING_UNKNOWN: what = "malformed <!...> markup"; break;
-    case XML_ERROR_EMPTY_DOCUMENT: what = "the file has no XML content; a scene is <Scene> ... </Scene>"; break;
-    case XML_ERROR_MISMATCHED_ELEMENT: what = "the element opened here is not closed (or closed by another tag): write <X .../> or <X ...>...</X>"; break;
-    case XML_ELEMENT_DEPTH_EXCEEDED: what = "elements nested too deeply"; break;
-    default: what = "malformed XML"; break;
+    case XML_ERROR_PARSING_ELEMENT:
+      what = "malformed element (a tag that is not closed, or a stray '<' or '>'?)";
+      break;
+    case XML_ERROR_PARSING_ATTRIBUTE:
+      what = "malformed attribute (attributes are written name=\"value\", each name once)";
+      break;
+    case XML_ERROR_PARSING_TEXT:
+      what = "malformed text (a stray '&' or '<'?)";
+      break;
+    case XML_ERROR_PARSING_CDATA:
+      what = "malformed CDATA section";
+      break;
+    case XML_ERROR_PARSING_COMMENT:
+      what = "malformed comment (comments are <!-- ... -->)";
+      break;
+    case XML_ERROR_PARSING_DECLARATION:
+      what = "malformed <?...?> declaration";
+      break;
+    case XML_ERROR_PARSING_UNKNOWN:
+      what = "malformed <!...> markup";
+      break;
+    case XML_ERROR_EMPTY_DOCUMENT:
+      what = "the file has no XML content; a scene is <Scene> ... </Scene>";
+      break;
+    case XML_ERROR_MISMATCHED_ELEMENT:
+      what =
+          "the element opened here is not closed (or closed by another tag): write <X .../> or <X ...>...</X>";
+      break;
+    case XML_ELEMENT_DEPTH_EXCEEDED:
+      what = "elements nested too deeply";
+      break;
+    default:
+      what = "malformed XML";
+      break;
   }
   // tinyxml2's own text names the element involved ("XMLElement name=Node"); keep that part.
   const char* raw = doc.ErrorStr();
@@ -78,7 +101,8 @@ void checkName(const std::string& name, const SourceLocation& where, const std::
   for (char c : name) {
     unsigned char u = static_cast<unsigned char>(c);
     if (c == '/' || c == '.' || c == '@' || c == '=' || u <= 0x20 || u == 0x7f)
-      throw InputError(what + ": name '" + shown(name) + "' may not contain '/', '.', '@', '=', spaces or control characters" +
+      throw InputError(what + ": name '" + shown(name) +
+                           "' may not contain '/', '.', '@', '=', spaces or control characters" +
                            " (they separate paths, fields and values)",
                        where);
   }
@@ -115,25 +139,29 @@ std::string firstUse(const Node& node, const std::string& name) {
 void requireUnique(const Node& node, const std::string& name, const SourceLocation& where) {
   if (!node.hasName(name)) return;
   std::string first = firstUse(node, name);
-  throw InputError("duplicate name '" + name + "' in " + nodeLabel(node) + (first.empty() ? "" : " (first used at " + first + ")") +
+  throw InputError("duplicate name '" + name + "' in " + nodeLabel(node) +
+                       (first.empty() ? "" : " (first used at " + first + ")") +
                        "; names must be unique among the components and nodes of a node",
                    where);
 }
 
 // The text of one scene file; every failure an InputError naming the file.
-std::string readSceneFile(const fs::path& path, const std::string& shownName, const SourceLocation& includedFrom) {
+std::string readSceneFile(const fs::path& path, const std::string& shownName,
+                          const SourceLocation& includedFrom) {
   const SourceLocation& where = includedFrom;  // empty for the main file: the message names it
   std::string prefix = includedFrom.text().empty() ? "scene file" : "included file";
   std::error_code ec;
   fs::file_status status = fs::status(path, ec);
   if (ec || !fs::exists(status)) throw InputError(prefix + " '" + shownName + "' does not exist", where);
-  if (fs::is_directory(status)) throw InputError(prefix + " '" + shownName + "' is a folder, not a scene file", where);
+  if (fs::is_directory(status))
+    throw InputError(prefix + " '" + shownName + "' is a folder, not a scene file", where);
   // Devices and pipes could block or never end.
-  if (!fs::is_regular_file(status)) throw InputError(prefix + " '" + shownName + "' is not a regular file", where);
+  if (!fs::is_regular_file(status))
+    throw InputError(prefix + " '" + shownName + "' is not a regular file", where);
   std::uintmax_t size = fs::file_size(path, ec);
   if (!ec && size > kMaxSceneBytes)
-    throw InputError(prefix + " '" + shownName + "' is " + std::to_string(size >> 20) + " MiB; a scene file is at most " +
-                         std::to_string(kMaxSceneBytes >> 20) + " MiB",
+    throw InputError(prefix + " '" + shownName + "' is " + std::to_string(size >> 20) +
+                         " MiB; a scene file is at most " + std::to_string(kMaxSceneBytes >> 20) + " MiB",
                      where);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError("cannot read " + prefix + " '" + shownName + "': " + std::strerror(errno), where);
@@ -165,10 +193,12 @@ class SceneBuilder {
         throw InputError("include cycle: " + chain + shownName, includedFrom);
       }
     if (++filesRead_ > kMaxIncludedFiles)
-      throw InputError("more than " + std::to_string(kMaxIncludedFiles) + " files included in all (an include that fans out?)",
+      throw InputError("more than " + std::to_string(kMaxIncludedFiles) +
+                           " files included in all (an include that fans out?)",
                        includedFrom);
     if (includeStack_.size() >= kMaxIncludeDepth)
-      throw InputError("includes nested more than " + std::to_string(kMaxIncludeDepth) + " deep", includedFrom);
+      throw InputError("includes nested more than " + std::to_string(kMaxIncludeDepth) + " deep",
+                       includedFrom);
     includeStack_.emplace_back(key, shownName);
 
     tinyxml2::XMLDocument doc(true, tinyxml2::PRESERVE_WHITESPACE);
@@ -182,19 +212,23 @@ class SceneBuilder {
       if (n->ToComment() || n->ToDeclaration()) continue;
       if (const tinyxml2::XMLElement* e = n->ToElement()) {
         if (root)
-          throw InputError("a scene file has one root element <Scene>; this <" + shown(e->Name()) + "> comes after it", where);
+          throw InputError(
+              "a scene file has one root element <Scene>; this <" + shown(e->Name()) + "> comes after it",
+              where);
         if (std::strcmp(e->Name(), "Scene") != 0)
           throw InputError("the root element must be <Scene>, not <" + shown(e->Name()) + ">", where);
         root = e;
         continue;
       }
       if (n->ToText() && isBlank(n->Value())) continue;
-      throw InputError("unexpected content outside <Scene>: '" + shown(n->Value() ? n->Value() : "") + "'", where);
+      throw InputError("unexpected content outside <Scene>: '" + shown(n->Value() ? n->Value() : "") + "'",
+                       where);
     }
     if (!root) throw InputError("no <Scene> element; a scene is <Scene> ... </Scene>", {shownName, 1});
     if (const tinyxml2::XMLAttribute* a = root->FirstAttribute())
-      throw InputError("<Scene> takes no attributes, got '" + shown(a->Name()) + "'; fields belong to components",
-                       {shownName, a->GetLineNum()});
+      throw InputError(
+          "<Scene> takes no attributes, got '" + shown(a->Name()) + "'; fields belong to components",
+          {shownName, a->GetLineNum()});
     readChildren(*root, into, source);
     includeStack_.pop_back();
   }
@@ -222,10 +256,14 @@ class SceneBuilder {
       const tinyxml2::XMLElement* e = n->ToElement();
       if (!e) throw InputError("unexpected markup in <" + shown(parent.Name()) + ">", where);
       std::string type = e->Name();
-      if (type == "Node") readNode(*e, node, source);
-      else if (type == "Include") readInclude(*e, node, source);
-      else if (type == "Scene") throw InputError("<Scene> is the root element only; use <Node name=\"...\"> for a sub-graph", where);
-      else readComponent(*e, node, source);
+      if (type == "Node")
+        readNode(*e, node, source);
+      else if (type == "Include")
+        readInclude(*e, node, source);
+      else if (type == "Scene")
+        throw InputError("<Scene> is the root element only; use <Node name=\"...\"> for a sub-graph", where);
+      else
+        readComponent(*e, node, source);
     }
   }
 
@@ -233,9 +271,11 @@ class SceneBuilder {
     SourceLocation where{source.name, e.GetLineNum()};
     const char* name = nullptr;
     for (const tinyxml2::XMLAttribute* a = e.FirstAttribute(); a; a = a->Next()) {
-      if (std::strcmp(a->Name(), "name") == 0) name = a->Value();
+      if (std::strcmp(a->Name(), "name") == 0)
+        name = a->Value();
       else
-        throw InputError("<Node> has one attribute, name; got '" + shown(a->Name()) + "'" + didYouMean(a->Name(), {"name"}),
+        throw InputError("<Node> has one attribute, name; got '" + shown(a->Name()) + "'" +
+                             didYouMean(a->Name(), {"name"}),
                          {source.name, a->GetLineNum()});
     }
     if (!name) throw InputError("a <Node> needs a name, e.g. <Node name=\"suture\">", where);
@@ -250,23 +290,29 @@ class SceneBuilder {
     SourceLocation where{source.name, e.GetLineNum()};
     const char* file = nullptr;
     for (const tinyxml2::XMLAttribute* a = e.FirstAttribute(); a; a = a->Next()) {
-      if (std::strcmp(a->Name(), "file") == 0) file = a->Value();
+      if (std::strcmp(a->Name(), "file") == 0)
+        file = a->Value();
       else
-        throw InputError("<Include> has one attribute, file; got '" + shown(a->Name()) + "'" + didYouMean(a->Name(), {"file"}),
+        throw InputError("<Include> has one attribute, file; got '" + shown(a->Name()) + "'" +
+                             didYouMean(a->Name(), {"file"}),
                          {source.name, a->GetLineNum()});
     }
-    if (!file || !*file) throw InputError("<Include> needs a file, e.g. <Include file=\"materials.xml\"/>", where);
+    if (!file || !*file)
+      throw InputError("<Include> needs a file, e.g. <Include file=\"materials.xml\"/>", where);
     if (e.FirstChildElement()) throw InputError("<Include> has no child elements", where);
     fs::path given(file);
     fs::path absolute = given.is_absolute() ? given : fs::path(source.baseDir) / given;
-    std::string shownName = given.is_absolute() ? given.string() : (fs::path(source.name).parent_path() / given).lexically_normal().string();
+    std::string shownName = given.is_absolute()
+                                ? given.string()
+                                : (fs::path(source.name).parent_path() / given).lexically_normal().string();
     std::string text = readSceneFile(absolute, shownName, where);
     try {
       readText(text, shownName, absolute, node, where);
     } catch (const InputError& error) {
       // Keep the place in the included file; say where it was included from.
       if (error.where().file == source.name) throw;
-      throw InputError(error.message() + " (included from " + where.text() + ")", error.where(), error.component(), error.field());
+      throw InputError(error.message() + " (included from " + where.text() + ")", error.where(),
+                       error.component(), error.field());
     }
   }
 
@@ -275,16 +321,19 @@ class SceneBuilder {
     std::string type = e.Name();
     bool isPlugin = type == "RequiredPlugin";
     if (isPlugin && !options_.allowPlugins)
-      throw InputError("<RequiredPlugin> is not allowed here: loading component libraries is switched off", where);
+      throw InputError("<RequiredPlugin> is not allowed here: loading component libraries is switched off",
+                       where);
     std::unique_ptr<Component> made = Factory::instance().create(type);
     if (!made)
-      throw InputError("unknown component <" + shown(type) + ">" + didYouMean(type, componentNames()) +
-                           "; `sutura components` lists them (a plugin's components need <RequiredPlugin> first)",
-                       where);
+      throw InputError(
+          "unknown component <" + shown(type) + ">" + didYouMean(type, componentNames()) +
+              "; `sutura components` lists them (a plugin's components need <RequiredPlugin> first)",
+          where);
     for (const tinyxml2::XMLNode* n = e.FirstChild(); n; n = n->NextSibling())
       if (!n->ToComment() && !(n->ToText() && isBlank(n->Value())))
-        throw InputError("<" + type + "> is a component and has no content; put components in a <Node> to group them",
-                         {source.name, n->GetLineNum()});
+        throw InputError(
+            "<" + type + "> is a component and has no content; put components in a <Node> to group them",
+            {source.name, n->GetLineNum()});
 
     // A plugin required twice (two included files that both need it) is required once.
     if (isPlugin) {
@@ -308,8 +357,8 @@ class SceneBuilder {
       SourceLocation at{source.name, a->GetLineNum()};
       BaseData* field = c.findField(a->Name());
       if (!field)
-        throw InputError("unknown field '" + shown(a->Name()) + "'" + didYouMean(a->Name(), fieldNames(c)) + "; `sutura help " +
-                             type + "` lists the fields",
+        throw InputError("unknown field '" + shown(a->Name()) + "'" + didYouMean(a->Name(), fieldNames(c)) +
+                             "; `sutura help " + type + "` lists the fields",
                          at, c.label());
       field->read(a->Value(), at, context);
     }
@@ -345,14 +394,16 @@ fs::path absoluteOf(const std::string& file) {
 
 FieldOverride parseFieldOverride(const std::string& text) {
   auto bad = [&](const std::string& why) {
-    return InputError("--set '" + shown(text) + "': " + why + "; the form is --set node/component.field=value, e.g. --set sag/NeoHookean.mu=2000");
+    return InputError("--set '" + shown(text) + "': " + why +
+                      "; the form is --set node/component.field=value, e.g. --set sag/NeoHookean.mu=2000");
   };
   std::size_t eq = text.find('=');
   if (eq == std::string::npos) throw bad("no '='");
   std::string lhs = text.substr(0, eq);
   std::size_t dot = lhs.rfind('.');
   std::size_t slash = lhs.rfind('/');
-  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) throw bad("no '.field' after the component");
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash))
+    throw bad("no '.field' after the component");
   FieldOverride o;
   o.path = lhs.substr(0, dot);
   o.field = lhs.substr(dot + 1);
@@ -381,8 +432,9 @@ void applyOverride(Scene& scene, const FieldOverride& o) {
     if (!next) {
       std::vector<std::string> children;
       for (Node* n : node->children()) children.push_back(n->name());
-      std::string what = node->component(s) ? "'" + s + "' is a component, not a node, in " + nodeLabel(*node)
-                                            : "no node '" + s + "' in " + nodeLabel(*node) + didYouMean(s, children);
+      std::string what = node->component(s)
+                             ? "'" + s + "' is a component, not a node, in " + nodeLabel(*node)
+                             : "no node '" + s + "' in " + nodeLabel(*node) + didYouMean(s, children);
       throw fail(what);
     }
     node = next;
@@ -392,13 +444,16 @@ void applyOverride(Scene& scene, const FieldOverride& o) {
   if (!c) {
     std::vector<std::string> names;
     for (Component* k : node->components()) names.push_back(k->name());
-    std::string what = node->child(last) ? "'" + last + "' is a node; name a component in it, e.g. " + o.path + "/Component." + o.field
-                                         : "no component '" + last + "' in " + nodeLabel(*node) + didYouMean(last, siblingNames(*node));
+    std::string what =
+        node->child(last)
+            ? "'" + last + "' is a node; name a component in it, e.g. " + o.path + "/Component." + o.field
+            : "no component '" + last + "' in " + nodeLabel(*node) + didYouMean(last, siblingNames(*node));
     throw fail(what);
   }
   BaseData* f = c->findField(o.field);
   if (!f) throw fail(c->label() + " has no field '" + o.field + "'" + didYouMean(o.field, fieldNames(*c)));
-  if (f == &c->nameField()) throw fail("a component's name cannot be changed from the command line (links and paths use it)");
+  if (f == &c->nameField())
+    throw fail("a component's name cannot be changed from the command line (links and paths use it)");
   ParseContext context;  // relative paths on the command line are relative to the working directory
   std::error_code ec;
   context.baseDir = fs::current_path(ec).string();
@@ -416,10 +471,13 @@ std::unique_ptr<Scene> loadScene(const std::string& file, const LoadOptions& opt
   return scene;
 }
 
-std::unique_ptr<Scene> loadSceneFromString(const std::string& xml, const std::string& fileName, const LoadOptions& options) {
+std::unique_ptr<Scene> loadSceneFromString(const std::string& xml, const std::string& fileName,
+                                           const LoadOptions& options) {
   auto scene = std::make_unique<Scene>();
   scene->setFile(fileName);
-  if (xml.size() > kMaxSceneBytes) throw InputError("the scene text is larger than " + std::to_string(kMaxSceneBytes >> 20) + " MiB", {fileName, 0});
+  if (xml.size() > kMaxSceneBytes)
+    throw InputError("the scene text is larger than " + std::to_string(kMaxSceneBytes >> 20) + " MiB",
+                     {fileName, 0});
   SceneBuilder builder(options);
   builder.readText(xml, fileName, absoluteOf(fileName), scene->root(), {});
   finish(*scene, options);

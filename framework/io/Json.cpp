@@ -42,11 +42,16 @@ JsonObject& JsonObject::child(const std::string& key) {
 // ---- JsonValue ----------------------------------------------------------------
 
 JsonValue::JsonValue(JsonArray a) : type_(Type::Array), array_(std::make_unique<JsonArray>(std::move(a))) {}
-JsonValue::JsonValue(JsonObject o) : type_(Type::Object), object_(std::make_unique<JsonObject>(std::move(o))) {}
+JsonValue::JsonValue(JsonObject o)
+    : type_(Type::Object), object_(std::make_unique<JsonObject>(std::move(o))) {}
 JsonValue::~JsonValue() = default;
 
 JsonValue::JsonValue(const JsonValue& other)
-    : type_(other.type_), bool_(other.bool_), int_(other.int_), number_(other.number_), string_(other.string_) {
+    : type_(other.type_),
+      bool_(other.bool_),
+      int_(other.int_),
+      number_(other.number_),
+      string_(other.string_) {
   if (other.array_) array_ = std::make_unique<JsonArray>(*other.array_);
   if (other.object_) object_ = std::make_unique<JsonObject>(*other.object_);
 }
@@ -62,13 +67,20 @@ JsonValue& JsonValue::operator=(const JsonValue& other) {
 namespace {
 const char* typeName(JsonValue::Type t) {
   switch (t) {
-    case JsonValue::Type::Null: return "null";
-    case JsonValue::Type::Bool: return "boolean";
-    case JsonValue::Type::Integer: return "integer";
-    case JsonValue::Type::Number: return "number";
-    case JsonValue::Type::String: return "string";
-    case JsonValue::Type::Array: return "array";
-    case JsonValue::Type::Object: return "object";
+    case JsonValue::Type::Null:
+      return "null";
+    case JsonValue::Type::Bool:
+      return "boolean";
+    case JsonValue::Type::Integer:
+      return "integer";
+    case JsonValue::Type::Number:
+      return "number";
+    case JsonValue::Type::String:
+      return "string";
+    case JsonValue::Type::Array:
+      return "array";
+    case JsonValue::Type::Object:
+      return "object";
   }
   return "?";
 }
@@ -115,8 +127,8 @@ JsonObject& JsonValue::asObject() {
 
 std::string formatDouble(double d, const std::string& where) {
   if (!std::isfinite(d))
-    throw JsonError("cannot write " + std::string(std::isnan(d) ? "NaN" : "an infinite number") +
-                    " as JSON" + (where.empty() ? std::string() : " (at " + where + ")"));
+    throw JsonError("cannot write " + std::string(std::isnan(d) ? "NaN" : "an infinite number") + " as JSON" +
+                    (where.empty() ? std::string() : " (at " + where + ")"));
   char buffer[64];
   auto result = std::to_chars(buffer, buffer + sizeof buffer, d);  // shortest round-trip form
   std::string s(buffer, result.ptr);
@@ -131,13 +143,27 @@ void writeString(std::string& out, const std::string& s) {
   out += '"';
   for (unsigned char c : s) {
     switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\r': out += "\\r"; break;
-      case '\t': out += "\\t"; break;
-      case '\b': out += "\\b"; break;
-      case '\f': out += "\\f"; break;
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\r':
+        out += "\\r";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
+      case '\b':
+        out += "\\b";
+        break;
+      case '\f':
+        out += "\\f";
+        break;
       default:
         if (c < 0x20) {
           char esc[8];
@@ -159,11 +185,21 @@ void newline(std::string& out, int indent, int depth) {
 
 void write(std::string& out, const JsonValue& v, int indent, int depth, const std::string& path) {
   switch (v.type()) {
-    case JsonValue::Type::Null: out += "null"; break;
-    case JsonValue::Type::Bool: out += v.asBool() ? "true" : "false"; break;
-    case JsonValue::Type::Integer: out += std::to_string(v.asInteger()); break;
-    case JsonValue::Type::Number: out += formatDouble(v.asDouble(), path.empty() ? "top level" : path); break;
-    case JsonValue::Type::String: writeString(out, v.asString()); break;
+    case JsonValue::Type::Null:
+      out += "null";
+      break;
+    case JsonValue::Type::Bool:
+      out += v.asBool() ? "true" : "false";
+      break;
+    case JsonValue::Type::Integer:
+      out += std::to_string(v.asInteger());
+      break;
+    case JsonValue::Type::Number:
+      out += formatDouble(v.asDouble(), path.empty() ? "top level" : path);
+      break;
+    case JsonValue::Type::String:
+      writeString(out, v.asString());
+      break;
     case JsonValue::Type::Array: {
       const auto& a = v.asArray();
       if (a.empty()) {
@@ -331,10 +367,14 @@ class Reader {
     for (int i = 0; i < 4; ++i) {
       char h = text_[pos_++];
       v <<= 4;
-      if (h >= '0' && h <= '9') v |= static_cast<unsigned>(h - '0');
-      else if (h >= 'a' && h <= 'f') v |= static_cast<unsigned>(h - 'a' + 10);
-      else if (h >= 'A' && h <= 'F') v |= static_cast<unsigned>(h - 'A' + 10);
-      else fail("bad hexadecimal digit in a \\u escape");
+      if (h >= '0' && h <= '9')
+        v |= static_cast<unsigned>(h - '0');
+      else if (h >= 'a' && h <= 'f')
+        v |= static_cast<unsigned>(h - 'a' + 10);
+      else if (h >= 'A' && h <= 'F')
+        v |= static_cast<unsigned>(h - 'A' + 10);
+      else
+        fail("bad hexadecimal digit in a \\u escape");
     }
     return v;
   }
@@ -354,14 +394,30 @@ class Reader {
       if (pos_ >= text_.size()) fail("unterminated escape");
       char e = text_[pos_++];
       switch (e) {
-        case '"': out += '"'; break;
-        case '\\': out += '\\'; break;
-        case '/': out += '/'; break;
-        case 'b': out += '\b'; break;
-        case 'f': out += '\f'; break;
-        case 'n': out += '\n'; break;
-        case 'r': out += '\r'; break;
-        case 't': out += '\t'; break;
+        case '"':
+          out += '"';
+          break;
+        case '\\':
+          out += '\\';
+          break;
+        case '/':
+          out += '/';
+          break;
+        case 'b':
+          out += '\b';
+          break;
+        case 'f':
+          out += '\f';
+          break;
+        case 'n':
+          out += '\n';
+          break;
+        case 'r':
+          out += '\r';
+          break;
+        case 't':
+          out += '\t';
+          break;
         case 'u': {
           unsigned cp = hex4();
           if (cp >= 0xD800 && cp < 0xDC00) {  // surrogate pair
@@ -375,7 +431,8 @@ class Reader {
           appendUtf8(out, cp);
           break;
         }
-        default: fail(std::string("unknown escape \\") + e);
+        default:
+          fail(std::string("unknown escape \\") + e);
       }
     }
   }

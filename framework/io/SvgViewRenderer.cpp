@@ -1,10 +1,10 @@
 #include "framework/io/SvgViewRenderer.h"
 
 #include <algorithm>
-#include <sstream>
 #include <cmath>
 #include <cstdio>
 #include <numeric>
+#include <sstream>
 
 #include "framework/core/Error.h"
 
@@ -47,11 +47,16 @@ Rgb viridis(double t) {
 std::string xmlText(const std::string& s) {
   std::string out;
   for (char c : s) {
-    if (c == '&') out += "&amp;";
-    else if (c == '<') out += "&lt;";
-    else if (c == '>') out += "&gt;";
-    else if (c == '"') out += "&quot;";
-    else out += c;
+    if (c == '&')
+      out += "&amp;";
+    else if (c == '<')
+      out += "&lt;";
+    else if (c == '>')
+      out += "&gt;";
+    else if (c == '"')
+      out += "&quot;";
+    else
+      out += c;
   }
   return out;
 }
@@ -78,7 +83,8 @@ Frame frameOf(const SvgView& view) {
   Frame f;
   f.forward = view.forward.normalized();
   Vec3 right = f.forward.cross(view.up);
-  if (right.norm() < 1e-12) throw InputError("SVG view \"" + view.name + "\": the up vector is parallel to the viewing direction");
+  if (right.norm() < 1e-12)
+    throw InputError("SVG view \"" + view.name + "\": the up vector is parallel to the viewing direction");
   f.right = right.normalized();
   f.up = f.right.cross(f.forward);
   return f;
@@ -96,8 +102,8 @@ double niceScaleBarLength(double extentMetres) {
   return best;
 }
 
-std::vector<int> paintersOrder(const Eigen::Matrix3Xd& points, const std::vector<std::array<int, 3>>& triangles,
-                               const SvgView& view) {
+std::vector<int> paintersOrder(const Eigen::Matrix3Xd& points,
+                               const std::vector<std::array<int, 3>>& triangles, const SvgView& view) {
   Frame f = frameOf(view);
   std::vector<double> depth(triangles.size());
   for (std::size_t t = 0; t < triangles.size(); ++t) {
@@ -116,7 +122,8 @@ std::string renderSvgView(const Eigen::Matrix3Xd& points, const std::vector<std:
                           const SvgView& view, const std::vector<SvgPolyline>& polylines,
                           const SvgRenderOptions& options) {
   const Frame f = frameOf(view);
-  if (!points.allFinite()) throw InputError("SVG view \"" + view.name + "\": a point coordinate is not finite");
+  if (!points.allFinite())
+    throw InputError("SVG view \"" + view.name + "\": a point coordinate is not finite");
   for (std::size_t t = 0; t < triangles.size(); ++t)
     for (int n : triangles[t])
       if (n < 0 || n >= points.cols())
@@ -137,7 +144,8 @@ std::string renderSvgView(const Eigen::Matrix3Xd& points, const std::vector<std:
   // The legend band fits its longest label (12 px sans-serif: about 7 px a character).
   std::size_t longestLabel = 0;
   for (const auto& line : polylines) longestLabel = std::max(longestLabel, line.label.size());
-  const double right = coloured || longestLabel > 0 ? std::max(120.0, 12 + 24 + 7.0 * double(longestLabel) + 8) : 24;
+  const double right =
+      coloured || longestLabel > 0 ? std::max(120.0, 12 + 24 + 7.0 * double(longestLabel) + 8) : 24;
   const double drawW = std::max(10.0, W - left - right), drawH = std::max(10.0, H - top - bottom);
 
   // Bounds of everything drawn, in picture coordinates (right, up).
@@ -152,7 +160,8 @@ std::string renderSvgView(const Eigen::Matrix3Xd& points, const std::vector<std:
     for (const auto& p : line.points) grow(p);
   if (xmin > xmax) xmin = xmax = ymin = ymax = 0;  // nothing to draw
   double spanX = std::max(xmax - xmin, 1e-9), spanY = std::max(ymax - ymin, 1e-9);
-  double scale = options.pixelsPerMetre > 0 ? options.pixelsPerMetre : 0.92 * std::min(drawW / spanX, drawH / spanY);
+  double scale =
+      options.pixelsPerMetre > 0 ? options.pixelsPerMetre : 0.92 * std::min(drawW / spanX, drawH / spanY);
   double cx = 0.5 * (xmin + xmax), cy = 0.5 * (ymin + ymax);
   auto screenX = [&](const Vec3& p) { return left + drawW / 2 + (f.right.dot(p) - cx) * scale; };
   auto screenY = [&](const Vec3& p) { return top + drawH / 2 - (f.up.dot(p) - cy) * scale; };
@@ -172,16 +181,20 @@ std::string renderSvgView(const Eigen::Matrix3Xd& points, const std::vector<std:
 
   std::string out;
   out += "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
-  out += "<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"" + std::to_string(options.widthPx) +
-         "\" height=\"" + std::to_string(options.heightPx) + "\" viewBox=\"0 0 " + std::to_string(options.widthPx) + " " +
-         std::to_string(options.heightPx) + "\">\n";
+  out += "<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"" +
+         std::to_string(options.widthPx) + "\" height=\"" + std::to_string(options.heightPx) +
+         "\" viewBox=\"0 0 " + std::to_string(options.widthPx) + " " + std::to_string(options.heightPx) +
+         "\">\n";
   out += "  <rect x=\"0\" y=\"0\" width=\"" + px(W) + "\" height=\"" + px(H) + "\" fill=\"#ffffff\"/>\n";
   if (!options.title.empty())
-    out += "  <text x=\"" + px(W / 2) + "\" y=\"26\" font-family=\"sans-serif\" font-size=\"17\" text-anchor=\"middle\">" +
+    out += "  <text x=\"" + px(W / 2) +
+           "\" y=\"26\" font-family=\"sans-serif\" font-size=\"17\" text-anchor=\"middle\">" +
            xmlText(options.title) + "</text>\n";
   if (!options.warning.empty())
-    out += "  <text id=\"warning\" x=\"" + px(W / 2) + "\" y=\"48\" font-family=\"sans-serif\" font-size=\"15\" "
-           "font-weight=\"bold\" fill=\"#d00000\" text-anchor=\"middle\">" + xmlText(options.warning) + "</text>\n";
+    out += "  <text id=\"warning\" x=\"" + px(W / 2) +
+           "\" y=\"48\" font-family=\"sans-serif\" font-size=\"15\" "
+           "font-weight=\"bold\" fill=\"#d00000\" text-anchor=\"middle\">" +
+           xmlText(options.warning) + "</text>\n";
 
   out += "  <g id=\"surface\" stroke-linejoin=\"round\">\n";
   for (int t : paintersOrder(points, triangles, view)) {
@@ -198,13 +211,15 @@ std::string renderSvgView(const Eigen::Matrix3Xd& points, const std::vector<std:
     Rgb colour = base;
     if (coloured) {
       double v = options.triangleValues[static_cast<std::size_t>(t)];
-      colour = std::isfinite(v) ? viridis((v - vmin) / (vmax - vmin)) : Rgb{1, 0, 1};  // magenta: invalid value
+      colour =
+          std::isfinite(v) ? viridis((v - vmin) / (vmax - vmin)) : Rgb{1, 0, 1};  // magenta: invalid value
     }
     Rgb lit{colour.r * shade, colour.g * shade, colour.b * shade};
     std::string fill = css(lit);
-    out += "    <polygon id=\"t" + std::to_string(t) + "\" points=\"" + px(screenX(a)) + "," + px(screenY(a)) + " " +
-           px(screenX(b)) + "," + px(screenY(b)) + " " + px(screenX(c)) + "," + px(screenY(c)) + "\" fill=\"" + fill +
-           "\" stroke=\"" + (options.drawEdges ? css(Rgb{lit.r * 0.7, lit.g * 0.7, lit.b * 0.7}) : fill) +
+    out += "    <polygon id=\"t" + std::to_string(t) + "\" points=\"" + px(screenX(a)) + "," +
+           px(screenY(a)) + " " + px(screenX(b)) + "," + px(screenY(b)) + " " + px(screenX(c)) + "," +
+           px(screenY(c)) + "\" fill=\"" + fill + "\" stroke=\"" +
+           (options.drawEdges ? css(Rgb{lit.r * 0.7, lit.g * 0.7, lit.b * 0.7}) : fill) +
            "\" stroke-width=\"" + (options.drawEdges ? "0.4" : "0.3") + "\"/>\n";
   }
   out += "  </g>\n";
@@ -224,8 +239,9 @@ std::string renderSvgView(const Eigen::Matrix3Xd& points, const std::vector<std:
   double legendX = W - right + 12, legendY = top + 4;
   for (const auto& line : polylines) {
     if (line.label.empty()) continue;
-    out += "  <line x1=\"" + px(legendX) + "\" y1=\"" + px(legendY + 6) + "\" x2=\"" + px(legendX + 18) + "\" y2=\"" +
-           px(legendY + 6) + "\" stroke=\"" + line.colour + "\" stroke-width=\"" + px(line.widthPx) + "\"/>\n";
+    out += "  <line x1=\"" + px(legendX) + "\" y1=\"" + px(legendY + 6) + "\" x2=\"" + px(legendX + 18) +
+           "\" y2=\"" + px(legendY + 6) + "\" stroke=\"" + line.colour + "\" stroke-width=\"" +
+           px(line.widthPx) + "\"/>\n";
     out += "  <text x=\"" + px(legendX + 24) + "\" y=\"" + px(legendY + 10) +
            "\" font-family=\"sans-serif\" font-size=\"12\">" + xmlText(line.label) + "</text>\n";
     legendY += 20;
@@ -236,21 +252,25 @@ std::string renderSvgView(const Eigen::Matrix3Xd& points, const std::vector<std:
     std::vector<std::string> labelLines{""};
     std::istringstream words(options.colourLabel);
     for (std::string word; words >> word;) {
-      if (!labelLines.back().empty() && labelLines.back().size() + 1 + word.size() > perLine) labelLines.emplace_back();
+      if (!labelLines.back().empty() && labelLines.back().size() + 1 + word.size() > perLine)
+        labelLines.emplace_back();
       labelLines.back() += (labelLines.back().empty() ? "" : " ") + word;
     }
-    double barTop = legendY + 24 + 15.0 * double(labelLines.size() - 1), barHeight = std::min(200.0, H - bottom - barTop - 20);
+    double barTop = legendY + 24 + 15.0 * double(labelLines.size() - 1),
+           barHeight = std::min(200.0, H - bottom - barTop - 20);
     out += "  <defs><linearGradient id=\"colourmap\" x1=\"0\" y1=\"1\" x2=\"0\" y2=\"0\">";
     for (int i = 0; i <= 10; ++i)
       out += "<stop offset=\"" + px(i / 10.0) + "\" stop-color=\"" + css(viridis(i / 10.0)) + "\"/>";
     out += "</linearGradient></defs>\n";
     for (std::size_t k = 0; k < labelLines.size(); ++k)
-      out += "  <text x=\"" + px(legendX) + "\" y=\"" + px(barTop - 8 - 15.0 * double(labelLines.size() - 1 - k)) +
+      out += "  <text x=\"" + px(legendX) + "\" y=\"" +
+             px(barTop - 8 - 15.0 * double(labelLines.size() - 1 - k)) +
              "\" font-family=\"sans-serif\" font-size=\"12\">" + xmlText(labelLines[k]) + "</text>\n";
-    out += "  <rect id=\"colourbar\" x=\"" + px(legendX) + "\" y=\"" + px(barTop) + "\" width=\"16\" height=\"" +
-           px(barHeight) + "\" fill=\"url(#colourmap)\" stroke=\"#000000\" stroke-width=\"0.5\"/>\n";
-    out += "  <text x=\"" + px(legendX + 22) + "\" y=\"" + px(barTop + 10) + "\" font-family=\"sans-serif\" font-size=\"11\">" +
-           shortNumber(vmax) + "</text>\n";
+    out += "  <rect id=\"colourbar\" x=\"" + px(legendX) + "\" y=\"" + px(barTop) +
+           "\" width=\"16\" height=\"" + px(barHeight) +
+           "\" fill=\"url(#colourmap)\" stroke=\"#000000\" stroke-width=\"0.5\"/>\n";
+    out += "  <text x=\"" + px(legendX + 22) + "\" y=\"" + px(barTop + 10) +
+           "\" font-family=\"sans-serif\" font-size=\"11\">" + shortNumber(vmax) + "</text>\n";
     out += "  <text x=\"" + px(legendX + 22) + "\" y=\"" + px(barTop + barHeight) +
            "\" font-family=\"sans-serif\" font-size=\"11\">" + shortNumber(vmin) + "</text>\n";
   }
@@ -261,15 +281,19 @@ std::string renderSvgView(const Eigen::Matrix3Xd& points, const std::vector<std:
   char label[32];
   std::snprintf(label, sizeof label, "%g mm", barMetres * 1000);
   out += "  <g id=\"scalebar\" stroke=\"#000000\" stroke-width=\"2\">\n";
-  out += "    <line x1=\"" + px(left) + "\" y1=\"" + px(y) + "\" x2=\"" + px(left + barPx) + "\" y2=\"" + px(y) + "\"/>\n";
-  out += "    <line x1=\"" + px(left) + "\" y1=\"" + px(y - 5) + "\" x2=\"" + px(left) + "\" y2=\"" + px(y + 5) + "\"/>\n";
-  out += "    <line x1=\"" + px(left + barPx) + "\" y1=\"" + px(y - 5) + "\" x2=\"" + px(left + barPx) + "\" y2=\"" +
+  out += "    <line x1=\"" + px(left) + "\" y1=\"" + px(y) + "\" x2=\"" + px(left + barPx) + "\" y2=\"" +
+         px(y) + "\"/>\n";
+  out += "    <line x1=\"" + px(left) + "\" y1=\"" + px(y - 5) + "\" x2=\"" + px(left) + "\" y2=\"" +
          px(y + 5) + "\"/>\n";
+  out += "    <line x1=\"" + px(left + barPx) + "\" y1=\"" + px(y - 5) + "\" x2=\"" + px(left + barPx) +
+         "\" y2=\"" + px(y + 5) + "\"/>\n";
   out += "  </g>\n";
   out += "  <text id=\"scalelabel\" x=\"" + px(left + barPx + 8) + "\" y=\"" + px(y + 4) +
          "\" font-family=\"sans-serif\" font-size=\"12\">" + label + "</text>\n";
-  out += "  <text x=\"" + px(W - 8) + "\" y=\"" + px(H - 8) + "\" font-family=\"sans-serif\" font-size=\"10\" "
-         "fill=\"#666666\" text-anchor=\"end\">" + xmlText(view.name) + " view</text>\n";
+  out += "  <text x=\"" + px(W - 8) + "\" y=\"" + px(H - 8) +
+         "\" font-family=\"sans-serif\" font-size=\"10\" "
+         "fill=\"#666666\" text-anchor=\"end\">" +
+         xmlText(view.name) + " view</text>\n";
   out += "</svg>\n";
   return out;
 }

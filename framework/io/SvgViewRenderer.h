@@ -33,12 +33,12 @@ struct SvgPolyline {
 struct SvgRenderOptions {
   int widthPx = 640, heightPx = 640;
   std::string title;
-  std::string warning;  // drawn in red under the title (e.g. "NOT CONVERGED: ...")
+  std::string warning;                 // drawn in red under the title (e.g. "NOT CONVERGED: ...")
   std::string baseColour = "#e9b99a";  // surface colour without a colour map
   // Light direction in picture coordinates (right, up, toward the viewer): upper left, in front.
   Vec3 light = Vec3(-0.35, 0.45, 0.82);
-  double ambient = 0.22;   // fraction of the colour lit whatever the normal
-  bool drawEdges = true;   // thin darker triangle outlines, to see the mesh
+  double ambient = 0.22;       // fraction of the colour lit whatever the normal
+  bool drawEdges = true;       // thin darker triangle outlines, to see the mesh
   bool cullBackFaces = false;  // for closed, outward-oriented surfaces only
   // Optional colour map: one value per triangle (empty = base colour). The range is the
   // values' min and max unless colourMin < colourMax.
@@ -61,7 +61,7 @@ std::string renderSvgView(const Eigen::Matrix3Xd& points, const std::vector<std:
 double niceScaleBarLength(double extentMetres);
 
 // The triangle order the painter draws (far to near along view.forward), ties by index.
-std::vector<int> paintersOrder(const Eigen::Matrix3Xd& points, const std::vector<std::array<int, 3>>& triangles,
-                               const SvgView& view);
+std::vector<int> paintersOrder(const Eigen::Matrix3Xd& points,
+                               const std::vector<std::array<int, 3>>& triangles, const SvgView& view);
 
 }  // namespace sutura

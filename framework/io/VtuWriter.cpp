@@ -19,11 +19,20 @@ std::string xmlEscape(const std::string& s) {
   std::string out;
   for (char c : s) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -62,7 +71,8 @@ struct DataArrayText {
   std::size_t count = 0;  // scalar values (tuples * components)
 };
 
-void writeDataArray(std::string& out, const DataArrayText& a, VtuEncoding encoding, const std::string& indent) {
+void writeDataArray(std::string& out, const DataArrayText& a, VtuEncoding encoding,
+                    const std::string& indent) {
   out += indent + "<DataArray type=\"" + a.vtkType + "\"";
   if (!a.name.empty()) out += " Name=\"" + xmlEscape(a.name) + "\"";
   if (a.components != 1) out += " NumberOfComponents=\"" + std::to_string(a.components) + "\"";
@@ -80,10 +90,14 @@ void writeDataArray(std::string& out, const DataArrayText& a, VtuEncoding encodi
     std::size_t width = a.vtkType == "UInt8" ? 1 : a.vtkType == "Int32" ? 4 : 8;
     appendBytes<std::uint64_t>(bytes, static_cast<std::uint64_t>(a.count * width));
     for (std::size_t i = 0; i < a.count; ++i) {
-      if (a.vtkType == "Float64") appendBytes<double>(bytes, a.reals[i]);
-      else if (a.vtkType == "Int64") appendBytes<std::int64_t>(bytes, a.ints[i]);
-      else if (a.vtkType == "Int32") appendBytes<std::int32_t>(bytes, static_cast<std::int32_t>(a.ints[i]));
-      else appendBytes<std::uint8_t>(bytes, static_cast<std::uint8_t>(a.ints[i]));
+      if (a.vtkType == "Float64")
+        appendBytes<double>(bytes, a.reals[i]);
+      else if (a.vtkType == "Int64")
+        appendBytes<std::int64_t>(bytes, a.ints[i]);
+      else if (a.vtkType == "Int32")
+        appendBytes<std::int32_t>(bytes, static_cast<std::int32_t>(a.ints[i]));
+      else
+        appendBytes<std::uint8_t>(bytes, static_cast<std::uint8_t>(a.ints[i]));
     }
     out += indent + "  " + base64Encode(bytes.data(), bytes.size()) + "\n";
   }
@@ -101,8 +115,8 @@ void VtuWriter::setTetrahedra(const std::vector<std::array<int, 4>>& tets) {
   for (std::size_t t = 0; t < tets.size(); ++t) {
     for (int n : tets[t])
       if (n < 0 || n >= pointCount())
-        throw InputError("VTU: tetrahedron " + std::to_string(t) + " uses node " + std::to_string(n) + " of " +
-                         std::to_string(pointCount()));
+        throw InputError("VTU: tetrahedron " + std::to_string(t) + " uses node " + std::to_string(n) +
+                         " of " + std::to_string(pointCount()));
     cellNodes_.emplace_back(tets[t].begin(), tets[t].end());
   }
   cellType_ = kVtkTetra;
@@ -140,9 +154,10 @@ void VtuWriter::addPointVectors(const std::string& name, const Eigen::Matrix3Xd&
 
 void VtuWriter::addPointVectors(const std::string& name, const Vector& nodeMajor) {
   if (nodeMajor.size() != 3 * points_.cols())
-    throw InputError("VTU point array \"" + name + "\": " + std::to_string(nodeMajor.size()) + " values for " +
-                     std::to_string(pointCount()) + " points (3 each)");
-  addPointVectors(name, Eigen::Matrix3Xd(Eigen::Map<const Eigen::Matrix3Xd>(nodeMajor.data(), 3, points_.cols())));
+    throw InputError("VTU point array \"" + name + "\": " + std::to_string(nodeMajor.size()) +
+                     " values for " + std::to_string(pointCount()) + " points (3 each)");
+  addPointVectors(name,
+                  Eigen::Matrix3Xd(Eigen::Map<const Eigen::Matrix3Xd>(nodeMajor.data(), 3, points_.cols())));
 }
 
 void VtuWriter::addPointScalars(const std::string& name, const std::vector<double>& values) {
@@ -196,7 +211,8 @@ std::string VtuWriter::toString(VtuEncoding encoding) const {
   if (cellNodes_.empty()) throw InputError("VTU: no cells to write (set tetrahedra or triangles)");
   std::string out;
   out += "<?xml version=\"1.0\"?>\n";
-  out += "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n";
+  out +=
+      "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n";
   out += "  <UnstructuredGrid>\n";
   if (!fieldData_.empty()) {
     // Field data stays ASCII whatever the encoding: a handful of values a user may read.
@@ -225,7 +241,9 @@ std::string VtuWriter::toString(VtuEncoding encoding) const {
     out += std::string("      <") + tag + ">\n";
     for (const auto& a : arrays) {
       std::vector<std::int64_t> ints(a.ints.begin(), a.ints.end());
-      DataArrayText d{a.name, a.kind == Kind::Float64 ? "Float64" : "Int32", a.components,
+      DataArrayText d{a.name,
+                      a.kind == Kind::Float64 ? "Float64" : "Int32",
+                      a.components,
                       a.kind == Kind::Float64 ? a.reals.data() : nullptr,
                       a.kind == Kind::Int32 ? ints.data() : nullptr,
                       a.kind == Kind::Float64 ? a.reals.size() : a.ints.size()};
@@ -237,7 +255,9 @@ std::string VtuWriter::toString(VtuEncoding encoding) const {
   writeGroup("CellData", cellData_);
 
   out += "      <Points>\n";
-  writeDataArray(out, DataArrayText{"Points", "Float64", 3, points_.data(), nullptr, static_cast<std::size_t>(points_.size())},
+  writeDataArray(out,
+                 DataArrayText{"Points", "Float64", 3, points_.data(), nullptr,
+                               static_cast<std::size_t>(points_.size())},
                  encoding, "        ");
   out += "      </Points>\n";
 
@@ -248,10 +268,13 @@ std::string VtuWriter::toString(VtuEncoding encoding) const {
     types.push_back(cellType_);
   }
   out += "      <Cells>\n";
-  writeDataArray(out, DataArrayText{"connectivity", "Int64", 1, nullptr, connectivity.data(), connectivity.size()}, encoding,
+  writeDataArray(out,
+                 DataArrayText{"connectivity", "Int64", 1, nullptr, connectivity.data(), connectivity.size()},
+                 encoding, "        ");
+  writeDataArray(out, DataArrayText{"offsets", "Int64", 1, nullptr, offsets.data(), offsets.size()}, encoding,
                  "        ");
-  writeDataArray(out, DataArrayText{"offsets", "Int64", 1, nullptr, offsets.data(), offsets.size()}, encoding, "        ");
-  writeDataArray(out, DataArrayText{"types", "UInt8", 1, nullptr, types.data(), types.size()}, encoding, "        ");
+  writeDataArray(out, DataArrayText{"types", "UInt8", 1, nullptr, types.data(), types.size()}, encoding,
+                 "        ");
   out += "      </Cells>\n";
   out += "    </Piece>\n";
   out += "  </UnstructuredGrid>\n";
@@ -310,11 +333,13 @@ std::vector<unsigned char> base64Decode(const std::string& text) {
 // ---- .pvd ---------------------------------------------------------------------
 
 std::string pvdCollection(const std::vector<PvdEntry>& entries) {
-  std::string out = "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"1.0\" byte_order=\"LittleEndian\">\n";
+  std::string out =
+      "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"1.0\" byte_order=\"LittleEndian\">\n";
   out += "  <Collection>\n";
   for (const auto& e : entries) {
     if (!std::isfinite(e.timestep)) throw InputError("PVD: timestep of \"" + e.file + "\" is not finite");
-    out += "    <DataSet timestep=\"" + number(e.timestep) + "\" part=\"0\" file=\"" + xmlEscape(e.file) + "\"";
+    out +=
+        "    <DataSet timestep=\"" + number(e.timestep) + "\" part=\"0\" file=\"" + xmlEscape(e.file) + "\"";
     if (!e.name.empty()) out += " name=\"" + xmlEscape(e.name) + "\"";
     out += "/>\n";
   }

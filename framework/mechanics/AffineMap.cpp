@@ -29,7 +29,8 @@ Vector AffineMap::reduce(const Vector& x, const std::vector<int>& rows) const {
   selected.setFromTriplets(entries.begin(), entries.end());
   const SparseMatrix normal = selected.transpose() * selected;
   Eigen::SimplicialLDLT<SparseMatrix> solver(normal);
-  if (solver.info() != Eigen::Success) throw std::logic_error("AffineMap::reduce: the selected rows do not determine X");
+  if (solver.info() != Eigen::Success)
+    throw std::logic_error("AffineMap::reduce: the selected rows do not determine X");
   return solver.solve(selected.transpose() * rhs);
 }
 

@@ -12,20 +12,28 @@ namespace sutura {
 
 const char* conditionKindName(ConditionKind kind) {
   switch (kind) {
-    case ConditionKind::Fix: return "fix";
-    case ConditionKind::Plane: return "plane";
-    case ConditionKind::Follow: return "follow";
+    case ConditionKind::Fix:
+      return "fix";
+    case ConditionKind::Plane:
+      return "plane";
+    case ConditionKind::Follow:
+      return "follow";
   }
   return "?";
 }
 
 const char* nodeStatusName(NodeStatus status) {
   switch (status) {
-    case NodeStatus::Free: return "free";
-    case NodeStatus::Plane: return "plane";
-    case NodeStatus::Line: return "line";
-    case NodeStatus::Fixed: return "fixed";
-    case NodeStatus::Follow: return "follow";
+    case NodeStatus::Free:
+      return "free";
+    case NodeStatus::Plane:
+      return "plane";
+    case NodeStatus::Line:
+      return "line";
+    case NodeStatus::Fixed:
+      return "fixed";
+    case NodeStatus::Follow:
+      return "follow";
   }
   return "?";
 }
@@ -33,7 +41,7 @@ const char* nodeStatusName(NodeStatus status) {
 namespace {
 
 constexpr double kCoefficientTolerance = 1e-9;  // dimensionless: weights, basis components
-constexpr double kParallelTolerance = 1e-9;     // |projection of a unit normal| below which a plane is parallel
+constexpr double kParallelTolerance = 1e-9;  // |projection of a unit normal| below which a plane is parallel
 
 std::string vecText(const Vec3& v) {
   std::ostringstream s;
@@ -163,7 +171,8 @@ int ConstraintSet::precedence(const std::string& component) const {
 }
 
 void ConstraintSet::setTolerance(double metres) {
-  if (!(metres > 0) || !std::isfinite(metres)) throw std::invalid_argument("ConstraintSet: tolerance must be positive");
+  if (!(metres > 0) || !std::isfinite(metres))
+    throw std::invalid_argument("ConstraintSet: tolerance must be positive");
   tolerance_ = metres;
   built_ = false;
 }
@@ -223,10 +232,12 @@ void ConstraintSet::plane(int node, const Vec3& normal, double offset, const std
 void ConstraintSet::follow(int node, const std::vector<int>& masters, const std::vector<double>& weights,
                            const std::string& component) {
   checkNode(node, component, "follower node");
-  if (masters.empty()) throw InputError("follow condition of node " + std::to_string(node) + " has no master", {}, component);
+  if (masters.empty())
+    throw InputError("follow condition of node " + std::to_string(node) + " has no master", {}, component);
   if (masters.size() != weights.size())
-    throw InputError("follow condition of node " + std::to_string(node) + ": " + std::to_string(masters.size()) +
-                         " masters but " + std::to_string(weights.size()) + " weights",
+    throw InputError("follow condition of node " + std::to_string(node) + ": " +
+                         std::to_string(masters.size()) + " masters but " + std::to_string(weights.size()) +
+                         " weights",
                      {}, component);
   // Merge repeated masters so that rows stay small and comparisons exact.
   std::vector<std::pair<int, double>> mw;
@@ -251,7 +262,8 @@ void ConstraintSet::follow(int node, const std::vector<int>& masters, const std:
   c.component = componentIndex(component);
   c.firstMaster = static_cast<int>(masters_.size());
   for (size_t j = 0; j < mw.size(); ++j) {
-    if (!masters_.empty() && static_cast<int>(masters_.size()) > c.firstMaster && masters_.back() == mw[j].first) {
+    if (!masters_.empty() && static_cast<int>(masters_.size()) > c.firstMaster &&
+        masters_.back() == mw[j].first) {
       weights_.back() += mw[j].second;
     } else {
       masters_.push_back(mw[j].first);
@@ -263,7 +275,8 @@ void ConstraintSet::follow(int node, const std::vector<int>& masters, const std:
   built_ = false;
 }
 
-void ConstraintSet::fixAt(const std::vector<int>& nodes, const Vector& positions, const std::string& component) {
+void ConstraintSet::fixAt(const std::vector<int>& nodes, const Vector& positions,
+                          const std::string& component) {
   if (positions.size() != 3 * static_cast<Eigen::Index>(nodeCount_))
     throw InputError("fixAt: positions have " + std::to_string(positions.size()) + " entries, expected " +
                          std::to_string(3 * nodeCount_),
@@ -378,8 +391,9 @@ const AffineMap& ConstraintSet::build() {
       if (prio(w) > prio(g)) {
         drop(g, w);
       } else {
-        conflict(g, w, g.kind == ConditionKind::Fix ? "the fixed position is off the other condition"
-                                                    : "the planes have no common point with it");
+        conflict(g, w,
+                 g.kind == ConditionKind::Fix ? "the fixed position is off the other condition"
+                                              : "the planes have no common point with it");
       }
     }
     space[n] = s;
@@ -400,7 +414,8 @@ const AffineMap& ConstraintSet::build() {
       chain += std::to_string(n);
       std::string comps;
       for (int k = start[n]; k < start[n + 1]; ++k)
-        if (conditions_[order[k]].kind == ConditionKind::Follow) comps += " " + components_[conditions_[order[k]].component];
+        if (conditions_[order[k]].kind == ConditionKind::Follow)
+          comps += " " + components_[conditions_[order[k]].component];
       throw InputError("follow conditions form a cycle: " + chain + " (declared by" + comps + ")", {},
                        components_[conditions_[order[start[n]]].component]);
     }
@@ -445,14 +460,18 @@ const AffineMap& ConstraintSet::build() {
         }
         std::sort(acc.begin(), acc.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
         for (const auto& t : acc) {
-          if (!r.terms.empty() && r.terms.back().first == t.first) r.terms.back().second += t.second;
-          else r.terms.push_back(t);
+          if (!r.terms.empty() && r.terms.back().first == t.first)
+            r.terms.back().second += t.second;
+          else
+            r.terms.push_back(t);
         }
       }
       if (chosen >= 0) {  // a second follow: must give the same row, or lose by priority
         if (rowsAgree(r, chosenRow, tol)) continue;
-        if (prio(conditions_[chosen]) > prio(f)) drop(f, conditions_[chosen]);
-        else conflict(f, conditions_[chosen], "the two follow conditions give different positions");
+        if (prio(conditions_[chosen]) > prio(f))
+          drop(f, conditions_[chosen]);
+        else
+          conflict(f, conditions_[chosen], "the two follow conditions give different positions");
         continue;
       }
       std::vector<int> disagree;
@@ -493,7 +512,10 @@ const AffineMap& ConstraintSet::build() {
       continue;
     }
     const int dim = space[n].dim;
-    status_[n] = dim == 3 ? NodeStatus::Free : dim == 2 ? NodeStatus::Plane : dim == 1 ? NodeStatus::Line : NodeStatus::Fixed;
+    status_[n] = dim == 3   ? NodeStatus::Free
+                 : dim == 2 ? NodeStatus::Plane
+                 : dim == 1 ? NodeStatus::Line
+                            : NodeStatus::Fixed;
     unknownCount_[n] = static_cast<unsigned char>(dim);
     if (dim > 0) {
       firstUnknown_[n] = columns;
@@ -550,7 +572,8 @@ ResidualReport ConstraintSet::residuals(const Vector& x) const {
       r = std::abs(c.vector.dot(f) - c.offset);
     } else {
       Vec3 g = Vec3::Zero();
-      for (int j = 0; j < c.masterCount; ++j) g += weights_[c.firstMaster + j] * x.segment<3>(3 * masters_[c.firstMaster + j]);
+      for (int j = 0; j < c.masterCount; ++j)
+        g += weights_[c.firstMaster + j] * x.segment<3>(3 * masters_[c.firstMaster + j]);
       r = (f - g).norm();
     }
     if (!std::isfinite(r)) r = std::numeric_limits<double>::infinity();

@@ -67,28 +67,28 @@ const char* nodeStatusName(NodeStatus status);
 struct Condition {
   ConditionKind kind = ConditionKind::Fix;
   int node = -1;
-  int component = -1;    // index into ConstraintSet::components()
+  int component = -1;          // index into ConstraintSet::components()
   Vec3 vector = Vec3::Zero();  // Fix: the position (m); Plane: the unit normal
-  double offset = 0;     // Plane: d in normal·f = d (m), normalised with the normal
-  int firstMaster = 0;   // Follow: range [firstMaster, firstMaster + masterCount) of
-  int masterCount = 0;   //   ConstraintSet::masters() / weights()
-  bool dropped = false;  // lost against a higher-priority condition on this node
-  int droppedBy = -1;    // component index of the winner when dropped
+  double offset = 0;           // Plane: d in normal·f = d (m), normalised with the normal
+  int firstMaster = 0;         // Follow: range [firstMaster, firstMaster + masterCount) of
+  int masterCount = 0;         //   ConstraintSet::masters() / weights()
+  bool dropped = false;        // lost against a higher-priority condition on this node
+  int droppedBy = -1;          // component index of the winner when dropped
 };
 
 struct ComponentResidual {
   std::string component;
-  int conditions = 0;       // declared (kept + dropped)
-  int nodes = 0;            // distinct nodes with a kept condition
-  int dropped = 0;          // conditions dropped by precedence
-  double maxResidual = 0;   // m, over kept conditions
-  int worstNode = -1;       // node of maxResidual (-1 when none)
+  int conditions = 0;      // declared (kept + dropped)
+  int nodes = 0;           // distinct nodes with a kept condition
+  int dropped = 0;         // conditions dropped by precedence
+  double maxResidual = 0;  // m, over kept conditions
+  int worstNode = -1;      // node of maxResidual (-1 when none)
 };
 
 struct ResidualReport {
-  std::vector<double> perCondition;         // m, aligned with ConstraintSet::conditions()
+  std::vector<double> perCondition;             // m, aligned with ConstraintSet::conditions()
   std::vector<ComponentResidual> perComponent;  // in order of first declaration
-  double maxResidual = 0;                   // m, over kept conditions of every component
+  double maxResidual = 0;                       // m, over kept conditions of every component
 };
 
 class ConstraintSet {
@@ -117,7 +117,8 @@ class ConstraintSet {
               const std::string& component);
   // Convenience: fix each node at its position in `positions` (node-major, 3N).
   void fixAt(const std::vector<int>& nodes, const Vector& positions, const std::string& component);
-  void planeAll(const std::vector<int>& nodes, const Vec3& normal, double offset, const std::string& component);
+  void planeAll(const std::vector<int>& nodes, const Vec3& normal, double offset,
+                const std::string& component);
 
   // Composes every condition into the affine map (see the precedence rules above).
   // Throws InputError on conflicts of equal priority and follow cycles. May be called

@@ -32,7 +32,9 @@ class EnergyTerm {
 
   // Smallest det F of element e at `xe`, for reports and line searches; terms without
   // a deformation gradient return +infinity.
-  virtual double elementJacobian(int /*e*/, const double* /*xe*/) const { return std::numeric_limits<double>::infinity(); }
+  virtual double elementJacobian(int /*e*/, const double* /*xe*/) const {
+    return std::numeric_limits<double>::infinity();
+  }
 
   // True when the Hessian does not depend on x (gravity: zero; quadratic terms):
   // assemblers may skip re-evaluation.

@@ -10,8 +10,10 @@ void MechanicalState::init() {
   if (!node()->findOneComponent<SolverComponent>())
     fail("node '" + node()->path() + "' has a MechanicalState but no solver: add one, e.g. <KinsolSolver/>");
   if (restFrom && restFrom.get() == this) fail(restFrom, "a state cannot be its own rest shape");
-  if (restFrom && restFrom->topology.get() && restFrom->topology->mesh().nodeCount() != topology->mesh().nodeCount())
-    fail(restFrom, "state " + restFrom->path() + " has " + std::to_string(restFrom->topology->mesh().nodeCount()) +
+  if (restFrom && restFrom->topology.get() &&
+      restFrom->topology->mesh().nodeCount() != topology->mesh().nodeCount())
+    fail(restFrom, "state " + restFrom->path() + " has " +
+                       std::to_string(restFrom->topology->mesh().nodeCount()) +
                        " nodes but this state's mesh has " + std::to_string(topology->mesh().nodeCount()));
 }
 
@@ -20,10 +22,13 @@ void MechanicalState::run(RunContext& context) { solveStage(*this, context); }
 const TetMesh& MechanicalState::mesh() const { return haveRest_ ? rest_ : topology->mesh(); }
 
 Vector MechanicalState::initialPositions(const TetMesh& rest) const {
-  if (!solved_) fail("initialGuess", "state " + path() + " is used as a starting point before it was solved: it must come earlier in the scene");
+  if (!solved_)
+    fail("initialGuess",
+         "state " + path() +
+             " is used as a starting point before it was solved: it must come earlier in the scene");
   if (rest.nodeCount() * 3 != positions_.size())
-    fail("state " + path() + " has " + std::to_string(positions_.size() / 3) + " nodes, the stage starting from it has " +
-         std::to_string(rest.nodeCount()));
+    fail("state " + path() + " has " + std::to_string(positions_.size() / 3) +
+         " nodes, the stage starting from it has " + std::to_string(rest.nodeCount()));
   return positions_;
 }
 

@@ -14,11 +14,14 @@ namespace sutura {
 
 class MechanicalState : public Component, public MeshProvider, public InitialGuessSource {
  public:
-  RequiredLink<MeshProvider> topology{this, "mesh", "Mesh whose nodes this state moves (its regions name the boundaries)"};
-  Link<MechanicalState> restFrom{this, "rest",
+  RequiredLink<MeshProvider> topology{this, "mesh",
+                                      "Mesh whose nodes this state moves (its regions name the boundaries)"};
+  Link<MechanicalState> restFrom{
+      this, "rest",
       "State whose solved positions are this stage's rest (stress-free) shape, e.g. @/suture/state; "
       "default: the mesh's own positions"};
-  Link<InitialGuessSource> initialGuess{this, "initialGuess",
+  Link<InitialGuessSource> initialGuess{
+      this, "initialGuess",
       "Starting configuration, projected onto the constraints (a closing map, or another state to start "
       "from its solution); default: the rest shape"};
 
@@ -38,7 +41,10 @@ class MechanicalState : public Component, public MeshProvider, public InitialGue
   Vector initialPositions(const TetMesh& rest) const override;
 
   // --- StageSolve's use ---
-  void setRest(TetMesh rest) { rest_ = std::move(rest); haveRest_ = true; }
+  void setRest(TetMesh rest) {
+    rest_ = std::move(rest);
+    haveRest_ = true;
+  }
   void setSolution(Vector positions, StageResults results);
 
  private:

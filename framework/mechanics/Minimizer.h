@@ -23,8 +23,8 @@ struct SolveReport {
   double energy = 0;
   double residualNorm = 0;
   double seconds = 0;
-  std::string solver;       // component class name
-  std::string message;      // why it stopped, in words
+  std::string solver;   // component class name
+  std::string message;  // why it stopped, in words
   std::vector<IterationRecord> history;
   // Time split (seconds): assembly of values/gradients/Hessians and linear solves.
   double assemblySeconds = 0, linearSolveSeconds = 0;

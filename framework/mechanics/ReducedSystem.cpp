@@ -185,7 +185,8 @@ int ReducedSystem::colourCount() const {
 
 // One pass over every element: energy, reduced gradient, reduced Hessian values (each
 // optional). Returns false when some element is infeasible.
-bool ReducedSystem::assemble(const Vector& X, double* value, Vector* g, double* hessValues, TermFilter filter) {
+bool ReducedSystem::assemble(const Vector& X, double* value, Vector* g, double* hessValues,
+                             TermFilter filter) {
   if (X.size() != size()) throw std::invalid_argument("ReducedSystem: X has the wrong size");
   const Vector x = map_.apply(X);
   Plan& plan = *plan_;
@@ -247,7 +248,8 @@ bool ReducedSystem::assemble(const Vector& X, double* value, Vector* g, double* 
                   for (int i = 0; i < m; ++i) {
                     const double hij = column[i] * wb;
                     if (hij == 0) continue;
-                    for (int qi = cs[i]; qi < cs[i + 1]; ++qi) hr[b * u + t.entryLocal[qi]] += t.entryWeight[qi] * hij;
+                    for (int qi = cs[i]; qi < cs[i + 1]; ++qi)
+                      hr[b * u + t.entryLocal[qi]] += t.entryWeight[qi] * hij;
                   }
                 }
               const int* pos = t.positions.data() + t.positionStart[e];
@@ -276,7 +278,9 @@ double ReducedSystem::value(const Vector& X) {
   return v;
 }
 
-bool ReducedSystem::gradient(const Vector& X, Vector& g) { return assemble(X, nullptr, &g, nullptr, TermFilter::All); }
+bool ReducedSystem::gradient(const Vector& X, Vector& g) {
+  return assemble(X, nullptr, &g, nullptr, TermFilter::All);
+}
 
 bool ReducedSystem::valueAndGradient(const Vector& X, double& value, Vector& g) {
   return assemble(X, &value, &g, nullptr, TermFilter::All);
@@ -284,11 +288,13 @@ bool ReducedSystem::valueAndGradient(const Vector& X, double& value, Vector& g) 
 
 bool ReducedSystem::hessian(const Vector& X, SparseMatrix& H) {
   Plan& plan = *plan_;
-  if (H.rows() != pattern_.rows() || H.cols() != pattern_.cols() || H.nonZeros() != pattern_.nonZeros()) H = pattern_;
+  if (H.rows() != pattern_.rows() || H.cols() != pattern_.cols() || H.nonZeros() != pattern_.nonZeros())
+    H = pattern_;
   if (!plan.constantHessianReady) {
     // Constant-Hessian terms (gravity: zero; quadratic terms) are assembled once.
     plan.constantHessian.assign(pattern_.nonZeros(), 0.0);
-    if (!assemble(X, nullptr, nullptr, plan.constantHessian.data(), TermFilter::ConstantHessianOnly)) return false;
+    if (!assemble(X, nullptr, nullptr, plan.constantHessian.data(), TermFilter::ConstantHessianOnly))
+      return false;
     plan.constantHessianReady = true;
   }
   if (!assemble(X, nullptr, nullptr, H.valuePtr(), TermFilter::VariableHessianOnly)) return false;

@@ -22,25 +22,29 @@ void SolveProgress::iteration(const IterationRecord& r) {
   if (firstResidual_ < 0) firstResidual_ = r.residualNorm;
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   char line[256];
-  std::snprintf(line, sizeof line, "%4d  E %+.9e J  |g| %.3e N  |dX| %.3e m  min detF %.4f  %7.2f s", r.iteration,
-                r.energy, r.residualNorm, r.stepNorm, r.minJacobian, r.elapsedSeconds > 0 ? r.elapsedSeconds : seconds);
-  out_ << "[" << stage_ << "] " << (terminal_ && seconds > 1.0 ? bar(r.residualNorm) : std::string()) << line << '\n';
+  std::snprintf(line, sizeof line, "%4d  E %+.9e J  |g| %.3e N  |dX| %.3e m  min detF %.4f  %7.2f s",
+                r.iteration, r.energy, r.residualNorm, r.stepNorm, r.minJacobian,
+                r.elapsedSeconds > 0 ? r.elapsedSeconds : seconds);
+  out_ << "[" << stage_ << "] " << (terminal_ && seconds > 1.0 ? bar(r.residualNorm) : std::string()) << line
+       << '\n';
   out_.flush();
 }
 
 void SolveProgress::summary(const SolveReport& report, int unknowns) {
   if (!report.converged && report.iterations == 0 && report.history.empty()) {
     // Refused before the first iteration: there is no energy or residual to show.
-    out_ << "[" << stage_ << "] " << (report.solver.empty() ? "solver" : report.solver) << ": NOT STARTED, " << unknowns
-         << " unknowns: " << report.message << '\n';
+    out_ << "[" << stage_ << "] " << (report.solver.empty() ? "solver" : report.solver) << ": NOT STARTED, "
+         << unknowns << " unknowns: " << report.message << '\n';
     out_.flush();
     return;
   }
   char line[320];
-  std::snprintf(line, sizeof line, "%s: %s after %d iterations, |g| %.3e N, E %.9e J, %d unknowns, %.3f s (assembly %.3f s, linear solves %.3f s)",
-                report.solver.empty() ? "solver" : report.solver.c_str(), report.converged ? "converged" : "NOT CONVERGED",
-                report.iterations, report.residualNorm, report.energy, unknowns, report.seconds, report.assemblySeconds,
-                report.linearSolveSeconds);
+  std::snprintf(
+      line, sizeof line,
+      "%s: %s after %d iterations, |g| %.3e N, E %.9e J, %d unknowns, %.3f s (assembly %.3f s, linear solves %.3f s)",
+      report.solver.empty() ? "solver" : report.solver.c_str(),
+      report.converged ? "converged" : "NOT CONVERGED", report.iterations, report.residualNorm, report.energy,
+      unknowns, report.seconds, report.assemblySeconds, report.linearSolveSeconds);
   out_ << "[" << stage_ << "] " << line;
   if (!report.converged && !report.message.empty()) out_ << ": " << report.message;
   out_ << '\n';

@@ -9,23 +9,23 @@
 namespace sutura {
 
 struct TermEnergy {
-  std::string label;     // EnergyTerm::label()
-  std::string component; // path of the force-field component
-  double energy = 0;     // J
+  std::string label;      // EnergyTerm::label()
+  std::string component;  // path of the force-field component
+  double energy = 0;      // J
 };
 
 struct StageResults {
   SolveReport solve;
-  int unknowns = 0;                      // size of X
-  ResidualReport constraints;            // per condition and per component, m
+  int unknowns = 0;                          // size of X
+  ResidualReport constraints;                // per condition and per component, m
   std::vector<std::string> constraintNotes;  // precedence decisions of ConstraintSet::build()
   std::vector<TermEnergy> energies;
   double totalEnergy = 0;                // J
   std::vector<double> tetJacobian;       // det F per tetrahedron (deformed / rest volume)
   std::vector<double> tetEnergyDensity;  // J/m^3 of rest volume, from the 4-node terms
   double minJacobian = 0;
-  double setupSeconds = 0;               // terms, constraint map, scatter plan
-  double initialGuessResidual = 0;       // max |x_guess - x_projected|, m
+  double setupSeconds = 0;          // terms, constraint map, scatter plan
+  double initialGuessResidual = 0;  // max |x_guess - x_projected|, m
 };
 
 }  // namespace sutura

@@ -27,15 +27,16 @@ TetMesh restConfiguration(MechanicalState& state) {
   if (!state.restFrom) return rest;
   const MechanicalState& source = *state.restFrom.get();
   if (!source.solved())
-    state.fail(state.restFrom, "state " + source.path() + " has not been solved: it must come earlier in the scene");
-  if (!source.converged())
-    state.warn("rest shape taken from " + source.path() + ", which did not converge");
+    state.fail(state.restFrom,
+               "state " + source.path() + " has not been solved: it must come earlier in the scene");
+  if (!source.converged()) state.warn("rest shape taken from " + source.path() + ", which did not converge");
   const Vector& x = source.positions();
   for (int n = 0; n < rest.nodeCount(); ++n) rest.points.col(n) = x.segment<3>(3 * n);
   for (int t = 0; t < rest.tetCount(); ++t)
     if (!(rest.tetVolume(t) > 0))
-      state.fail(state.restFrom, "the solved shape of " + source.path() + " has an inverted or flat tetrahedron (" +
-                                     std::to_string(t) + "): it cannot be a rest shape");
+      state.fail(state.restFrom, "the solved shape of " + source.path() +
+                                     " has an inverted or flat tetrahedron (" + std::to_string(t) +
+                                     "): it cannot be a rest shape");
   return rest;
 }
 
@@ -80,7 +81,8 @@ std::vector<double> tetEnergyDensities(const TetMesh& rest, const ReducedSystem&
 void solveStage(MechanicalState& state, RunContext& context) {
   const auto start = Clock::now();
   Node* node = state.node();
-  const std::string stage = node ? (node->path() == "/" ? state.name() : node->path().substr(1)) : state.name();
+  const std::string stage =
+      node ? (node->path() == "/" ? state.name() : node->path().substr(1)) : state.name();
 
   state.setRest(restConfiguration(state));
   const TetMesh& rest = state.mesh();
@@ -92,10 +94,12 @@ void solveStage(MechanicalState& state, RunContext& context) {
     auto* component = dynamic_cast<Component*>(field);
     termComponents.push_back(component ? component->path() : terms.back()->label());
   }
-  if (terms.empty()) state.fail("node '" + node->path() + "' has no force field: there is nothing to minimise");
+  if (terms.empty())
+    state.fail("node '" + node->path() + "' has no force field: there is nothing to minimise");
 
   ConstraintSet constraints(rest);
-  for (ConstraintComponent* mapping : node->findComponent<ConstraintComponent>()) mapping->addConditions(constraints, rest);
+  for (ConstraintComponent* mapping : node->findComponent<ConstraintComponent>())
+    mapping->addConditions(constraints, rest);
   const AffineMap& map = constraints.build();
   for (const std::string& note : constraints.notes()) state.info(note);
 
@@ -112,8 +116,8 @@ void solveStage(MechanicalState& state, RunContext& context) {
 
   const Vector guess = state.initialGuess ? state.initialGuess->initialPositions(rest) : rest.positions();
   if (guess.size() != 3 * rest.nodeCount())
-    state.fail(state.initialGuess, "the initial guess has " + std::to_string(guess.size() / 3) + " nodes, the mesh " +
-                                       std::to_string(rest.nodeCount()));
+    state.fail(state.initialGuess, "the initial guess has " + std::to_string(guess.size() / 3) +
+                                       " nodes, the mesh " + std::to_string(rest.nodeCount()));
   // Project the guess from the nodes that own unknowns only: followers (knitted, stuck)
   // are then placed by their masters instead of dragging them towards themselves.
   std::vector<int> ownRows;
@@ -128,13 +132,16 @@ void solveStage(MechanicalState& state, RunContext& context) {
   const double startJacobian = system.minJacobian(X);
   if (!(startJacobian > 0)) {
     results.solve.converged = false;
-    results.solve.solver = dynamic_cast<Component*>(solver) ? dynamic_cast<Component*>(solver)->className() : "solver";
-    results.solve.message = "the initial configuration, projected onto the constraints, inverts elements (min det F = " +
-                            std::to_string(startJacobian) + "); give an initialGuess that closes the geometry gradually";
+    results.solve.solver =
+        dynamic_cast<Component*>(solver) ? dynamic_cast<Component*>(solver)->className() : "solver";
+    results.solve.message =
+        "the initial configuration, projected onto the constraints, inverts elements (min det F = " +
+        std::to_string(startJacobian) + "); give an initialGuess that closes the geometry gradually";
   } else {
     results.solve = minimizer->minimize(system, X, [&](const IterationRecord& r) { progress.iteration(r); });
     if (results.solve.solver.empty())
-      results.solve.solver = dynamic_cast<Component*>(solver) ? dynamic_cast<Component*>(solver)->className() : "solver";
+      results.solve.solver =
+          dynamic_cast<Component*>(solver) ? dynamic_cast<Component*>(solver)->className() : "solver";
   }
   progress.summary(results.solve, results.unknowns);
 
@@ -152,8 +159,8 @@ void solveStage(MechanicalState& state, RunContext& context) {
   results.tetEnergyDensity = tetEnergyDensities(rest, system, x);
 
   char line[200];
-  std::snprintf(line, sizeof line, "constraint residual %.3e m over %zu conditions", results.constraints.maxResidual,
-                results.constraints.perCondition.size());
+  std::snprintf(line, sizeof line, "constraint residual %.3e m over %zu conditions",
+                results.constraints.maxResidual, results.constraints.perCondition.size());
   state.info(line);
   if (!results.solve.converged) context.markNotConverged(state.path() + ": " + results.solve.message);
   state.setSolution(std::move(x), std::move(results));

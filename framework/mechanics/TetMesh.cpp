@@ -23,16 +23,21 @@ double deformedVolume(const TetMesh& rest, const Vector& x) {
 }
 
 RegionKind regionKindOfDimension(int dimension) {
-  static const RegionKind kinds[] = {RegionKind::Points, RegionKind::Curve, RegionKind::Surface, RegionKind::Volume};
+  static const RegionKind kinds[] = {RegionKind::Points, RegionKind::Curve, RegionKind::Surface,
+                                     RegionKind::Volume};
   return kinds[dimension];
 }
 
 const char* regionKindName(RegionKind kind) {
   switch (kind) {
-    case RegionKind::Volume: return "volume";
-    case RegionKind::Surface: return "surface";
-    case RegionKind::Curve: return "curve";
-    case RegionKind::Points: return "points";
+    case RegionKind::Volume:
+      return "volume";
+    case RegionKind::Surface:
+      return "surface";
+    case RegionKind::Curve:
+      return "curve";
+    case RegionKind::Points:
+      return "points";
   }
   return "unknown";
 }
@@ -47,7 +52,8 @@ const Region& TetMesh::region(const std::string& name) const {
   auto it = regions.find(name);
   if (it != regions.end()) return it->second;
   std::string known;
-  for (const auto& [n, r] : regions) known += (known.empty() ? "" : ", ") + n + " (" + regionKindName(r.kind) + ")";
+  for (const auto& [n, r] : regions)
+    known += (known.empty() ? "" : ", ") + n + " (" + regionKindName(r.kind) + ")";
   throw MeshError("no region named '" + name + "' in mesh" + (source.empty() ? std::string() : " " + source) +
                   "; known regions: " + (known.empty() ? std::string("none") : known));
 }
@@ -98,7 +104,10 @@ MeshQuality TetMesh::quality() const {
     Vec3 p[4];
     for (int i = 0; i < 4; ++i) p[i] = points.col(v[i]);
     const double vol = tetVolume(t);
-    if (vol < q.minVolume) { q.minVolume = vol; q.minVolumeTet = t; }
+    if (vol < q.minVolume) {
+      q.minVolume = vol;
+      q.minVolumeTet = t;
+    }
     Vec3 n[4];
     double area = 0;
     for (int k = 0; k < 4; ++k) {
@@ -112,25 +121,36 @@ MeshQuality TetMesh::quality() const {
         double c = nn > 0 ? n[k].dot(n[l]) / nn : 1.0;
         c = std::clamp(c, -1.0, 1.0);
         const double angle = 180.0 - std::acos(c) * 180.0 / std::numbers::pi;
-        if (angle < q.minDihedralDegrees) { q.minDihedralDegrees = angle; q.minDihedralTet = t; }
-        if (angle > q.maxDihedralDegrees) { q.maxDihedralDegrees = angle; q.maxDihedralTet = t; }
+        if (angle < q.minDihedralDegrees) {
+          q.minDihedralDegrees = angle;
+          q.minDihedralTet = t;
+        }
+        if (angle > q.maxDihedralDegrees) {
+          q.maxDihedralDegrees = angle;
+          q.maxDihedralTet = t;
+        }
       }
     // Circumradius R = |a²(b×c) + b²(c×a) + c²(a×b)| / (12 V), inradius r = 3 V / area.
     const Vec3 a = p[1] - p[0], b = p[2] - p[0], c = p[3] - p[0];
-    const double numerator = (a.squaredNorm() * b.cross(c) + b.squaredNorm() * c.cross(a) + c.squaredNorm() * a.cross(b)).norm();
+    const double numerator =
+        (a.squaredNorm() * b.cross(c) + b.squaredNorm() * c.cross(a) + c.squaredNorm() * a.cross(b)).norm();
     double ratio = std::numeric_limits<double>::infinity();
     if (vol > 0 && area > 0) {
       const double R = numerator / (12.0 * vol), r = 3.0 * vol / area;
       ratio = R / (3.0 * r);
     }
-    if (ratio > q.maxAspectRatio) { q.maxAspectRatio = ratio; q.worstAspectTet = t; }
+    if (ratio > q.maxAspectRatio) {
+      q.maxAspectRatio = ratio;
+      q.worstAspectTet = t;
+    }
   }
   return q;
 }
 
 std::string TetMesh::describeTet(int t) const {
   std::string s = "tetrahedron " + std::to_string(t);
-  if (t >= 0 && t < static_cast<int>(elementIds.size())) s = "element " + std::to_string(elementIds[t]) + " (" + s + ")";
+  if (t >= 0 && t < static_cast<int>(elementIds.size()))
+    s = "element " + std::to_string(elementIds[t]) + " (" + s + ")";
   if (!source.empty()) s += " of " + source;
   return s;
 }
@@ -138,20 +158,26 @@ std::string TetMesh::describeTet(int t) const {
 void TetMesh::validate() const {
   for (int n = 0; n < nodeCount(); ++n)
     if (!points.col(n).allFinite())
-      throw MeshError("node " + std::to_string(n) + " has a non-finite coordinate" + (source.empty() ? std::string() : " in " + source));
+      throw MeshError("node " + std::to_string(n) + " has a non-finite coordinate" +
+                      (source.empty() ? std::string() : " in " + source));
   for (int t = 0; t < tetCount(); ++t)
     if (auto problem = mesh::tetDefect(*this, t)) throw MeshError(describeTet(t) + ": " + *problem);
   for (const auto& [name, r] : regions) {
     auto bad = [&](const std::string& what) {
-      throw MeshError("region '" + name + "' refers to " + what + (source.empty() ? std::string() : " in " + source));
+      throw MeshError("region '" + name + "' refers to " + what +
+                      (source.empty() ? std::string() : " in " + source));
     };
     for (int t : r.tets)
-      if (t < 0 || t >= tetCount()) bad("tetrahedron " + std::to_string(t) + ", out of range [0, " + std::to_string(tetCount()) + ")");
+      if (t < 0 || t >= tetCount())
+        bad("tetrahedron " + std::to_string(t) + ", out of range [0, " + std::to_string(tetCount()) + ")");
     auto checkNode = [&](int n) {
-      if (n < 0 || n >= nodeCount()) bad("node " + std::to_string(n) + ", out of range [0, " + std::to_string(nodeCount()) + ")");
+      if (n < 0 || n >= nodeCount())
+        bad("node " + std::to_string(n) + ", out of range [0, " + std::to_string(nodeCount()) + ")");
     };
-    for (const auto& tri : r.triangles) for (int n : tri) checkNode(n);
-    for (const auto& e : r.edges) for (int n : e) checkNode(n);
+    for (const auto& tri : r.triangles)
+      for (int n : tri) checkNode(n);
+    for (const auto& e : r.edges)
+      for (int n : e) checkNode(n);
     for (int n : r.nodes) checkNode(n);
   }
 }
@@ -159,13 +185,13 @@ void TetMesh::validate() const {
 std::string describeMesh(const TetMesh& mesh, const MeshQuality& q) {
   std::ostringstream s;
   s.precision(4);
-  s << "mesh" << (mesh.source.empty() ? std::string() : " " + mesh.source) << ": " << mesh.nodeCount() << " nodes, "
-    << mesh.tetCount() << " tetrahedra, volume " << mesh.totalVolume() << " m^3";
+  s << "mesh" << (mesh.source.empty() ? std::string() : " " + mesh.source) << ": " << mesh.nodeCount()
+    << " nodes, " << mesh.tetCount() << " tetrahedra, volume " << mesh.totalVolume() << " m^3";
   if (q.tetCount > 0)
     s << "; quality: dihedral angles " << q.minDihedralDegrees << " to " << q.maxDihedralDegrees << " deg ("
       << mesh.describeTet(q.minDihedralTet) << ", " << mesh.describeTet(q.maxDihedralTet) << "), min volume "
-      << q.minVolume << " m^3 (" << mesh.describeTet(q.minVolumeTet) << "), worst aspect ratio " << q.maxAspectRatio
-      << " (" << mesh.describeTet(q.worstAspectTet) << ")";
+      << q.minVolume << " m^3 (" << mesh.describeTet(q.minVolumeTet) << "), worst aspect ratio "
+      << q.maxAspectRatio << " (" << mesh.describeTet(q.worstAspectTet) << ")";
   s << "; regions:";
   if (mesh.regions.empty()) s << " none";
   bool first = true;

@@ -22,16 +22,17 @@ RegionKind regionKindOfDimension(int dimension);
 struct Region {
   std::string name;
   RegionKind kind = RegionKind::Points;
-  std::vector<int> tets;                      // Volume: tetrahedron indices
-  std::vector<std::array<int, 3>> triangles;  // Surface: node triples (outward orientation when on the boundary)
-  std::vector<std::array<int, 2>> edges;      // Curve: node pairs, in chain order when the curve is a chain
-  std::vector<int> nodes;                     // every region: its nodes, sorted, unique
+  std::vector<int> tets;  // Volume: tetrahedron indices
+  std::vector<std::array<int, 3>>
+      triangles;                          // Surface: node triples (outward orientation when on the boundary)
+  std::vector<std::array<int, 2>> edges;  // Curve: node pairs, in chain order when the curve is a chain
+  std::vector<int> nodes;                 // every region: its nodes, sorted, unique
 };
 
 struct MeshQuality {
   double minDihedralDegrees = 0, maxDihedralDegrees = 0;
-  double minVolume = 0;         // m^3
-  double maxAspectRatio = 0;    // circumradius / (3 * inradius): 1 for a regular tetrahedron
+  double minVolume = 0;       // m^3
+  double maxAspectRatio = 0;  // circumradius / (3 * inradius): 1 for a regular tetrahedron
   int worstAspectTet = -1;
   // Added by the mesh module (compatible extension): where the other extremes are.
   int minVolumeTet = -1, minDihedralTet = -1, maxDihedralTet = -1;

@@ -31,10 +31,14 @@ RegressionRow compareStage(const std::string& scene, const StageSnapshot* ref, c
     return row;
   };
   if (!run) return fail("the run has no stage '" + name + "'");
-  if (!ref) return fail("the reference has no stage '" + name + "' (run sutura regress --update " + scene + ")");
-  if (!run->converged) return fail("did not converge: " + (run->message.empty() ? std::string("no reason given") : run->message));
+  if (!ref)
+    return fail("the reference has no stage '" + name + "' (run sutura regress --update " + scene + ")");
+  if (!run->converged)
+    return fail("did not converge: " +
+                (run->message.empty() ? std::string("no reason given") : run->message));
   if (run->nodes != ref->nodes || run->positions.size() != ref->positions.size())
-    return fail("the mesh changed: " + std::to_string(run->nodes) + " nodes, the reference has " + std::to_string(ref->nodes));
+    return fail("the mesh changed: " + std::to_string(run->nodes) + " nodes, the reference has " +
+                std::to_string(ref->nodes));
   if (!run->positions.allFinite()) return fail("a position is not finite");
 
   const double size = bodySize(ref->positions);
@@ -54,7 +58,8 @@ RegressionRow compareStage(const std::string& scene, const StageSnapshot* ref, c
     }
   }
   for (const auto& [key, refValue] : ref->scalars) {
-    auto it = std::find_if(run->scalars.begin(), run->scalars.end(), [&](const auto& p) { return p.first == key; });
+    auto it =
+        std::find_if(run->scalars.begin(), run->scalars.end(), [&](const auto& p) { return p.first == key; });
     if (it == run->scalars.end()) {
       ok = false;
       worst = "result '" + key + "' is missing from the run";
@@ -83,16 +88,21 @@ RegressionRow compareStage(const std::string& scene, const StageSnapshot* ref, c
 
 const char* regressionStatusName(RegressionStatus status) {
   switch (status) {
-    case RegressionStatus::Pass: return "ok";
-    case RegressionStatus::Fail: return "FAIL";
-    case RegressionStatus::Missing: return "MISSING";
-    case RegressionStatus::Error: return "ERROR";
+    case RegressionStatus::Pass:
+      return "ok";
+    case RegressionStatus::Fail:
+      return "FAIL";
+    case RegressionStatus::Missing:
+      return "MISSING";
+    case RegressionStatus::Error:
+      return "ERROR";
   }
   return "?";
 }
 
 std::vector<RegressionRow> compareSnapshots(const SceneSnapshot& reference, const SceneSnapshot& actual,
-                                            const RegressionTolerance& tolerance, const std::vector<std::string>& stages) {
+                                            const RegressionTolerance& tolerance,
+                                            const std::vector<std::string>& stages) {
   std::vector<std::string> names = stages;
   if (names.empty()) {
     std::set<std::string> seen;
@@ -104,7 +114,8 @@ std::vector<RegressionRow> compareSnapshots(const SceneSnapshot& reference, cons
   std::vector<RegressionRow> rows;
   const std::string& scene = actual.scene.empty() ? reference.scene : actual.scene;
   if (names.empty()) rows.push_back({scene, "-", 0, 0, RegressionStatus::Fail, "no stage to compare"});
-  for (const auto& name : names) rows.push_back(compareStage(scene, reference.stage(name), actual.stage(name), name, tolerance));
+  for (const auto& name : names)
+    rows.push_back(compareStage(scene, reference.stage(name), actual.stage(name), name, tolerance));
   return rows;
 }
 
@@ -114,20 +125,25 @@ std::string formatRegressionTable(const std::vector<RegressionRow>& rows) {
     sceneWidth = std::max(sceneWidth, r.scene.size());
     stageWidth = std::max(stageWidth, r.stage.size());
   }
-  auto pad = [](std::string s, std::size_t w) { return s + std::string(w > s.size() ? w - s.size() : 0, ' '); };
-  std::string out = pad("scene", sceneWidth) + "  " + pad("stage", stageWidth) + "  max abs [m]  max rel      status   detail\n";
+  auto pad = [](std::string s, std::size_t w) {
+    return s + std::string(w > s.size() ? w - s.size() : 0, ' ');
+  };
+  std::string out = pad("scene", sceneWidth) + "  " + pad("stage", stageWidth) +
+                    "  max abs [m]  max rel      status   detail\n";
   for (const auto& r : rows) {
-    const bool numbers = r.status == RegressionStatus::Pass || (r.status == RegressionStatus::Fail && r.maxAbsDiff + r.maxRelDiff > 0);
+    const bool numbers = r.status == RegressionStatus::Pass ||
+                         (r.status == RegressionStatus::Fail && r.maxAbsDiff + r.maxRelDiff > 0);
     out += pad(r.scene, sceneWidth) + "  " + pad(r.stage, stageWidth) + "  " +
-           pad(numbers ? sci(r.maxAbsDiff) : "-", 11) + "  " + pad(numbers ? sci(r.maxRelDiff) : "-", 11) + "  " +
-           pad(regressionStatusName(r.status), 7) + "  " + r.detail + "\n";
+           pad(numbers ? sci(r.maxAbsDiff) : "-", 11) + "  " + pad(numbers ? sci(r.maxRelDiff) : "-", 11) +
+           "  " + pad(regressionStatusName(r.status), 7) + "  " + r.detail + "\n";
   }
   return out;
 }
 
 bool allPassed(const std::vector<RegressionRow>& rows) {
-  return !rows.empty() &&
-         std::all_of(rows.begin(), rows.end(), [](const RegressionRow& r) { return r.status == RegressionStatus::Pass; });
+  return !rows.empty() && std::all_of(rows.begin(), rows.end(), [](const RegressionRow& r) {
+    return r.status == RegressionStatus::Pass;
+  });
 }
 
 }  // namespace sutura

@@ -12,11 +12,11 @@ const char* regressionStatusName(RegressionStatus status);  // "ok", "FAIL", "MI
 
 struct RegressionRow {
   std::string scene;
-  std::string stage;       // "-" when the row is about the whole scene
-  double maxAbsDiff = 0;   // m: largest node position difference
-  double maxRelDiff = 0;   // largest of position difference / body size and scalar relative differences
+  std::string stage;      // "-" when the row is about the whole scene
+  double maxAbsDiff = 0;  // m: largest node position difference
+  double maxRelDiff = 0;  // largest of position difference / body size and scalar relative differences
   RegressionStatus status = RegressionStatus::Pass;
-  std::string detail;      // why it failed, or what was worst
+  std::string detail;  // why it failed, or what was worst
 };
 
 // One row per stage of `stages` (empty: every stage of the reference and of the run).

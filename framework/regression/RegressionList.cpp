@@ -42,7 +42,9 @@ std::string resolveDir(const std::string& baseDir, const std::string& dir) {
 
 }  // namespace
 
-const char* regressionSuiteName(RegressionSuite suite) { return suite == RegressionSuite::Quick ? "quick" : "full"; }
+const char* regressionSuiteName(RegressionSuite suite) {
+  return suite == RegressionSuite::Quick ? "quick" : "full";
+}
 
 const RegressionEntry* RegressionList::find(const std::string& name) const {
   for (const auto& e : entries)
@@ -60,7 +62,8 @@ std::string RegressionList::referencePath(const RegressionEntry& entry) const {
   return (fs::path(referenceDir) / (entry.name + ".ref")).string();
 }
 
-RegressionList parseRegressionList(const std::string& text, const std::string& fileName, const std::string& baseDir) {
+RegressionList parseRegressionList(const std::string& text, const std::string& fileName,
+                                   const std::string& baseDir) {
   RegressionList list;
   list.file = fileName;
   list.sceneDir = resolveDir(baseDir, ".");
@@ -84,9 +87,12 @@ RegressionList parseRegressionList(const std::string& text, const std::string& f
       if (eq == std::string::npos || ec != std::errc() || end != value.data() + value.size() || !(v >= 0) ||
           !std::isfinite(v))
         throw error("'" + w[i] + "': expected abs=VALUE or rel=VALUE with a number >= 0");
-      if (key == "abs") t.absolute = v;
-      else if (key == "rel") t.relative = v;
-      else throw error("'" + key + "': a tolerance is abs=... or rel=...");
+      if (key == "abs")
+        t.absolute = v;
+      else if (key == "rel")
+        t.relative = v;
+      else
+        throw error("'" + key + "': a tolerance is abs=... or rel=...");
     }
   };
   while (std::getline(in, raw)) {
@@ -108,7 +114,8 @@ RegressionList parseRegressionList(const std::string& text, const std::string& f
     } else if (key == "exclude") {
       const std::string rest = trim(line.substr(7));
       const auto space = rest.find_first_of(" \t");
-      if (space == std::string::npos) throw error("expected 'exclude SCENE REASON...': the reason is mandatory");
+      if (space == std::string::npos)
+        throw error("expected 'exclude SCENE REASON...': the reason is mandatory");
       RegressionExclusion x{rest.substr(0, space), trim(rest.substr(space)), lineNumber};
       if (!names.insert(x.scene).second) throw error("scene '" + x.scene + "' is listed twice");
       list.exclusions.push_back(std::move(x));
@@ -121,12 +128,14 @@ RegressionList parseRegressionList(const std::string& text, const std::string& f
     } else if (key == "tolerance") {
       readTolerance(w, current ? current->tolerance : defaults);
     } else if (!current) {
-      throw error("'" + key + "' outside a scene block (known: scenes, references, tolerance, scene, exclude)");
+      throw error("'" + key +
+                  "' outside a scene block (known: scenes, references, tolerance, scene, exclude)");
     } else if (key == "file") {
       if (w.size() != 2) throw error("expected 'file SCENE.xml'");
       current->file = w[1];
     } else if (key == "suite") {
-      if (w.size() != 2 || (w[1] != "quick" && w[1] != "full")) throw error("expected 'suite quick' or 'suite full'");
+      if (w.size() != 2 || (w[1] != "quick" && w[1] != "full"))
+        throw error("expected 'suite quick' or 'suite full'");
       current->suite = w[1] == "quick" ? RegressionSuite::Quick : RegressionSuite::Full;
     } else if (key == "stages") {
       if (w.size() < 2) throw error("expected 'stages all' or 'stages NAME...'");
@@ -138,7 +147,8 @@ RegressionList parseRegressionList(const std::string& text, const std::string& f
         throw error("expected 'set path/Component.field=value'");
       current->overrides.push_back(value);
     } else {
-      throw error("unknown keyword '" + key + "' (known: scene, file, suite, stages, tolerance, set, exclude)");
+      throw error("unknown keyword '" + key +
+                  "' (known: scene, file, suite, stages, tolerance, set, exclude)");
     }
   }
   for (auto& e : list.entries) {
@@ -167,7 +177,8 @@ std::vector<std::string> unlistedScenes(const RegressionList& list) {
     if (entry.path().extension() != ".xml") continue;
     const std::string path = entry.path().lexically_normal().string();
     if (covered.count(path)) continue;
-    if (list.findExclusion(entry.path().filename().string()) || list.findExclusion(entry.path().stem().string()))
+    if (list.findExclusion(entry.path().filename().string()) ||
+        list.findExclusion(entry.path().stem().string()))
       continue;
     missing.push_back(entry.path().filename().string());
   }

@@ -33,18 +33,18 @@ enum class RegressionSuite { Quick, Full };
 const char* regressionSuiteName(RegressionSuite suite);  // "quick", "full"
 
 struct RegressionEntry {
-  std::string name;                    // unique test name
-  std::string file;                    // scene file as written (relative to the scenes folder)
-  std::string scenePath;               // absolute, normalised
-  std::vector<std::string> stages;     // empty: every stage
+  std::string name;                 // unique test name
+  std::string file;                 // scene file as written (relative to the scenes folder)
+  std::string scenePath;            // absolute, normalised
+  std::vector<std::string> stages;  // empty: every stage
   RegressionTolerance tolerance;
   std::vector<std::string> overrides;  // "path.field=value" texts, in order
   RegressionSuite suite = RegressionSuite::Quick;
-  int line = 0;                        // of the `scene` line
+  int line = 0;  // of the `scene` line
 };
 
 struct RegressionExclusion {
-  std::string scene;   // scene name (file stem) or file name
+  std::string scene;  // scene name (file stem) or file name
   std::string reason;
   int line = 0;
 };
@@ -65,7 +65,8 @@ struct RegressionList {
 // Throws InputError naming fileName:line for an unknown keyword, a keyword outside a scene
 // block, a bad number, a duplicate name, an exclusion without reason, and the like.
 // Relative folders resolve against `baseDir` (the list's folder).
-RegressionList parseRegressionList(const std::string& text, const std::string& fileName, const std::string& baseDir);
+RegressionList parseRegressionList(const std::string& text, const std::string& fileName,
+                                   const std::string& baseDir);
 // Reads and parses a list file; InputError when it cannot be read.
 RegressionList readRegressionList(const std::string& path);
 

@@ -17,7 +17,8 @@ class TemporaryFolder {
  public:
   TemporaryFolder() {
     std::string pattern = (fs::temp_directory_path() / "sutura-regress-XXXXXX").string();
-    if (!::mkdtemp(pattern.data())) throw InputError("cannot create a temporary folder in " + fs::temp_directory_path().string());
+    if (!::mkdtemp(pattern.data()))
+      throw InputError("cannot create a temporary folder in " + fs::temp_directory_path().string());
     path_ = pattern;
   }
   ~TemporaryFolder() {

@@ -1,12 +1,12 @@
 #include "framework/regression/SceneSnapshot.h"
 
+#include <unistd.h>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <unistd.h>
 
 #include "framework/core/Factory.h"
 #include "framework/core/Scene.h"
@@ -84,10 +84,14 @@ bool readDouble(const std::string& text, double& out) {
   auto [p, ec] = std::from_chars(text.data(), end, out);
   if (ec == std::errc() && p == end) return true;
   // from_chars refuses "inf"/"nan" spelled by printf differently on some libraries.
-  if (text == "inf") out = INFINITY;
-  else if (text == "-inf") out = -INFINITY;
-  else if (text == "nan" || text == "-nan") out = NAN;
-  else return false;
+  if (text == "inf")
+    out = INFINITY;
+  else if (text == "-inf")
+    out = -INFINITY;
+  else if (text == "nan" || text == "-nan")
+    out = NAN;
+  else
+    return false;
   return true;
 }
 
@@ -118,8 +122,8 @@ SceneSnapshot snapshotScene(const Scene& scene, const std::vector<std::string>& 
     if (!found) {
       std::string list;
       for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
-      throw InputError("the scene has no stage '" + wanted + "'" + didYouMean(wanted, known) + " (stages: " +
-                       (list.empty() ? "none" : list) + ")");
+      throw InputError("the scene has no stage '" + wanted + "'" + didYouMean(wanted, known) +
+                       " (stages: " + (list.empty() ? "none" : list) + ")");
     }
     snapshot.stages.push_back(snapshotStage(*found));
   }
@@ -171,7 +175,8 @@ SceneSnapshot parseReference(const std::string& text, const std::string& fileNam
   };
   auto split = [](const std::string& l) {
     const auto sp = l.find(' ');
-    return std::pair<std::string, std::string>(l.substr(0, sp), sp == std::string::npos ? "" : l.substr(sp + 1));
+    return std::pair<std::string, std::string>(l.substr(0, sp),
+                                               sp == std::string::npos ? "" : l.substr(sp + 1));
   };
   auto number = [&](const std::string& t) {
     double v = 0;
@@ -184,7 +189,8 @@ SceneSnapshot parseReference(const std::string& text, const std::string& fileNam
     if (ec != std::errc() || p != t.data() + t.size() || v < 0) throw error("'" + t + "' is not a count");
     return v;
   };
-  if (!next(line) || line != kMagic) throw error("not a sutura reference file (expected '" + std::string(kMagic) + "')");
+  if (!next(line) || line != kMagic)
+    throw error("not a sutura reference file (expected '" + std::string(kMagic) + "')");
   StageSnapshot* stage = nullptr;
   bool ended = true;
   while (next(line)) {
@@ -196,25 +202,38 @@ SceneSnapshot parseReference(const std::string& text, const std::string& fileNam
       stage->name = value;
       ended = false;
     } else if (!stage) {
-      if (key == "scene") s.scene = value;
-      else if (key == "file") s.file = value;
-      else if (key == "version") s.version = value;
-      else if (key == "set") s.overrides.push_back(value);
+      if (key == "scene")
+        s.scene = value;
+      else if (key == "file")
+        s.file = value;
+      else if (key == "version")
+        s.version = value;
+      else if (key == "set")
+        s.overrides.push_back(value);
       else if (key == "tolerance") {
         std::istringstream w(value);
         for (std::string t; w >> t;) {
-          if (t.rfind("abs=", 0) == 0) s.tolerance.absolute = number(t.substr(4));
-          else if (t.rfind("rel=", 0) == 0) s.tolerance.relative = number(t.substr(4));
-          else throw error("bad tolerance '" + t + "'");
+          if (t.rfind("abs=", 0) == 0)
+            s.tolerance.absolute = number(t.substr(4));
+          else if (t.rfind("rel=", 0) == 0)
+            s.tolerance.relative = number(t.substr(4));
+          else
+            throw error("bad tolerance '" + t + "'");
         }
-      } else throw error("unknown header line '" + key + "'");
+      } else
+        throw error("unknown header line '" + key + "'");
     } else if (ended) {
       throw error("'" + key + "' after the end of stage '" + stage->name + "'");
-    } else if (key == "converged") stage->converged = value == "1";
-    else if (key == "message") stage->message = value;
-    else if (key == "solver") stage->solver = value;
-    else if (key == "nodes") stage->nodes = integer(value);
-    else if (key == "tetrahedra") stage->tetrahedra = integer(value);
+    } else if (key == "converged")
+      stage->converged = value == "1";
+    else if (key == "message")
+      stage->message = value;
+    else if (key == "solver")
+      stage->solver = value;
+    else if (key == "nodes")
+      stage->nodes = integer(value);
+    else if (key == "tetrahedra")
+      stage->tetrahedra = integer(value);
     else if (key == "scalar" || key == "info") {
       auto [name, v] = split(value);
       if (v.empty()) throw error("expected '" + key + " NAME VALUE'");
@@ -234,7 +253,8 @@ SceneSnapshot parseReference(const std::string& text, const std::string& fileNam
       }
     } else if (key == "end") {
       ended = true;
-    } else throw error("unknown stage line '" + key + "'");
+    } else
+      throw error("unknown stage line '" + key + "'");
   }
   if (!ended) throw error("stage '" + stage->name + "' has no 'end' (truncated file?)");
   return s;
@@ -251,7 +271,8 @@ SceneSnapshot readReferenceFile(const std::string& path) {
 void writeReferenceFile(const std::string& path, const SceneSnapshot& snapshot) {
   const fs::path target(path);
   if (!target.parent_path().empty()) fs::create_directories(target.parent_path());
-  const fs::path temporary = target.parent_path() / ("." + target.filename().string() + ".tmp-" + std::to_string(::getpid()));
+  const fs::path temporary =
+      target.parent_path() / ("." + target.filename().string() + ".tmp-" + std::to_string(::getpid()));
   {
     std::ofstream out(temporary, std::ios::binary);
     out << formatReference(snapshot);

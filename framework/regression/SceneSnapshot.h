@@ -15,12 +15,12 @@ namespace sutura {
 class Scene;
 
 struct StageSnapshot {
-  std::string name;       // stage name (StageNaming.h)
+  std::string name;  // stage name (StageNaming.h)
   bool converged = false;
-  std::string message;    // the solver's words on why it stopped
-  std::string solver;     // "KinsolSolver forceTolerance=1e-08 ..." : class and every setting
+  std::string message;  // the solver's words on why it stopped
+  std::string solver;   // "KinsolSolver forceTolerance=1e-08 ..." : class and every setting
   int nodes = 0, tetrahedra = 0;
-  Vector positions;       // 3 * nodes, node-major
+  Vector positions;  // 3 * nodes, node-major
   // Compared against the reference: energies, volume, min det F.
   std::vector<std::pair<std::string, double>> scalars;
   // Kept for the record, never compared (they may change with no change of the result):
@@ -29,9 +29,9 @@ struct StageSnapshot {
 };
 
 struct SceneSnapshot {
-  std::string scene;       // the regression entry's name
-  std::string file;        // scene file as written in the list
-  std::string version;     // sutura version that wrote it
+  std::string scene;              // the regression entry's name
+  std::string file;               // scene file as written in the list
+  std::string version;            // sutura version that wrote it
   RegressionTolerance tolerance;  // of the list when written (for the record; the list's current one is used)
   std::vector<std::string> overrides;
   std::vector<StageSnapshot> stages;

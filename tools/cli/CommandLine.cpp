@@ -8,33 +8,44 @@
 
 namespace sutura::cli {
 
-SceneArguments parseSceneArguments(const std::vector<std::string>& args, const AllowedOptions& allowed, const std::string& command) {
+SceneArguments parseSceneArguments(const std::vector<std::string>& args, const AllowedOptions& allowed,
+                                   const std::string& command) {
   SceneArguments parsed;
   auto valueOf = [&](std::size_t& i, const std::string& option) -> std::string {
     const std::string& a = args[i];
-    if (a.size() > option.size() && a.compare(0, option.size() + 1, option + "=") == 0) return a.substr(option.size() + 1);
+    if (a.size() > option.size() && a.compare(0, option.size() + 1, option + "=") == 0)
+      return a.substr(option.size() + 1);
     if (i + 1 >= args.size()) throw UsageError(command + ": " + option + " needs a value");
     return args[++i];
   };
-  auto is = [](const std::string& a, const std::string& option) { return a == option || a.rfind(option + "=", 0) == 0; };
+  auto is = [](const std::string& a, const std::string& option) {
+    return a == option || a.rfind(option + "=", 0) == 0;
+  };
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
-    if (allowed.sets && is(a, "--set")) parsed.sets.push_back(valueOf(i, "--set"));
+    if (allowed.sets && is(a, "--set"))
+      parsed.sets.push_back(valueOf(i, "--set"));
     else if (allowed.out && is(a, "--out")) {
       if (parsed.out) throw UsageError(command + ": --out given twice");
       parsed.out = valueOf(i, "--out");
       if (parsed.out->empty()) throw UsageError(command + ": --out needs a folder");
-    } else if (allowed.plugins && is(a, "--plugin")) parsed.plugins.push_back(valueOf(i, "--plugin"));
-    else if (a.size() > 1 && a[0] == '-') throw UsageError(command + ": unknown option '" + a + "'");
-    else if (!allowed.scene) throw UsageError(command + ": unexpected argument '" + a + "'");
-    else if (!parsed.scene.empty()) throw UsageError(command + ": one scene at a time (got '" + parsed.scene + "' and '" + a + "')");
-    else parsed.scene = a;
+    } else if (allowed.plugins && is(a, "--plugin"))
+      parsed.plugins.push_back(valueOf(i, "--plugin"));
+    else if (a.size() > 1 && a[0] == '-')
+      throw UsageError(command + ": unknown option '" + a + "'");
+    else if (!allowed.scene)
+      throw UsageError(command + ": unexpected argument '" + a + "'");
+    else if (!parsed.scene.empty())
+      throw UsageError(command + ": one scene at a time (got '" + parsed.scene + "' and '" + a + "')");
+    else
+      parsed.scene = a;
   }
   return parsed;
 }
 
 void echoSceneMessages(Scene& scene) {
-  for (const Message& m : scene.messages().all()) (m.severity == Severity::Info ? std::cout : std::cerr) << m.format() << '\n';
+  for (const Message& m : scene.messages().all())
+    (m.severity == Severity::Info ? std::cout : std::cerr) << m.format() << '\n';
   scene.messages().echoTo(&std::cout, &std::cerr);
 }
 

@@ -19,9 +19,9 @@ class UsageError : public std::runtime_error {
 };
 
 struct SceneArguments {
-  std::string scene;              // "" when none was given
-  std::vector<std::string> sets;  // --set texts, in order (later ones win)
-  std::optional<std::string> out; // --out DIR
+  std::string scene;                 // "" when none was given
+  std::vector<std::string> sets;     // --set texts, in order (later ones win)
+  std::optional<std::string> out;    // --out DIR
   std::vector<std::string> plugins;  // --plugin NAME (components and help)
 };
 
@@ -30,7 +30,8 @@ struct AllowedOptions {
 };
 
 // Throws UsageError for an unknown option, a missing option value or a second scene.
-SceneArguments parseSceneArguments(const std::vector<std::string>& args, const AllowedOptions& allowed, const std::string& command);
+SceneArguments parseSceneArguments(const std::vector<std::string>& args, const AllowedOptions& allowed,
+                                   const std::string& command);
 
 // Prints the messages the scene has collected so far, then echoes new ones as they come
 // (information to stdout, warnings and errors to stderr).

@@ -30,8 +30,9 @@ int runComponentsCommand(const std::vector<std::string>& args) {
     if (c->library != "builtin") std::cout << " [plugin " << c->library << "]";
     std::cout << '\n';
   }
-  std::cout << "\n<Node name=\"...\"> groups components; <Include file=\"...\"/> inserts another scene's content.\n"
-               "sutura help COMPONENT lists a component's fields.\n";
+  std::cout
+      << "\n<Node name=\"...\"> groups components; <Include file=\"...\"/> inserts another scene's content.\n"
+         "sutura help COMPONENT lists a component's fields.\n";
   return kSuccess;
 }
 

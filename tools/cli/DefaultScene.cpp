@@ -13,8 +13,8 @@ std::string defaultScene() {
     std::error_code ec;
     if (std::filesystem::is_regular_file(scenes / name, ec)) return (scenes / name).string();
   }
-  throw InputError("no default scene: neither " + (scenes / candidates[0]).string() + " nor " + (scenes / candidates[1]).string() +
-                   " exists; give a scene: sutura run SCENE");
+  throw InputError("no default scene: neither " + (scenes / candidates[0]).string() + " nor " +
+                   (scenes / candidates[1]).string() + " exists; give a scene: sutura run SCENE");
 }
 
 }  // namespace sutura::cli

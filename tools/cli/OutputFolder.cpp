@@ -30,17 +30,23 @@ OutputFolder::OutputFolder(fs::path finalDir) {
   if (final_.filename().empty()) final_ = final_.parent_path();  // "out/x/" -> "out/x"
   fs::path cwd = fs::current_path(ec);
   if (final_ == final_.root_path() || (!ec && isSameOrAncestor(final_, fs::weakly_canonical(cwd, ec))))
-    throw InputError("output folder '" + finalDir.string() + "' is the working folder or one of its parents; choose a folder for the results, e.g. --out out/run1");
+    throw InputError(
+        "output folder '" + finalDir.string() +
+        "' is the working folder or one of its parents; choose a folder for the results, e.g. --out out/run1");
   if (fs::exists(final_, ec)) {
-    if (!fs::is_directory(final_, ec)) throw InputError("output folder '" + finalDir.string() + "' exists and is not a folder");
+    if (!fs::is_directory(final_, ec))
+      throw InputError("output folder '" + finalDir.string() + "' exists and is not a folder");
     bool empty = fs::is_empty(final_, ec);
     if (!empty && !fs::exists(final_ / kMarkerFile, ec))
-      throw InputError("output folder '" + finalDir.string() + "' exists and was not written by sutura (it has no " + kMarkerFile +
+      throw InputError("output folder '" + finalDir.string() +
+                       "' exists and was not written by sutura (it has no " + kMarkerFile +
                        "); remove it or choose another folder");
   }
   fs::create_directories(final_.parent_path(), ec);
-  if (ec) throw InputError("cannot create the folder '" + final_.parent_path().string() + "': " + ec.message());
-  temporary_ = final_.parent_path() / ("." + final_.filename().string() + ".partial-" + std::to_string(::getpid()));
+  if (ec)
+    throw InputError("cannot create the folder '" + final_.parent_path().string() + "': " + ec.message());
+  temporary_ =
+      final_.parent_path() / ("." + final_.filename().string() + ".partial-" + std::to_string(::getpid()));
   fs::remove_all(temporary_, ec);
   fs::create_directory(temporary_, ec);
   if (ec) throw InputError("cannot create the folder '" + temporary_.string() + "': " + ec.message());

@@ -47,16 +47,20 @@ RegressArguments parseArguments(const std::vector<std::string>& args) {
       if (i + 1 >= args.size()) throw UsageError(std::string("regress: ") + option + " needs a value");
       return args[++i];
     };
-    if (arg == "--update") a.update = true;
-    else if (arg == "--list") a.list = value("--list");
+    if (arg == "--update")
+      a.update = true;
+    else if (arg == "--list")
+      a.list = value("--list");
     else if (arg == "--suite") {
       a.suite = value("--suite");
       if (a.suite != "quick" && a.suite != "full" && a.suite != "all")
         throw UsageError("regress: --suite is quick, full or all, not '" + a.suite + "'");
     } else if (arg == "--help" || arg == "-h") {
       a.help = true;
-    } else if (!arg.empty() && arg[0] == '-') throw UsageError("regress: unknown option '" + arg + "'");
-    else a.scenes.push_back(arg);
+    } else if (!arg.empty() && arg[0] == '-')
+      throw UsageError("regress: unknown option '" + arg + "'");
+    else
+      a.scenes.push_back(arg);
   }
   return a;
 }
@@ -133,7 +137,8 @@ int runRegressCommand(const std::vector<std::string>& args) {
       rows.push_back({entry->name, "-", 0, 0, RegressionStatus::Error, e.what()});
       continue;
     } catch (const std::exception& e) {  // one broken scene must not hide the others' results
-      rows.push_back({entry->name, "-", 0, 0, RegressionStatus::Error, std::string("internal error: ") + e.what()});
+      rows.push_back(
+          {entry->name, "-", 0, 0, RegressionStatus::Error, std::string("internal error: ") + e.what()});
       continue;
     }
     const bool haveReference = fs::exists(refPath);
@@ -153,14 +158,16 @@ int runRegressCommand(const std::vector<std::string>& args) {
         try {
           const SceneSnapshot old = readReferenceFile(refPath);
           diff = compareSnapshots(old, run, RegressionTolerance{0, 0}, entry->stages);
-          if (formatReference(old) == formatReference(run)) change = "unchanged";
+          if (formatReference(old) == formatReference(run))
+            change = "unchanged";
           else {
             double maxAbs = 0, maxRel = 0;
             for (const auto& r : diff) {
               maxAbs = std::max(maxAbs, r.maxAbsDiff);
               maxRel = std::max(maxRel, r.maxRelDiff);
             }
-            change = "updated: positions moved by up to " + sci(maxAbs) + " m, largest relative change " + sci(maxRel);
+            change = "updated: positions moved by up to " + sci(maxAbs) + " m, largest relative change " +
+                     sci(maxRel);
             for (const auto& r : diff)
               if (r.status != RegressionStatus::Pass) change += "; " + r.stage + ": " + r.detail;
           }
@@ -183,7 +190,8 @@ int runRegressCommand(const std::vector<std::string>& args) {
       continue;
     }
     if (!haveReference) {
-      std::string detail = "no reference " + refPath + "; check the result, then run: sutura regress --update " + entry->name;
+      std::string detail =
+          "no reference " + refPath + "; check the result, then run: sutura regress --update " + entry->name;
       for (const auto& s : run.stages)
         if (!s.converged) detail += "; note: stage " + s.name + " did not converge (" + s.message + ")";
       rows.push_back({entry->name, "-", 0, 0, RegressionStatus::Missing, detail});
@@ -191,7 +199,8 @@ int runRegressCommand(const std::vector<std::string>& args) {
     }
     try {
       const SceneSnapshot reference = readReferenceFile(refPath);
-      for (auto& row : compareSnapshots(reference, run, entry->tolerance, entry->stages)) rows.push_back(std::move(row));
+      for (auto& row : compareSnapshots(reference, run, entry->tolerance, entry->stages))
+        rows.push_back(std::move(row));
     } catch (const InputError& e) {
       rows.push_back({entry->name, "-", 0, 0, RegressionStatus::Error, e.what()});
     }
@@ -202,7 +211,8 @@ int runRegressCommand(const std::vector<std::string>& args) {
   int failed = 0;
   for (const auto& r : rows) failed += r.status != RegressionStatus::Pass;
   std::cout << (ok ? "regress: all " + std::to_string(rows.size()) + " stage(s) passed"
-                   : "regress: " + std::to_string(failed) + " of " + std::to_string(rows.size()) + " stage(s) failed")
+                   : "regress: " + std::to_string(failed) + " of " + std::to_string(rows.size()) +
+                         " stage(s) failed")
             << '\n';
   return ok ? kSuccess : kInputError;
 }

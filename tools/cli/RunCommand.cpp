@@ -18,8 +18,8 @@ namespace sutura::cli {
 namespace {
 
 // run.json: what was run and whether it converged, so that a results folder explains itself.
-void writeRunRecord(const std::filesystem::path& file, const std::string& scenePath, const std::vector<std::string>& sets,
-                    Scene& scene, const RunContext& context) {
+void writeRunRecord(const std::filesystem::path& file, const std::string& scenePath,
+                    const std::vector<std::string>& sets, Scene& scene, const RunContext& context) {
   JsonObject record;
   record.set("program", std::string("sutura ") + SUTURA_VERSION);
   record.set("scene", std::filesystem::absolute(scenePath).lexically_normal().string());
@@ -56,8 +56,9 @@ int runRunCommand(const std::vector<std::string>& args) {
   scene->link();
   scene->init();
 
-  std::filesystem::path outDir = a.out ? std::filesystem::path(*a.out)
-                                       : std::filesystem::path("out") / std::filesystem::path(scenePath).stem();
+  std::filesystem::path outDir = a.out
+                                     ? std::filesystem::path(*a.out)
+                                     : std::filesystem::path("out") / std::filesystem::path(scenePath).stem();
   OutputFolder folder(outDir);  // removed again unless committed
   RunContext context(folder.temporary(), scene->messages(), ::isatty(STDERR_FILENO) != 0);
   scene->run(context);

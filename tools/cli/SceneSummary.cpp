@@ -29,9 +29,9 @@ void printMesh(const TetMesh& mesh, const std::string& indent, std::ostream& out
   }
   if (mesh.tetCount() == 0) return;
   MeshQuality q = mesh.quality();
-  out << indent << "quality: dihedral angles " << number(q.minDihedralDegrees) << "-" << number(q.maxDihedralDegrees)
-      << " deg, smallest volume " << number(q.minVolume) << " m^3, largest aspect ratio " << number(q.maxAspectRatio)
-      << " (1 = regular)\n";
+  out << indent << "quality: dihedral angles " << number(q.minDihedralDegrees) << "-"
+      << number(q.maxDihedralDegrees) << " deg, smallest volume " << number(q.minVolume)
+      << " m^3, largest aspect ratio " << number(q.maxAspectRatio) << " (1 = regular)\n";
 }
 
 void printNode(const Node& node, int depth, std::set<const TetMesh*>& meshesShown, std::ostream& out) {
@@ -39,7 +39,8 @@ void printNode(const Node& node, int depth, std::set<const TetMesh*>& meshesShow
   for (const Node::Entry& e : node.entries()) {
     if (const auto* c = std::get_if<Component*>(&e)) {
       const Component& comp = **c;
-      out << indent << comp.className() << " '" << comp.name() << "' (" << componentStateName(comp.state()) << ")\n";
+      out << indent << comp.className() << " '" << comp.name() << "' (" << componentStateName(comp.state())
+          << ")\n";
       for (const std::string& line : comp.summary()) out << indent << "    " << line << '\n';
       // A component's mesh is shown once, by the first component that provides it.
       if (const auto* provider = dynamic_cast<const MeshProvider*>(&comp)) {
@@ -58,8 +59,8 @@ void printNode(const Node& node, int depth, std::set<const TetMesh*>& meshesShow
 
 void printSceneSummary(const Scene& scene, std::ostream& out) {
   std::size_t components = scene.components().size(), nodes = scene.nodes().size();
-  out << scene.file() << ": " << components << (components == 1 ? " component" : " components") << " in " << nodes
-      << (nodes == 1 ? " node" : " nodes") << "; parsed, linked and initialised (nothing solved)\n";
+  out << scene.file() << ": " << components << (components == 1 ? " component" : " components") << " in "
+      << nodes << (nodes == 1 ? " node" : " nodes") << "; parsed, linked and initialised (nothing solved)\n";
   std::set<const TetMesh*> meshesShown;
   printNode(scene.root(), 1, meshesShown, out);
   int warnings = 0;

@@ -63,7 +63,8 @@ int main(int argc, char** argv) {
     std::cerr << "error: out of memory\n";
     return kInternalError;
   } catch (const std::exception& e) {
-    std::cerr << "internal error: " << e.what() << "\nthis is a defect of sutura; please report it with the scene\n";
+    std::cerr << "internal error: " << e.what()
+              << "\nthis is a defect of sutura; please report it with the scene\n";
     return kInternalError;
   }
 }

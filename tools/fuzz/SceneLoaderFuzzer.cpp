@@ -50,15 +50,18 @@ SUTURA_REGISTER_COMPONENT(FuzzNeeds, "MechanicalState", "fuzz", "Required fields
 
 // A folder with two files relative includes can reach: one good, one including itself.
 std::string sceneFolder() {
-  static const std::string dir = [] {
-    const char* given = std::getenv("SUTURA_FUZZ_DIR");
-    std::filesystem::path d = given ? std::filesystem::path(given)
-                                    : std::filesystem::temp_directory_path() / ("sutura-fuzz-" + std::to_string(::getpid()));
-    std::filesystem::create_directories(d);
-    std::ofstream(d / "part.xml") << "<Scene><FuzzProbe name=\"part\" value=\"2\"/><Node name=\"n\"/></Scene>\n";
-    std::ofstream(d / "loop.xml") << "<Scene><Include file=\"loop.xml\"/></Scene>\n";
-    return d.string();
-  }();
+  static const std::string dir =
+      [] {
+        const char* given = std::getenv("SUTURA_FUZZ_DIR");
+        std::filesystem::path d =
+            given ? std::filesystem::path(given)
+                  : std::filesystem::temp_directory_path() / ("sutura-fuzz-" + std::to_string(::getpid()));
+        std::filesystem::create_directories(d);
+        std::ofstream(d / "part.xml")
+            << "<Scene><FuzzProbe name=\"part\" value=\"2\"/><Node name=\"n\"/></Scene>\n";
+        std::ofstream(d / "loop.xml") << "<Scene><Include file=\"loop.xml\"/></Scene>\n";
+        return d.string();
+      }();
   return dir;
 }
 

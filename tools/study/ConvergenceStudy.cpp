@@ -11,9 +11,9 @@
 
 #include "tools/study/ConvergenceOrder.h"
 #include "tools/study/FieldComparison.h"
+#include "tools/study/Studies.h"
 #include "tools/study/StudyRun.h"
 #include "tools/study/StudyTables.h"
-#include "tools/study/Studies.h"
 
 namespace sutura::study {
 namespace {
@@ -43,7 +43,8 @@ double sutureLength(const StageNumbers& s) { return s.sutureLeft ? s.sutureLeft-
 double sutureDeviation(const StageNumbers& s) {
   double d = NAN;
   if (s.sutureLeft) d = s.sutureLeft->maxDeviation;
-  if (s.sutureRight) d = std::isnan(d) ? s.sutureRight->maxDeviation : std::max(d, s.sutureRight->maxDeviation);
+  if (s.sutureRight)
+    d = std::isnan(d) ? s.sutureRight->maxDeviation : std::max(d, s.sutureRight->maxDeviation);
   return d;
 }
 
@@ -54,7 +55,9 @@ struct Level {
 };
 
 // |a - b| / |b| in %: for the apex position A, measured from the axis foot O = (0, 0, 0).
-double relativeDistance(const Vec3& a, const Vec3& b) { return b.norm() > 0 ? 100 * (a - b).norm() / b.norm() : NAN; }
+double relativeDistance(const Vec3& a, const Vec3& b) {
+  return b.norm() > 0 ? 100 * (a - b).norm() / b.norm() : NAN;
+}
 
 double apexDisplacement(const StageNumbers& s) { return (s.apex - s.apexRest).norm(); }
 double apexBallDisplacement(const StageNumbers& s) {
@@ -71,7 +74,8 @@ std::string successiveChanges(const std::vector<Level>& levels, const std::strin
     if (!a || !b) continue;
     const Vec3 ua = a->apex - a->apexRest, ub = b->apex - b->apexRest;
     rows.push_back({std::to_string(levels[i - 1].resolution) + " → " + std::to_string(levels[i].resolution),
-                    fmt("%.3f", mm((b->apex - a->apex).norm())), fmt("%.2f %%", relativeDistance(b->apex, a->apex)),
+                    fmt("%.3f", mm((b->apex - a->apex).norm())),
+                    fmt("%.2f %%", relativeDistance(b->apex, a->apex)),
                     fmt("%.2f %%", ub.norm() > 0 ? 100 * (ub - ua).norm() / ub.norm() : NAN),
                     a->apexBallDisplacement && b->apexBallDisplacement && b->apexBallDisplacement->norm() > 0
                         ? fmt("%.2f %%", 100 * (*b->apexBallDisplacement - *a->apexBallDisplacement).norm() /
@@ -82,8 +86,10 @@ std::string successiveChanges(const std::vector<Level>& levels, const std::strin
   if (rows.empty()) return "";
   return "Change from the previous resolution (apex A: % of |A|, A measured from the axis foot O; apex u: % of "
          "the finer |u|; energy: % of the coarser):\n\n" +
-         markdownTable({"resolutions", "apex moves mm", "apex A", "apex u", "apex ball u", "energy", "min det F (finer)"},
-                       rows) + "\n";
+         markdownTable({"resolutions", "apex moves mm", "apex A", "apex u", "apex ball u", "energy",
+                        "min det F (finer)"},
+                       rows) +
+         "\n";
 }
 
 // The observed order p and the Richardson value q∞ from the three finest meshes
@@ -114,7 +120,8 @@ std::string observedOrders(const std::vector<Level>& levels, const std::string& 
     const double q1 = q.scale * q.of(*s1), q2 = q.scale * q.of(*s2), q3 = q.scale * q.of(*s3);
     const ObservedOrder o = observedOrder(l1.resolution, q1, l2.resolution, q2, l3.resolution, q3);
     rows.push_back({q.name, fmt(q.pattern, q1), fmt(q.pattern, q2), fmt(q.pattern, q3),
-                    o.valid ? fmt("%.2f", o.order) : o.reason, o.valid ? fmt(q.pattern, o.extrapolated) : "n/a",
+                    o.valid ? fmt("%.2f", o.order) : o.reason,
+                    o.valid ? fmt(q.pattern, o.extrapolated) : "n/a",
                     o.valid ? percent(q3, o.extrapolated) : "n/a"});
   }
   const std::string r1 = std::to_string(l1.resolution), r2 = std::to_string(l2.resolution),
@@ -127,7 +134,8 @@ std::string observedOrders(const std::vector<Level>& levels, const std::string& 
 
 // The verdict's second line: the first step whose apex position / displacement change
 // (from the previous resolution) is under 1 %.
-std::string firstSmallChanges(const std::vector<Level>& levels, const std::string& stage, const std::string& scene) {
+std::string firstSmallChanges(const std::vector<Level>& levels, const std::string& stage,
+                              const std::string& scene) {
   auto first = [&](bool position) -> std::string {
     for (size_t i = 1; i < levels.size(); ++i) {
       const StageNumbers* a = levels[i - 1].run.stage(stage);
@@ -137,8 +145,8 @@ std::string firstSmallChanges(const std::vector<Level>& levels, const std::strin
                                      : 100 * ((b->apex - b->apexRest) - (a->apex - a->apexRest)).norm() /
                                            std::max(apexDisplacement(*b), 1e-300);
       if (change < 1)
-        return std::to_string(levels[i - 1].resolution) + " → " + std::to_string(levels[i].resolution) + " (" +
-               fmt("%.2f %%", change) + ")";
+        return std::to_string(levels[i - 1].resolution) + " → " + std::to_string(levels[i].resolution) +
+               " (" + fmt("%.2f %%", change) + ")";
     }
     return "never";
   };
@@ -151,24 +159,28 @@ std::string firstSmallChanges(const std::vector<Level>& levels, const std::strin
 int runConvergenceStudy(const StudyOptions& options, const std::string& command) {
   std::vector<std::string> scenes = options.scenes;
   if (scenes.empty())
-    scenes = {"scenes/reduction_symmetric.xml", "scenes/reduction_asymmetric.xml", "scenes/reduction_front_rear.xml"};
-  std::vector<int> resolutions = options.resolutions.empty() ? std::vector<int>{4, 6, 8, 10} : options.resolutions;
+    scenes = {"scenes/reduction_symmetric.xml", "scenes/reduction_asymmetric.xml",
+              "scenes/reduction_front_rear.xml"};
+  std::vector<int> resolutions =
+      options.resolutions.empty() ? std::vector<int>{4, 6, 8, 10} : options.resolutions;
   std::sort(resolutions.begin(), resolutions.end());
   const std::string out = options.out.empty() ? sourcePath("docs/studies/convergence.md") : options.out;
 
-  std::string md = "# Mesh convergence\n\nProduced by\n\n```\n" + command +
-                   "\n```\n\n(`tools/study/ConvergenceStudy.cpp`). Each scene is run at the resolutions " +
-                   "below (BreastGeometry `resolution`; when the scene fixes `angularLayers`, it is scaled in " +
-                   "proportion), both stages, and every figure is compared with the finest mesh. Apex = nipple A; " +
-                   "*u* = displacement of the stage (solved minus the stage's rest), *A* = its position (from the axis foot " +
-                   "O on the trunk, so |A| ≈ 73 mm while |u| is a few mm: the same move is a much smaller % of A); *apex ball u* = " +
-                   "the volume-weighted mean displacement of the tetrahedra within 20 mm of A (a regional figure that " +
-                   "converges where the point value at A need not, docs/studies/corner.md); suture line = γL " +
-                   "(length) and the larger deviation from straight of γL and γR. The field columns compare the " +
-                   "whole displacement field of the stage: the finest mesh's field, interpolated at each coarser " +
-                   "mesh's nodes, minus the coarse field; max and RMS over the nodes, in % of the finest field's " +
-                   "largest displacement.\n\n";
-  if (!options.solverElement.empty()) md += "Solver element of every stage replaced by `" + options.solverElement + "`.\n\n";
+  std::string md =
+      "# Mesh convergence\n\nProduced by\n\n```\n" + command +
+      "\n```\n\n(`tools/study/ConvergenceStudy.cpp`). Each scene is run at the resolutions " +
+      "below (BreastGeometry `resolution`; when the scene fixes `angularLayers`, it is scaled in " +
+      "proportion), both stages, and every figure is compared with the finest mesh. Apex = nipple A; " +
+      "*u* = displacement of the stage (solved minus the stage's rest), *A* = its position (from the axis foot " +
+      "O on the trunk, so |A| ≈ 73 mm while |u| is a few mm: the same move is a much smaller % of A); *apex ball u* = " +
+      "the volume-weighted mean displacement of the tetrahedra within 20 mm of A (a regional figure that " +
+      "converges where the point value at A need not, docs/studies/corner.md); suture line = γL " +
+      "(length) and the larger deviation from straight of γL and γR. The field columns compare the " +
+      "whole displacement field of the stage: the finest mesh's field, interpolated at each coarser " +
+      "mesh's nodes, minus the coarse field; max and RMS over the nodes, in % of the finest field's " +
+      "largest displacement.\n\n";
+  if (!options.solverElement.empty())
+    md += "Solver element of every stage replaced by `" + options.solverElement + "`.\n\n";
   if (!options.overrides.empty()) {
     md += "Overrides:";
     for (const auto& o : options.overrides) md += " `" + o + "`";
@@ -188,10 +200,13 @@ int runConvergenceStudy(const StudyOptions& options, const std::string& command)
       RunRequest request{scene, options.overrides, options.solverElement};
       request.overrides.insert(request.overrides.begin(), "breast.resolution=" + std::to_string(r));
       if (sceneLayers > 0 && sceneResolution > 0) {
-        level.angularLayers = std::max(3, static_cast<int>(std::lround(double(sceneLayers) * r / sceneResolution)));
-        request.overrides.insert(request.overrides.begin() + 1, "breast.angularLayers=" + std::to_string(level.angularLayers));
+        level.angularLayers =
+            std::max(3, static_cast<int>(std::lround(double(sceneLayers) * r / sceneResolution)));
+        request.overrides.insert(request.overrides.begin() + 1,
+                                 "breast.angularLayers=" + std::to_string(level.angularLayers));
       }
-      level.run = runStudyScene(request, std::filesystem::path(scene).stem().string() + " resolution " + std::to_string(r));
+      level.run = runStudyScene(
+          request, std::filesystem::path(scene).stem().string() + " resolution " + std::to_string(r));
       allConverged = allConverged && level.run.converged();
       levels.push_back(std::move(level));
     }
@@ -209,30 +224,35 @@ int runConvergenceStudy(const StudyOptions& options, const std::string& command)
       std::string worstName;
       for (const Level& level : levels) {
         const StageNumbers* s = level.run.stage(stage);
-        std::string res = std::to_string(level.resolution) +
-                          (level.angularLayers > 0 ? " (" + std::to_string(level.angularLayers) + " layers)" : "");
+        std::string res =
+            std::to_string(level.resolution) +
+            (level.angularLayers > 0 ? " (" + std::to_string(level.angularLayers) + " layers)" : "");
         if (!s) {
           values.push_back({res, "failed: " + level.run.error});
           continue;
         }
         const Vec3 u = s->apex - s->apexRest;
-        values.push_back({res, std::to_string(s->tets), s->converged ? "yes" : "**NO**", std::to_string(s->iterations),
-                          fmt("%.2f", s->seconds),
-                          fmt("%.2f", mm(u.x())) + ", " + fmt("%.2f", mm(u.y())) + ", " + fmt("%.2f", mm(u.z())),
-                          fmt("%.2f", mm(u.norm())), fmt("%.2f", mm(apexBallDisplacement(*s))),
-                          fmt("%.2f", mm(s->projection)), fmt("%.2f", mm(sutureLength(*s))),
-                          fmt("%.2f", mm(sutureDeviation(*s))), fmt("%.1f", s->volumeAfter * 1e6),
-                          fmt("%.3f", s->minDetF), fmt("%.4e", s->energy)});
+        values.push_back(
+            {res, std::to_string(s->tets), s->converged ? "yes" : "**NO**", std::to_string(s->iterations),
+             fmt("%.2f", s->seconds),
+             fmt("%.2f", mm(u.x())) + ", " + fmt("%.2f", mm(u.y())) + ", " + fmt("%.2f", mm(u.z())),
+             fmt("%.2f", mm(u.norm())), fmt("%.2f", mm(apexBallDisplacement(*s))),
+             fmt("%.2f", mm(s->projection)), fmt("%.2f", mm(sutureLength(*s))),
+             fmt("%.2f", mm(sutureDeviation(*s))), fmt("%.1f", s->volumeAfter * 1e6), fmt("%.3f", s->minDetF),
+             fmt("%.4e", s->energy)});
         if (&level == &finest) continue;
         const Vec3 uf = fineStage.apex - fineStage.apexRest;
         const double apexDiff = uf.norm() > 0 ? 100 * (u - uf).norm() / uf.norm() : NAN;
         const double apexPositionDiff = relativeDistance(s->apex, fineStage.apex);
-        const Vector coarseU = s->positions - s->restPositions, fineU = fineStage.positions - fineStage.restPositions;
-        const FieldDifference f = compareFields(level.run.originalMesh, coarseU, finest.run.originalMesh, fineU);
+        const Vector coarseU = s->positions - s->restPositions,
+                     fineU = fineStage.positions - fineStage.restPositions;
+        const FieldDifference f =
+            compareFields(level.run.originalMesh, coarseU, finest.run.originalMesh, fineU);
         const double fieldMax = f.maxFineMagnitude > 0 ? 100 * f.maxDifference / f.maxFineMagnitude : NAN;
         const double fieldRms = f.maxFineMagnitude > 0 ? 100 * f.rmsDifference / f.maxFineMagnitude : NAN;
-        diffs.push_back({res, s->converged ? "yes" : "**NO**", fmt("%.2f %%", apexDiff), fmt("%.2f %%", apexPositionDiff),
-                         percent(s->projection, fineStage.projection), percent(sutureLength(*s), sutureLength(fineStage)),
+        diffs.push_back({res, s->converged ? "yes" : "**NO**", fmt("%.2f %%", apexDiff),
+                         fmt("%.2f %%", apexPositionDiff), percent(s->projection, fineStage.projection),
+                         percent(sutureLength(*s), sutureLength(fineStage)),
                          percent(sutureDeviation(*s), sutureDeviation(fineStage)),
                          percent(s->volumeAfter, fineStage.volumeAfter), percent(s->energy, fineStage.energy),
                          fmt("%.2f %%", fieldMax), fmt("%.2f %%", fieldRms)});
@@ -254,12 +274,13 @@ int runConvergenceStudy(const StudyOptions& options, const std::string& command)
           consider(fieldMax, "displacement field (max)");
         }
       }
-      md += markdownTable({"resolution", "tets", "converged", "iter", "time s", "apex u (x, y, z) mm", "apex abs(u) mm",
-                           "apex ball abs(u) mm", "projection mm", "suture L mm", "suture dev mm", "volume mL", "min det F", "energy J"},
+      md += markdownTable({"resolution", "tets", "converged", "iter", "time s", "apex u (x, y, z) mm",
+                           "apex abs(u) mm", "apex ball abs(u) mm", "projection mm", "suture L mm",
+                           "suture dev mm", "volume mL", "min det F", "energy J"},
                           values);
       md += "\nDifference to the finest mesh (resolution " + std::to_string(finest.resolution) + "):\n\n";
-      md += markdownTable({"resolution", "converged", "apex u", "apex A", "projection", "suture L", "suture dev",
-                           "volume", "energy", "field max", "field RMS"},
+      md += markdownTable({"resolution", "converged", "apex u", "apex A", "projection", "suture L",
+                           "suture dev", "volume", "energy", "field max", "field RMS"},
                           diffs);
       md += "\n" + successiveChanges(levels, stage) + observedOrders(levels, stage);
       if (levels.size() >= 2) {
@@ -267,13 +288,15 @@ int runConvergenceStudy(const StudyOptions& options, const std::string& command)
                                  std::to_string(levels[levels.size() - 2].resolution) + " and " +
                                  std::to_string(finest.resolution) + " the largest change is " +
                                  fmt("%.2f %%", worstAtSecondFinest) + " (" + worstName + ") — " +
-                                 (worstAtSecondFinest < 1 ? "under" : "**not** under") + " the paper's 1 %.\n";
+                                 (worstAtSecondFinest < 1 ? "under" : "**not** under") +
+                                 " the paper's 1 %.\n";
         verdicts += line + firstSmallChanges(levels, stage, scene);
       }
     }
   }
   md += "## Verdict (computed)\n\n" + verdicts + "\n";
-  if (!allConverged) md += "Some runs did **not** converge (marked **NO** above): their numbers are the last iterate.\n\n";
+  if (!allConverged)
+    md += "Some runs did **not** converge (marked **NO** above): their numbers are the last iterate.\n\n";
   writeFile(out, md);
   std::fprintf(stderr, "sutura-study: wrote %s\n", out.c_str());
   return allConverged ? 0 : 1;

@@ -24,7 +24,8 @@ Eigen::Vector4d barycentric(const TetMesh& mesh, int t, const Vec3& p) {
 FieldDifference compareFields(const TetMesh& coarse, const Vector& coarseField, const TetMesh& fine,
                               const Vector& fineField) {
   FieldDifference d;
-  for (int n = 0; n < fine.nodeCount(); ++n) d.maxFineMagnitude = std::max(d.maxFineMagnitude, fineField.segment<3>(3 * n).norm());
+  for (int n = 0; n < fine.nodeCount(); ++n)
+    d.maxFineMagnitude = std::max(d.maxFineMagnitude, fineField.segment<3>(3 * n).norm());
   double sumSquares = 0;
   for (int n = 0; n < coarse.nodeCount(); ++n) {
     const Vec3 p = coarse.points.col(n);

@@ -8,8 +8,8 @@
 namespace sutura::study {
 
 struct FieldDifference {
-  double maxDifference = 0;   // max over coarse nodes of |u_coarse - u_fine(X)|, m
-  double rmsDifference = 0;   // root mean square of the same, m
+  double maxDifference = 0;     // max over coarse nodes of |u_coarse - u_fine(X)|, m
+  double rmsDifference = 0;     // root mean square of the same, m
   double maxFineMagnitude = 0;  // max |u_fine| over the fine nodes, m (the scale)
 };
 

@@ -5,18 +5,20 @@
 // test; figures from a shared machine vary by tens of percent.
 #include <filesystem>
 
+#include "tools/study/Studies.h"
 #include "tools/study/StudyRun.h"
 #include "tools/study/StudyTables.h"
-#include "tools/study/Studies.h"
 
 namespace sutura::study {
 
 int runSpeedStudy(const StudyOptions& options, const std::string& command) {
   std::vector<std::string> scenes = options.scenes;
   if (scenes.empty())
-    scenes = {"scenes/reduction_symmetric.xml", "scenes/reduction_asymmetric.xml", "scenes/reduction_front_rear.xml"};
+    scenes = {"scenes/reduction_symmetric.xml", "scenes/reduction_asymmetric.xml",
+              "scenes/reduction_front_rear.xml"};
   // 0 stands for "the scene's own resolution"; 27 gives 99,328 tetrahedra.
-  const std::vector<int> resolutions = options.resolutions.empty() ? std::vector<int>{0, 27} : options.resolutions;
+  const std::vector<int> resolutions =
+      options.resolutions.empty() ? std::vector<int>{0, 27} : options.resolutions;
   const std::string out = options.out.empty() ? sourcePath("docs/studies/speed.md") : options.out;
 
   std::vector<std::vector<std::string>> rows;
@@ -30,7 +32,8 @@ int runSpeedStudy(const StudyOptions& options, const std::string& command) {
         request.overrides.insert(request.overrides.begin() + 1, "breast.angularLayers=0");
       }
       const std::string name = std::filesystem::path(scene).stem().string();
-      const RunResult run = runStudyScene(request, name + (r > 0 ? " resolution " + std::to_string(r) : " as given"));
+      const RunResult run =
+          runStudyScene(request, name + (r > 0 ? " resolution " + std::to_string(r) : " as given"));
       allConverged = allConverged && run.converged();
       if (!run.loaded) {
         rows.push_back({name, r > 0 ? std::to_string(r) : "scene", "failed: " + run.error});
@@ -39,25 +42,29 @@ int runSpeedStudy(const StudyOptions& options, const std::string& command) {
       double stagesSeconds = 0;
       for (const StageNumbers& s : run.stages) stagesSeconds += s.setupSeconds + s.solveSeconds;
       for (const StageNumbers& s : run.stages)
-        rows.push_back({name, r > 0 ? std::to_string(r) : "scene", std::to_string(s.tets), std::to_string(s.unknowns),
-                        s.name, s.converged ? "yes" : "NO", std::to_string(s.iterations),
-                        std::to_string(s.factorizations), fmt("%.2f", s.setupSeconds), fmt("%.2f", s.assemblySeconds),
+        rows.push_back({name, r > 0 ? std::to_string(r) : "scene", std::to_string(s.tets),
+                        std::to_string(s.unknowns), s.name, s.converged ? "yes" : "NO",
+                        std::to_string(s.iterations), std::to_string(s.factorizations),
+                        fmt("%.2f", s.setupSeconds), fmt("%.2f", s.assemblySeconds),
                         fmt("%.2f", s.linearSeconds), fmt("%.2f", s.setupSeconds + s.solveSeconds), ""});
-      rows.push_back({name, r > 0 ? std::to_string(r) : "scene", "", "", "all", run.converged() ? "yes" : "NO", "", "",
-                      "", "", "", fmt("%.2f", stagesSeconds),
-                      fmt("%.2f", run.wallSeconds - stagesSeconds) + " + stages = " + fmt("%.2f", run.wallSeconds)});
+      rows.push_back(
+          {name, r > 0 ? std::to_string(r) : "scene", "", "", "all", run.converged() ? "yes" : "NO", "", "",
+           "", "", "", fmt("%.2f", stagesSeconds),
+           fmt("%.2f", run.wallSeconds - stagesSeconds) + " + stages = " + fmt("%.2f", run.wallSeconds)});
     }
   }
-  std::string md = "# Speed\n\nProduced by\n\n```\n" + command +
-                   "\n```\n\n(`tools/study/SpeedStudy.cpp`). Each scene at its own resolution (`scene`) and at the "
-                   "resolutions asked (automatic angular layers), both stages, one run each. Per stage: setup "
-                   "(terms, constraint map, scatter plan), assembly and linear solves within the solve, and the "
-                   "stage's total (setup + solve); per run, the mesh phase (loading, mesh generation: wall time "
-                   "minus the stages) and the wall time. Exporters are not run. Seconds on the machine that ran it, "
-                   "from one run: a shared machine varies by tens of percent.\n\n";
-  md += markdownTable({"scene", "resolution", "tets", "unknowns", "stage", "converged", "iterations", "factorisations",
-                       "setup s", "assembly s", "linear s", "stage s", "mesh s + stages s = wall s"},
-                      rows);
+  std::string md =
+      "# Speed\n\nProduced by\n\n```\n" + command +
+      "\n```\n\n(`tools/study/SpeedStudy.cpp`). Each scene at its own resolution (`scene`) and at the "
+      "resolutions asked (automatic angular layers), both stages, one run each. Per stage: setup "
+      "(terms, constraint map, scatter plan), assembly and linear solves within the solve, and the "
+      "stage's total (setup + solve); per run, the mesh phase (loading, mesh generation: wall time "
+      "minus the stages) and the wall time. Exporters are not run. Seconds on the machine that ran it, "
+      "from one run: a shared machine varies by tens of percent.\n\n";
+  md += markdownTable(
+      {"scene", "resolution", "tets", "unknowns", "stage", "converged", "iterations", "factorisations",
+       "setup s", "assembly s", "linear s", "stage s", "mesh s + stages s = wall s"},
+      rows);
   writeFile(out, md);
   std::fprintf(stderr, "sutura-study speed: %s\n", out.c_str());
   return allConverged ? 0 : 1;

@@ -7,7 +7,9 @@
 
 namespace sutura::study {
 
-std::string sourcePath(const std::string& relative) { return std::string(SUTURA_SOURCE_DIR) + "/" + relative; }
+std::string sourcePath(const std::string& relative) {
+  return std::string(SUTURA_SOURCE_DIR) + "/" + relative;
+}
 
 StudyOptions parseStudyOptions(const std::vector<std::string>& args) {
   StudyOptions o;

@@ -41,7 +41,8 @@ std::string withoutExporters(const std::string& xml) {
 // with the same meaning (name and the tolerances; maxIterations differs in scale between
 // Newton and the first-order solvers, a strategy belongs to one solver).
 std::string withSolver(const std::string& xml, const std::string& element) {
-  static const std::regex solver(R"(<(KinsolSolver|DynamicRelaxationSolver|ConjugateGradientSolver)\b([^>]*?)/>)");
+  static const std::regex solver(
+      R"(<(KinsolSolver|DynamicRelaxationSolver|ConjugateGradientSolver)\b([^>]*?)/>)");
   static const std::regex attribute(R"re(\b(name|forceTolerance|stepTolerance)\s*=\s*"[^"]*")re");
   std::string out;
   auto begin = std::sregex_iterator(xml.begin(), xml.end(), solver);
@@ -50,7 +51,8 @@ std::string withSolver(const std::string& xml, const std::string& element) {
     const std::smatch& m = *it;
     out += xml.substr(last, m.position() - last) + "<" + element;
     const std::string attributes = m[2].str();
-    for (auto a = std::sregex_iterator(attributes.begin(), attributes.end(), attribute); a != std::sregex_iterator(); ++a)
+    for (auto a = std::sregex_iterator(attributes.begin(), attributes.end(), attribute);
+         a != std::sregex_iterator(); ++a)
       out += " " + a->str();
     out += "/>";
     last = m.position() + m.length();
@@ -79,7 +81,8 @@ std::optional<CurveNumbers> curve(const TetMesh& rest, const Vector& x, const st
   return CurveNumbers{p.length, p.maxChordDeviation.value_or(0.0)};
 }
 
-std::optional<Vec3> meanDisplacementInBall(const TetMesh& rest, const Vector& x, const Vec3& centre, double radius) {
+std::optional<Vec3> meanDisplacementInBall(const TetMesh& rest, const Vector& x, const Vec3& centre,
+                                           double radius) {
   const Eigen::Map<const Eigen::Matrix3Xd> solved(x.data(), 3, rest.nodeCount());
   double volume = 0;
   Vec3 sum = Vec3::Zero();
@@ -199,11 +202,14 @@ RunResult runStudyScene(const RunRequest& request, const std::string& label) {
   }
   result.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
-  std::string status = !result.loaded ? "ERROR: " + result.error : result.converged() ? "converged" : "NOT converged";
+  std::string status = !result.loaded       ? "ERROR: " + result.error
+                       : result.converged() ? "converged"
+                                            : "NOT converged";
   if (result.loaded)
     for (const auto& s : result.stages)
       if (!s.converged) status += " (" + s.name + ": " + s.message.substr(0, 80) + ")";
-  std::fprintf(stderr, "sutura-study: %-52s %6.2f s  %s\n", label.c_str(), result.wallSeconds, status.c_str());
+  std::fprintf(stderr, "sutura-study: %-52s %6.2f s  %s\n", label.c_str(), result.wallSeconds,
+               status.c_str());
   return result;
 }
 

@@ -41,21 +41,21 @@ struct StageNumbers {
   // kApexBallRadius of the apex (when the ball holds one): a regional figure that converges
   // under refinement where the apex node's own displacement, a point value, need not
   // (docs/studies/corner.md).
-  std::optional<Vec3> apexBallDisplacement;  // m
+  std::optional<Vec3> apexBallDisplacement;        // m
   static constexpr double kApexBallRadius = 0.02;  // m
-  double projection = 0;                              // max y of the solved nodes, m
+  double projection = 0;                           // max y of the solved nodes, m
   std::optional<CurveNumbers> sutureLeft, sutureRight;
   double volumeBefore = 0, volumeAfter = 0;  // m^3
   double minDetF = 0;
-  double energy = 0;  // J
-  Vector positions;   // solved, 3N
+  double energy = 0;     // J
+  Vector positions;      // solved, 3N
   Vector restPositions;  // this stage's rest, 3N
 };
 
 struct RunResult {
   std::string label;  // for progress lines
   bool loaded = false;
-  std::string error;  // when the scene could not be loaded or run
+  std::string error;     // when the scene could not be loaded or run
   TetMesh originalMesh;  // the first stage's rest mesh (the generated breast)
   std::vector<StageNumbers> stages;
   double wallSeconds = 0;

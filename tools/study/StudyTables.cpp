@@ -20,7 +20,8 @@ std::string percent(double value, double reference) {
   return fmt("%+.2f %%", 100 * (value - reference) / std::abs(reference));
 }
 
-std::string markdownTable(const std::vector<std::string>& header, const std::vector<std::vector<std::string>>& rows) {
+std::string markdownTable(const std::vector<std::string>& header,
+                          const std::vector<std::vector<std::string>>& rows) {
   std::string out = "|";
   for (const auto& h : header) out += " " + h + " |";
   out += "\n|";

@@ -9,7 +9,8 @@ namespace sutura::study {
 std::string fmt(const char* pattern, double value);
 std::string percent(double value, double reference);  // (value - reference) / |reference| in %, "n/a" for 0
 // A markdown table: header row, separator, rows.
-std::string markdownTable(const std::vector<std::string>& header, const std::vector<std::vector<std::string>>& rows);
+std::string markdownTable(const std::vector<std::string>& header,
+                          const std::vector<std::vector<std::string>>& rows);
 // "sutura-study convergence scenes/a.xml ..." as typed (arguments quoted when needed).
 std::string commandLine(int argc, char** argv);
 void writeFile(const std::string& path, const std::string& text);

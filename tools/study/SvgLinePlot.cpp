@@ -17,10 +17,14 @@ std::string num(double v) {
 std::string escape(const std::string& s) {
   std::string o;
   for (char c : s) {
-    if (c == '<') o += "&lt;";
-    else if (c == '>') o += "&gt;";
-    else if (c == '&') o += "&amp;";
-    else o += c;
+    if (c == '<')
+      o += "&lt;";
+    else if (c == '>')
+      o += "&gt;";
+    else if (c == '&')
+      o += "&amp;";
+    else
+      o += c;
   }
   return o;
 }
@@ -44,19 +48,23 @@ std::string tickLabel(double v, double step) {
 }  // namespace
 
 std::string svgLinePlot(const std::string& title, const std::vector<PlotPanel>& panels) {
-  const double panelWidth = 420, panelHeight = 320, left = 70, right = 20, top = 60, bottom = 60, legendHeight = 24;
+  const double panelWidth = 420, panelHeight = 320, left = 70, right = 20, top = 60, bottom = 60,
+               legendHeight = 24;
   const double width = panels.size() * (left + panelWidth + right);
   size_t maxSeries = 0;
   for (const auto& p : panels) maxSeries = std::max(maxSeries, p.series.size());
   const double height = top + panelHeight + bottom + legendHeight * ((maxSeries + 1) / 2) + 10;
-  std::string s = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + num(width) + "\" height=\"" + num(height) +
-                  "\" viewBox=\"0 0 " + num(width) + " " + num(height) + "\" font-family=\"sans-serif\">\n";
+  std::string s = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + num(width) + "\" height=\"" +
+                  num(height) + "\" viewBox=\"0 0 " + num(width) + " " + num(height) +
+                  "\" font-family=\"sans-serif\">\n";
   s += "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-  s += "<text x=\"" + num(width / 2) + "\" y=\"24\" text-anchor=\"middle\" font-size=\"17\" font-weight=\"bold\">" +
-       escape(title) + "</text>\n";
+  s += "<text x=\"" + num(width / 2) +
+       "\" y=\"24\" text-anchor=\"middle\" font-size=\"17\" font-weight=\"bold\">" + escape(title) +
+       "</text>\n";
   for (size_t k = 0; k < panels.size(); ++k) {
     const PlotPanel& p = panels[k];
-    const double x0 = k * (left + panelWidth + right) + left, y0 = top, x1 = x0 + panelWidth, y1 = y0 + panelHeight;
+    const double x0 = k * (left + panelWidth + right) + left, y0 = top, x1 = x0 + panelWidth,
+                 y1 = y0 + panelHeight;
     double xmin = std::numeric_limits<double>::infinity(), xmax = -xmin, ymin = xmin, ymax = -xmin;
     for (const auto& ser : p.series)
       for (size_t i = 0; i < ser.x.size(); ++i) {
@@ -84,26 +92,26 @@ std::string svgLinePlot(const std::string& title, const std::vector<PlotPanel>& 
     for (double v = std::ceil(xmin / xs) * xs; v <= xmax + 1e-9 * xs; v += xs) {
       s += "<line x1=\"" + num(X(v)) + "\" y1=\"" + num(y0) + "\" x2=\"" + num(X(v)) + "\" y2=\"" + num(y1) +
            "\" stroke=\"#e4e4e4\"/>\n";
-      s += "<line x1=\"" + num(X(v)) + "\" y1=\"" + num(y1) + "\" x2=\"" + num(X(v)) + "\" y2=\"" + num(y1 + 5) +
-           "\" stroke=\"black\"/>\n";
-      s += "<text x=\"" + num(X(v)) + "\" y=\"" + num(y1 + 19) + "\" text-anchor=\"middle\" font-size=\"12\">" +
-           tickLabel(v, xs) + "</text>\n";
+      s += "<line x1=\"" + num(X(v)) + "\" y1=\"" + num(y1) + "\" x2=\"" + num(X(v)) + "\" y2=\"" +
+           num(y1 + 5) + "\" stroke=\"black\"/>\n";
+      s += "<text x=\"" + num(X(v)) + "\" y=\"" + num(y1 + 19) +
+           "\" text-anchor=\"middle\" font-size=\"12\">" + tickLabel(v, xs) + "</text>\n";
     }
     for (double v = ymin; v <= ymax + 1e-9 * ys; v += ys) {
       s += "<line x1=\"" + num(x0) + "\" y1=\"" + num(Y(v)) + "\" x2=\"" + num(x1) + "\" y2=\"" + num(Y(v)) +
            "\" stroke=\"#e4e4e4\"/>\n";
-      s += "<line x1=\"" + num(x0 - 5) + "\" y1=\"" + num(Y(v)) + "\" x2=\"" + num(x0) + "\" y2=\"" + num(Y(v)) +
-           "\" stroke=\"black\"/>\n";
-      s += "<text x=\"" + num(x0 - 8) + "\" y=\"" + num(Y(v) + 4) + "\" text-anchor=\"end\" font-size=\"12\">" +
-           tickLabel(v, ys) + "</text>\n";
+      s += "<line x1=\"" + num(x0 - 5) + "\" y1=\"" + num(Y(v)) + "\" x2=\"" + num(x0) + "\" y2=\"" +
+           num(Y(v)) + "\" stroke=\"black\"/>\n";
+      s += "<text x=\"" + num(x0 - 8) + "\" y=\"" + num(Y(v) + 4) +
+           "\" text-anchor=\"end\" font-size=\"12\">" + tickLabel(v, ys) + "</text>\n";
     }
     if (ymin < 0 && ymax > 0)
       s += "<line x1=\"" + num(x0) + "\" y1=\"" + num(Y(0)) + "\" x2=\"" + num(x1) + "\" y2=\"" + num(Y(0)) +
            "\" stroke=\"#999\" stroke-width=\"1\"/>\n";
     s += "<rect x=\"" + num(x0) + "\" y=\"" + num(y0) + "\" width=\"" + num(panelWidth) + "\" height=\"" +
          num(panelHeight) + "\" fill=\"none\" stroke=\"black\"/>\n";
-    s += "<text x=\"" + num((x0 + x1) / 2) + "\" y=\"" + num(y1 + 40) + "\" text-anchor=\"middle\" font-size=\"13\">" +
-         escape(p.xLabel) + "</text>\n";
+    s += "<text x=\"" + num((x0 + x1) / 2) + "\" y=\"" + num(y1 + 40) +
+         "\" text-anchor=\"middle\" font-size=\"13\">" + escape(p.xLabel) + "</text>\n";
     s += "<text transform=\"translate(" + num(x0 - 48) + "," + num((y0 + y1) / 2) +
          ") rotate(-90)\" text-anchor=\"middle\" font-size=\"13\">" + escape(p.yLabel) + "</text>\n";
     // series
@@ -112,18 +120,21 @@ std::string svgLinePlot(const std::string& title, const std::vector<PlotPanel>& 
       std::string points;
       for (size_t i = 0; i < ser.x.size(); ++i)
         if (std::isfinite(ser.y[i])) points += num(X(ser.x[i])) + "," + num(Y(ser.y[i])) + " ";
-      s += "<polyline points=\"" + points + "\" fill=\"none\" stroke=\"" + ser.colour + "\" stroke-width=\"2\"" +
-           (ser.dashed ? " stroke-dasharray=\"6,4\"" : "") + "/>\n";
+      s += "<polyline points=\"" + points + "\" fill=\"none\" stroke=\"" + ser.colour +
+           "\" stroke-width=\"2\"" + (ser.dashed ? " stroke-dasharray=\"6,4\"" : "") + "/>\n";
       for (size_t i = 0; i < ser.x.size(); ++i)
         if (std::isfinite(ser.y[i]))
-          s += "<circle cx=\"" + num(X(ser.x[i])) + "\" cy=\"" + num(Y(ser.y[i])) + "\" r=\"3.5\" fill=\"" + ser.colour +
-               "\"/>\n";
+          s += "<circle cx=\"" + num(X(ser.x[i])) + "\" cy=\"" + num(Y(ser.y[i])) + "\" r=\"3.5\" fill=\"" +
+               ser.colour + "\"/>\n";
       // legend below the panel, two entries a row
       const double lx = x0 + (j % 2) * panelWidth / 2, ly = y1 + 58 + (j / 2) * legendHeight;
       s += "<line x1=\"" + num(lx) + "\" y1=\"" + num(ly) + "\" x2=\"" + num(lx + 28) + "\" y2=\"" + num(ly) +
-           "\" stroke=\"" + ser.colour + "\" stroke-width=\"2\"" + (ser.dashed ? " stroke-dasharray=\"6,4\"" : "") + "/>\n";
-      s += "<circle cx=\"" + num(lx + 14) + "\" cy=\"" + num(ly) + "\" r=\"3.5\" fill=\"" + ser.colour + "\"/>\n";
-      s += "<text x=\"" + num(lx + 34) + "\" y=\"" + num(ly + 4) + "\" font-size=\"12\">" + escape(ser.label) + "</text>\n";
+           "\" stroke=\"" + ser.colour + "\" stroke-width=\"2\"" +
+           (ser.dashed ? " stroke-dasharray=\"6,4\"" : "") + "/>\n";
+      s += "<circle cx=\"" + num(lx + 14) + "\" cy=\"" + num(ly) + "\" r=\"3.5\" fill=\"" + ser.colour +
+           "\"/>\n";
+      s += "<text x=\"" + num(lx + 34) + "\" y=\"" + num(ly + 4) + "\" font-size=\"12\">" +
+           escape(ser.label) + "</text>\n";
     }
   }
   s += "</svg>\n";

@@ -8,9 +8,9 @@
 #include <limits>
 #include <set>
 
+#include "tools/study/Studies.h"
 #include "tools/study/StudyRun.h"
 #include "tools/study/StudyTables.h"
-#include "tools/study/Studies.h"
 
 namespace sutura::study {
 namespace {
@@ -47,29 +47,33 @@ std::vector<int> mirrorPartners(const TetMesh& mesh) {
 }  // namespace
 
 int runSymmetryStudy(const StudyOptions& options, const std::string& command) {
-  const std::string scene = options.scenes.empty() ? "scenes/reduction_symmetric.xml" : options.scenes.front();
+  const std::string scene =
+      options.scenes.empty() ? "scenes/reduction_symmetric.xml" : options.scenes.front();
   const std::string out = options.out.empty() ? sourcePath("docs/studies/symmetry.md") : options.out;
   RunRequest request{scene, options.overrides, options.solverElement};
   request.overrides.insert(request.overrides.begin(), "breast.perturbation=0");
   const RunResult run = runStudyScene(request, "symmetry " + scene);
 
-  std::string md = "# Symmetry\n\nProduced by\n\n```\n" + command +
-                   "\n```\n\n(`tools/study/SymmetryStudy.cpp`). The scene `" + scene +
-                   "` with `breast.perturbation=0` (matching left and right meshes) is mirrored x → −x onto itself. "
-                   "Each rest node i is paired with the node j at its mirrored rest position (within 1e-9 m); the "
-                   "error of node i is |x_i − M x_j| with M the mirror. A perfectly symmetric solution gives 0 "
-                   "(up to the solver tolerance).\n\n";
+  std::string md =
+      "# Symmetry\n\nProduced by\n\n```\n" + command +
+      "\n```\n\n(`tools/study/SymmetryStudy.cpp`). The scene `" + scene +
+      "` with `breast.perturbation=0` (matching left and right meshes) is mirrored x → −x onto itself. "
+      "Each rest node i is paired with the node j at its mirrored rest position (within 1e-9 m); the "
+      "error of node i is |x_i − M x_j| with M the mirror. A perfectly symmetric solution gives 0 "
+      "(up to the solver tolerance).\n\n";
   if (!run.loaded) {
     md += "The run failed: " + run.error + "\n";
     writeFile(out, md);
     return 1;
   }
   const std::vector<int> partner = mirrorPartners(run.originalMesh);
-  const int matched = static_cast<int>(std::count_if(partner.begin(), partner.end(), [](int p) { return p >= 0; }));
+  const int matched =
+      static_cast<int>(std::count_if(partner.begin(), partner.end(), [](int p) { return p >= 0; }));
   int selfPartners = 0;
   for (int i = 0; i < static_cast<int>(partner.size()); ++i) selfPartners += partner[i] == i;
-  md += "Rest nodes matched: **" + std::to_string(matched) + " of " + std::to_string(run.originalMesh.nodeCount()) +
-        "** (" + std::to_string(selfPartners) + " on the plane x = 0 are their own mirror image).\n\n";
+  md += "Rest nodes matched: **" + std::to_string(matched) + " of " +
+        std::to_string(run.originalMesh.nodeCount()) + "** (" + std::to_string(selfPartners) +
+        " on the plane x = 0 are their own mirror image).\n\n";
 
   // Is the mesh itself mirror-symmetric (not only its nodes)? A tetrahedron split that is
   // not mirrored makes the discrete problem itself asymmetric.
@@ -90,13 +94,14 @@ int runSymmetryStudy(const StudyOptions& options, const std::string& command) {
       std::sort(m.begin(), m.end());
       mirroredTets += ok && tets.count(m);
     }
-    md += "Tetrahedra whose mirror image is a tetrahedron of the mesh: **" + std::to_string(mirroredTets) + " of " +
-          std::to_string(run.originalMesh.tetCount()) + "**.\n\n";
+    md += "Tetrahedra whose mirror image is a tetrahedron of the mesh: **" + std::to_string(mirroredTets) +
+          " of " + std::to_string(run.originalMesh.tetCount()) + "**.\n\n";
   }
   auto regionsOf = [&](int node) {
     std::string names;
     for (const auto& [name, region] : run.originalMesh.regions)
-      if (std::binary_search(region.nodes.begin(), region.nodes.end(), node)) names += (names.empty() ? "" : ", ") + name;
+      if (std::binary_search(region.nodes.begin(), region.nodes.end(), node))
+        names += (names.empty() ? "" : ", ") + name;
     return names.empty() ? std::string("interior") : names;
   };
   std::vector<std::vector<std::string>> rows;
@@ -104,9 +109,11 @@ int runSymmetryStudy(const StudyOptions& options, const std::string& command) {
     double maxError = 0, sumSquares = 0, maxDisplacement = 0;
     int worst = -1, count = 0;
     for (int i = 0; i < static_cast<int>(partner.size()); ++i) {
-      maxDisplacement = std::max(maxDisplacement, (s.positions.segment<3>(3 * i) - s.restPositions.segment<3>(3 * i)).norm());
+      maxDisplacement = std::max(maxDisplacement,
+                                 (s.positions.segment<3>(3 * i) - s.restPositions.segment<3>(3 * i)).norm());
       if (partner[i] < 0) continue;
-      const double e = (Vec3(s.positions.segment<3>(3 * i)) - mirrored(s.positions.segment<3>(3 * partner[i]))).norm();
+      const double e =
+          (Vec3(s.positions.segment<3>(3 * i)) - mirrored(s.positions.segment<3>(3 * partner[i]))).norm();
       sumSquares += e * e;
       ++count;
       if (e > maxError) {
@@ -115,18 +122,22 @@ int runSymmetryStudy(const StudyOptions& options, const std::string& command) {
       }
     }
     const double apexX = s.hasApex ? s.apex.x() : NAN;
-    rows.push_back({s.name, s.converged ? "yes" : "**NO**", fmt("%.3e", maxError),
-                    fmt("%.3e", count ? std::sqrt(sumSquares / count) : 0.0), worst >= 0 ? std::to_string(worst) + " at (" + fmt("%.1f", 1e3 * run.originalMesh.points(0, worst)) + ", " +
-                                      fmt("%.1f", 1e3 * run.originalMesh.points(1, worst)) + ", " +
-                                      fmt("%.1f", 1e3 * run.originalMesh.points(2, worst)) + ") mm; " + regionsOf(worst)
-                                : "-",
-                    fmt("%.3e", maxDisplacement), fmt("%.2e", maxDisplacement > 0 ? maxError / maxDisplacement : 0.0),
-                    fmt("%.3e", apexX),
-                    s.sutureLeft && s.sutureRight ? fmt("%.3e", std::abs(s.sutureLeft->length - s.sutureRight->length)) : "n/a"});
+    rows.push_back(
+        {s.name, s.converged ? "yes" : "**NO**", fmt("%.3e", maxError),
+         fmt("%.3e", count ? std::sqrt(sumSquares / count) : 0.0),
+         worst >= 0 ? std::to_string(worst) + " at (" + fmt("%.1f", 1e3 * run.originalMesh.points(0, worst)) +
+                          ", " + fmt("%.1f", 1e3 * run.originalMesh.points(1, worst)) + ", " +
+                          fmt("%.1f", 1e3 * run.originalMesh.points(2, worst)) + ") mm; " + regionsOf(worst)
+                    : "-",
+         fmt("%.3e", maxDisplacement), fmt("%.2e", maxDisplacement > 0 ? maxError / maxDisplacement : 0.0),
+         fmt("%.3e", apexX),
+         s.sutureLeft && s.sutureRight ? fmt("%.3e", std::abs(s.sutureLeft->length - s.sutureRight->length))
+                                       : "n/a"});
   }
-  md += markdownTable({"stage", "converged", "max error m", "RMS error m", "worst node (rest position; regions)", "max displacement m",
-                       "max error / max displacement", "apex x m", "abs(L_left − L_right) m"},
-                      rows);
+  md += markdownTable(
+      {"stage", "converged", "max error m", "RMS error m", "worst node (rest position; regions)",
+       "max displacement m", "max error / max displacement", "apex x m", "abs(L_left − L_right) m"},
+      rows);
   md += "\n";
   writeFile(out, md);
   std::fprintf(stderr, "sutura-study: wrote %s\n", out.c_str());

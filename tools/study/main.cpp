@@ -1,16 +1,16 @@
 // sutura-study: the breast model's studies (issue 5, "Studies"), as one program.
-//   sutura-study convergence [SCENE...] [--resolutions 4,6,8,10] [--solver kinsol|dr|cg] [--set ...] [--out FILE]
-//   sutura-study symmetry    [SCENE] [--solver ...] [--set ...] [--out FILE]
-//   sutura-study sweep       [SCENE] [--solver ...] [--set ...] [--out FILE]
-//   sutura-study speed       [SCENE...] [--resolutions 6,27] [--solver ...] [--set ...] [--out FILE]
+//   sutura-study convergence [SCENE...] [--resolutions 4,6,8,10] [--solver kinsol|dr|cg] [--set ...] [--out
+//   FILE] sutura-study symmetry    [SCENE] [--solver ...] [--set ...] [--out FILE] sutura-study sweep [SCENE]
+//   [--solver ...] [--set ...] [--out FILE] sutura-study speed       [SCENE...] [--resolutions 6,27]
+//   [--solver ...] [--set ...] [--out FILE]
 // Outputs default to docs/studies/ of the source tree; one progress line per run on stderr.
 #include <cstdio>
 #include <exception>
 #include <string>
 #include <vector>
 
-#include "tools/study/StudyTables.h"
 #include "tools/study/Studies.h"
+#include "tools/study/StudyTables.h"
 
 namespace {
 

@@ -24,13 +24,15 @@ void CurveParametrisation::locate(double s, int& edge, double& t) const {
 CurveParametrisation parametriseChain(const std::vector<int>& chain, const Eigen::Matrix3Xd& points,
                                       const Vec3& start, const std::string& curveName) {
   if (chain.size() < 2)
-    throw MeshError("curve '" + curveName + "' has " + std::to_string(chain.size()) + " node(s); at least 2 needed");
+    throw MeshError("curve '" + curveName + "' has " + std::to_string(chain.size()) +
+                    " node(s); at least 2 needed");
   std::unordered_set<int> seen;
   for (int n : chain) {
     if (n < 0 || n >= points.cols())
       throw MeshError("curve '" + curveName + "' refers to node " + std::to_string(n) + " out of range");
     if (!seen.insert(n).second)
-      throw MeshError("curve '" + curveName + "' visits node " + std::to_string(n) + " twice (closed or self-crossing chain)");
+      throw MeshError("curve '" + curveName + "' visits node " + std::to_string(n) +
+                      " twice (closed or self-crossing chain)");
   }
   CurveParametrisation c;
   c.nodes = chain;
@@ -49,7 +51,8 @@ CurveParametrisation parametriseCurve(const TetMesh& mesh, const std::string& re
   if (r.kind != RegionKind::Curve)
     throw MeshError("region '" + region + "' is a " + regionKindName(r.kind) + " region; a curve is needed");
   const mesh::CurveChain chain = mesh::singleChain(r);
-  if (chain.closed) throw MeshError("curve '" + region + "' is closed; an open chain with two ends is needed");
+  if (chain.closed)
+    throw MeshError("curve '" + region + "' is closed; an open chain with two ends is needed");
   return parametriseChain(chain.nodes, mesh.points, start, region);
 }
 

@@ -10,8 +10,8 @@
 namespace sutura::constraints {
 
 struct CurveParametrisation {
-  std::vector<int> nodes;       // ordered from the start end
-  std::vector<double> arc;      // m: cumulative arc length at each node, arc[0] = 0
+  std::vector<int> nodes;   // ordered from the start end
+  std::vector<double> arc;  // m: cumulative arc length at each node, arc[0] = 0
   double length() const { return arc.empty() ? 0.0 : arc.back(); }
   // Relative arc length of node i in [0, 1].
   double relative(size_t i) const { return arc[i] / length(); }

@@ -39,8 +39,9 @@ std::vector<FollowPoint> knittingMap(const CurveParametrisation& slave, const Cu
     // inner node, which a knitting description must not do.
     for (int j = 0; j < f.count; ++j)
       if (f.masters[j] == f.node)
-        throw MeshError("knitting: slave node " + std::to_string(f.node) +
-                        " is also a node of the master curve away from the start; the curves may share only ends");
+        throw MeshError(
+            "knitting: slave node " + std::to_string(f.node) +
+            " is also a node of the master curve away from the start; the curves may share only ends");
     f.distance = (points.col(f.node) - p).norm();
     out.push_back(f);
   }

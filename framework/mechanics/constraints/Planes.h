@@ -31,7 +31,9 @@ struct HalfPlane {
   Vec3 direction = Vec3::UnitX();  // d(φ), unit, orthogonal to axis
   // True when x lies on the half-plane's side of the axis (its projection onto the plane
   // is at t >= -tolerance).
-  bool contains(const Vec3& x, double tolerance = 0) const { return (x - axisPoint).dot(direction) >= -tolerance; }
+  bool contains(const Vec3& x, double tolerance = 0) const {
+    return (x - axisPoint).dot(direction) >= -tolerance;
+  }
 };
 
 // Throws InputError when the axis or reference is zero/non-finite, or the reference is

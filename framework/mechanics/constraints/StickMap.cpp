@@ -85,7 +85,8 @@ FollowPoint makeFollow(int node, int element, const std::array<int, K>& nodes, c
 }
 
 template <int K, class Closest>
-std::vector<FollowPoint> stick(const std::vector<int>& slaveNodes, const std::vector<std::array<int, K>>& elements,
+std::vector<FollowPoint> stick(const std::vector<int>& slaveNodes,
+                               const std::vector<std::array<int, K>>& elements,
                                const Eigen::Matrix3Xd& points, Closest closest) {
   std::unordered_set<int> masterNodes;
   std::vector<Eigen::AlignedBox3d> boxes(elements.size());
@@ -129,7 +130,8 @@ std::vector<FollowPoint> stickToTriangles(const std::vector<int>& slaveNodes,
   });
 }
 
-std::vector<FollowPoint> stickToEdges(const std::vector<int>& slaveNodes, const std::vector<std::array<int, 2>>& masterEdges,
+std::vector<FollowPoint> stickToEdges(const std::vector<int>& slaveNodes,
+                                      const std::vector<std::array<int, 2>>& masterEdges,
                                       const Eigen::Matrix3Xd& points) {
   return stick<2>(slaveNodes, masterEdges, points, [&](const Vec3& p, const std::array<int, 2>& e) {
     const double t = closestPointOnSegment(p, points.col(e[0]), points.col(e[1]));

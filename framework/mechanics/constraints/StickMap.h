@@ -11,15 +11,16 @@
 #include <array>
 #include <vector>
 
-#include "framework/mechanics/constraints/FollowPoint.h"
 #include "framework/mechanics/Types.h"
+#include "framework/mechanics/constraints/FollowPoint.h"
 
 namespace sutura::constraints {
 
 std::vector<FollowPoint> stickToTriangles(const std::vector<int>& slaveNodes,
                                           const std::vector<std::array<int, 3>>& masterTriangles,
                                           const Eigen::Matrix3Xd& points);
-std::vector<FollowPoint> stickToEdges(const std::vector<int>& slaveNodes, const std::vector<std::array<int, 2>>& masterEdges,
+std::vector<FollowPoint> stickToEdges(const std::vector<int>& slaveNodes,
+                                      const std::vector<std::array<int, 2>>& masterEdges,
                                       const Eigen::Matrix3Xd& points);
 
 // Closest point of triangle (a, b, c) to p, as barycentric weights (sum 1, each >= 0).

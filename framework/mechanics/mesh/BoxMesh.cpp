@@ -11,16 +11,19 @@ namespace sutura::mesh {
 TetMesh makeBoxMesh(const Vec3& origin, const Vec3& size, const std::array<int, 3>& divisions) {
   if (!origin.allFinite()) throw InputError("box origin must be finite");
   for (int k = 0; k < 3; ++k) {
-    if (!(size[k] > 0) || !std::isfinite(size[k])) throw InputError("box size must be positive and finite in x, y and z");
+    if (!(size[k] > 0) || !std::isfinite(size[k]))
+      throw InputError("box size must be positive and finite in x, y and z");
     if (divisions[k] < 1) throw InputError("box divisions must be at least 1 along each axis");
   }
   const long long nx = divisions[0], ny = divisions[1], nz = divisions[2];
   const long long nodes = (nx + 1) * (ny + 1) * (nz + 1), tets = 6 * nx * ny * nz;
   // 3 coordinates per node index into Vector of int-indexed sparse matrices later.
   if (nodes > (1LL << 29) || tets > (1LL << 30))
-    throw InputError("box with " + std::to_string(nx) + " x " + std::to_string(ny) + " x " + std::to_string(nz) +
-                     " cells is too large");
-  auto id = [&](long long i, long long j, long long k) { return static_cast<int>(i + (nx + 1) * (j + (ny + 1) * k)); };
+    throw InputError("box with " + std::to_string(nx) + " x " + std::to_string(ny) + " x " +
+                     std::to_string(nz) + " cells is too large");
+  auto id = [&](long long i, long long j, long long k) {
+    return static_cast<int>(i + (nx + 1) * (j + (ny + 1) * k));
+  };
 
   TetMesh mesh;
   mesh.points.resize(3, nodes);
@@ -112,7 +115,8 @@ TetMesh makeBoxMesh(const Vec3& origin, const Vec3& size, const std::array<int, 
     for (int sy = 0; sy < 2; ++sy)
       for (int sz = 0; sz < 2; ++sz) {
         Region corner;
-        corner.name = std::string("x") + (sx ? "max" : "min") + "_y" + (sy ? "max" : "min") + "_z" + (sz ? "max" : "min");
+        corner.name = std::string("x") + (sx ? "max" : "min") + "_y" + (sy ? "max" : "min") + "_z" +
+                      (sz ? "max" : "min");
         corner.kind = RegionKind::Points;
         corner.nodes = {id(sx ? nx : 0, sy ? ny : 0, sz ? nz : 0)};
         mesh.addRegion(std::move(corner));

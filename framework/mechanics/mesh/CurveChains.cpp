@@ -27,7 +27,8 @@ std::optional<std::vector<CurveChain>> orderIntoChains(const std::vector<Edge>& 
     if (used[first]) continue;
     // Walk from the first edge forward and backward to collect the whole chain.
     std::vector<int> chainEdges;
-    auto walk = [&](int startNode, int viaEdge, std::vector<int>& nodesOut) -> bool {  // returns true if it came back around
+    auto walk = [&](int startNode, int viaEdge,
+                    std::vector<int>& nodesOut) -> bool {  // returns true if it came back around
       int node = startNode, edge = viaEdge;
       while (true) {
         const auto& list = incident[node];
@@ -67,12 +68,16 @@ std::optional<std::vector<CurveChain>> orderIntoChains(const std::vector<Edge>& 
     for (int i = 0; i < segments; ++i) directed.insert({chain.nodes[i], chain.nodes[(i + 1) % n]});
     int agree = 0, disagree = 0;
     for (int e : chainEdges) {
-      if (directed.count({edges[e][0], edges[e][1]})) ++agree;
-      else if (directed.count({edges[e][1], edges[e][0]})) ++disagree;
+      if (directed.count({edges[e][0], edges[e][1]}))
+        ++agree;
+      else if (directed.count({edges[e][1], edges[e][0]}))
+        ++disagree;
     }
     if (disagree > agree) {
-      if (chain.closed) std::reverse(chain.nodes.begin() + 1, chain.nodes.end());  // keep the start node
-      else std::reverse(chain.nodes.begin(), chain.nodes.end());
+      if (chain.closed)
+        std::reverse(chain.nodes.begin() + 1, chain.nodes.end());  // keep the start node
+      else
+        std::reverse(chain.nodes.begin(), chain.nodes.end());
     }
     chains.push_back(std::move(chain));
   }
@@ -95,9 +100,12 @@ std::vector<Edge> orderedEdges(const std::vector<Edge>& edges) {
 CurveChain singleChain(const Region& curve) {
   if (curve.edges.empty()) throw MeshError("curve region '" + curve.name + "' has no edges");
   auto chains = orderIntoChains(curve.edges);
-  if (!chains) throw MeshError("curve region '" + curve.name + "' is not a simple chain (a node has three or more edges, or an edge repeats)");
+  if (!chains)
+    throw MeshError("curve region '" + curve.name +
+                    "' is not a simple chain (a node has three or more edges, or an edge repeats)");
   if (chains->size() != 1)
-    throw MeshError("curve region '" + curve.name + "' has " + std::to_string(chains->size()) + " separate pieces; one chain expected");
+    throw MeshError("curve region '" + curve.name + "' has " + std::to_string(chains->size()) +
+                    " separate pieces; one chain expected");
   return chains->front();
 }
 
@@ -106,7 +114,8 @@ std::vector<double> arcLengths(const TetMesh& mesh, const CurveChain& chain) {
   const int n = static_cast<int>(chain.nodes.size());
   const int segments = chain.closed ? n : n - 1;
   for (int i = 0; i < segments; ++i)
-    s.push_back(s.back() + (mesh.points.col(chain.nodes[i]) - mesh.points.col(chain.nodes[(i + 1) % n])).norm());
+    s.push_back(s.back() +
+                (mesh.points.col(chain.nodes[i]) - mesh.points.col(chain.nodes[(i + 1) % n])).norm());
   return s;
 }
 

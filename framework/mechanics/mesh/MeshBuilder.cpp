@@ -12,7 +12,8 @@ namespace sutura::mesh {
 void MeshBuilder::addNode(long long id, const Vec3& x, int line) {
   auto [it, inserted] = nodeIndex_.emplace(id, static_cast<int>(nodeIds_.size()));
   if (!inserted)
-    fail(line, "node " + std::to_string(id) + " is defined twice (first at line " + std::to_string(nodeLines_[it->second]) + ")");
+    fail(line, "node " + std::to_string(id) + " is defined twice (first at line " +
+                   std::to_string(nodeLines_[it->second]) + ")");
   nodeIds_.push_back(id);
   nodeX_.push_back(x);
   nodeLines_.push_back(line);
@@ -22,8 +23,8 @@ int MeshBuilder::region(const std::string& name, RegionKind kind, int line) {
   auto it = regionByName_.find(name);
   if (it != regionByName_.end()) {
     if (regions_[it->second].kind != kind)
-      fail(line, "region name '" + name + "' is used for a " + regionKindName(regions_[it->second].kind) + " and a " +
-                     regionKindName(kind) + " group; region names must be unique");
+      fail(line, "region name '" + name + "' is used for a " + regionKindName(regions_[it->second].kind) +
+                     " and a " + regionKindName(kind) + " group; region names must be unique");
     return it->second;
   }
   regions_.push_back({name, kind});
@@ -48,26 +49,33 @@ void MeshBuilder::addTet(long long id, const std::array<long long, 4>& nodes, in
   }
   RawTet& old = tets_[it->second];
   if (old.nodes != nodes)
-    fail(line, "element " + std::to_string(id) + " is defined twice with different nodes (first at line " + std::to_string(old.line) + ")");
+    fail(line, "element " + std::to_string(id) + " is defined twice with different nodes (first at line " +
+                   std::to_string(old.line) + ")");
   std::vector<int> merged;
   if (old.regionSet >= 0) merged = regionSets_[old.regionSet];
-  if (regionSet >= 0) merged.insert(merged.end(), regionSets_[regionSet].begin(), regionSets_[regionSet].end());
+  if (regionSet >= 0)
+    merged.insert(merged.end(), regionSets_[regionSet].begin(), regionSets_[regionSet].end());
   old.regionSet = this->regionSet(merged);
 }
 
-void MeshBuilder::addCell(long long id, int dim, const std::array<long long, 3>& nodes, int line, int regionSet) {
+void MeshBuilder::addCell(long long id, int dim, const std::array<long long, 3>& nodes, int line,
+                          int regionSet) {
   if (regionSet < 0) return;
   cells_.push_back({id, dim, nodes, line, regionSet});
 }
 
-void MeshBuilder::addNodeToRegion(long long nodeId, int region) { nodeMemberships_.push_back({nodeId, region}); }
+void MeshBuilder::addNodeToRegion(long long nodeId, int region) {
+  nodeMemberships_.push_back({nodeId, region});
+}
 
 TetMesh MeshBuilder::build(int lastLine) {
-  if (tets_.empty()) fail(lastLine, "the mesh has no tetrahedra (4-node tetrahedral elements); sutura needs a volume mesh");
+  if (tets_.empty())
+    fail(lastLine, "the mesh has no tetrahedra (4-node tetrahedral elements); sutura needs a volume mesh");
   auto nodeOf = [&](long long id, long long element, int line) {
     auto it = nodeIndex_.find(id);
     if (it == nodeIndex_.end())
-      fail(line, "element " + std::to_string(element) + " refers to node " + std::to_string(id) + ", which is not defined");
+      fail(line, "element " + std::to_string(element) + " refers to node " + std::to_string(id) +
+                     ", which is not defined");
     return it->second;
   };
   // Keep the nodes of tetrahedra, in file order.
@@ -93,7 +101,8 @@ TetMesh MeshBuilder::build(int lastLine) {
     mesh.elementIds.push_back(t.id);
   }
   for (int t = 0; t < mesh.tetCount(); ++t)
-    if (auto problem = tetDefect(mesh, t)) fail(tets_[t].line, "element " + std::to_string(tets_[t].id) + " (tetrahedron): " + *problem);
+    if (auto problem = tetDefect(mesh, t))
+      fail(tets_[t].line, "element " + std::to_string(tets_[t].id) + " (tetrahedron): " + *problem);
 
   std::vector<Region> regions(regions_.size());
   for (size_t r = 0; r < regions_.size(); ++r) {
@@ -109,14 +118,18 @@ TetMesh MeshBuilder::build(int lastLine) {
     for (int k = 0; k <= c.dim; ++k) {
       v[k] = newIndex[nodeOf(c.nodes[k], c.id, c.line)];
       if (v[k] < 0)
-        fail(c.line, "element " + std::to_string(c.id) + " (" + kCellName[c.dim] + ") uses node " + std::to_string(c.nodes[k]) +
+        fail(c.line, "element " + std::to_string(c.id) + " (" + kCellName[c.dim] + ") uses node " +
+                         std::to_string(c.nodes[k]) +
                          ", which belongs to no tetrahedron; region elements must lie on the volume mesh");
     }
     for (int r : regionSets_[c.regionSet]) {
       Region& reg = regions[r];
-      if (c.dim == 2) reg.triangles.push_back({v[0], v[1], v[2]});
-      else if (c.dim == 1) reg.edges.push_back({v[0], v[1]});
-      else reg.nodes.push_back(v[0]);
+      if (c.dim == 2)
+        reg.triangles.push_back({v[0], v[1], v[2]});
+      else if (c.dim == 1)
+        reg.edges.push_back({v[0], v[1]});
+      else
+        reg.nodes.push_back(v[0]);
     }
   }
   for (const auto& [id, r] : nodeMemberships_) {
@@ -136,12 +149,20 @@ TetMesh MeshBuilder::build(int lastLine) {
       std::sort(reg.tets.begin(), reg.tets.end());
       reg.tets.erase(std::unique(reg.tets.begin(), reg.tets.end()), reg.tets.end());
     }
-    if (!reg.triangles.empty()) dedupe(reg.triangles, [](std::array<int, 3> t) { std::sort(t.begin(), t.end()); return t; });
+    if (!reg.triangles.empty())
+      dedupe(reg.triangles, [](std::array<int, 3> t) {
+        std::sort(t.begin(), t.end());
+        return t;
+      });
     if (!reg.edges.empty()) {
-      dedupe(reg.edges, [](std::array<int, 2> e) { if (e[0] > e[1]) std::swap(e[0], e[1]); return e; });
+      dedupe(reg.edges, [](std::array<int, 2> e) {
+        if (e[0] > e[1]) std::swap(e[0], e[1]);
+        return e;
+      });
       reg.edges = orderedEdges(reg.edges);
     }
-    if (reg.kind == RegionKind::Points && reg.nodes.empty()) continue;  // e.g. a tag whose nodes were all dropped
+    if (reg.kind == RegionKind::Points && reg.nodes.empty())
+      continue;  // e.g. a tag whose nodes were all dropped
     mesh.addRegion(std::move(reg));
   }
   orientSurfaceRegionsOutward(mesh);

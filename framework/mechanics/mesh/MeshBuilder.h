@@ -39,10 +39,26 @@ class MeshBuilder {
   TetMesh build(int lastLine);
 
  private:
-  struct RawTet { long long id; std::array<long long, 4> nodes; int line; int regionSet; };
-  struct RawCell { long long id; int dim; std::array<long long, 3> nodes; int line; int regionSet; };
-  struct RegionInfo { std::string name; RegionKind kind; };
-  [[noreturn]] void fail(int line, const std::string& message) const { throw MeshError(message, {file_, line}); }
+  struct RawTet {
+    long long id;
+    std::array<long long, 4> nodes;
+    int line;
+    int regionSet;
+  };
+  struct RawCell {
+    long long id;
+    int dim;
+    std::array<long long, 3> nodes;
+    int line;
+    int regionSet;
+  };
+  struct RegionInfo {
+    std::string name;
+    RegionKind kind;
+  };
+  [[noreturn]] void fail(int line, const std::string& message) const {
+    throw MeshError(message, {file_, line});
+  }
 
   std::string file_;
   std::vector<long long> nodeIds_;

@@ -49,7 +49,9 @@ std::vector<Triangle> boundaryOf(const TetMesh& mesh, const TetRange& tets) {
 
 }  // namespace
 
-std::vector<Triangle> boundaryOfTets(const TetMesh& mesh, const std::vector<int>& tets) { return boundaryOf(mesh, tets); }
+std::vector<Triangle> boundaryOfTets(const TetMesh& mesh, const std::vector<int>& tets) {
+  return boundaryOf(mesh, tets);
+}
 
 std::vector<Triangle> boundaryOfMesh(const TetMesh& mesh) {
   std::vector<int> all(mesh.tetCount());
@@ -91,7 +93,9 @@ int orientWith(const BoundaryIndex& index, std::vector<Triangle>& triangles) {
 }
 }  // namespace
 
-int orientOutward(const TetMesh& mesh, std::vector<Triangle>& triangles) { return orientWith(BoundaryIndex(mesh), triangles); }
+int orientOutward(const TetMesh& mesh, std::vector<Triangle>& triangles) {
+  return orientWith(BoundaryIndex(mesh), triangles);
+}
 
 void orientSurfaceRegionsOutward(TetMesh& mesh) {
   bool any = false;

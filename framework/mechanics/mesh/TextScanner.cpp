@@ -17,7 +17,8 @@ std::string shown(std::string_view token) {
 }
 }  // namespace
 
-TextScanner::TextScanner(std::string text, std::string file) : text_(std::move(text)), file_(std::move(file)) {}
+TextScanner::TextScanner(std::string text, std::string file)
+    : text_(std::move(text)), file_(std::move(file)) {}
 
 TextScanner::TextScanner(std::string text, std::string file, int firstLine)
     : text_(std::move(text)), file_(std::move(file)), line_(firstLine > 0 ? firstLine : 1) {}
@@ -101,7 +102,8 @@ long long TextScanner::toInt(const Token& token, const std::string& what) const 
   if (!s.empty() && s.front() == '+') s.remove_prefix(1);
   long long value = 0;
   const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), value);
-  if (ec == std::errc::result_out_of_range) fail(token.line, what + " " + shown(token.text) + " is out of range");
+  if (ec == std::errc::result_out_of_range)
+    fail(token.line, what + " " + shown(token.text) + " is out of range");
   if (ec != std::errc() || ptr != s.data() + s.size() || s.empty())
     fail(token.line, "expected an integer for " + what + ", found " + shown(token.text));
   return value;

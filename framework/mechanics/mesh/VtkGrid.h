@@ -24,18 +24,18 @@ struct VtkReadOptions {
 };
 
 struct VtkCell {
-  int type = 0;                 // VTK cell type code
-  std::vector<long long> nodes; // point indices
-  int line = 0;                 // where the cell was read
+  int type = 0;                  // VTK cell type code
+  std::vector<long long> nodes;  // point indices
+  int line = 0;                  // where the cell was read
 };
 
 struct VtkArray {
   std::string name;
-  bool integerType = false;   // declared with an integer type
+  bool integerType = false;  // declared with an integer type
   int components = 1;
-  std::vector<double> values; // tuples, component-major inside a tuple
-  std::vector<int> lines;     // line of each tuple
-  int line = 0;               // where the array starts
+  std::vector<double> values;  // tuples, component-major inside a tuple
+  std::vector<int> lines;      // line of each tuple
+  int line = 0;                // where the array starts
 };
 
 struct VtkGrid {

@@ -20,9 +20,10 @@ bool isIntegerType(const std::string& type) {
 }
 
 bool isSectionKeyword(const std::string& word) {
-  static const char* kWords[] = {"POINTS", "CELLS", "CELL_TYPES", "CELL_DATA", "POINT_DATA", "FIELD", "METADATA",
-                                 "SCALARS", "VECTORS", "NORMALS", "TENSORS", "TEXTURE_COORDINATES", "COLOR_SCALARS",
-                                 "LOOKUP_TABLE"};
+  static const char* kWords[] = {"POINTS",        "CELLS",       "CELL_TYPES", "CELL_DATA",
+                                 "POINT_DATA",    "FIELD",       "METADATA",   "SCALARS",
+                                 "VECTORS",       "NORMALS",     "TENSORS",    "TEXTURE_COORDINATES",
+                                 "COLOR_SCALARS", "LOOKUP_TABLE"};
   for (const char* w : kWords)
     if (word == w) return true;
   return false;
@@ -37,13 +38,17 @@ class LegacyParser {
 
   VtkGrid parse() {
     const Token format = s_.expectToken("ASCII or BINARY");
-    if (upper(format.text) == "BINARY") s_.fail(format.line, "binary legacy VTK files are not supported; save as ASCII");
-    if (upper(format.text) != "ASCII") s_.fail(format.line, "expected ASCII on the third line, found '" + std::string(format.text) + "'");
+    if (upper(format.text) == "BINARY")
+      s_.fail(format.line, "binary legacy VTK files are not supported; save as ASCII");
+    if (upper(format.text) != "ASCII")
+      s_.fail(format.line, "expected ASCII on the third line, found '" + std::string(format.text) + "'");
     const Token dataset = s_.expectToken("DATASET");
-    if (upper(dataset.text) != "DATASET") s_.fail(dataset.line, "expected DATASET, found '" + std::string(dataset.text) + "'");
+    if (upper(dataset.text) != "DATASET")
+      s_.fail(dataset.line, "expected DATASET, found '" + std::string(dataset.text) + "'");
     const Token kind = s_.expectToken("data set type");
     if (upper(kind.text) != "UNSTRUCTURED_GRID")
-      s_.fail(kind.line, "data set type " + std::string(kind.text) + " is not supported; a tetrahedral UNSTRUCTURED_GRID is needed");
+      s_.fail(kind.line, "data set type " + std::string(kind.text) +
+                             " is not supported; a tetrahedral UNSTRUCTURED_GRID is needed");
     bool havePoints = false, haveCells = false, haveTypes = false;
     std::vector<long long> cellTypes;
     int typesLine = 0;
@@ -72,7 +77,8 @@ class LegacyParser {
                  key == "TEXTURE_COORDINATES" || key == "COLOR_SCALARS" || key == "LOOKUP_TABLE") {
         readAttribute(key, *t);
       } else {
-        s_.fail(t->line, "unexpected '" + std::string(t->text) + "' (expected POINTS, CELLS, CELL_TYPES, CELL_DATA or POINT_DATA)");
+        s_.fail(t->line, "unexpected '" + std::string(t->text) +
+                             "' (expected POINTS, CELLS, CELL_TYPES, CELL_DATA or POINT_DATA)");
       }
     }
     if (!havePoints) s_.fail(s_.line(), "no POINTS section (truncated file?)");
@@ -116,12 +122,14 @@ class LegacyParser {
     if (version_ >= 5 || (next && upper(next->text) == "OFFSETS")) {
       // CELLS nOffsets nConnectivity / OFFSETS type ... / CONNECTIVITY type ...
       const Token o = s_.expectToken("OFFSETS");
-      if (upper(o.text) != "OFFSETS") s_.fail(o.line, "expected OFFSETS, found '" + std::string(o.text) + "'");
+      if (upper(o.text) != "OFFSETS")
+        s_.fail(o.line, "expected OFFSETS, found '" + std::string(o.text) + "'");
       s_.expectToken("offset type");
       std::vector<long long> offsets;
       for (long long i = 0; i < first; ++i) offsets.push_back(s_.expectInt("cell offset"));
       const Token c = s_.expectToken("CONNECTIVITY");
-      if (upper(c.text) != "CONNECTIVITY") s_.fail(c.line, "expected CONNECTIVITY, found '" + std::string(c.text) + "'");
+      if (upper(c.text) != "CONNECTIVITY")
+        s_.fail(c.line, "expected CONNECTIVITY, found '" + std::string(c.text) + "'");
       s_.expectToken("connectivity type");
       std::vector<long long> conn;
       std::vector<int> lines;
@@ -147,23 +155,27 @@ class LegacyParser {
     for (long long i = 0; i < first; ++i) {
       const Token k = s_.expectToken("cell node count");
       const long long nodes = s_.toInt(k, "cell node count");
-      if (nodes < 0 || nodes > 1000) s_.fail(k.line, "cell " + std::to_string(i) + " has a node count of " + std::to_string(nodes));
+      if (nodes < 0 || nodes > 1000)
+        s_.fail(k.line, "cell " + std::to_string(i) + " has a node count of " + std::to_string(nodes));
       VtkCell cell;
       cell.line = k.line;
-      for (long long j = 0; j < nodes; ++j) cell.nodes.push_back(s_.expectInt("point index of cell " + std::to_string(i)));
+      for (long long j = 0; j < nodes; ++j)
+        cell.nodes.push_back(s_.expectInt("point index of cell " + std::to_string(i)));
       used += 1 + nodes;
       checkIndices(cell, i);
       grid_.cells.push_back(std::move(cell));
     }
     if (used != second)
-      s_.fail(at.line, "CELLS announces a list of " + std::to_string(second) + " numbers, its cells hold " + std::to_string(used));
+      s_.fail(at.line, "CELLS announces a list of " + std::to_string(second) + " numbers, its cells hold " +
+                           std::to_string(used));
   }
 
   void checkIndices(const VtkCell& cell, long long index) {
     for (long long n : cell.nodes)
       if (n < 0 || n >= static_cast<long long>(grid_.points.size()))
-        s_.fail(cell.line, "cell " + std::to_string(index) + " refers to point " + std::to_string(n) + ", out of range [0, " +
-                               std::to_string(grid_.points.size()) + ")" + (grid_.points.empty() ? " (CELLS before POINTS?)" : ""));
+        s_.fail(cell.line, "cell " + std::to_string(index) + " refers to point " + std::to_string(n) +
+                               ", out of range [0, " + std::to_string(grid_.points.size()) + ")" +
+                               (grid_.points.empty() ? " (CELLS before POINTS?)" : ""));
   }
 
   // Values of one array: stored when it may be a region tag array, else only counted.
@@ -179,7 +191,8 @@ class LegacyParser {
 
   bool wanted(const VtkArray& array) const {
     if (attributes_ == &grid_.cellArrays)
-      return options_.cellTags.empty() ? (array.integerType && array.components == 1) : array.name == options_.cellTags;
+      return options_.cellTags.empty() ? (array.integerType && array.components == 1)
+                                       : array.name == options_.cellTags;
     return !options_.pointTags.empty() && array.name == options_.pointTags;
   }
 
@@ -201,8 +214,10 @@ class LegacyParser {
     if (key == "SCALARS") {
       const std::string type(s_.expectToken("data type").text);
       array.integerType = isIntegerType(type);
-      if (auto n = s_.peekToken(); n && n->line == at.line) array.components = static_cast<int>(s_.expectInt("number of components"));
-      if (array.components < 1 || array.components > 4) s_.fail(at.line, "SCALARS must have 1 to 4 components");
+      if (auto n = s_.peekToken(); n && n->line == at.line)
+        array.components = static_cast<int>(s_.expectInt("number of components"));
+      if (array.components < 1 || array.components > 4)
+        s_.fail(at.line, "SCALARS must have 1 to 4 components");
       if (auto n = s_.peekToken(); n && upper(n->text) == "LOOKUP_TABLE") {
         s_.nextToken();
         s_.expectToken("lookup table name");
@@ -216,7 +231,8 @@ class LegacyParser {
       array.components = key == "TENSORS" ? 9 : 3;
       s_.expectToken("data type");
     }
-    if (array.components < 1 || array.components > 1000) s_.fail(at.line, "bad number of components for '" + array.name + "'");
+    if (array.components < 1 || array.components > 1000)
+      s_.fail(at.line, "bad number of components for '" + array.name + "'");
     readValues(array, attributeCount_, wanted(array));
     attributes_->push_back(std::move(array));
   }
@@ -230,7 +246,8 @@ class LegacyParser {
       array.name = std::string(name.text);
       array.line = name.line;
       array.components = static_cast<int>(count("number of components"));
-      if (array.components < 1 || array.components > 1000) s_.fail(name.line, "bad number of components for '" + array.name + "'");
+      if (array.components < 1 || array.components > 1000)
+        s_.fail(name.line, "bad number of components for '" + array.name + "'");
       const long long tuples = count("number of tuples");
       const std::string type(s_.expectToken("data type").text);
       array.integerType = isIntegerType(type);
@@ -268,12 +285,14 @@ TetMesh parseVtkLegacy(std::string text, const std::string& sourceName, const Vt
   std::string header[2];
   for (int i = 0; i < 2; ++i) {
     const size_t end = text.find('\n', pos);
-    if (end == std::string::npos) throw MeshError("file ends in its header (truncated?)", {sourceName, i + 1});
+    if (end == std::string::npos)
+      throw MeshError("file ends in its header (truncated?)", {sourceName, i + 1});
     header[i] = text.substr(pos, end - pos);
     pos = end + 1;
   }
   if (header[0].rfind("# vtk DataFile Version", 0) != 0)
-    throw MeshError("not a legacy VTK file: the first line must be '# vtk DataFile Version x.y'", {sourceName, 1});
+    throw MeshError("not a legacy VTK file: the first line must be '# vtk DataFile Version x.y'",
+                    {sourceName, 1});
   int version = 0;
   {
     const std::string v = header[0].substr(std::string("# vtk DataFile Version").size());

@@ -12,30 +12,40 @@ namespace {
 
 using tinyxml2::XMLElement;
 
-bool isIntegerType(const char* type) { return type && (std::strncmp(type, "Int", 3) == 0 || std::strncmp(type, "UInt", 4) == 0); }
+bool isIntegerType(const char* type) {
+  return type && (std::strncmp(type, "Int", 3) == 0 || std::strncmp(type, "UInt", 4) == 0);
+}
 
 class VtuParser {
  public:
-  VtuParser(const std::string& file, const VtkReadOptions& options) : file_(file), options_(options) { grid_.file = file; }
+  VtuParser(const std::string& file, const VtkReadOptions& options) : file_(file), options_(options) {
+    grid_.file = file;
+  }
 
   VtkGrid parse(const std::string& text) {
     lastLine_ = 1 + static_cast<int>(std::count(text.begin(), text.end(), '\n'));
     tinyxml2::XMLDocument doc;
     if (doc.Parse(text.data(), text.size()) != tinyxml2::XML_SUCCESS)
-      fail(doc.ErrorLineNum(), std::string("malformed XML: ") + (doc.ErrorStr() ? doc.ErrorStr() : "parse error"));
+      fail(doc.ErrorLineNum(),
+           std::string("malformed XML: ") + (doc.ErrorStr() ? doc.ErrorStr() : "parse error"));
     const XMLElement* root = doc.RootElement();
-    if (!root || std::strcmp(root->Name(), "VTKFile") != 0) fail(root ? root->GetLineNum() : 1, "not a VTK XML file: the root element must be <VTKFile>");
+    if (!root || std::strcmp(root->Name(), "VTKFile") != 0)
+      fail(root ? root->GetLineNum() : 1, "not a VTK XML file: the root element must be <VTKFile>");
     const char* type = root->Attribute("type");
     if (!type || std::strcmp(type, "UnstructuredGrid") != 0)
-      fail(root->GetLineNum(), std::string("VTK file type '") + (type ? type : "") + "' is not supported; an UnstructuredGrid (.vtu) is needed");
+      fail(root->GetLineNum(), std::string("VTK file type '") + (type ? type : "") +
+                                   "' is not supported; an UnstructuredGrid (.vtu) is needed");
     if (const char* compressor = root->Attribute("compressor"))
-      fail(root->GetLineNum(), std::string("compressed VTU files (") + compressor + ") are not supported; save with ASCII data");
+      fail(root->GetLineNum(),
+           std::string("compressed VTU files (") + compressor + ") are not supported; save with ASCII data");
     const XMLElement* ug = root->FirstChildElement("UnstructuredGrid");
     if (!ug) fail(root->GetLineNum(), "no <UnstructuredGrid> element");
     const XMLElement* piece = ug->FirstChildElement("Piece");
     if (!piece) fail(ug->GetLineNum(), "no <Piece> element");
-    if (piece->NextSiblingElement("Piece")) fail(piece->NextSiblingElement("Piece")->GetLineNum(), "several <Piece> elements are not supported");
-    const long long nPoints = countAttribute(piece, "NumberOfPoints"), nCells = countAttribute(piece, "NumberOfCells");
+    if (piece->NextSiblingElement("Piece"))
+      fail(piece->NextSiblingElement("Piece")->GetLineNum(), "several <Piece> elements are not supported");
+    const long long nPoints = countAttribute(piece, "NumberOfPoints"),
+                    nCells = countAttribute(piece, "NumberOfCells");
 
     const XMLElement* points = piece->FirstChildElement("Points");
     if (!points) fail(piece->GetLineNum(), "no <Points> element");
@@ -52,14 +62,19 @@ class VtuParser {
     const XMLElement* cells = piece->FirstChildElement("Cells");
     if (!cells) fail(piece->GetLineNum(), "no <Cells> element");
     const XMLElement *conn = nullptr, *offs = nullptr, *types = nullptr;
-    for (const XMLElement* a = cells->FirstChildElement("DataArray"); a; a = a->NextSiblingElement("DataArray")) {
+    for (const XMLElement* a = cells->FirstChildElement("DataArray"); a;
+         a = a->NextSiblingElement("DataArray")) {
       const char* name = a->Attribute("Name");
       if (!name) continue;
-      if (!std::strcmp(name, "connectivity")) conn = a;
-      else if (!std::strcmp(name, "offsets")) offs = a;
-      else if (!std::strcmp(name, "types")) types = a;
+      if (!std::strcmp(name, "connectivity"))
+        conn = a;
+      else if (!std::strcmp(name, "offsets"))
+        offs = a;
+      else if (!std::strcmp(name, "types"))
+        types = a;
     }
-    if (!conn || !offs || !types) fail(cells->GetLineNum(), "<Cells> needs the DataArrays 'connectivity', 'offsets' and 'types'");
+    if (!conn || !offs || !types)
+      fail(cells->GetLineNum(), "<Cells> needs the DataArrays 'connectivity', 'offsets' and 'types'");
     const VtkArray offsets = readArray(offs, nCells, true, 1);
     const VtkArray typeCodes = readArray(types, nCells, true, 1);
     const VtkArray connectivity = readArray(conn, -1, true, 1);
@@ -67,8 +82,9 @@ class VtuParser {
     for (long long c = 0; c < nCells; ++c) {
       const long long end = static_cast<long long>(offsets.values[c]);
       if (end < begin || end > static_cast<long long>(connectivity.values.size()))
-        fail(offsets.lines[c], "offset " + std::to_string(end) + " of cell " + std::to_string(c) + " is out of range [" +
-                                   std::to_string(begin) + ", " + std::to_string(connectivity.values.size()) + "]");
+        fail(offsets.lines[c], "offset " + std::to_string(end) + " of cell " + std::to_string(c) +
+                                   " is out of range [" + std::to_string(begin) + ", " +
+                                   std::to_string(connectivity.values.size()) + "]");
       VtkCell cell;
       cell.type = static_cast<int>(typeCodes.values[c]);
       cell.line = begin < end ? connectivity.lines[begin] : offsets.lines[c];
@@ -83,8 +99,8 @@ class VtuParser {
       begin = end;
     }
     if (begin != static_cast<long long>(connectivity.values.size()))
-      fail(conn->GetLineNum(), "connectivity has " + std::to_string(connectivity.values.size()) + " entries, the offsets use " +
-                                   std::to_string(begin));
+      fail(conn->GetLineNum(), "connectivity has " + std::to_string(connectivity.values.size()) +
+                                   " entries, the offsets use " + std::to_string(begin));
 
     readAttributes(piece->FirstChildElement("CellData"), nCells, grid_.cellArrays, true);
     readAttributes(piece->FirstChildElement("PointData"), nPoints, grid_.pointArrays, false);
@@ -125,7 +141,8 @@ class VtuParser {
       if (declared < 1 || declared > 1000) fail(a.line, "bad NumberOfComponents");
     }
     if (components > 0 && declared != components)
-      fail(a.line, "DataArray '" + a.name + "' has " + std::to_string(declared) + " components, expected " + std::to_string(components));
+      fail(a.line, "DataArray '" + a.name + "' has " + std::to_string(declared) + " components, expected " +
+                       std::to_string(components));
     a.components = declared;
     // The text's first line: tinyxml2 records the line where the text node starts.
     const tinyxml2::XMLNode* child = e->FirstChild();
@@ -145,11 +162,12 @@ class VtuParser {
       }
       ++index;
       if (tuples >= 0 && index > tuples * a.components)
-        fail(t->line, "DataArray '" + a.name + "' has more than the " + std::to_string(tuples * a.components) + " values expected");
+        fail(t->line, "DataArray '" + a.name + "' has more than the " +
+                          std::to_string(tuples * a.components) + " values expected");
     }
     if (index % a.components != 0)
-      fail(s.line(), "DataArray '" + a.name + "' has " + std::to_string(index) + " values, not a multiple of its " +
-                         std::to_string(a.components) + " components");
+      fail(s.line(), "DataArray '" + a.name + "' has " + std::to_string(index) +
+                         " values, not a multiple of its " + std::to_string(a.components) + " components");
     if (tuples >= 0 && index != tuples * a.components)
       fail(s.line(), "DataArray '" + a.name + "' ends after " + std::to_string(index) + " values, " +
                          std::to_string(tuples * a.components) + " expected (truncated?)");
@@ -158,13 +176,15 @@ class VtuParser {
 
   void readAttributes(const XMLElement* data, long long count, std::vector<VtkArray>& out, bool cellData) {
     if (!data) return;
-    for (const XMLElement* e = data->FirstChildElement("DataArray"); e; e = e->NextSiblingElement("DataArray")) {
+    for (const XMLElement* e = data->FirstChildElement("DataArray"); e;
+         e = e->NextSiblingElement("DataArray")) {
       const std::string name = e->Attribute("Name") ? e->Attribute("Name") : "";
       const bool integer = isIntegerType(e->Attribute("type"));
       int components = 1;
       e->QueryIntAttribute("NumberOfComponents", &components);
-      const bool wanted = cellData ? (options_.cellTags.empty() ? integer && components == 1 : name == options_.cellTags)
-                                   : (!options_.pointTags.empty() && name == options_.pointTags);
+      const bool wanted =
+          cellData ? (options_.cellTags.empty() ? integer && components == 1 : name == options_.cellTags)
+                   : (!options_.pointTags.empty() && name == options_.pointTags);
       if (!wanted) {
         VtkArray skipped;
         skipped.name = name;

@@ -15,9 +15,12 @@ class ExampleOutput : public Component {
   Data<int> repeat{this, "repeat", 1, "How many lines to write", InRange(0, 1000)};
   Data<Vec3> direction{this, "direction", Vec3(0, 0, 1), "A direction (3 numbers)"};
   Data<Choice> mode{this, "mode", Choice("linear", {"linear", "quadratic"}), "How the value is reported"};
-  Data<bool> converge{this, "converge", true, "false: the run reports that it did not converge (to test exit code 3)"};
-  Data<std::vector<int>> indices{this, "indices", {}, "Node indices (for the tests of index lists)", NonNegative()};
-  Data<FilePath> input{this, "input", FilePath(), "A file that must exist when given (relative to the scene)"};
+  Data<bool> converge{this, "converge", true,
+                      "false: the run reports that it did not converge (to test exit code 3)"};
+  Data<std::vector<int>> indices{
+      this, "indices", {}, "Node indices (for the tests of index lists)", NonNegative()};
+  Data<FilePath> input{this, "input", FilePath(),
+                       "A file that must exist when given (relative to the scene)"};
   Link<Component> other{this, "other", "Another component this one reports on"};
 
   void init() override {
@@ -36,10 +39,13 @@ class ExampleOutput : public Component {
     if (!converge()) throw ConvergenceError("ExampleOutput was told not to converge");
   }
 
-  std::vector<std::string> summary() const override { return {"reports " + mode().value() + " value " + std::to_string(value())}; }
+  std::vector<std::string> summary() const override {
+    return {"reports " + mode().value() + " value " + std::to_string(value())};
+  }
 };
 
-SUTURA_REGISTER_COMPONENT(ExampleOutput, "ExampleOutput", "example", "Writes its value to NAME.txt when the scene runs (plugin example)");
+SUTURA_REGISTER_COMPONENT(ExampleOutput, "ExampleOutput", "example",
+                          "Writes its value to NAME.txt when the scene runs (plugin example)");
 
 }  // namespace sutura::example
 

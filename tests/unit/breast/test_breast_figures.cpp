@@ -3,8 +3,8 @@
 // made with rsvg-convert). The test checks what the pictures must show.
 #include <gtest/gtest.h>
 
-#include <filesystem>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 
 #include "components/breast/BreastMeshGenerator.h"
@@ -58,8 +58,8 @@ std::vector<double> regionCodes(const TetMesh& m, std::vector<std::array<int, 3>
 
 // Regions coloured (0 skin, 1 back, 2 rear faces, 3 cut faces) or, without `regions`,
 // the skin colour everywhere.
-std::string draw(const TetMesh& m, const Eigen::Matrix3Xd& points, const SvgView& view, const std::string& title,
-                 bool regions = false) {
+std::string draw(const TetMesh& m, const Eigen::Matrix3Xd& points, const SvgView& view,
+                 const std::string& title, bool regions = false) {
   std::vector<std::array<int, 3>> triangles;
   SvgRenderOptions options;
   options.title = title;
@@ -90,7 +90,8 @@ TEST(BreastFigures, DrawTheIncisedBreastAndItsClosingGuess) {
   const TetMesh m = generateBreastMesh(s);
   const SvgView rear{"rear", Vec3(0, 1, 0), Vec3(0, 0, 1)};
   const std::string front = draw(m, m.points, SvgView::frontal(), "front + rear incision: frontal view");
-  const std::string back = draw(m, m.points, rear, "front + rear incision: seen from the chest (+x on the right)", true);
+  const std::string back =
+      draw(m, m.points, rear, "front + rear incision: seen from the chest (+x on the right)", true);
   const std::string side = draw(m, m.points, SvgView::lateral(), "front + rear incision: lateral view");
   for (const std::string* svg : {&front, &back, &side}) {
     EXPECT_NE(svg->find("<svg"), std::string::npos);
@@ -114,7 +115,8 @@ TEST(BreastFigures, DrawTheIncisedBreastAndItsClosingGuess) {
   const Vector x = closeWedge(a, closing, nodes);
   const Eigen::Matrix3Xd closed = Eigen::Map<const Eigen::Matrix3Xd>(x.data(), 3, a.nodeCount());
   save("asymmetric_incised_frontal.svg", draw(a, a.points, SvgView::frontal(), "asymmetric 15/45: incised"));
-  save("asymmetric_guess_frontal.svg", draw(a, closed, SvgView::frontal(), "asymmetric 15/45: closing guess, theta = 15"));
+  save("asymmetric_guess_frontal.svg",
+       draw(a, closed, SvgView::frontal(), "asymmetric 15/45: closing guess, theta = 15"));
 }
 
 // The paper's scenes (and the symmetric one on the Gmsh mesh), both stages: they converge,
@@ -136,18 +138,24 @@ TEST(BreastFigures, PaperScenesRunAndArePictured) {
       const MechanicalState& state = *states.front();
       ASSERT_TRUE(state.converged()) << name << " " << stage;
       EXPECT_GT(state.results().minJacobian, 0.0);
-      const Eigen::Matrix3Xd x = Eigen::Map<const Eigen::Matrix3Xd>(state.positions().data(), 3, mesh.nodeCount());
+      const Eigen::Matrix3Xd x =
+          Eigen::Map<const Eigen::Matrix3Xd>(state.positions().data(), 3, mesh.nodeCount());
       if (name.rfind("symmetric", 0) == 0) {
         EXPECT_NEAR(x(0, apex), 0.0, 1e-3) << stage << ": the symmetric case keeps A in x = 0";
       }
       if (stage == "gravity") {
         EXPECT_LT(x(2, apex), 0.0) << name << ": the nipple sinks when standing";
       }
-      save(name + "_" + stage + "_frontal.svg", draw(mesh, x, SvgView::frontal(), name + ": after " + stage + ", frontal"));
-      save(name + "_" + stage + "_lateral.svg", draw(mesh, x, SvgView::lateral(), name + ": after " + stage + ", lateral"));
-      std::printf("%s %s: apex (%.4f, %.4f, %.4f) m, min det F %.3f, volume %.1f mL\n", name.c_str(), stage.c_str(),
-                  x(0, apex), x(1, apex), x(2, apex), state.results().minJacobian,
-                  [&] { TetMesh m = mesh; m.points = x; return m.totalVolume() * 1e6; }());
+      save(name + "_" + stage + "_frontal.svg",
+           draw(mesh, x, SvgView::frontal(), name + ": after " + stage + ", frontal"));
+      save(name + "_" + stage + "_lateral.svg",
+           draw(mesh, x, SvgView::lateral(), name + ": after " + stage + ", lateral"));
+      std::printf("%s %s: apex (%.4f, %.4f, %.4f) m, min det F %.3f, volume %.1f mL\n", name.c_str(),
+                  stage.c_str(), x(0, apex), x(1, apex), x(2, apex), state.results().minJacobian, [&] {
+                    TetMesh m = mesh;
+                    m.points = x;
+                    return m.totalVolume() * 1e6;
+                  }());
     }
   }
 }

@@ -68,9 +68,9 @@ TEST(BreastGeometry, TetCountFollowsTheConstruction) {
 }
 
 TEST(BreastGeometry, EveryRegionIsPresentAndNonEmpty) {
-  const std::vector<std::string> always = {"all", "skin", "back", "cutLeft", "cutRight", "cutFaces", "chassaignac",
-                                           "axis", "sutureLeft", "sutureRight", "baseLineLeft", "baseLineRight",
-                                           "fold", "apex"};
+  const std::vector<std::string> always = {
+      "all",  "skin",       "back",        "cutLeft",      "cutRight",      "cutFaces", "chassaignac",
+      "axis", "sutureLeft", "sutureRight", "baseLineLeft", "baseLineRight", "fold",     "apex"};
   const std::vector<std::string> rear = {"rearLeft", "rearRight", "rearLineLeft", "rearLineRight"};
   const TetMesh plain = generateBreastMesh(BreastShape{});
   const TetMesh cut = generateBreastMesh(frontRear());
@@ -95,7 +95,9 @@ TEST(BreastGeometry, EveryRegionIsPresentAndNonEmpty) {
     EXPECT_EQ(classified, m->boundaryTriangles().size());
     EXPECT_EQ(m->region("chassaignac").triangles.size(),
               m->region("back").triangles.size() +
-                  (m->hasRegion("rearLeft") ? m->region("rearLeft").triangles.size() + m->region("rearRight").triangles.size() : 0));
+                  (m->hasRegion("rearLeft")
+                       ? m->region("rearLeft").triangles.size() + m->region("rearRight").triangles.size()
+                       : 0));
   }
 }
 
@@ -113,12 +115,18 @@ TEST(BreastGeometry, RegionsLieWhereTheModelSays) {
   }
   // Cut faces: on the half-planes φ = +αR (right) and φ = -αL (left).
   for (int n : m.region("cutRight").nodes)
-    if (rhoOf(m.points.col(n)) > 1e-12) { EXPECT_NEAR(phiOf(m.points.col(n)), s.alphaRightDeg * kDeg, 1e-9); }
+    if (rhoOf(m.points.col(n)) > 1e-12) {
+      EXPECT_NEAR(phiOf(m.points.col(n)), s.alphaRightDeg * kDeg, 1e-9);
+    }
   for (int n : m.region("cutLeft").nodes)
-    if (rhoOf(m.points.col(n)) > 1e-12) { EXPECT_NEAR(phiOf(m.points.col(n)), -s.alphaLeftDeg * kDeg, 1e-9); }
+    if (rhoOf(m.points.col(n)) > 1e-12) {
+      EXPECT_NEAR(phiOf(m.points.col(n)), -s.alphaLeftDeg * kDeg, 1e-9);
+    }
   // Rear faces in their sectors next to the cut faces.
   for (int n : m.region("rearRight").nodes)
-    if (rhoOf(m.points.col(n)) > 1e-12) { EXPECT_LE(phiOf(m.points.col(n)), (s.alphaRightDeg + s.rearRightDeg) * kDeg + 1e-9); }
+    if (rhoOf(m.points.col(n)) > 1e-12) {
+      EXPECT_LE(phiOf(m.points.col(n)), (s.alphaRightDeg + s.rearRightDeg) * kDeg + 1e-9);
+    }
   // Suture lines: chains from the apex A to the rim, on the skin and on their cut face.
   const Vec3 apex(0, s.apexHeight(), 0);
   ASSERT_EQ(m.region("apex").nodes.size(), 1u);
@@ -217,9 +225,11 @@ void expectConforming(const BreastShape& s, const std::string& what) {
     }
   EXPECT_EQ(classified, boundary) << what;
   double enclosed = 0;
-  for (const auto& tri : m.boundaryTriangles()) enclosed += mesh::areaVector(m, tri).dot(m.points.col(tri[0])) / 3;
+  for (const auto& tri : m.boundaryTriangles())
+    enclosed += mesh::areaVector(m, tri).dot(m.points.col(tri[0])) / 3;
   EXPECT_NEAR(m.totalVolume(), enclosed, 1e-12 * enclosed) << what;
-  EXPECT_NEAR(m.totalVolume(), s.incisedVolume(), 2.0 / (s.meridianSubdivisions * s.meridianSubdivisions) * s.incisedVolume())
+  EXPECT_NEAR(m.totalVolume(), s.incisedVolume(),
+              2.0 / (s.meridianSubdivisions * s.meridianSubdivisions) * s.incisedVolume())
       << what;
   EXPECT_GT(m.quality().minVolume, 0.0) << what;
 }
@@ -294,7 +304,8 @@ TEST(BreastGeometry, CoreNearTheAxisIsCoarsenedAgainstSlivers) {
 std::vector<int> mirrorNodes(const TetMesh& m) {
   std::map<std::array<long long, 3>, int> byPosition;
   auto key = [](const Vec3& p) {
-    return std::array<long long, 3>{std::llround(p.x() * 1e9), std::llround(p.y() * 1e9), std::llround(p.z() * 1e9)};
+    return std::array<long long, 3>{std::llround(p.x() * 1e9), std::llround(p.y() * 1e9),
+                                    std::llround(p.z() * 1e9)};
   };
   for (int g = 0; g < m.nodeCount(); ++g) byPosition[key(m.points.col(g))] = g;
   std::vector<int> mirror(m.nodeCount(), -1);
@@ -359,7 +370,8 @@ TEST(BreastGeometry, RearFacesCoverTheirSectors) {
     const double a = s.baseRadius(), r = info.rearInnerRadius;
     for (const auto& [face, beta] : {std::pair{"rearRight", 40.0}, std::pair{"rearLeft", 30.0}}) {
       const double exact = 0.5 * beta * kDeg * (a * a - r * r);
-      EXPECT_NEAR(mesh::surfaceArea(m, m.region(face).triangles), exact, 0.03 * exact) << face << " n = " << n;
+      EXPECT_NEAR(mesh::surfaceArea(m, m.region(face).triangles), exact, 0.03 * exact)
+          << face << " n = " << n;
     }
   }
 }
@@ -368,7 +380,8 @@ TEST(BreastGeometry, RearFacesCoverTheirSectors) {
 std::vector<Vec2> faceSection(const TetMesh& m, const std::string& face) {
   std::vector<Vec2> out;
   for (int n : m.region(face).nodes) out.emplace_back(rhoOf(m.points.col(n)), m.points(1, n));
-  std::sort(out.begin(), out.end(), [](const Vec2& a, const Vec2& b) { return a.x() != b.x() ? a.x() < b.x() : a.y() < b.y(); });
+  std::sort(out.begin(), out.end(),
+            [](const Vec2& a, const Vec2& b) { return a.x() != b.x() ? a.x() < b.x() : a.y() < b.y(); });
   return out;
 }
 double largestMismatch(const std::vector<Vec2>& a, const std::vector<Vec2>& b) {
@@ -388,11 +401,14 @@ TEST(BreastGeometry, PerturbationMakesTheCutFacesNonMatching) {
   s.perturbation = 0.2;
   const TetMesh perturbed = generateBreastMesh(s);
   const double step = s.radius / s.meridianSubdivisions;
-  EXPECT_GT(largestMismatch(faceSection(perturbed, "cutLeft"), faceSection(perturbed, "cutRight")), 0.02 * step);
+  EXPECT_GT(largestMismatch(faceSection(perturbed, "cutLeft"), faceSection(perturbed, "cutRight")),
+            0.02 * step);
   // Suture lines too (their nodes slide along the arc) but they stay on the sphere.
   std::vector<Vec2> left, right;
-  for (int n : perturbed.region("sutureLeft").nodes) left.emplace_back(rhoOf(perturbed.points.col(n)), perturbed.points(1, n));
-  for (int n : perturbed.region("sutureRight").nodes) right.emplace_back(rhoOf(perturbed.points.col(n)), perturbed.points(1, n));
+  for (int n : perturbed.region("sutureLeft").nodes)
+    left.emplace_back(rhoOf(perturbed.points.col(n)), perturbed.points(1, n));
+  for (int n : perturbed.region("sutureRight").nodes)
+    right.emplace_back(rhoOf(perturbed.points.col(n)), perturbed.points(1, n));
   EXPECT_GT(largestMismatch(left, right), 0.02 * step);
   // Same seed, same mesh; another seed, another mesh.
   EXPECT_EQ(generateBreastMesh(s).points, perturbed.points);
@@ -428,22 +444,31 @@ TEST(BreastGeometry, WarnsWhenARearSectorSpansOneLayer) {
     scene->linkAndInit();
     int n = 0;
     for (const auto& message : scene->messageList())
-      n += message.severity == Severity::Warning && message.text.find("spans one angular layer") != std::string::npos;
+      n += message.severity == Severity::Warning &&
+           message.text.find("spans one angular layer") != std::string::npos;
     return n;
   };
   // 16 layers of 18.75 deg: 10 deg rounds to one layer, 30 deg to two.
-  EXPECT_EQ(warnings(R"(<Scene><BreastGeometry rearAngleLeft="10" rearAngleRight="30" rearInnerRadius="0"/></Scene>)"), 1);
-  EXPECT_EQ(warnings(R"(<Scene><BreastGeometry rearAngleLeft="30" rearAngleRight="30" rearInnerRadius="0"/></Scene>)"), 0);
+  EXPECT_EQ(
+      warnings(
+          R"(<Scene><BreastGeometry rearAngleLeft="10" rearAngleRight="30" rearInnerRadius="0"/></Scene>)"),
+      1);
+  EXPECT_EQ(
+      warnings(
+          R"(<Scene><BreastGeometry rearAngleLeft="30" rearAngleRight="30" rearInnerRadius="0"/></Scene>)"),
+      0);
 }
 
 TEST(BreastGeometry, ComponentReportsAndRejectsBadInput) {
-  auto scene = loadSceneFromString(R"(<Scene><BreastGeometry name="breast" alphaL="15" alphaR="45"/></Scene>)");
+  auto scene =
+      loadSceneFromString(R"(<Scene><BreastGeometry name="breast" alphaL="15" alphaR="45"/></Scene>)");
   scene->linkAndInit();
   auto* geometry = dynamic_cast<BreastGeometry*>(scene->components().front());
   ASSERT_NE(geometry, nullptr);
   EXPECT_GT(geometry->mesh().tetCount(), 1000);
   bool reportedDihedral = false;
-  for (const auto& message : scene->messageList()) reportedDihedral |= message.text.find("min dihedral") != std::string::npos;
+  for (const auto& message : scene->messageList())
+    reportedDihedral |= message.text.find("min dihedral") != std::string::npos;
   EXPECT_TRUE(reportedDihedral);
 
   for (const char* bad : {R"(<Scene><BreastGeometry radius="0.05" truncation="0.05"/></Scene>)",

@@ -4,12 +4,12 @@
 // reports to metrics.json ("geometry"). docs/model.md for the model.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
 #include <sstream>
-#include <unistd.h>
 
 #include "framework/core/RunContext.h"
 #include "framework/core/SceneLoader.h"
@@ -92,7 +92,8 @@ TEST(GravityPrestressed, KeepsTheIncisedRestAndConvergesNearThePaperStyleStage) 
   ASSERT_TRUE(prestressed->converged);
   const MechanicalState& gravity = prestressed->state("gravity");
   const MechanicalState& suture = prestressed->state("suture");
-  EXPECT_EQ(gravity.mesh().points, suture.mesh().points) << "the rest shape is the incised mesh, not the sutured one";
+  EXPECT_EQ(gravity.mesh().points, suture.mesh().points)
+      << "the rest shape is the incised mesh, not the sutured one";
   EXPECT_GT(gravity.results().minJacobian, 0.3);
   const Vec3 a = prestressed->apex("gravity");
   EXPECT_LT(a.z(), prestressed->apex("suture").z() - 5e-3);
@@ -101,7 +102,8 @@ TEST(GravityPrestressed, KeepsTheIncisedRestAndConvergesNearThePaperStyleStage) 
   // Without load the stage is the suture problem itself: it stays at the suture equilibrium.
   auto unloaded = runScene("reduction_symmetric_prestressed", "0 0 0");
   ASSERT_TRUE(unloaded->converged);
-  EXPECT_LT((unloaded->state("gravity").positions() - unloaded->state("suture").positions()).lpNorm<Eigen::Infinity>(),
+  EXPECT_LT((unloaded->state("gravity").positions() - unloaded->state("suture").positions())
+                .lpNorm<Eigen::Infinity>(),
             1e-9);
 
   auto paper = runScene("reduction_symmetric", "0 0 -9.81");
@@ -109,7 +111,8 @@ TEST(GravityPrestressed, KeepsTheIncisedRestAndConvergesNearThePaperStyleStage) 
   const double sag = (paper->apex("gravity") - paper->apex("suture")).norm();
   EXPECT_GT(sag, 5e-3);
   EXPECT_LT((a - paper->apex("gravity")).norm(), 0.5 * sag);
-  EXPECT_NEAR((prestressed->apex("suture") - paper->apex("suture")).norm(), 0.0, 1e-12) << "same suture stage";
+  EXPECT_NEAR((prestressed->apex("suture") - paper->apex("suture")).norm(), 0.0, 1e-12)
+      << "same suture stage";
 }
 
 std::string slurp(const fs::path& p) {
@@ -123,8 +126,9 @@ std::string slurp(const fs::path& p) {
 // against the closed forms, and the mesh's own volume.
 TEST(GeometryReport, MetricsCarryTheRemovedWedgeVolume) {
   const double R = 0.08, d = 0.01, alphaL = 20, alphaR = 50;
-  const std::string xml = "<Scene><BreastGeometry name=\"breast\" radius=\"" + std::to_string(R) + "\" truncation=\"" +
-                          std::to_string(d) + "\" alphaL=\"20\" alphaR=\"50\" resolution=\"6\"/>"
+  const std::string xml = "<Scene><BreastGeometry name=\"breast\" radius=\"" + std::to_string(R) +
+                          "\" truncation=\"" + std::to_string(d) +
+                          "\" alphaL=\"20\" alphaR=\"50\" resolution=\"6\"/>"
                           "<MetricsExporter name=\"metrics\" summary=\"false\"/></Scene>";
   auto r = run(loadSceneFromString(xml, "geometry.xml"), "geometry");
   ASSERT_TRUE(r->converged);
@@ -137,7 +141,8 @@ TEST(GeometryReport, MetricsCarryTheRemovedWedgeVolume) {
   EXPECT_NEAR(breast.at("removedFraction").asDouble(), (alphaL + alphaR) / 360, 1e-12);
   const double meshVolume = dynamic_cast<MeshProvider&>(*r->scene->components().front()).mesh().totalVolume();
   EXPECT_EQ(breast.at("meshVolume").asDouble(), meshVolume);
-  EXPECT_LT(meshVolume, breast.at("incisedVolume").asDouble()) << "chords of the skin arc lie inside the sphere";
+  EXPECT_LT(meshVolume, breast.at("incisedVolume").asDouble())
+      << "chords of the skin arc lie inside the sphere";
   EXPECT_GT(meshVolume, 0.95 * breast.at("incisedVolume").asDouble());
   EXPECT_TRUE(metrics.asObject().at("stages").asObject().empty());
 }

@@ -39,7 +39,8 @@ AffineMap sutureConstraints(const TetMesh& m, double thetaDeg) {
   set.setPrecedence("plane", 1);
   set.fixAt(m.region("back").nodes, m.positions(), "back");
   set.planeAll(m.region("chassaignac").nodes, Vec3::UnitY(), 0.0, "trunk");
-  const auto plane = constraints::halfPlaneAtAngle(Vec3::Zero(), Vec3::UnitY(), -Vec3::UnitZ(), thetaDeg).plane;
+  const auto plane =
+      constraints::halfPlaneAtAngle(Vec3::Zero(), Vec3::UnitY(), -Vec3::UnitZ(), thetaDeg).plane;
   set.planeAll(m.region("cutFaces").nodes, plane.normal, plane.offset, "plane");
   const Vec3 apex = m.points.col(m.region("apex").nodes[0]);
   const auto slave = constraints::parametriseCurve(m, "sutureRight", apex);
@@ -91,9 +92,11 @@ TEST(WedgeClosing, AsymmetricSweepIsNotInverted) {
     EXPECT_GT(projectedMinJacobian({15, alphaR, theta, 0, 0.2}), 0.05) << "alphaR " << alphaR;
   }
   for (double alphaR = 15; alphaR <= 60; alphaR += 15)
-    EXPECT_GT(projectedMinJacobian({30, alphaR, 0.5 * (alphaR - 30), 30, 0.2}), 0.05) << "rear, alphaR " << alphaR;
+    EXPECT_GT(projectedMinJacobian({30, alphaR, 0.5 * (alphaR - 30), 30, 0.2}), 0.05)
+        << "rear, alphaR " << alphaR;
   // θ anywhere inside the wedge, including on a cut face (a face then turns by 60 deg).
-  for (double theta : {-15.0, 0.0, 30.0, 45.0}) EXPECT_GT(projectedMinJacobian({15, 45, theta, 20, 0}), 0.05) << theta;
+  for (double theta : {-15.0, 0.0, 30.0, 45.0})
+    EXPECT_GT(projectedMinJacobian({15, 45, theta, 20, 0}), 0.05) << theta;
   EXPECT_GT(projectedMinJacobian({60, 60, 0, 0, 0}), 0.05);
 }
 
@@ -106,7 +109,9 @@ TEST(WedgeClosing, GuessKeepsTheBackAndPutsTheFacesOnTheSuturePlane) {
   const Vector x = closeWedge(m, closing, closingNodes(m));
   std::set<int> cut(m.region("cutFaces").nodes.begin(), m.region("cutFaces").nodes.end());
   for (int n : m.region("back").nodes)
-    if (!cut.count(n)) { EXPECT_LT((x.segment<3>(3 * n) - m.points.col(n)).norm(), 1e-15); }
+    if (!cut.count(n)) {
+      EXPECT_LT((x.segment<3>(3 * n) - m.points.col(n)).norm(), 1e-15);
+    }
   const auto half = constraints::halfPlaneAtAngle(Vec3::Zero(), Vec3::UnitY(), -Vec3::UnitZ(), 15);
   for (int n : cut) {
     EXPECT_NEAR(half.plane.signedDistance(x.segment<3>(3 * n)), 0.0, 1e-12);
@@ -118,9 +123,9 @@ TEST(WedgeClosing, GuessKeepsTheBackAndPutsTheFacesOnTheSuturePlane) {
     EXPECT_EQ(x[3 * n + 1], m.points(1, n));
   }
   // Both suture lines land on the same curve of Πθ.
-  for (const auto& f : constraints::knittingMap(constraints::parametriseCurve(m, "sutureRight", Vec3(0, s.apexHeight(), 0)),
-                                                constraints::parametriseCurve(m, "sutureLeft", Vec3(0, s.apexHeight(), 0)),
-                                                m.points)) {
+  for (const auto& f : constraints::knittingMap(
+           constraints::parametriseCurve(m, "sutureRight", Vec3(0, s.apexHeight(), 0)),
+           constraints::parametriseCurve(m, "sutureLeft", Vec3(0, s.apexHeight(), 0)), m.points)) {
     Vec3 target = Vec3::Zero();
     for (int k = 0; k < f.count; ++k) target += f.weights[k] * x.segment<3>(3 * f.masters[k]);
     EXPECT_LT((x.segment<3>(3 * f.node) - target).norm(), 1e-12);
@@ -140,7 +145,8 @@ TEST(WedgeClosing, ComponentDefaultsAndChecks) {
   const Vector x = guess->initialPositions(geometry->mesh());
   EXPECT_GT(minJacobian(geometry->mesh(), x), 0.0);
 
-  auto outside = loadSceneFromString(R"(<Scene><WedgeClosingGuess alphaL="15" alphaR="45" theta="50"/></Scene>)");
+  auto outside =
+      loadSceneFromString(R"(<Scene><WedgeClosingGuess alphaL="15" alphaR="45" theta="50"/></Scene>)");
   EXPECT_THROW(outside->linkAndInit(), InputError);
   auto missing = loadSceneFromString(R"(<Scene>
       <BreastGeometry name="breast"/>
@@ -148,7 +154,8 @@ TEST(WedgeClosing, ComponentDefaultsAndChecks) {
     </Scene>)");
   missing->linkAndInit();
   auto* g = dynamic_cast<WedgeClosingGuess*>(missing->components().back());
-  EXPECT_THROW(g->initialPositions(dynamic_cast<MeshProvider*>(missing->components().front())->mesh()), InputError);
+  EXPECT_THROW(g->initialPositions(dynamic_cast<MeshProvider*>(missing->components().front())->mesh()),
+               InputError);
 }
 
 }  // namespace

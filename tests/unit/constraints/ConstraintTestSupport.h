@@ -43,8 +43,10 @@ inline TetMesh twoBoxes(double L, int na, int nb, double dx = 0.0) {
   for (auto [name, r] : b.regions) {
     r.name = "b_" + name;
     for (int& t : r.tets) t += toff;
-    for (auto& tri : r.triangles) for (int& n : tri) n += off;
-    for (auto& e : r.edges) for (int& n : e) n += off;
+    for (auto& tri : r.triangles)
+      for (int& n : tri) n += off;
+    for (auto& e : r.edges)
+      for (int& n : e) n += off;
     for (int& n : r.nodes) n += off;
     m.addRegion(r);
   }

@@ -34,14 +34,17 @@ std::vector<int> where(const TetMesh& mesh, const std::vector<int>& nodes, int a
 
 TEST(ConstraintComponents, EveryCombinationHoldsForRandomUnknowns) {
   const double phi = 10.0;  // degrees
-  ConstraintScene s(test::twoBoxes(L, 2, 3),
-                    {{"FixedConstraint", {{"name", "fix"}, {"region", "a_zmin"}}},
-                     {"PlaneConstraint", {{"name", "frontA"}, {"region", "a_ymin"}, {"normal", "0 1 0"}}},
-                     {"PlaneConstraint", {{"name", "tilted"}, {"region", "a_xmax"}, {"axisPoint", "0.04 0 0"}, {"angle", "10"}}},
-                     {"PlaneConstraint", {{"name", "frontB"}, {"region", "b_ymin"}, {"point", "0 0 0"}, {"normal", "0 2 0"}}},
-                     {"StickConstraint", {{"name", "stick"}, {"slave", "b_zmin"}, {"master", "a_zmax"}}},
-                     {"KnittingConstraint",
-                      {{"name", "knit"}, {"slave", "b_ymax_zmax"}, {"master", "a_xmin_ymax"}, {"start", "0 0.04 0.06"}}}});
+  ConstraintScene s(
+      test::twoBoxes(L, 2, 3),
+      {{"FixedConstraint", {{"name", "fix"}, {"region", "a_zmin"}}},
+       {"PlaneConstraint", {{"name", "frontA"}, {"region", "a_ymin"}, {"normal", "0 1 0"}}},
+       {"PlaneConstraint",
+        {{"name", "tilted"}, {"region", "a_xmax"}, {"axisPoint", "0.04 0 0"}, {"angle", "10"}}},
+       {"PlaneConstraint",
+        {{"name", "frontB"}, {"region", "b_ymin"}, {"point", "0 0 0"}, {"normal", "0 2 0"}}},
+       {"StickConstraint", {{"name", "stick"}, {"slave", "b_zmin"}, {"master", "a_zmax"}}},
+       {"KnittingConstraint",
+        {{"name", "knit"}, {"slave", "b_ymax_zmax"}, {"master", "a_xmin_ymax"}, {"start", "0 0.04 0.06"}}}});
   const TetMesh& m = s.mesh->value;
   ConstraintSet set = s.build();
   const AffineMap& map = set.map();
@@ -58,7 +61,8 @@ TEST(ConstraintComponents, EveryCombinationHoldsForRandomUnknowns) {
     for (int n : m.region("b_ymin").nodes) check(x[3 * n + 1]);
     // Half-plane at φ around the y axis through (L, 0, 0), from −z: x − L = tan φ z.
     const double t = std::tan(phi * std::numbers::pi / 180);
-    for (int n : m.region("a_xmax").nodes) check((x[3 * n] - L - t * x[3 * n + 2]) * std::cos(phi * std::numbers::pi / 180));
+    for (int n : m.region("a_xmax").nodes)
+      check((x[3 * n] - L - t * x[3 * n + 2]) * std::cos(phi * std::numbers::pi / 180));
     for (const auto& f : stick) {
       Vec3 q = Vec3::Zero();
       for (int j = 0; j < f.count; ++j) q += f.weights[j] * at(x, f.masters[j]);
@@ -90,7 +94,8 @@ TEST(ConstraintComponents, EveryCombinationHoldsForRandomUnknowns) {
 TEST(ConstraintComponents, StickTakesTheNearestElementJustOutside) {
   // B shifted by 0.25 of A's cell in x: its nodes at x = L + dx lie just outside A's top.
   const double dx = 0.005;
-  ConstraintScene s(test::twoBoxes(L, 2, 3, dx), {{"StickConstraint", {{"slave", "b_zmin"}, {"master", "a_zmax"}}}});
+  ConstraintScene s(test::twoBoxes(L, 2, 3, dx),
+                    {{"StickConstraint", {{"slave", "b_zmin"}, {"master", "a_zmax"}}}});
   const TetMesh& m = s.mesh->value;
   const auto follows = dynamic_cast<StickConstraint*>(s.components[0])->followPoints(m);
   ASSERT_EQ(follows.size(), 16u);
@@ -111,7 +116,8 @@ TEST(ConstraintComponents, StickTakesTheNearestElementJustOutside) {
   }
   // A node too far away is an error naming it and the gap.
   try {
-    ConstraintScene far(test::twoBoxes(L, 2, 3, 0.03), {{"StickConstraint", {{"slave", "b_zmin"}, {"master", "a_zmax"}}}});
+    ConstraintScene far(test::twoBoxes(L, 2, 3, 0.03),
+                        {{"StickConstraint", {{"slave", "b_zmin"}, {"master", "a_zmax"}}}});
     far.build();
     FAIL() << "far slave node accepted";
   } catch (const InputError& e) {
@@ -122,7 +128,8 @@ TEST(ConstraintComponents, StickTakesTheNearestElementJustOutside) {
 
 TEST(ConstraintComponents, StickToACurve) {
   // B's bottom-front edge (4 nodes) sticks to A's top-front edge (3 nodes).
-  ConstraintScene s(test::twoBoxes(L, 2, 3), {{"StickConstraint", {{"slave", "b_ymin_zmin"}, {"master", "a_ymin_zmax"}}}});
+  ConstraintScene s(test::twoBoxes(L, 2, 3),
+                    {{"StickConstraint", {{"slave", "b_ymin_zmin"}, {"master", "a_ymin_zmax"}}}});
   const TetMesh& m = s.mesh->value;
   ConstraintSet set = s.build();
   std::mt19937 rng(3);
@@ -139,13 +146,15 @@ TEST(ConstraintComponents, StickToACurve) {
 }
 
 TEST(ConstraintComponents, FixedWithDisplacementAndPlaneAgreeingOrNot) {
-  ConstraintScene s(mesh::makeBoxMesh(Vec3::Zero(), Vec3(L, L, L), {2, 2, 2}),
-                    {{"FixedConstraint", {{"name", "pull"}, {"region", "xmax"}, {"displacement", "0.01 0 0"}}},
-                     {"PlaneConstraint", {{"name", "slide"}, {"region", "ymin"}, {"normal", "0 1 0"}}}});
+  ConstraintScene s(
+      mesh::makeBoxMesh(Vec3::Zero(), Vec3(L, L, L), {2, 2, 2}),
+      {{"FixedConstraint", {{"name", "pull"}, {"region", "xmax"}, {"displacement", "0.01 0 0"}}},
+       {"PlaneConstraint", {{"name", "slide"}, {"region", "ymin"}, {"normal", "0 1 0"}}}});
   const TetMesh& m = s.mesh->value;
   ConstraintSet set = s.build();  // xmax ∩ ymin: fixed at y = 0, which is on the plane: they agree
   const Vector x = set.map().apply(Vector::Zero(set.map().reducedSize()));
-  for (int n : m.region("xmax").nodes) EXPECT_LT((at(x, n) - m.points.col(n) - Vec3(0.01, 0, 0)).norm(), 1e-16);
+  for (int n : m.region("xmax").nodes)
+    EXPECT_LT((at(x, n) - m.points.col(n) - Vec3(0.01, 0, 0)).norm(), 1e-16);
   EXPECT_TRUE(set.notes().empty());
 }
 
@@ -160,29 +169,38 @@ std::string conflictMessage(const std::vector<std::pair<std::string, Fields>>& c
 }
 
 TEST(ConstraintComponents, ConflictsNameTheNodeAndBothComponents) {
-  const std::string fixes = conflictMessage({{"FixedConstraint", {{"name", "left"}, {"region", "xmin"}}},
-                                             {"FixedConstraint", {{"name", "front"}, {"region", "ymin"}, {"displacement", "0 0.001 0"}}}});
+  const std::string fixes = conflictMessage(
+      {{"FixedConstraint", {{"name", "left"}, {"region", "xmin"}}},
+       {"FixedConstraint", {{"name", "front"}, {"region", "ymin"}, {"displacement", "0 0.001 0"}}}});
   EXPECT_NE(fixes.find("conflicting constraints on node"), std::string::npos) << fixes;
   EXPECT_NE(fixes.find("FixedConstraint 'left'"), std::string::npos) << fixes;
   EXPECT_NE(fixes.find("FixedConstraint 'front'"), std::string::npos) << fixes;
   EXPECT_NE(fixes.find("rest position"), std::string::npos) << fixes;
-  const std::string planes = conflictMessage({{"PlaneConstraint", {{"name", "p0"}, {"region", "xmin"}, {"normal", "1 0 0"}}},
-                                              {"PlaneConstraint", {{"name", "p1"}, {"region", "xmin"}, {"point", "0.01 0 0"}, {"normal", "1 0 0"}}}});
+  const std::string planes =
+      conflictMessage({{"PlaneConstraint", {{"name", "p0"}, {"region", "xmin"}, {"normal", "1 0 0"}}},
+                       {"PlaneConstraint",
+                        {{"name", "p1"}, {"region", "xmin"}, {"point", "0.01 0 0"}, {"normal", "1 0 0"}}}});
   EXPECT_NE(planes.find("PlaneConstraint 'p0'"), std::string::npos) << planes;
   EXPECT_NE(planes.find("PlaneConstraint 'p1'"), std::string::npos) << planes;
   // A knitted node that is also fixed elsewhere than where its master goes.
-  const std::string knit = conflictMessage({{"FixedConstraint", {{"name", "hold"}, {"region", "xmax_zmax"}}},
-                                            {"KnittingConstraint", {{"name", "knit"}, {"slave", "xmax_zmax"}, {"master", "xmin_zmax"}, {"start", "0 0 0.04"}}}});
+  const std::string knit = conflictMessage(
+      {{"FixedConstraint", {{"name", "hold"}, {"region", "xmax_zmax"}}},
+       {"KnittingConstraint",
+        {{"name", "knit"}, {"slave", "xmax_zmax"}, {"master", "xmin_zmax"}, {"start", "0 0 0.04"}}}});
   EXPECT_NE(knit.find("FixedConstraint 'hold'"), std::string::npos) << knit;
   EXPECT_NE(knit.find("KnittingConstraint 'knit'"), std::string::npos) << knit;
 }
 
 TEST(ConstraintComponents, PriorityDecidesAndTheLoserIsReported) {
   for (int winner = 0; winner < 2; ++winner) {
-    ConstraintScene s(mesh::makeBoxMesh(Vec3::Zero(), Vec3(L, L, L), {2, 2, 2}),
-                      {{"FixedConstraint", {{"name", "left"}, {"region", "xmin"}, {"priority", winner == 0 ? "1" : "0"}}},
-                       {"FixedConstraint", {{"name", "front"}, {"region", "ymin"}, {"displacement", "0 0.001 0"},
-                                            {"priority", winner == 1 ? "1" : "0"}}}});
+    ConstraintScene s(
+        mesh::makeBoxMesh(Vec3::Zero(), Vec3(L, L, L), {2, 2, 2}),
+        {{"FixedConstraint", {{"name", "left"}, {"region", "xmin"}, {"priority", winner == 0 ? "1" : "0"}}},
+         {"FixedConstraint",
+          {{"name", "front"},
+           {"region", "ymin"},
+           {"displacement", "0 0.001 0"},
+           {"priority", winner == 1 ? "1" : "0"}}}});
     const TetMesh& m = s.mesh->value;
     ConstraintSet set = s.build();
     const Vector x = set.map().apply(Vector::Zero(set.map().reducedSize()));
@@ -191,12 +209,19 @@ TEST(ConstraintComponents, PriorityDecidesAndTheLoserIsReported) {
       EXPECT_LT((at(x, n) - expected).norm(), 1e-16);
     }
     ASSERT_EQ(set.notes().size(), 1u);
-    EXPECT_EQ(set.notes()[0].rfind(winner == 0 ? "FixedConstraint 'front':" : "FixedConstraint 'left':", 0), 0u) << set.notes()[0];  // the loser
+    EXPECT_EQ(set.notes()[0].rfind(winner == 0 ? "FixedConstraint 'front':" : "FixedConstraint 'left':", 0),
+              0u)
+        << set.notes()[0];  // the loser
   }
   // Knitting over a fixed curve with a higher priority: the follows win on the slave.
   ConstraintScene s(mesh::makeBoxMesh(Vec3::Zero(), Vec3(L, L, L), {2, 2, 2}),
                     {{"FixedConstraint", {{"name", "hold"}, {"region", "xmax_zmax"}}},
-                     {"KnittingConstraint", {{"name", "knit"}, {"slave", "xmax_zmax"}, {"master", "xmin_zmax"}, {"start", "0 0 0.04"}, {"priority", "2"}}}});
+                     {"KnittingConstraint",
+                      {{"name", "knit"},
+                       {"slave", "xmax_zmax"},
+                       {"master", "xmin_zmax"},
+                       {"start", "0 0 0.04"},
+                       {"priority", "2"}}}});
   ConstraintSet set = s.build();
   const TetMesh& m = s.mesh->value;
   for (int n : m.region("xmax_zmax").nodes) EXPECT_EQ(set.status(n), NodeStatus::Follow) << n;
@@ -207,7 +232,8 @@ TEST(ConstraintComponents, KnittingBetweenCurvesOfDifferentNodeCounts) {
   // corner (0, 0, H): the start point. The slave's other end goes to the master's other end.
   const double lx = 0.04, ly = 0.03, h = 0.02;
   ConstraintScene s(mesh::makeBoxMesh(Vec3::Zero(), Vec3(lx, ly, h), {4, 3, 1}),
-                    {{"KnittingConstraint", {{"slave", "ymin_zmax"}, {"master", "xmin_zmax"}, {"startRegion", "xmin_ymin_zmax"}}}});
+                    {{"KnittingConstraint",
+                      {{"slave", "ymin_zmax"}, {"master", "xmin_zmax"}, {"startRegion", "xmin_ymin_zmax"}}}});
   const TetMesh& m = s.mesh->value;
   auto follows = dynamic_cast<KnittingConstraint*>(s.components[0])->followPoints(m);
   ASSERT_EQ(follows.size(), 4u);  // the shared start node follows nothing
@@ -222,12 +248,14 @@ TEST(ConstraintComponents, KnittingBetweenCurvesOfDifferentNodeCounts) {
       const double pos = r * 3;  // master edges
       const int e = std::min(2, static_cast<int>(pos));
       const double w = pos - e;
-      EXPECT_LT((at(x, n) - ((1 - w) * at(x, master[e]) + w * at(x, master[e + 1]))).norm(), 1e-15) << "node " << n;
+      EXPECT_LT((at(x, n) - ((1 - w) * at(x, master[e]) + w * at(x, master[e + 1]))).norm(), 1e-15)
+          << "node " << n;
     }
   }
   // Start given by a point instead of a region: the same map.
   ConstraintScene p(mesh::makeBoxMesh(Vec3::Zero(), Vec3(lx, ly, h), {4, 3, 1}),
-                    {{"KnittingConstraint", {{"slave", "ymin_zmax"}, {"master", "xmin_zmax"}, {"start", "-0.01 -0.01 0.02"}}}});
+                    {{"KnittingConstraint",
+                      {{"slave", "ymin_zmax"}, {"master", "xmin_zmax"}, {"start", "-0.01 -0.01 0.02"}}}});
   auto same = dynamic_cast<KnittingConstraint*>(p.components[0])->followPoints(m);
   ASSERT_EQ(same.size(), follows.size());
   for (size_t i = 0; i < same.size(); ++i) EXPECT_EQ(same[i].weights, follows[i].weights);
@@ -248,12 +276,17 @@ TEST(ConstraintComponents, FieldErrors) {
   EXPECT_EQ(fieldOf("PlaneConstraint", {{"region", "xmin"}, {"normal", "0 0 0"}}), "normal");
   EXPECT_EQ(fieldOf("PlaneConstraint", {{"region", "xmin"}, {"normal", "1 0 0"}, {"angle", "3"}}), "angle");
   EXPECT_EQ(fieldOf("PlaneConstraint", {{"region", "xmin"}, {"axis", "1 0 0"}}), "angle");
-  EXPECT_EQ(fieldOf("PlaneConstraint", {{"region", "xmin"}, {"angle", "10"}, {"axis", "0 0 1"}}), "axis");  // reference ∥ axis
-  EXPECT_EQ(fieldOf("KnittingConstraint", {{"slave", "xmin"}, {"master", "xmax_zmax"}, {"start", "0 0 0"}}), "slave");
+  EXPECT_EQ(fieldOf("PlaneConstraint", {{"region", "xmin"}, {"angle", "10"}, {"axis", "0 0 1"}}),
+            "axis");  // reference ∥ axis
+  EXPECT_EQ(fieldOf("KnittingConstraint", {{"slave", "xmin"}, {"master", "xmax_zmax"}, {"start", "0 0 0"}}),
+            "slave");
   EXPECT_EQ(fieldOf("KnittingConstraint", {{"slave", "xmin_zmax"}, {"master", "xmax_zmax"}}), "start");
-  EXPECT_EQ(fieldOf("KnittingConstraint", {{"slave", "xmin_zmax"}, {"master", "xmin_zmax"}, {"start", "0 0 0"}}), "master");
+  EXPECT_EQ(
+      fieldOf("KnittingConstraint", {{"slave", "xmin_zmax"}, {"master", "xmin_zmax"}, {"start", "0 0 0"}}),
+      "master");
   EXPECT_EQ(fieldOf("StickConstraint", {{"slave", "xmin"}, {"master", "all"}}), "master");
-  EXPECT_EQ(fieldOf("StickConstraint", {{"slave", "xmin"}, {"master", "xmax"}}), "accepted");  // checked at build time
+  EXPECT_EQ(fieldOf("StickConstraint", {{"slave", "xmin"}, {"master", "xmax"}}),
+            "accepted");  // checked at build time
 }
 
 }  // namespace

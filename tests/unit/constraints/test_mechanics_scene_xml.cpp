@@ -35,7 +35,8 @@ TEST(MechanicsSceneXml, EveryComponentLoadsLinksAndBuilds) {
   const TetMesh& mesh = dynamic_cast<MeshProvider*>(scene->root().component("box"))->mesh();
   EXPECT_EQ(stage->findComponent<EnergyComponent>().size(), 4u);
   ASSERT_EQ(stage->findComponent<ConstraintComponent>().size(), 5u);
-  for (EnergyComponent* e : stage->findComponent<EnergyComponent>()) EXPECT_GT(e->makeTerm(mesh)->elementCount(), 0);
+  for (EnergyComponent* e : stage->findComponent<EnergyComponent>())
+    EXPECT_GT(e->makeTerm(mesh)->elementCount(), 0);
   ConstraintSet set(mesh);
   for (ConstraintComponent* c : stage->findComponent<ConstraintComponent>()) c->addConditions(set, mesh);
   set.build();
@@ -43,11 +44,13 @@ TEST(MechanicsSceneXml, EveryComponentLoadsLinksAndBuilds) {
   EXPECT_EQ(set.precedence("PlaneConstraint 'stage/trunk'"), 1);
   // The knitted curve's far end is on the wall: the knitting (priority 2) wins there.
   ASSERT_EQ(set.notes().size(), 1u);
-  EXPECT_NE(set.notes()[0].find("FixedConstraint 'stage/wall': fix condition dropped on 1 node"), std::string::npos)
+  EXPECT_NE(set.notes()[0].find("FixedConstraint 'stage/wall': fix condition dropped on 1 node"),
+            std::string::npos)
       << set.notes()[0];
   // The box's quality report is an info message of the box.
   bool reported = false;
-  for (const auto& m : scene->messages().all()) reported = reported || m.text.find("worst aspect ratio") != std::string::npos;
+  for (const auto& m : scene->messages().all())
+    reported = reported || m.text.find("worst aspect ratio") != std::string::npos;
   EXPECT_TRUE(reported);
 }
 

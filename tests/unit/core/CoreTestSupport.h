@@ -60,7 +60,8 @@ std::string inputErrorOf(F&& f) {
 }
 
 // Loads, links and inits a scene given as text named `file`.
-inline std::unique_ptr<Scene> loadAndInit(const std::string& xml, const std::string& file = "/scenes/test.xml",
+inline std::unique_ptr<Scene> loadAndInit(const std::string& xml,
+                                          const std::string& file = "/scenes/test.xml",
                                           const LoadOptions& options = {}) {
   auto scene = loadSceneFromString(xml, file, options);
   scene->link();
@@ -68,10 +69,12 @@ inline std::unique_ptr<Scene> loadAndInit(const std::string& xml, const std::str
   return scene;
 }
 
-inline std::string errorOfScene(const std::string& xml, const std::string& file = "/scenes/test.xml", const LoadOptions& options = {}) {
+inline std::string errorOfScene(const std::string& xml, const std::string& file = "/scenes/test.xml",
+                                const LoadOptions& options = {}) {
   return inputErrorOf([&] { loadAndInit(xml, file, options); });
 }
 
 }  // namespace sutura::test
 
-#define EXPECT_CONTAINS(text, part) EXPECT_NE(std::string(text).find(part), std::string::npos) << "in: " << (text)
+#define EXPECT_CONTAINS(text, part) \
+  EXPECT_NE(std::string(text).find(part), std::string::npos) << "in: " << (text)

@@ -7,7 +7,9 @@ using namespace sutura::test;
 namespace {
 
 // A scene with one probe named "p", attribute `attrs`, on line 2 of /scenes/test.xml.
-std::string probeScene(const std::string& attrs) { return "<Scene>\n  <TestProbe name=\"p\" " + attrs + "/>\n</Scene>\n"; }
+std::string probeScene(const std::string& attrs) {
+  return "<Scene>\n  <TestProbe name=\"p\" " + attrs + "/>\n</Scene>\n";
+}
 
 TestProbe& probeOf(Scene& scene) { return *dynamic_cast<TestProbe*>(scene.root().component("p")); }
 
@@ -92,7 +94,8 @@ TEST(DataParsing, TextAndEscapedAt) {
 }
 
 TEST(DataParsing, TheLineIsTheAttributesLine) {
-  std::string xml = "<Scene>\n  <TestProbe name=\"p\"\n             count=\"2\"\n             number=\"abc\"/>\n</Scene>\n";
+  std::string xml =
+      "<Scene>\n  <TestProbe name=\"p\"\n             count=\"2\"\n             number=\"abc\"/>\n</Scene>\n";
   EXPECT_CONTAINS(errorOfScene(xml), "test.xml:4: TestProbe 'p' field 'number'");
 }
 

@@ -1,8 +1,8 @@
 // External component libraries: <RequiredPlugin name="sutura_example"/> loads
 // lib/libsutura_example.so (tests/plugins/example) and its component becomes usable.
+#include "CoreTestSupport.h"
 #include "framework/core/PluginLoader.h"
 #include "framework/core/RequiredPlugin.h"
-#include "CoreTestSupport.h"
 
 using namespace sutura;
 using namespace sutura::test;
@@ -10,8 +10,9 @@ using namespace sutura::test;
 // First: ctest runs each test in its own process, but a plain run of the program keeps
 // the library loaded from one test to the next.
 TEST(RequiredPlugin, ComponentsBeforeThePluginAreUnknown) {
-  EXPECT_CONTAINS(errorOfScene("<Scene>\n<ExampleOutput/>\n<RequiredPlugin name=\"sutura_example\"/>\n</Scene>"),
-                  "test.xml:2: unknown component <ExampleOutput>");
+  EXPECT_CONTAINS(
+      errorOfScene("<Scene>\n<ExampleOutput/>\n<RequiredPlugin name=\"sutura_example\"/>\n</Scene>"),
+      "test.xml:2: unknown component <ExampleOutput>");
 }
 
 TEST(RequiredPlugin, LoadsALibraryAndItsComponents) {
@@ -31,8 +32,10 @@ TEST(RequiredPlugin, LoadsALibraryAndItsComponents) {
   EXPECT_EQ(out->findField("value")->valueText(), "2");
   EXPECT_EQ(out->summary(), (std::vector<std::string>{"reports quadratic value 2.000000"}));
   // Its fields are as strict as built-in ones.
-  EXPECT_CONTAINS(errorOfScene("<Scene>\n<RequiredPlugin name=\"sutura_example\"/>\n<ExampleOutput value=\"-1\"/>\n</Scene>"),
-                  "test.xml:3: ExampleOutput 'ExampleOutput' field 'value': value -1 out of range: must be >= 0");
+  EXPECT_CONTAINS(
+      errorOfScene(
+          "<Scene>\n<RequiredPlugin name=\"sutura_example\"/>\n<ExampleOutput value=\"-1\"/>\n</Scene>"),
+      "test.xml:3: ExampleOutput 'ExampleOutput' field 'value': value -1 out of range: must be >= 0");
 }
 
 TEST(RequiredPlugin, RequiredTwiceIsLoadedOnce) {
@@ -46,7 +49,9 @@ TEST(RequiredPlugin, RequiredTwiceIsLoadedOnce) {
 
 TEST(RequiredPlugin, AMissingPluginIsAClearError) {
   std::string e = errorOfScene("<Scene>\n  <RequiredPlugin name=\"no_such_plugin\"/>\n</Scene>");
-  EXPECT_CONTAINS(e, "test.xml:2: RequiredPlugin 'no_such_plugin' field 'name': plugin 'no_such_plugin' not found: no libno_such_plugin.so in");
+  EXPECT_CONTAINS(
+      e,
+      "test.xml:2: RequiredPlugin 'no_such_plugin' field 'name': plugin 'no_such_plugin' not found: no libno_such_plugin.so in");
   EXPECT_CONTAINS(e, "SUTURA_PLUGIN_PATH");
   EXPECT_CONTAINS(errorOfScene("<Scene>\n  <RequiredPlugin/>\n</Scene>"), "which plugin?");
   EXPECT_CONTAINS(errorOfScene("<Scene>\n  <RequiredPlugin name=\"..-x\"/>\n</Scene>"), "may not contain");

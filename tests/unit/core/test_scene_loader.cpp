@@ -66,19 +66,24 @@ TEST(SceneLoader, BuildsTheTreeInDocumentOrder) {
 }
 
 TEST(SceneLoader, MalformedXmlNamesTheLine) {
-  EXPECT_CONTAINS(loadError("<Scene>\n  <TestProbe name=\"a\">\n</Scene>\n"), "/scenes/test.xml:2: XML error");
-  EXPECT_CONTAINS(loadError("<Scene>\n<TestProbe name=\"a\" name=\"b\"/>\n</Scene>"), "test.xml:2: XML error");
+  EXPECT_CONTAINS(loadError("<Scene>\n  <TestProbe name=\"a\">\n</Scene>\n"),
+                  "/scenes/test.xml:2: XML error");
+  EXPECT_CONTAINS(loadError("<Scene>\n<TestProbe name=\"a\" name=\"b\"/>\n</Scene>"),
+                  "test.xml:2: XML error");
   EXPECT_CONTAINS(loadError("<Scene>\n<TestProbe number=1/>\n</Scene>"), "test.xml:2: XML error");
   EXPECT_CONTAINS(loadError(""), "test.xml:1: the scene file is empty");
   EXPECT_CONTAINS(loadError("  \n\n"), "the scene file is empty");
-  EXPECT_CONTAINS(loadError(std::string("<Scene>\n\0</Scene>", 17)), "test.xml:2: the file contains a NUL byte");
+  EXPECT_CONTAINS(loadError(std::string("<Scene>\n\0</Scene>", 17)),
+                  "test.xml:2: the file contains a NUL byte");
   EXPECT_CONTAINS(loadError("<!-- only a comment -->"), "no <Scene> element");
   EXPECT_CONTAINS(loadError("<Scen/>"), "test.xml:1: the root element must be <Scene>, not <Scen>");
   EXPECT_CONTAINS(loadError("<Scene/>\n<Scene/>"), "test.xml:2: a scene file has one root element");
   EXPECT_CONTAINS(loadError("<Scene gravity=\"1\"/>"), "<Scene> takes no attributes");
   EXPECT_CONTAINS(loadError("<Scene>\n  hello\n</Scene>"), "unexpected text 'hello'");
-  EXPECT_CONTAINS(loadError("<Scene>\n<TestProbe>\n  <TestProbe/>\n</TestProbe>\n</Scene>"), "test.xml:3: <TestProbe> is a component and has no content");
-  EXPECT_CONTAINS(loadError("<Scene>\n<Node name=\"a\"><Scene/></Node>\n</Scene>"), "<Scene> is the root element only");
+  EXPECT_CONTAINS(loadError("<Scene>\n<TestProbe>\n  <TestProbe/>\n</TestProbe>\n</Scene>"),
+                  "test.xml:3: <TestProbe> is a component and has no content");
+  EXPECT_CONTAINS(loadError("<Scene>\n<Node name=\"a\"><Scene/></Node>\n</Scene>"),
+                  "<Scene> is the root element only");
 }
 
 TEST(SceneLoader, DeepNestingIsAnErrorNotACrash) {
@@ -94,20 +99,26 @@ TEST(SceneLoader, UnknownComponentsAndFieldsSuggestNames) {
   e = loadError("<Scene>\n<TestProbe name=\"p\"\n  numbr=\"1\"/>\n</Scene>");
   EXPECT_CONTAINS(e, "/scenes/test.xml:3: TestProbe 'p': unknown field 'numbr' (did you mean number?)");
   EXPECT_CONTAINS(e, "sutura help TestProbe");
-  EXPECT_CONTAINS(loadError("<Scene>\n<Node nam=\"x\"/>\n</Scene>"), "<Node> has one attribute, name; got 'nam' (did you mean name?)");
+  EXPECT_CONTAINS(loadError("<Scene>\n<Node nam=\"x\"/>\n</Scene>"),
+                  "<Node> has one attribute, name; got 'nam' (did you mean name?)");
   EXPECT_CONTAINS(loadError("<Scene>\n<node name=\"x\"/>\n</Scene>"), "did you mean Node");
 }
 
 TEST(SceneLoader, NamesAreUniqueAndWellFormed) {
   EXPECT_CONTAINS(loadError("<Scene>\n<TestProbe name=\"a\"/>\n<TestProbe name=\"a\"/>\n</Scene>"),
                   "test.xml:3: duplicate name 'a' in the root node (first used at /scenes/test.xml:2)");
-  EXPECT_CONTAINS(loadError("<Scene>\n<Node name=\"a\"/>\n<Node name=\"a\"/>\n</Scene>"), "test.xml:3: duplicate name 'a'");
-  EXPECT_CONTAINS(loadError("<Scene>\n<Node name=\"a\"/>\n<TestProbe name=\"a\"/>\n</Scene>"), "test.xml:3: duplicate name 'a'");
-  EXPECT_CONTAINS(loadError("<Scene>\n<Node name=\"s\"><TestProbe name=\"a\"/><TestProbe name=\"a\"/></Node>\n</Scene>"),
-                  "duplicate name 'a' in node /s");
+  EXPECT_CONTAINS(loadError("<Scene>\n<Node name=\"a\"/>\n<Node name=\"a\"/>\n</Scene>"),
+                  "test.xml:3: duplicate name 'a'");
+  EXPECT_CONTAINS(loadError("<Scene>\n<Node name=\"a\"/>\n<TestProbe name=\"a\"/>\n</Scene>"),
+                  "test.xml:3: duplicate name 'a'");
+  EXPECT_CONTAINS(
+      loadError("<Scene>\n<Node name=\"s\"><TestProbe name=\"a\"/><TestProbe name=\"a\"/></Node>\n</Scene>"),
+      "duplicate name 'a' in node /s");
   // The same name in two different nodes is fine.
-  EXPECT_NO_THROW(loadAndInit("<Scene><Node name=\"s\"><TestProbe name=\"a\"/></Node><TestProbe name=\"a\"/></Scene>"));
-  EXPECT_CONTAINS(loadError("<Scene>\n<TestProbe name=\"a.b\"/>\n</Scene>"), "test.xml:2: TestProbe 'TestProbe': name 'a.b' may not contain");
+  EXPECT_NO_THROW(
+      loadAndInit("<Scene><Node name=\"s\"><TestProbe name=\"a\"/></Node><TestProbe name=\"a\"/></Scene>"));
+  EXPECT_CONTAINS(loadError("<Scene>\n<TestProbe name=\"a.b\"/>\n</Scene>"),
+                  "test.xml:2: TestProbe 'TestProbe': name 'a.b' may not contain");
   EXPECT_CONTAINS(loadError("<Scene>\n<Node name=\"a/b\"/>\n</Scene>"), "may not contain");
   EXPECT_CONTAINS(loadError("<Scene>\n<TestProbe name=\"\"/>\n</Scene>"), "a name cannot be empty");
   EXPECT_CONTAINS(loadError("<Scene>\n<Node/>\n</Scene>"), "test.xml:2: a <Node> needs a name");
@@ -115,9 +126,12 @@ TEST(SceneLoader, NamesAreUniqueAndWellFormed) {
 
 TEST(SceneLoader, IncludesSpliceTheOtherScene) {
   SceneFolder folder;
-  folder.write("parts/materials.xml", "<Scene>\n  <TestProbe name=\"m\" number=\"7\" file=\"mesh.msh\"/>\n</Scene>\n");
-  std::string main = folder.write("main.xml", "<Scene>\n  <Node name=\"stage\">\n    <Include file=\"parts/materials.xml\"/>\n"
-                                              "    <TestProbe name=\"p\" number=\"@m.number\"/>\n  </Node>\n</Scene>\n");
+  folder.write("parts/materials.xml",
+               "<Scene>\n  <TestProbe name=\"m\" number=\"7\" file=\"mesh.msh\"/>\n</Scene>\n");
+  std::string main =
+      folder.write("main.xml",
+                   "<Scene>\n  <Node name=\"stage\">\n    <Include file=\"parts/materials.xml\"/>\n"
+                   "    <TestProbe name=\"p\" number=\"@m.number\"/>\n  </Node>\n</Scene>\n");
   auto scene = loadScene(main);
   scene->linkAndInit();
   auto* m = dynamic_cast<TestProbe*>(scene->root().child("stage")->component("m"));
@@ -135,7 +149,8 @@ TEST(SceneLoader, ErrorsInIncludedFilesNameBothPlaces) {
   folder.write("bad.xml", "<Scene>\n\n  <TestProbe number=\"x\"/>\n</Scene>\n");
   std::string main = folder.write("main.xml", "<Scene>\n  <Include file=\"bad.xml\"/>\n</Scene>\n");
   std::string e = inputErrorOf([&] { loadScene(main); });
-  EXPECT_CONTAINS(e, "bad.xml:3: TestProbe 'TestProbe' field 'number': 'x' is not a number (included from " + main + ":2)");
+  EXPECT_CONTAINS(e, "bad.xml:3: TestProbe 'TestProbe' field 'number': 'x' is not a number (included from " +
+                         main + ":2)");
   std::string missing = folder.write("missing.xml", "<Scene>\n  <Include file=\"nothere.xml\"/>\n</Scene>\n");
   EXPECT_CONTAINS(inputErrorOf([&] { loadScene(missing); }), "missing.xml:2: included file");
   EXPECT_CONTAINS(inputErrorOf([&] { loadScene(missing); }), "does not exist");
@@ -168,8 +183,9 @@ TEST(SceneLoader, OverridesSetFields) {
   options.overrides.push_back(parseFieldOverride("stage/p.number=2.5"));
   options.overrides.push_back(parseFieldOverride("/TestProbe.mode=exact"));
   options.overrides.push_back(parseFieldOverride("stage/p.count=@/TestProbe.count"));
-  auto scene = loadAndInit("<Scene><TestProbe count=\"4\"/><Node name=\"stage\"><TestProbe name=\"p\" number=\"1\"/></Node></Scene>",
-                           "/scenes/test.xml", options);
+  auto scene = loadAndInit(
+      "<Scene><TestProbe count=\"4\"/><Node name=\"stage\"><TestProbe name=\"p\" number=\"1\"/></Node></Scene>",
+      "/scenes/test.xml", options);
   auto* p = dynamic_cast<TestProbe*>(scene->root().child("stage")->component("p"));
   EXPECT_DOUBLE_EQ(p->number(), 2.5);
   EXPECT_EQ(p->count(), 4);
@@ -185,11 +201,16 @@ TEST(SceneLoader, OverridesThatNameNothingAreErrors) {
       loadSceneFromString(xml, "/scenes/test.xml", options);
     });
   };
-  EXPECT_CONTAINS(errorFor("stag/probe.number=1"), "--set 'stag/probe.number=1': no node 'stag' in the root node (did you mean stage?)");
-  EXPECT_CONTAINS(errorFor("stage/prob.number=1"), "no component 'prob' in node /stage (did you mean probe?)");
-  EXPECT_CONTAINS(errorFor("stage/probe.numbr=1"), "TestProbe 'stage/probe' has no field 'numbr' (did you mean number?)");
+  EXPECT_CONTAINS(errorFor("stag/probe.number=1"),
+                  "--set 'stag/probe.number=1': no node 'stag' in the root node (did you mean stage?)");
+  EXPECT_CONTAINS(errorFor("stage/prob.number=1"),
+                  "no component 'prob' in node /stage (did you mean probe?)");
+  EXPECT_CONTAINS(errorFor("stage/probe.numbr=1"),
+                  "TestProbe 'stage/probe' has no field 'numbr' (did you mean number?)");
   EXPECT_CONTAINS(errorFor("stage.number=1"), "'stage' is a node");
-  EXPECT_CONTAINS(errorFor("stage/probe.number=abc"), "--set stage/probe.number=abc: TestProbe 'stage/probe' field 'number': 'abc' is not a number");
+  EXPECT_CONTAINS(
+      errorFor("stage/probe.number=abc"),
+      "--set stage/probe.number=abc: TestProbe 'stage/probe' field 'number': 'abc' is not a number");
   EXPECT_CONTAINS(errorFor("stage/probe.name=x"), "cannot be changed");
   EXPECT_CONTAINS(errorFor("stage/probe.number"), "no '='");
   EXPECT_CONTAINS(errorFor("number=1"), "no '.field'");
@@ -200,5 +221,6 @@ TEST(SceneLoader, OverridesThatNameNothingAreErrors) {
 TEST(SceneLoader, PluginsCanBeSwitchedOff) {
   LoadOptions options;
   options.allowPlugins = false;
-  EXPECT_CONTAINS(loadError("<Scene>\n<RequiredPlugin name=\"x\"/>\n</Scene>", options), "test.xml:2: <RequiredPlugin> is not allowed here");
+  EXPECT_CONTAINS(loadError("<Scene>\n<RequiredPlugin name=\"x\"/>\n</Scene>", options),
+                  "test.xml:2: <RequiredPlugin> is not allowed here");
 }

@@ -27,7 +27,8 @@ inline TetMesh makeBox(int nx, int ny, int nz, double lx = 1.0, double ly = 1.0,
   mesh.points.resize(3, (nx + 1) * (ny + 1) * (nz + 1));
   for (int k = 0; k <= nz; ++k)
     for (int j = 0; j <= ny; ++j)
-      for (int i = 0; i <= nx; ++i) mesh.points.col(id(i, j, k)) = Vec3(lx * i / nx, ly * j / ny, lz * k / nz);
+      for (int i = 0; i <= nx; ++i)
+        mesh.points.col(id(i, j, k)) = Vec3(lx * i / nx, ly * j / ny, lz * k / nz);
   const int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
   for (int k = 0; k < nz; ++k)
     for (int j = 0; j < ny; ++j)
@@ -115,16 +116,17 @@ inline Assembled assemble(const EnergyTerm& term, const Vector& x, bool withHess
     for (int a = 0; a < k; ++a) {
       out.gradient.segment<3>(3 * nodes[a]) += g.segment<3>(3 * a);
       if (withHessian)
-        for (int b = 0; b < k; ++b) out.hessian.block<3, 3>(3 * nodes[a], 3 * nodes[b]) += h.block<3, 3>(3 * a, 3 * b);
+        for (int b = 0; b < k; ++b)
+          out.hessian.block<3, 3>(3 * nodes[a], 3 * nodes[b]) += h.block<3, 3>(3 * a, 3 * b);
     }
   }
   return out;
 }
 
 struct DerivativeErrors {
-  double gradient = 0;  // |g − g_fd| / max(|g|, floor)
-  double hessian = 0;   // |H − H_fd|_F / max(|H|_F, floor)
-  double asymmetry = 0; // max |H − Hᵀ|
+  double gradient = 0;   // |g − g_fd| / max(|g|, floor)
+  double hessian = 0;    // |H − H_fd|_F / max(|H|_F, floor)
+  double asymmetry = 0;  // max |H − Hᵀ|
 };
 
 // Element derivatives vs central differences of the value (gradient) and of the analytic

@@ -21,7 +21,8 @@ TetMesh backSheet() {
   back.name = "back";
   back.kind = RegionKind::Surface;
   for (const auto& tri : mesh.regions.at("boundary").triangles)
-    if (mesh.points(1, tri[0]) == 0 && mesh.points(1, tri[1]) == 0 && mesh.points(1, tri[2]) == 0) back.triangles.push_back(tri);
+    if (mesh.points(1, tri[0]) == 0 && mesh.points(1, tri[1]) == 0 && mesh.points(1, tri[2]) == 0)
+      back.triangles.push_back(tri);
   mesh.addRegion(back);
   return mesh;
 }
@@ -53,7 +54,8 @@ TEST(Chassaignac, DerivativesMatchCentralDifferences) {
     Vector x = test::flatten(mesh.points);
     for (int i = 0; i < x.size(); ++i) x[i] += u(rng);
     for (int e = 0; e < term.elementCount(); ++e) {
-      const auto err = test::checkElementDerivatives(term, e, test::elementPositions(term, e, x), 1e-3 * scale);
+      const auto err =
+          test::checkElementDerivatives(term, e, test::elementPositions(term, e, x), 1e-3 * scale);
       EXPECT_LT(err.gradient, 1e-6) << "scale " << scale;
       EXPECT_LT(err.hessian, 1e-5) << "scale " << scale;
       EXPECT_EQ(err.asymmetry, 0.0);

@@ -25,7 +25,8 @@ struct Built {
 
 Built build(const std::string& type, Fields fields) {
   Built b;
-  b.scene->create(b.scene->root(), "BoxGenerator", {{"name", "box"}, {"size", "0.02 0.03 0.04"}, {"divisions", "2 1 2"}});
+  b.scene->create(b.scene->root(), "BoxGenerator",
+                  {{"name", "box"}, {"size", "0.02 0.03 0.04"}, {"divisions", "2 1 2"}});
   fields.insert(fields.begin(), {"mesh", "@box"});
   b.component = &b.scene->create(b.scene->root(), type, fields);
   b.scene->linkAndInit();
@@ -81,7 +82,8 @@ TEST(ForceFieldComponents, RegionErrorsNameComponentFieldAndKnownRegions) {
   EXPECT_EQ(errorOf("NeoHookean", {{"region", "xmin"}}).field(), "region");  // a surface, not a volume
   EXPECT_EQ(errorOf("SkinMembrane", {{"region", "all"}}).field(), "region");
   EXPECT_EQ(errorOf("SkinMembrane", {}).field(), "region");  // required
-  EXPECT_EQ(errorOf("ChassaignacLayer", {{"region", "ymin"}}).field(), "coefficient");  // required, no default
+  EXPECT_EQ(errorOf("ChassaignacLayer", {{"region", "ymin"}}).field(),
+            "coefficient");  // required, no default
   EXPECT_EQ(errorOf("Gravity", {{"region", "ymin"}}).field(), "region");
 }
 
@@ -95,7 +97,9 @@ TEST(ForceFieldComponents, SkinMembraneMaterialAndTerm) {
     EXPECT_EQ(term->elementCount(), static_cast<int>(b.mesh().region("zmax").triangles.size()));
   }
   {
-    auto b = build("SkinMembrane", {{"region", "zmax"}, {"youngModulus", "1e5"}, {"thickness", "2e-3"}, {"poissonRatio", "0.25"}});
+    auto b =
+        build("SkinMembrane",
+              {{"region", "zmax"}, {"youngModulus", "1e5"}, {"thickness", "2e-3"}, {"poissonRatio", "0.25"}});
     auto& ff = dynamic_cast<SkinMembraneForceField&>(*b.component);
     EXPECT_NEAR(ff.parameters().mu, 1e5 * 2e-3 / 2.5, 1e-12);
     EXPECT_NEAR(ff.parameters().lambda, 1e5 * 2e-3 * 0.25 / (1 - 0.0625), 1e-12);
@@ -104,7 +108,8 @@ TEST(ForceFieldComponents, SkinMembraneMaterialAndTerm) {
     auto b = build("SkinMembrane", {{"region", "zmax"}, {"mu", "29"}, {"lambda", "58"}});
     EXPECT_EQ(dynamic_cast<SkinMembraneForceField&>(*b.component).parameters().mu, 29.0);
   }
-  EXPECT_EQ(errorOf("SkinMembrane", {{"region", "zmax"}, {"mu", "29"}, {"thickness", "1e-3"}}).field(), "thickness");
+  EXPECT_EQ(errorOf("SkinMembrane", {{"region", "zmax"}, {"mu", "29"}, {"thickness", "1e-3"}}).field(),
+            "thickness");
   EXPECT_EQ(errorOf("SkinMembrane", {{"region", "zmax"}, {"thickness", "0"}}).field(), "thickness");
 }
 

@@ -78,7 +78,8 @@ TEST(Gravity, RotatingBodyAndGravityTogetherChangesNothing) {
     const GravityTerm rotated(mesh, 1000.0, R * a);
     const auto s = test::assemble(rotated, test::transformed(x, R, Vec3::Zero()), false);
     EXPECT_NEAR(s.value, r.value, 1e-12 * std::abs(r.value));
-    EXPECT_LT((s.gradient - test::transformed(r.gradient, R, Vec3::Zero())).norm(), 1e-12 * r.gradient.norm());
+    EXPECT_LT((s.gradient - test::transformed(r.gradient, R, Vec3::Zero())).norm(),
+              1e-12 * r.gradient.norm());
   }
   // A translation t changes the energy by −m a·t.
   const Vec3 t(0.0, 0.0, 0.1);

@@ -28,8 +28,8 @@ TetMesh jitteredBox(std::mt19937& rng) {
   std::uniform_real_distribution<double> u(-0.004, 0.004);
   for (int n = 0; n < mesh.nodeCount(); ++n) {
     const Vec3 p = mesh.points.col(n);
-    const bool interior = p.x() > 1e-9 && p.x() < 0.04 - 1e-9 && p.y() > 1e-9 && p.y() < 0.05 - 1e-9 && p.z() > 1e-9 &&
-                          p.z() < 0.03 - 1e-9;
+    const bool interior = p.x() > 1e-9 && p.x() < 0.04 - 1e-9 && p.y() > 1e-9 && p.y() < 0.05 - 1e-9 &&
+                          p.z() > 1e-9 && p.z() < 0.03 - 1e-9;
     if (interior) mesh.points.col(n) += Vec3(u(rng), u(rng), u(rng));
   }
   return mesh;
@@ -198,7 +198,8 @@ TEST(NeoHookean, UniaxialStretchClosedForm) {
     Vector g(12);
     ASSERT_TRUE(term.evaluateElement(0, xe.data(), v, g.data(), nullptr));
     Mat3 Pe = Mat3::Zero();
-    for (int k = 0; k < 4; ++k) Pe += g.segment<3>(3 * k) * mesh.points.col(term.elementNodes(0)[k]).transpose();
+    for (int k = 0; k < 4; ++k)
+      Pe += g.segment<3>(3 * k) * mesh.points.col(term.elementNodes(0)[k]).transpose();
     Pe /= term.restVolume(0);
     EXPECT_NEAR(v, term.restVolume(0) * W, 1e-12 * term.restVolume(0) * W);
     EXPECT_NEAR(Pe(0, 0), P11, 1e-9 * std::abs(P11));

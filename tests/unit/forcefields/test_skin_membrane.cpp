@@ -52,11 +52,12 @@ TetMesh flatSheet(int n, int m, double lx, double ly, std::mt19937* jitter = nul
 // Icosahedron subdivided `levels` times, on the sphere of radius r about the origin.
 TetMesh sphere(int levels, double r) {
   const double t = (1 + std::sqrt(5.0)) / 2;
-  std::vector<Vec3> p = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
-                         {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
-  std::vector<std::array<int, 3>> f = {{0, 11, 5}, {0, 5, 1}, {0, 1, 7}, {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
-                                       {11, 10, 2}, {10, 7, 6}, {7, 1, 8}, {3, 9, 4}, {3, 4, 2}, {3, 2, 6}, {3, 6, 8},
-                                       {3, 8, 9}, {4, 9, 5}, {2, 4, 11}, {6, 2, 10}, {8, 6, 7}, {9, 8, 1}};
+  std::vector<Vec3> p = {{-1, t, 0},  {1, t, 0},  {-1, -t, 0}, {1, -t, 0}, {0, -1, t},  {0, 1, t},
+                         {0, -1, -t}, {0, 1, -t}, {t, 0, -1},  {t, 0, 1},  {-t, 0, -1}, {-t, 0, 1}};
+  std::vector<std::array<int, 3>> f = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
+                                       {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
+                                       {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
+                                       {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
   for (auto& v : p) v = v.normalized() * r;
   for (int l = 0; l < levels; ++l) {
     std::map<std::pair<int, int>, int> mid;
@@ -114,7 +115,7 @@ TEST(SkinMembrane, RejectsBadParametersAndRegions) {
   EXPECT_THROW(SkinMembraneTerm(mesh, "", 1.0, 1.0), InputError);
   EXPECT_THROW(SkinMembraneTerm(mesh, "back", 1.0, 1.0), InputError);
   TetMesh flat = mesh;
-  flat.points.col(1) = flat.points.col(0);                                  // a triangle of zero area
+  flat.points.col(1) = flat.points.col(0);  // a triangle of zero area
   EXPECT_THROW(SkinMembraneTerm(flat, "skin", 1.0, 1.0), MeshError);
 }
 
@@ -147,7 +148,9 @@ TEST(SkinMembrane, FlatSheetHomogeneousStretchAndShearClosedForm) {
   const double lx = 0.05, ly = 0.04;
   const TetMesh mesh = flatSheet(4, 3, lx, ly, &rng);
   const SkinMembraneTerm term(mesh, "skin", kMu, kLambda);
-  const struct { double a, b, g; } cases[] = {{1.2, 1.0, 0}, {0.8, 1.3, 0}, {1.1, 1.1, 0}, {1.0, 1.0, 0.4}, {1.15, 0.9, 0.2}};
+  const struct {
+    double a, b, g;
+  } cases[] = {{1.2, 1.0, 0}, {0.8, 1.3, 0}, {1.1, 1.1, 0}, {1.0, 1.0, 0.4}, {1.15, 0.9, 0.2}};
   for (const auto& c : cases) {
     Mat3 F = Mat3::Identity();
     F(0, 0) = c.a;

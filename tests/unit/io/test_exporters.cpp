@@ -2,10 +2,10 @@
 // carries the numbers of the solved state, and a solve that did not converge is marked.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <unistd.h>
 
 #include "framework/core/SceneLoader.h"
 #include "framework/io/Json.h"
@@ -24,9 +24,11 @@ std::string blockScene(const std::string& maxIterations, const std::string& expo
     <Gravity name="weight" mesh="@/block" density="1000" acceleration="0 0 -9.81"/>
     <FixedConstraint name="base" mesh="@/block" region="zmin"/>
     <MechanicalState name="state" mesh="@/block"/>
-    <KinsolSolver name="solver" maxIterations=")" + maxIterations + R"("/>
+    <KinsolSolver name="solver" maxIterations=")" +
+         maxIterations + R"("/>
   </Node>
-  <VtuExporter name="vtu" state="@/gravity/state" skinRegion="zmax" encoding="ascii")" + exporterExtras + R"(/>
+  <VtuExporter name="vtu" state="@/gravity/state" skinRegion="zmax" encoding="ascii")" +
+         exporterExtras + R"(/>
   <SvgViewExporter name="svg" state="@/gravity/state" curves="xmin_zmax"/>
   <MetricsExporter name="metrics" apexRegion="xmax_ymax_zmax" curves="xmin_zmax" skinRegion="boundary" summary="false"/>
 </Scene>)";
@@ -71,7 +73,8 @@ const MechanicalState& stateOf(const Scene& scene) {
 TEST(Exporters, WriteFilesAndMetricsOfTheSolvedState) {
   auto r = runScene(blockScene("50"), "ok");
   ASSERT_TRUE(r->converged);
-  for (const char* f : {"gravity.vtu", "gravity_skin.vtu", "gravity_frontal.svg", "gravity_lateral.svg", "metrics.json"})
+  for (const char* f :
+       {"gravity.vtu", "gravity_skin.vtu", "gravity_frontal.svg", "gravity_lateral.svg", "metrics.json"})
     EXPECT_TRUE(fs::exists(r->dir / f)) << f;
   const MechanicalState& state = stateOf(*r->scene);
 
@@ -98,11 +101,13 @@ TEST(Exporters, WriteFilesAndMetricsOfTheSolvedState) {
   double maxY = -1;
   for (int n = 0; n < 27; ++n) maxY = std::max(maxY, state.positions()[3 * n + 1]);
   EXPECT_EQ(probes.at("projection").asObject().at("value").asDouble(), maxY);
-  EXPECT_NEAR(probes.at("curves").asObject().at("xmin_zmax").asObject().at("restLength").asDouble(), 0.04, 1e-15);
+  EXPECT_NEAR(probes.at("curves").asObject().at("xmin_zmax").asObject().at("restLength").asDouble(), 0.04,
+              1e-15);
   EXPECT_GT(probes.at("skin").asObject().at("maxStretch").asDouble(), 1.0);
 
   const std::string vtu = slurp(r->dir / "gravity.vtu");
-  for (const char* name : {"\"displacement\"", "\"detF\"", "\"energyDensity\"", "\"converged\"", "\"region:zmin\""})
+  for (const char* name :
+       {"\"displacement\"", "\"detF\"", "\"energyDensity\"", "\"converged\"", "\"region:zmin\""})
     EXPECT_NE(vtu.find(name), std::string::npos) << name;
   EXPECT_EQ(vtu.find("NotConverged"), std::string::npos);
   EXPECT_NE(slurp(r->dir / "gravity_skin.vtu").find("\"skinStretch\""), std::string::npos);

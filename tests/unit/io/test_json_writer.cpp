@@ -15,8 +15,20 @@ namespace sutura {
 namespace {
 
 TEST(Json, DoublesRoundTripBitForBit) {
-  std::vector<double> values = {0.1, 1.0 / 3.0, -2.5e-300, 1e308, DBL_MAX, DBL_MIN, 4.9e-324 /* subnormal */,
-                                -0.0, 0.0, 123456789.123456789, 1e-7, 2.0, 9007199254740993.0, M_PI};
+  std::vector<double> values = {0.1,
+                                1.0 / 3.0,
+                                -2.5e-300,
+                                1e308,
+                                DBL_MAX,
+                                DBL_MIN,
+                                4.9e-324 /* subnormal */,
+                                -0.0,
+                                0.0,
+                                123456789.123456789,
+                                1e-7,
+                                2.0,
+                                9007199254740993.0,
+                                M_PI};
   std::mt19937_64 random(12345);
   while (values.size() < 5000) {
     double d = std::bit_cast<double>(random());
@@ -70,7 +82,7 @@ TEST(Json, NestedObjectsAndArraysRoundTrip) {
 TEST(Json, StringsAreEscapedAndReadBack) {
   std::string tricky = "quote \" backslash \\ newline \n tab \t bell \x07 unit \x1f slash / ünïcode µ";
   std::string text = toJson(JsonValue(tricky), 0);
-  EXPECT_EQ(text.find('\n'), std::string::npos);     // no raw newline inside the string
+  EXPECT_EQ(text.find('\n'), std::string::npos);       // no raw newline inside the string
   EXPECT_NE(text.find("\\u0007"), std::string::npos);  // control characters as \u escapes
   EXPECT_NE(text.find("\\\""), std::string::npos);
   EXPECT_EQ(parseJson(text).asString(), tricky);
@@ -92,8 +104,8 @@ TEST(Json, NonFiniteNumbersAreRefusedNamingTheKey) {
 }
 
 TEST(Json, BadTextIsRefusedWithItsPosition) {
-  for (const char* bad : {"{\"a\": 1,}", "[1, 2", "{\"a\": 1, \"a\": 2}", "01", "1.", "nan", "\"open", "[1] x",
-                          "{a: 1}", "\"\\x\"", "-", "1e"}) {
+  for (const char* bad : {"{\"a\": 1,}", "[1, 2", "{\"a\": 1, \"a\": 2}", "01", "1.", "nan", "\"open",
+                          "[1] x", "{a: 1}", "\"\\x\"", "-", "1e"}) {
     EXPECT_THROW(parseJson(bad), JsonError) << bad;
   }
   try {

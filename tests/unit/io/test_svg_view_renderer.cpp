@@ -25,11 +25,12 @@ struct Surface {
 // Unit icosahedron refined `levels` times and pushed onto a sphere: outward triangles.
 Surface sphere(double radius, Vec3 centre, int levels) {
   const double t = (1 + std::sqrt(5.0)) / 2;
-  std::vector<Vec3> p = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
-                         {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
-  std::vector<std::array<int, 3>> f = {{0, 11, 5}, {0, 5, 1}, {0, 1, 7}, {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
-                                       {11, 10, 2}, {10, 7, 6}, {7, 1, 8}, {3, 9, 4}, {3, 4, 2}, {3, 2, 6}, {3, 6, 8},
-                                       {3, 8, 9}, {4, 9, 5}, {2, 4, 11}, {6, 2, 10}, {8, 6, 7}, {9, 8, 1}};
+  std::vector<Vec3> p = {{-1, t, 0},  {1, t, 0},  {-1, -t, 0}, {1, -t, 0}, {0, -1, t},  {0, 1, t},
+                         {0, -1, -t}, {0, 1, -t}, {t, 0, -1},  {t, 0, 1},  {-t, 0, -1}, {-t, 0, 1}};
+  std::vector<std::array<int, 3>> f = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
+                                       {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
+                                       {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
+                                       {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
   for (int l = 0; l < levels; ++l) {
     std::map<std::pair<int, int>, int> mid;
     auto middle = [&](int a, int b) {
@@ -51,7 +52,8 @@ Surface sphere(double radius, Vec3 centre, int levels) {
   }
   Surface s;
   s.points.resize(3, static_cast<long>(p.size()));
-  for (std::size_t i = 0; i < p.size(); ++i) s.points.col(static_cast<long>(i)) = centre + radius * p[i].normalized();
+  for (std::size_t i = 0; i < p.size(); ++i)
+    s.points.col(static_cast<long>(i)) = centre + radius * p[i].normalized();
   s.triangles = f;
   return s;
 }
@@ -68,8 +70,8 @@ Surface box(Vec3 lo, Vec3 hi) {
 }
 
 struct Drawn {
-  std::vector<int> order;               // triangle ids in document order
-  std::map<int, std::string> fill;      // id -> fill colour
+  std::vector<int> order;                 // triangle ids in document order
+  std::map<int, std::string> fill;        // id -> fill colour
   std::map<int, std::vector<double>> xy;  // id -> screen coordinates
   int polylines = 0;
   bool polylinesAfterSurface = false;
@@ -107,7 +109,8 @@ Drawn parse(const std::string& svg) {
     }
     if (name == "g" && id && std::string(id) == "polylines") {
       d.polylinesAfterSurface = seenSurface;
-      for (auto* p = e->FirstChildElement("polyline"); p; p = p->NextSiblingElement("polyline")) ++d.polylines;
+      for (auto* p = e->FirstChildElement("polyline"); p; p = p->NextSiblingElement("polyline"))
+        ++d.polylines;
     }
     if (name == "text" && e->GetText()) d.texts.push_back(e->GetText());
   }
@@ -132,7 +135,7 @@ Surface twoSquares() {
   s.points.resize(3, 8);
   // Near square (y = 0.1, closer to a viewer looking along -y) and far square (y = -0.1).
   s.points << -1, 1, 1, -1, -0.5, 0.5, 0.5, -0.5,  //
-      0.1, 0.1, 0.1, 0.1, -0.1, -0.1, -0.1, -0.1,     //
+      0.1, 0.1, 0.1, 0.1, -0.1, -0.1, -0.1, -0.1,  //
       -1, -1, 1, 1, -0.5, -0.5, 0.5, 0.5;
   s.points *= 0.05;
   s.triangles = {{0, 1, 2}, {0, 2, 3}, {4, 5, 6}, {4, 6, 7}};  // near ones listed first
@@ -248,8 +251,10 @@ TEST(SvgViewRenderer, BadInputIsRefused) {
   SvgRenderOptions o;
   o.triangleValues = {1, 2};
   EXPECT_THROW(renderSvgView(s.points, s.triangles, SvgView::frontal(), {}, o), InputError);
-  EXPECT_THROW(renderSvgView(s.points, s.triangles, SvgView{"zero", Vec3::Zero(), Vec3(0, 0, 1)}, {}), InputError);
-  EXPECT_THROW(renderSvgView(s.points, s.triangles, SvgView{"parallel", Vec3(0, 0, 1), Vec3(0, 0, 1)}, {}), InputError);
+  EXPECT_THROW(renderSvgView(s.points, s.triangles, SvgView{"zero", Vec3::Zero(), Vec3(0, 0, 1)}, {}),
+               InputError);
+  EXPECT_THROW(renderSvgView(s.points, s.triangles, SvgView{"parallel", Vec3(0, 0, 1), Vec3(0, 0, 1)}, {}),
+               InputError);
   Eigen::Matrix3Xd bad = s.points;
   bad(0, 0) = INFINITY;
   EXPECT_THROW(renderSvgView(bad, s.triangles, SvgView::frontal(), {}), InputError);
@@ -271,7 +276,8 @@ TEST(SvgViewRenderer, SampleSphereAndBoxPicturesRasterise) {
   }
   SvgPolyline equator;
   for (int i = 0; i <= 64; ++i)
-    equator.points.push_back(Vec3(0.0605 * std::cos(i * M_PI / 32), 0.02 + 0.0605 * std::sin(i * M_PI / 32), 0));
+    equator.points.push_back(
+        Vec3(0.0605 * std::cos(i * M_PI / 32), 0.02 + 0.0605 * std::sin(i * M_PI / 32), 0));
   equator.label = "equator";
   std::vector<std::string> files;
   for (const SvgView& view : {SvgView::frontal(), SvgView::lateral()}) {
@@ -285,12 +291,14 @@ TEST(SvgViewRenderer, SampleSphereAndBoxPicturesRasterise) {
   coloured.title = "height colour map";
   coloured.colourLabel = "z (m)";
   for (const auto& tri : ball.triangles)
-    coloured.triangleValues.push_back((ball.points.col(tri[0]) + ball.points.col(tri[1]) + ball.points.col(tri[2])).z() / 3);
+    coloured.triangleValues.push_back(
+        (ball.points.col(tri[0]) + ball.points.col(tri[1]) + ball.points.col(tri[2])).z() / 3);
   std::string path = (folder / "sphere_colourmap.svg").string();
   std::ofstream(path) << renderSvgView(ball.points, ball.triangles, SvgView::frontal(), {}, coloured);
   files.push_back(path);
 
-  if (std::system("command -v rsvg-convert > /dev/null 2>&1") != 0) GTEST_SKIP() << "rsvg-convert not installed";
+  if (std::system("command -v rsvg-convert > /dev/null 2>&1") != 0)
+    GTEST_SKIP() << "rsvg-convert not installed";
   for (const auto& f : files) {
     std::string png = f.substr(0, f.size() - 4) + ".png";
     std::string command = "rsvg-convert -o '" + png + "' '" + f + "' 2>&1";

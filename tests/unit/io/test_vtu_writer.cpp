@@ -135,12 +135,14 @@ TEST(VtuWriter, Base64BinaryDecodesToTheSameValues) {
   for (int i = 0; i < 15; ++i)
     EXPECT_EQ(std::bit_cast<std::uint64_t>(p[i]), std::bit_cast<std::uint64_t>(expected.data()[i]));
   auto* cells = piece->FirstChildElement("Cells");
-  EXPECT_EQ(binaryValues<std::int64_t>(arrayNamed(cells, "connectivity")), (std::vector<std::int64_t>{0, 1, 2, 3, 1, 2, 3, 4}));
+  EXPECT_EQ(binaryValues<std::int64_t>(arrayNamed(cells, "connectivity")),
+            (std::vector<std::int64_t>{0, 1, 2, 3, 1, 2, 3, 4}));
   EXPECT_EQ(binaryValues<std::int64_t>(arrayNamed(cells, "offsets")), (std::vector<std::int64_t>{4, 8}));
   EXPECT_EQ(binaryValues<std::uint8_t>(arrayNamed(cells, "types")), (std::vector<std::uint8_t>{10, 10}));
   EXPECT_EQ(binaryValues<std::int32_t>(arrayNamed(piece->FirstChildElement("CellData"), "region")),
             (std::vector<std::int32_t>{2, 5}));
-  EXPECT_EQ(binaryValues<double>(arrayNamed(piece->FirstChildElement("CellData"), "detF"))[0], 0.98765432101234567);
+  EXPECT_EQ(binaryValues<double>(arrayNamed(piece->FirstChildElement("CellData"), "detF"))[0],
+            0.98765432101234567);
 }
 
 TEST(VtuWriter, TrianglesUseTheTriangleCellType) {
@@ -150,7 +152,8 @@ TEST(VtuWriter, TrianglesUseTheTriangleCellType) {
   std::string text = w.toString(VtuEncoding::Ascii);
   tinyxml2::XMLDocument doc;
   ASSERT_EQ(doc.Parse(text.c_str()), tinyxml2::XML_SUCCESS);
-  auto* piece = doc.FirstChildElement("VTKFile")->FirstChildElement("UnstructuredGrid")->FirstChildElement("Piece");
+  auto* piece =
+      doc.FirstChildElement("VTKFile")->FirstChildElement("UnstructuredGrid")->FirstChildElement("Piece");
   EXPECT_EQ(piece->IntAttribute("NumberOfCells"), 3);
   auto* cells = piece->FirstChildElement("Cells");
   EXPECT_EQ(asciiValues(arrayNamed(cells, "types")), (std::vector<double>{5, 5, 5}));
@@ -199,13 +202,17 @@ TEST(VtuWriter, NamesAreXmlEscaped) {
   w.addCellScalars("a<b & \"c\"", {1, 2});
   tinyxml2::XMLDocument doc;
   ASSERT_EQ(doc.Parse(w.toString(VtuEncoding::Ascii).c_str()), tinyxml2::XML_SUCCESS);
-  auto* cellData = doc.FirstChildElement("VTKFile")->FirstChildElement("UnstructuredGrid")->FirstChildElement("Piece")
+  auto* cellData = doc.FirstChildElement("VTKFile")
+                       ->FirstChildElement("UnstructuredGrid")
+                       ->FirstChildElement("Piece")
                        ->FirstChildElement("CellData");
   EXPECT_STREQ(cellData->FirstChildElement("DataArray")->Attribute("Name"), "a<b & \"c\"");
 }
 
 TEST(Base64, KnownVectorsAndRoundTrip) {
-  auto enc = [](const std::string& s) { return base64Encode(reinterpret_cast<const unsigned char*>(s.data()), s.size()); };
+  auto enc = [](const std::string& s) {
+    return base64Encode(reinterpret_cast<const unsigned char*>(s.data()), s.size());
+  };
   EXPECT_EQ(enc(""), "");
   EXPECT_EQ(enc("M"), "TQ==");
   EXPECT_EQ(enc("Ma"), "TWE=");

@@ -23,7 +23,8 @@ TetMesh distortedBox(std::mt19937& rng) {
   std::uniform_real_distribution<double> u(-0.003, 0.003);
   const auto& boundary = m.region("boundary").nodes;
   for (int n = 0; n < m.nodeCount(); ++n)
-    if (!std::binary_search(boundary.begin(), boundary.end(), n)) m.points.col(n) += Vec3(u(rng), u(rng), u(rng));
+    if (!std::binary_search(boundary.begin(), boundary.end(), n))
+      m.points.col(n) += Vec3(u(rng), u(rng), u(rng));
   m.validate();
   return m;
 }
@@ -43,7 +44,8 @@ TEST(PatchTest, AffineBoundaryMapIsReproducedInside) {
   // elements next to the translated boundary).
   Vector x0(3 * mesh.nodeCount());
   std::uniform_real_distribution<double> u(-0.001, 0.001);
-  for (int n = 0; n < mesh.nodeCount(); ++n) x0.segment<3>(3 * n) = F * mesh.points.col(n) + t + Vec3(u(rng), u(rng), u(rng));
+  for (int n = 0; n < mesh.nodeCount(); ++n)
+    x0.segment<3>(3 * n) = F * mesh.points.col(n) + t + Vec3(u(rng), u(rng), u(rng));
   Vector X = map.reduce(x0);
   Vector g;
   SparseMatrix H;
@@ -64,7 +66,8 @@ TEST(PatchTest, AffineBoundaryMapIsReproducedInside) {
   ASSERT_LT(gnorm, 1e-14);
   const Vector x = map.apply(X);
   double worst = 0;
-  for (int n = 0; n < mesh.nodeCount(); ++n) worst = std::max(worst, (x.segment<3>(3 * n) - F * mesh.points.col(n) - t).norm());
+  for (int n = 0; n < mesh.nodeCount(); ++n)
+    worst = std::max(worst, (x.segment<3>(3 * n) - F * mesh.points.col(n) - t).norm());
   EXPECT_LT(worst, 1e-13);
 }
 
@@ -73,9 +76,11 @@ TEST(ReducedEnergy, DerivativesMatchCentralDifferencesThroughEveryConstraint) {
   ConstraintScene s(test::twoBoxes(0.04, 2, 3),
                     {{"FixedConstraint", {{"region", "a_zmin"}}},
                      {"PlaneConstraint", {{"name", "front"}, {"region", "a_ymin"}, {"normal", "0 1 0"}}},
-                     {"PlaneConstraint", {{"name", "tilted"}, {"region", "a_xmax"}, {"axisPoint", "0.04 0 0"}, {"angle", "10"}}},
+                     {"PlaneConstraint",
+                      {{"name", "tilted"}, {"region", "a_xmax"}, {"axisPoint", "0.04 0 0"}, {"angle", "10"}}},
                      {"StickConstraint", {{"slave", "b_zmin"}, {"master", "a_zmax"}}},
-                     {"KnittingConstraint", {{"slave", "b_ymax_zmax"}, {"master", "a_xmin_ymax"}, {"start", "0 0.04 0.06"}}}});
+                     {"KnittingConstraint",
+                      {{"slave", "b_ymax_zmax"}, {"master", "a_xmin_ymax"}, {"start", "0 0.04 0.06"}}}});
   const TetMesh& mesh = s.mesh->value;
   ConstraintSet set = s.build();
   const AffineMap& map = set.map();
@@ -94,7 +99,8 @@ TEST(ReducedEnergy, DerivativesMatchCentralDifferencesThroughEveryConstraint) {
   for (const Condition& c : set.conditions()) {
     if (c.kind != ConditionKind::Follow || c.dropped) continue;
     Vec3 p = Vec3::Zero();
-    for (int j = 0; j < c.masterCount; ++j) p += set.weights()[c.firstMaster + j] * x.segment<3>(3 * set.masters()[c.firstMaster + j]);
+    for (int j = 0; j < c.masterCount; ++j)
+      p += set.weights()[c.firstMaster + j] * x.segment<3>(3 * set.masters()[c.firstMaster + j]);
     x.segment<3>(3 * c.node) = p;
   }
   const Vector X = map.reduce(x) + test::randomVector(map.reducedSize(), rng, 0.002);

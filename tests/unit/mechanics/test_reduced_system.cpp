@@ -79,7 +79,8 @@ TEST(ReducedSystem, GradientAndHessianMatchFiniteDifferences) {
     ASSERT_TRUE(system.gradient(Xp, gp));
     ASSERT_TRUE(system.gradient(Xm, gm));
     const Vector column = (gp - gm) / (2 * h);
-    for (int j = 0; j < system.size(); ++j) EXPECT_NEAR(H.coeff(j, i), column[j], 1e-6 * hessScale) << j << "," << i;
+    for (int j = 0; j < system.size(); ++j)
+      EXPECT_NEAR(H.coeff(j, i), column[j], 1e-6 * hessScale) << j << "," << i;
   }
 }
 
@@ -98,7 +99,8 @@ TEST(ReducedSystem, EqualsTheDenseProductOfTheMap) {
   const Vector gExpected = P.transpose() * full.gradient;
   const Eigen::MatrixXd hExpected = P.transpose() * full.hessian * P;
   EXPECT_LT((g - gExpected).lpNorm<Eigen::Infinity>(), 1e-10 * gExpected.lpNorm<Eigen::Infinity>());
-  EXPECT_LT((Eigen::MatrixXd(H) - hExpected).lpNorm<Eigen::Infinity>(), 1e-10 * hExpected.lpNorm<Eigen::Infinity>());
+  EXPECT_LT((Eigen::MatrixXd(H) - hExpected).lpNorm<Eigen::Infinity>(),
+            1e-10 * hExpected.lpNorm<Eigen::Infinity>());
   // The pattern is symmetric and both triangles are stored.
   EXPECT_LT((Eigen::MatrixXd(H) - Eigen::MatrixXd(H).transpose()).lpNorm<Eigen::Infinity>(),
             1e-12 * hExpected.lpNorm<Eigen::Infinity>());

@@ -91,7 +91,9 @@ TEST(BoxMesh, BadSizesAreInputErrors) {
 
 TEST(BoxGenerator, ComponentMakesTheMeshAndChecksItsFields) {
   Scene scene;
-  scene.create(scene.root(), "BoxGenerator", {{"name", "beam"}, {"size", "0.1 0.01 0.02"}, {"divisions", "10 1 2"}, {"origin", "0 -0.005 0"}});
+  scene.create(
+      scene.root(), "BoxGenerator",
+      {{"name", "beam"}, {"size", "0.1 0.01 0.02"}, {"divisions", "10 1 2"}, {"origin", "0 -0.005 0"}});
   scene.linkAndInit();
   auto* box = dynamic_cast<BoxGenerator*>(scene.root().component("beam"));
   ASSERT_NE(box, nullptr);
@@ -99,8 +101,12 @@ TEST(BoxGenerator, ComponentMakesTheMeshAndChecksItsFields) {
   EXPECT_NEAR(box->mesh().totalVolume(), 0.1 * 0.01 * 0.02, 1e-15);
   EXPECT_EQ(box->mesh().points.col(box->mesh().region("xmin_ymin_zmin").nodes[0]), Vec3(0, -0.005, 0));
   EXPECT_EQ(box->quality().tetCount, box->mesh().tetCount());
-  for (const auto& [field, value] : std::vector<std::pair<std::string, std::string>>{
-           {"size", "1 0 1"}, {"size", "1 1"}, {"divisions", "1 1"}, {"divisions", "1 0 1"}, {"divisions", "1 1 1.5"}}) {
+  for (const auto& [field, value] :
+       std::vector<std::pair<std::string, std::string>>{{"size", "1 0 1"},
+                                                        {"size", "1 1"},
+                                                        {"divisions", "1 1"},
+                                                        {"divisions", "1 0 1"},
+                                                        {"divisions", "1 1 1.5"}}) {
     Scene bad;
     try {
       bad.create(bad.root(), "BoxGenerator", {{field, value}});

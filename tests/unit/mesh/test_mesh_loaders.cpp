@@ -108,7 +108,9 @@ TEST(VtkLoader, LegacyClassicAndVersion51AndXml) {
     auto l = load("VtkLoader", {{"file", file}});
     expectTaggedCube(l->mesh(), false);
     EXPECT_FALSE(l->mesh().hasRegion("points_5"));  // point tags only when asked for
-    auto named = load("VtkLoader", {{"file", file}, {"cellTags", "region"}, {"pointTags", "marker"},
+    auto named = load("VtkLoader", {{"file", file},
+                                    {"cellTags", "region"},
+                                    {"pointTags", "marker"},
                                     {"regionNames", "1=body 2=bottom 5=top"}});
     expectTaggedCube(named->mesh(), true);
     const Region& top = named->mesh().region("top");
@@ -128,10 +130,13 @@ TEST(VtkLoader, FieldErrors) {
     return std::string("accepted");
   };
   EXPECT_EQ(fieldOf({{"file", "cube_tagged.vtk"}, {"cellTags", "material"}}).rfind("cellTags | ", 0), 0u);
-  EXPECT_NE(fieldOf({{"file", "cube_tagged.vtk"}, {"cellTags", "material"}}).find("'quality', 'region'"), std::string::npos);
-  EXPECT_EQ(fieldOf({{"file", "cube_tagged.vtk"}, {"pointTags", "displacement"}}).rfind("pointTags | ", 0), 0u);  // 3 components
+  EXPECT_NE(fieldOf({{"file", "cube_tagged.vtk"}, {"cellTags", "material"}}).find("'quality', 'region'"),
+            std::string::npos);
+  EXPECT_EQ(fieldOf({{"file", "cube_tagged.vtk"}, {"pointTags", "displacement"}}).rfind("pointTags | ", 0),
+            0u);  // 3 components
   EXPECT_EQ(fieldOf({{"file", "cube_tagged.vtk"}, {"regionNames", "1:body"}}).rfind("regionNames | ", 0), 0u);
-  EXPECT_EQ(fieldOf({{"file", "cube_tagged.vtk"}, {"regionNames", "1=a 1=b"}}).rfind("regionNames | ", 0), 0u);
+  EXPECT_EQ(fieldOf({{"file", "cube_tagged.vtk"}, {"regionNames", "1=a 1=b"}}).rfind("regionNames | ", 0),
+            0u);
   EXPECT_EQ(fieldOf({{"file", "cube_tagged.vtk"}, {"regionNames", "0=a"}}).rfind("regionNames | ", 0), 0u);
 }
 
@@ -147,7 +152,8 @@ TEST(VtkLoader, RoundTripThroughTheVtuWriter) {
   ASSERT_EQ(back.tetCount(), box.tetCount());
   EXPECT_EQ((back.points - box.points).cwiseAbs().maxCoeff(), 0.0);  // full precision
   EXPECT_EQ(back.tets, box.tets);
-  EXPECT_EQ(back.region("volume_1").tets.size() + back.region("volume_2").tets.size(), static_cast<size_t>(box.tetCount()));
+  EXPECT_EQ(back.region("volume_1").tets.size() + back.region("volume_2").tets.size(),
+            static_cast<size_t>(box.tetCount()));
   EXPECT_THROW(mesh::parseVtu(writer.toString(VtuEncoding::Base64), "written.vtu"), MeshError);
 }
 

@@ -2,10 +2,10 @@
 // precision, and the comparison's pass/fail decisions (no scene is run here).
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <cmath>
 #include <filesystem>
 #include <limits>
-#include <unistd.h>
 
 #include "framework/core/Error.h"
 #include "framework/regression/RegressionCompare.h"
@@ -30,7 +30,8 @@ SceneSnapshot smallSnapshot() {
   st.tetrahedra = 0;
   st.positions.resize(9);
   // Values that a short decimal print would not keep exactly.
-  st.positions << 0.1, 1.0 / 3.0, -2.0 / 7.0, 1e-300, 0.04, std::nextafter(0.04, 1.0), 5e-324, -0.0, 0.07000000000000001;
+  st.positions << 0.1, 1.0 / 3.0, -2.0 / 7.0, 1e-300, 0.04, std::nextafter(0.04, 1.0), 5e-324, -0.0,
+      0.07000000000000001;
   st.scalars = {{"energy.total", -1.2345678901234567e-5}, {"volume", 6.4e-5}, {"minDetF", 0.87654321}};
   st.info = {{"iterations", 7}};
   s.stages.push_back(st);
@@ -194,15 +195,15 @@ TEST(RegressionList, ParsesBlocksDefaultsAndExclusions) {
 
 TEST(RegressionList, BadListsNameTheLine) {
   const std::vector<std::pair<std::string, int>> bad = {
-      {"suite quick\n", 1},                       // outside a scene block
-      {"scene a\nscene a\n", 2},                  // duplicate
-      {"scene a\n  tolerance abs=x\n", 2},        // bad number
-      {"scene a\n  tolerance abs=-1\n", 2},       // negative
-      {"scene a\n  suite fast\n", 2},             // unknown suite
-      {"exclude a\n", 1},                         // no reason
-      {"scene a\n  colour red\n", 2},             // unknown keyword
-      {"scene a\nscenes x\n", 2},                 // folders after scenes
-      {"scene a\n  set nothing\n", 2},            // not path.field=value
+      {"suite quick\n", 1},                  // outside a scene block
+      {"scene a\nscene a\n", 2},             // duplicate
+      {"scene a\n  tolerance abs=x\n", 2},   // bad number
+      {"scene a\n  tolerance abs=-1\n", 2},  // negative
+      {"scene a\n  suite fast\n", 2},        // unknown suite
+      {"exclude a\n", 1},                    // no reason
+      {"scene a\n  colour red\n", 2},        // unknown keyword
+      {"scene a\nscenes x\n", 2},            // folders after scenes
+      {"scene a\n  set nothing\n", 2},       // not path.field=value
   };
   for (const auto& [text, line] : bad) {
     try {

@@ -20,10 +20,12 @@ std::string blockScene(const std::string& density = "1000", const std::string& m
   <BoxGenerator name="block" size="0.04 0.04 0.04" divisions="2 2 2"/>
   <Node name="gravity">
     <NeoHookean name="tissue" mesh="@/block" youngModulus="3000" poissonRatio="0.45"/>
-    <Gravity name="weight" mesh="@/block" density=")" + density + R"(" acceleration="0 0 -9.81"/>
+    <Gravity name="weight" mesh="@/block" density=")" +
+         density + R"(" acceleration="0 0 -9.81"/>
     <FixedConstraint name="base" mesh="@/block" region="zmin"/>
     <MechanicalState name="state" mesh="@/block"/>
-    <KinsolSolver name="solver" maxIterations=")" + maxIterations + R"("/>
+    <KinsolSolver name="solver" maxIterations=")" +
+         maxIterations + R"("/>
   </Node>
 </Scene>)";
 }
@@ -82,8 +84,8 @@ TEST(RegressionScenes, EverySceneIsListedOrExcluded) {
   const std::vector<std::string> missing = unlistedScenes(list);
   std::string names;
   for (const auto& m : missing) names += " " + m;
-  EXPECT_TRUE(missing.empty()) << "scenes not in tests/regression.list (add them, or exclude them with a reason):"
-                               << names;
+  EXPECT_TRUE(missing.empty())
+      << "scenes not in tests/regression.list (add them, or exclude them with a reason):" << names;
   for (const auto& e : list.entries)
     EXPECT_TRUE(std::filesystem::exists(e.scenePath)) << e.name << ": no scene file " << e.scenePath;
 }

@@ -29,10 +29,10 @@ struct HyperelasticBlock {
   // Breast-like soft tissue by default: E = 3 kPa, nu = 0.45 (DESIGN.md §5: mu = 1034.5 Pa,
   // lambda = 9310.3 Pa), density 1000 kg/m^3. The face `fixedFace` is clamped at rest.
   static std::unique_ptr<HyperelasticBlock> gravityLoaded(const Vec3& size, const std::array<int, 3>& cells,
-                                                           const Vec3& acceleration = Vec3(0, -9.81, 0),
-                                                           double mu = 1034.5, double lambda = 9310.3,
-                                                           double density = 1000.0,
-                                                           const std::string& fixedFace = "zmin") {
+                                                          const Vec3& acceleration = Vec3(0, -9.81, 0),
+                                                          double mu = 1034.5, double lambda = 9310.3,
+                                                          double density = 1000.0,
+                                                          const std::string& fixedFace = "zmin") {
     auto b = std::make_unique<HyperelasticBlock>();
     b->mesh = mesh::makeBoxMesh(Vec3::Zero(), size, cells);
     b->elastic = std::make_unique<NeoHookeanTerm>(b->mesh, mu, lambda);
@@ -46,9 +46,9 @@ struct HyperelasticBlock {
   // Every boundary node at F X (an affine deformation); interior nodes free, starting at
   // rest. Linear tetrahedra reproduce affine fields and a uniform F is in equilibrium, so
   // the minimiser puts every interior node at F X as well.
-  static std::unique_ptr<HyperelasticBlock> prescribedStretch(const Vec3& size, const std::array<int, 3>& cells,
-                                                              const Mat3& F, double mu = 1034.5,
-                                                              double lambda = 9310.3) {
+  static std::unique_ptr<HyperelasticBlock> prescribedStretch(const Vec3& size,
+                                                              const std::array<int, 3>& cells, const Mat3& F,
+                                                              double mu = 1034.5, double lambda = 9310.3) {
     auto b = std::make_unique<HyperelasticBlock>();
     b->mesh = mesh::makeBoxMesh(Vec3::Zero(), size, cells);
     b->elastic = std::make_unique<NeoHookeanTerm>(b->mesh, mu, lambda);

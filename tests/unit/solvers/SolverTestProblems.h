@@ -119,7 +119,8 @@ class BarrierBarProblem : public MinimizationProblem, public LoadScaling {
   }
   double scale = 1.0;
   int scaleCalls = 0;
-  BarrierBarProblem(int n, double h, double mu, double lambda, double f) : n_(n), h_(h), mu_(mu), lambda_(lambda), f_(f) {}
+  BarrierBarProblem(int n, double h, double mu, double lambda, double f)
+      : n_(n), h_(h), mu_(mu), lambda_(lambda), f_(f) {}
   int size() const override { return n_; }
   Vector restPositions() const {
     Vector X(n_);
@@ -293,9 +294,18 @@ class CountingProblem : public MinimizationProblem {
  public:
   explicit CountingProblem(MinimizationProblem& p) : p_(p) {}
   int size() const override { return p_.size(); }
-  double value(const Vector& X) override { ++values; return p_.value(X); }
-  bool gradient(const Vector& X, Vector& g) override { ++gradients; return p_.gradient(X, g); }
-  bool hessian(const Vector& X, SparseMatrix& H) override { ++hessians; return p_.hessian(X, H); }
+  double value(const Vector& X) override {
+    ++values;
+    return p_.value(X);
+  }
+  bool gradient(const Vector& X, Vector& g) override {
+    ++gradients;
+    return p_.gradient(X, g);
+  }
+  bool hessian(const Vector& X, SparseMatrix& H) override {
+    ++hessians;
+    return p_.hessian(X, H);
+  }
   double minJacobian(const Vector& X) override { return p_.minJacobian(X); }
   long values = 0, gradients = 0, hessians = 0;
 

@@ -34,7 +34,8 @@ TEST(ConjugateGradientMinimizer, ReachesTheMinimizerOfAQuadratic) {
   // Linear CG theory: at most n iterations with exact line searches; ours are nearly exact.
   EXPECT_LE(r.iterations, p.size());
   // Energy never increases along the iterations (line search on the energy).
-  for (std::size_t k = 1; k < r.history.size(); ++k) EXPECT_LE(r.history[k].energy, r.history[k - 1].energy + 1e-12);
+  for (std::size_t k = 1; k < r.history.size(); ++k)
+    EXPECT_LE(r.history[k].energy, r.history[k - 1].energy + 1e-12);
 }
 
 TEST(ConjugateGradientMinimizer, ReachesTheMinimizerOfAConvexNonQuadraticEnergy) {
@@ -81,7 +82,8 @@ TEST(ConjugateGradientMinimizer, ForwardDifferencesReachTheMinimizerToTheirAccur
   test::QuadraticProblem inner(test::gridMatrix(6, 5, 1.0), test::smoothVector(30, 2.0));
   test::CountingProblem p(inner);
   Vector X = Vector::Zero(p.size());
-  SolveReport r = ConjugateGradientMinimizer(options(GradientMode::ForwardDifference, 1e-5)).minimize(p, X, {});
+  SolveReport r =
+      ConjugateGradientMinimizer(options(GradientMode::ForwardDifference, 1e-5)).minimize(p, X, {});
   ASSERT_TRUE(r.converged) << r.message;
   EXPECT_LT((X - inner.exactMinimizer()).lpNorm<Eigen::Infinity>(), 2e-5);
   EXPECT_EQ(p.gradients, 1) << "only the final report asks for the exact gradient";

@@ -25,10 +25,11 @@ TEST_P(DynamicRelaxation, ReachesTheMinimizerOfAQuadratic) {
   test::QuadraticProblem p(test::gridMatrix(12, 9, 1.0), test::smoothVector(108, 2.0));
   Vector X = Vector::Zero(p.size());
   int observed = 0;
-  SolveReport r = DynamicRelaxationMinimizer(options(GetParam())).minimize(p, X, [&](const IterationRecord& rec) {
-    ++observed;
-    EXPECT_EQ(rec.iteration, observed);
-  });
+  SolveReport r =
+      DynamicRelaxationMinimizer(options(GetParam())).minimize(p, X, [&](const IterationRecord& rec) {
+        ++observed;
+        EXPECT_EQ(rec.iteration, observed);
+      });
   ASSERT_TRUE(r.converged) << r.message;
   EXPECT_LE(r.residualNorm, 1e-9);
   // |X - X*| <= |A^-1| |grad E| <= 1 m/N x 1e-9 N (smallest eigenvalue of A >= shift = 1 N/m).
@@ -57,15 +58,17 @@ TEST_P(DynamicRelaxation, StaysOutOfTheInfeasibleRegion) {
   test::BarrierBarProblem p(20, 0.01, mu, lambda, -3 * (2 * mu + lambda));
   Vector X = p.restPositions();
   double minJ = 1;
-  SolveReport r = DynamicRelaxationMinimizer(options(GetParam(), 1e-7)).minimize(p, X, [&](const IterationRecord& rec) {
-    minJ = std::min(minJ, rec.minJacobian);
-    EXPECT_TRUE(std::isfinite(rec.energy));
-    EXPECT_TRUE(std::isfinite(rec.residualNorm));
-  });
+  SolveReport r =
+      DynamicRelaxationMinimizer(options(GetParam(), 1e-7)).minimize(p, X, [&](const IterationRecord& rec) {
+        minJ = std::min(minJ, rec.minJacobian);
+        EXPECT_TRUE(std::isfinite(rec.energy));
+        EXPECT_TRUE(std::isfinite(rec.residualNorm));
+      });
   ASSERT_TRUE(r.converged) << r.message;
   EXPECT_GT(minJ, 0);
   EXPECT_TRUE(X.allFinite());
-  // Curvature of the bar >= (mu + lambda) / h per element, a chain of 20: |dX| <= 20 x 20 h/(mu + lambda) x 1e-7 N.
+  // Curvature of the bar >= (mu + lambda) / h per element, a chain of 20: |dX| <= 20 x 20 h/(mu + lambda) x
+  // 1e-7 N.
   EXPECT_LT((X - p.exactMinimizer()).lpNorm<Eigen::Infinity>(), 1e-8);
   EXPECT_NEAR(p.minJacobian(X), p.exactStretch(), 1e-8);
 }
@@ -73,9 +76,10 @@ TEST_P(DynamicRelaxation, StaysOutOfTheInfeasibleRegion) {
 TEST_P(DynamicRelaxation, ConvergesNextToALogBarrier) {
   test::LogBarrierProblem p(30, 100.0, 1e-4);
   Vector X = p.start();
-  SolveReport r = DynamicRelaxationMinimizer(options(GetParam())).minimize(p, X, [&](const IterationRecord& rec) {
-    EXPECT_GT(rec.minJacobian, 0);
-  });
+  SolveReport r =
+      DynamicRelaxationMinimizer(options(GetParam())).minimize(p, X, [&](const IterationRecord& rec) {
+        EXPECT_GT(rec.minJacobian, 0);
+      });
   ASSERT_TRUE(r.converged) << r.message;
   EXPECT_LT((X - p.exactMinimizer()).lpNorm<Eigen::Infinity>(), 1e-11);  // curvature >= 100 N/m
 }

@@ -28,7 +28,8 @@ TEST_P(KinsolQuadratic, ReachesTheDirectSolveMinimizer) {
   const Vector exact = p.exactMinimizer();
   Vector X = Vector::Zero(p.size());
   int observed = 0;
-  SolveReport r = KinsolNewtonMinimizer(options(GetParam())).minimize(p, X, [&](const IterationRecord&) { ++observed; });
+  SolveReport r =
+      KinsolNewtonMinimizer(options(GetParam())).minimize(p, X, [&](const IterationRecord&) { ++observed; });
   ASSERT_TRUE(r.converged) << r.message;
   EXPECT_LE(r.residualNorm, 1e-9);
   EXPECT_LT((X - exact).lpNorm<Eigen::Infinity>(), 1e-9 / 1.0 * 2);  // |H^-1| <= 1/shift = 1 m/N
@@ -45,17 +46,20 @@ TEST_P(KinsolQuadratic, ReachesTheDirectSolveMinimizer) {
 }
 
 INSTANTIATE_TEST_SUITE_P(AllStrategies, KinsolQuadratic,
-                         ::testing::Values(KinsolStrategy::LineSearch, KinsolStrategy::None, KinsolStrategy::Energy,
-                                           KinsolStrategy::Picard,
+                         ::testing::Values(KinsolStrategy::LineSearch, KinsolStrategy::None,
+                                           KinsolStrategy::Energy, KinsolStrategy::Picard,
                                            KinsolStrategy::FixedPoint),
                          [](const auto& info) { return std::string(toString(info.param)); });
 
 TEST(KinsolNewtonMinimizer, CholmodKluAndLdltGiveTheSameAnswer) {
   ConvexProblem p(test::gridMatrix(15, 10, 0.5), test::smoothVector(150, 0.2), 50.0, 0.05);
   Vector Xc = Vector::Zero(p.size()), Xk = Xc, Xl = Xc;
-  SolveReport rc = KinsolNewtonMinimizer(options(KinsolStrategy::LineSearch, LinearSolverKind::Cholmod)).minimize(p, Xc, {});
-  SolveReport rk = KinsolNewtonMinimizer(options(KinsolStrategy::LineSearch, LinearSolverKind::Klu)).minimize(p, Xk, {});
-  SolveReport rl = KinsolNewtonMinimizer(options(KinsolStrategy::LineSearch, LinearSolverKind::Ldlt)).minimize(p, Xl, {});
+  SolveReport rc = KinsolNewtonMinimizer(options(KinsolStrategy::LineSearch, LinearSolverKind::Cholmod))
+                       .minimize(p, Xc, {});
+  SolveReport rk =
+      KinsolNewtonMinimizer(options(KinsolStrategy::LineSearch, LinearSolverKind::Klu)).minimize(p, Xk, {});
+  SolveReport rl =
+      KinsolNewtonMinimizer(options(KinsolStrategy::LineSearch, LinearSolverKind::Ldlt)).minimize(p, Xl, {});
   ASSERT_TRUE(rc.converged) << rc.message;
   ASSERT_TRUE(rk.converged) << rk.message;
   ASSERT_TRUE(rl.converged) << rl.message;
@@ -71,7 +75,8 @@ TEST(KinsolNewtonMinimizer, CholmodKluAndLdltGiveTheSameAnswer) {
 TEST(KinsolNewtonMinimizer, LdltAlsoFallsBackToKluOnAnIndefiniteHessian) {
   QuadraticProblem p(test::gridMatrix(8, 8, -37.0), test::smoothVector(64, 1.0));
   Vector X = Vector::Zero(p.size());
-  SolveReport r = KinsolNewtonMinimizer(options(KinsolStrategy::None, LinearSolverKind::Ldlt)).minimize(p, X, {});
+  SolveReport r =
+      KinsolNewtonMinimizer(options(KinsolStrategy::None, LinearSolverKind::Ldlt)).minimize(p, X, {});
   ASSERT_TRUE(r.converged) << r.message;
   EXPECT_NE(r.message.find("ldlt: Hessian not positive definite"), std::string::npos) << r.message;
   EXPECT_LT((X - p.exactMinimizer()).lpNorm<Eigen::Infinity>(), 1e-9);
@@ -193,13 +198,15 @@ TEST(KinsolNewtonMinimizer, EnergyStrategyShiftsAnIndefiniteHessianToGoDownhill)
     Vector X(5);
     X << 0.3, 0.32, 0.34, 0.36, 0.38;  // Hessian negative definite here
     double previous = p.value(X);
-    SolveReport r = KinsolNewtonMinimizer(options(KinsolStrategy::Energy, k)).minimize(p, X, [&](const IterationRecord& rec) {
-      EXPECT_LE(rec.energy, previous);
-      previous = rec.energy;
-    });
+    SolveReport r = KinsolNewtonMinimizer(options(KinsolStrategy::Energy, k))
+                        .minimize(p, X, [&](const IterationRecord& rec) {
+                          EXPECT_LE(rec.energy, previous);
+                          previous = rec.energy;
+                        });
     ASSERT_TRUE(r.converged) << r.message;
     EXPECT_NE(r.message.find("shifted by up to"), std::string::npos) << r.message;
-    EXPECT_LT((X - Vector::Ones(5)).lpNorm<Eigen::Infinity>(), 1e-9) << "the minimum downhill, not the maximum at 0";
+    EXPECT_LT((X - Vector::Ones(5)).lpNorm<Eigen::Infinity>(), 1e-9)
+        << "the minimum downhill, not the maximum at 0";
   }
 }
 

@@ -95,7 +95,7 @@ TEST(NewtonStepSolver, RefactorisesWhenTheOldFactorNoLongerPreconditions) {
 
 TEST(NewtonStepSolver, ShiftsAnIndefiniteHessianIntoADescentStep) {
   const SparseMatrix A = test::gridMatrix(10, 10, -30.0);  // grid Laplacian minus 30 I: indefinite
-  const Vector b = test::smoothVector(A.rows(), 1.0);       // b = -grad E
+  const Vector b = test::smoothVector(A.rows(), 1.0);      // b = -grad E
   for (bool reuse : {false, true}) {
     NewtonStepOptions o;
     o.shiftIndefinite = true;
@@ -140,7 +140,8 @@ TEST(NewtonStepSolver, InexactStepsFollowTheResidual) {
   ASSERT_TRUE(s.setHessian(A1));
   ASSERT_TRUE(s.solve(1e-5 * b, p));
   EXPECT_LE((A1 * p - 1e-5 * b).norm() / (1e-5 * b.norm()), 1e-5);
-  EXPECT_GT(s.statistics().krylovIterations - iterationsAtFirst, iterationsAtFirst - 0) << "tighter: more iterations";
+  EXPECT_GT(s.statistics().krylovIterations - iterationsAtFirst, iterationsAtFirst - 0)
+      << "tighter: more iterations";
   EXPECT_EQ(s.statistics().factorizations, 1);
 }
 

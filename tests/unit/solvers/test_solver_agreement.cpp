@@ -120,7 +120,8 @@ TEST_F(SmallBlock, UnderPrescribedAffineStretchIsHomogeneous) {
   F << 1.2, 0.1, 0.0, 0.0, 0.9, 0.05, 0.0, 0.0, 1.1;
   auto block = test::HyperelasticBlock::prescribedStretch(Vec3(0.04, 0.04, 0.04), {4, 4, 4}, F);
   Vector expected = block->mesh.positions();
-  for (int n = 0; n < block->mesh.nodeCount(); ++n) expected.segment<3>(3 * n) = F * block->mesh.points.col(n);
+  for (int n = 0; n < block->mesh.nodeCount(); ++n)
+    expected.segment<3>(3 * n) = F * block->mesh.points.col(n);
   ASSERT_EQ(block->system->size(), 3 * 27);  // the 3 x 3 x 3 interior nodes
   const Vector expectedX = block->map.reduce(expected);
   ASSERT_LT(maxDifference(block->positions(expectedX), expected), 1e-15);

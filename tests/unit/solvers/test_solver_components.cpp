@@ -48,7 +48,8 @@ TEST(SolverComponents, AreRegisteredAsSolvers) {
 }
 
 TEST(SolverComponents, KinsolSolverPassesItsFieldsOn) {
-  auto m = minimizerFrom(R"(<KinsolSolver strategy="picard" linearSolver="klu" forceTolerance="1e-9" stepTolerance="1e-14" maxIterations="50" maxSetupCalls="3" andersonDepth="4" loadSteps="5"/>)");
+  auto m = minimizerFrom(
+      R"(<KinsolSolver strategy="picard" linearSolver="klu" forceTolerance="1e-9" stepTolerance="1e-14" maxIterations="50" maxSetupCalls="3" andersonDepth="4" loadSteps="5"/>)");
   auto* k = dynamic_cast<KinsolNewtonMinimizer*>(m.get());
   ASSERT_NE(k, nullptr);
   EXPECT_EQ(k->options().strategy, KinsolStrategy::Picard);
@@ -73,7 +74,8 @@ TEST(SolverComponents, DefaultsAreFullNewtonWithLineSearchAndCholmod) {
 }
 
 TEST(SolverComponents, DynamicRelaxationSolverPassesItsFieldsOn) {
-  auto m = minimizerFrom(R"(<DynamicRelaxationSolver damping="adaptive" massSafety="2" massUpdateInterval="0" maxIterations="7"/>)");
+  auto m = minimizerFrom(
+      R"(<DynamicRelaxationSolver damping="adaptive" massSafety="2" massUpdateInterval="0" maxIterations="7"/>)");
   auto* d = dynamic_cast<DynamicRelaxationMinimizer*>(m.get());
   ASSERT_NE(d, nullptr);
   EXPECT_EQ(d->options().damping, RelaxationDamping::Adaptive);
@@ -83,7 +85,8 @@ TEST(SolverComponents, DynamicRelaxationSolverPassesItsFieldsOn) {
 }
 
 TEST(SolverComponents, ConjugateGradientSolverPassesItsFieldsOn) {
-  auto m = minimizerFrom(R"(<ConjugateGradientSolver gradient="forwardDifference" differenceStep="1e-7" restartInterval="10"/>)");
+  auto m = minimizerFrom(
+      R"(<ConjugateGradientSolver gradient="forwardDifference" differenceStep="1e-7" restartInterval="10"/>)");
   auto* c = dynamic_cast<ConjugateGradientMinimizer*>(m.get());
   ASSERT_NE(c, nullptr);
   EXPECT_EQ(c->options().gradient, GradientMode::ForwardDifference);

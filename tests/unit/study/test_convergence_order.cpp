@@ -21,7 +21,8 @@ TEST(ConvergenceOrder, RecoversOrderAndLimitWithUnequalRatios) {
     EXPECT_NEAR(o.extrapolated, 0.0104, 1e-12);
   }
   // Decreasing towards the limit works the same (C < 0).
-  const ObservedOrder d = observedOrder(6, power(6, 1.0, -2.0, 1.0), 8, power(8, 1.0, -2.0, 1.0), 10, power(10, 1.0, -2.0, 1.0));
+  const ObservedOrder d =
+      observedOrder(6, power(6, 1.0, -2.0, 1.0), 8, power(8, 1.0, -2.0, 1.0), 10, power(10, 1.0, -2.0, 1.0));
   ASSERT_TRUE(d.valid);
   EXPECT_NEAR(d.order, 1.0, 1e-8);
   EXPECT_NEAR(d.extrapolated, 1.0, 1e-12);
