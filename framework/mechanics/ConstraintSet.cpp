@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <functional>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -38,7 +37,16 @@ const char* nodeStatusName(NodeStatus status) {
   return "?";
 }
 
+// Affine subspace p0 + span(t[0..dim-1]), t orthonormal.
+struct detail::Subspace {
+  int dim = 3;
+  Vec3 p0 = Vec3::Zero();
+  Vec3 t[3] = {Vec3::UnitX(), Vec3::UnitY(), Vec3::UnitZ()};
+};
+
 namespace {
+
+using detail::Subspace;
 
 constexpr double kCoefficientTolerance = 1e-9;  // dimensionless: weights, basis components
 constexpr double kParallelTolerance = 1e-9;  // |projection of a unit normal| below which a plane is parallel
@@ -49,13 +57,6 @@ std::string vecText(const Vec3& v) {
   s << "(" << v.x() << ", " << v.y() << ", " << v.z() << ")";
   return s.str();
 }
-
-// Affine subspace p0 + span(t[0..dim-1]), t orthonormal.
-struct Subspace {
-  int dim = 3;
-  Vec3 p0 = Vec3::Zero();
-  Vec3 t[3] = {Vec3::UnitX(), Vec3::UnitY(), Vec3::UnitZ()};
-};
 
 // Orthonormal basis (t1, t2) of the plane with unit normal n, from the coordinate axis
 // least aligned with n: the best-conditioned choice among the axes.
@@ -310,204 +311,344 @@ int ConstraintSet::unknownCount(int node) const {
   return unknownCount_.at(node);
 }
 
-const AffineMap& ConstraintSet::build() {
-  built_ = false;
-  notes_.clear();
-  const int N = nodeCount_;
-  const double tol = tolerance_;
-  for (auto& c : conditions_) {
-    c.dropped = false;
-    c.droppedBy = -1;
+// ---------------------------------------------------------------------------------------
+// build(): the steps, in the order they run.
+//   1. PriorityOrder      each node's conditions, highest priority first
+//   2. composeGeometric   fix/plane conditions of a node intersected into a Subspace
+//   3. FollowResolver     follow conditions substituted in dependency order
+//   4. numberUnknowns     columns of X for the nodes that keep own unknowns
+//   5. assembleMap        P and c from every node's row
+//   6. DropLog::notes     one info line per (loser, winner, kind)
+// ---------------------------------------------------------------------------------------
+
+// Conditions per node, in decreasing priority, declaration order among equals: the order
+// in which every later step weighs them, so that the result does not depend on how the
+// components happened to be listed beyond what the priorities leave open.
+struct ConstraintSet::PriorityOrder {
+  std::vector<int> start;  // node n's conditions are order[start[n] .. start[n+1])
+  std::vector<int> order;  // condition indices
+
+  explicit PriorityOrder(const ConstraintSet& set) {
+    const int N = set.nodeCount_;
+    const auto& conditions = set.conditions_;
+    start.assign(N + 1, 0);
+    for (const auto& c : conditions) ++start[c.node + 1];
+    for (int n = 0; n < N; ++n) start[n + 1] += start[n];
+    order.resize(conditions.size());
+    std::vector<int> fill(start.begin(), start.end() - 1);
+    for (int i = 0; i < static_cast<int>(conditions.size()); ++i) order[fill[conditions[i].node]++] = i;
+    for (int n = 0; n < N; ++n)
+      std::stable_sort(order.begin() + start[n], order.begin() + start[n + 1], [&](int a, int b) {
+        return set.priorityOf(conditions[a]) > set.priorityOf(conditions[b]);
+      });
   }
-  auto prio = [&](const Condition& c) { return precedence(components_[c.component]); };
-  auto describe = [&](const Condition& c) {
-    std::string s = std::string(conditionKindName(c.kind)) + " ";
-    if (c.kind == ConditionKind::Fix) {
-      s += "at " + vecText(c.vector);
-    } else if (c.kind == ConditionKind::Plane) {
-      std::ostringstream o;
-      o.precision(9);
-      o << "n=" << vecText(c.vector) << " d=" << c.offset;
-      s += o.str();
-    } else {
-      s += "of nodes";
-      for (int j = 0; j < c.masterCount; ++j) s += " " + std::to_string(masters_[c.firstMaster + j]);
-    }
-    return s + " from " + components_[c.component] + " (priority " + std::to_string(prio(c)) + ")";
-  };
-  auto conflict = [&](const Condition& a, const Condition& b, const std::string& why) {
-    throw InputError("conflicting constraints on " + describeNode(a.node) + ": " + describe(b) + " and " +
-                         describe(a) + (why.empty() ? std::string() : " (" + why + ")") +
-                         "; give the one that should win a higher priority",
-                     {}, components_[a.component], "priority");
-  };
-  // Dropped conditions, grouped for notes: (loser component, winner component, kind) -> nodes.
-  std::map<std::tuple<int, int, int>, std::vector<int>> droppedGroups;
-  auto drop = [&](Condition& loser, const Condition& winner) {
+  int begin(int node) const { return start[node]; }
+  int end(int node) const { return start[node + 1]; }
+};
+
+// Conditions dropped by precedence, grouped for the notes: (loser component, winner
+// component, kind) -> nodes, in the order they were dropped.
+class ConstraintSet::DropLog {
+ public:
+  void drop(Condition& loser, const Condition& winner) {
     loser.dropped = true;
     loser.droppedBy = winner.component;
-    droppedGroups[{loser.component, winner.component, static_cast<int>(loser.kind)}].push_back(loser.node);
-  };
-
-  // Conditions per node, in decreasing priority, declaration order among equals.
-  std::vector<int> start(N + 1, 0);
-  for (const auto& c : conditions_) ++start[c.node + 1];
-  for (int n = 0; n < N; ++n) start[n + 1] += start[n];
-  std::vector<int> order(conditions_.size());
-  {
-    std::vector<int> fill(start.begin(), start.end() - 1);
-    for (int i = 0; i < static_cast<int>(conditions_.size()); ++i) order[fill[conditions_[i].node]++] = i;
+    groups_[{loser.component, winner.component, static_cast<int>(loser.kind)}].push_back(loser.node);
   }
-  for (int n = 0; n < N; ++n)
-    std::stable_sort(order.begin() + start[n], order.begin() + start[n + 1],
-                     [&](int a, int b) { return prio(conditions_[a]) > prio(conditions_[b]); });
 
-  // Phase A: compose fix and plane conditions of each node.
-  std::vector<Subspace> space(N);
-  for (int n = 0; n < N; ++n) {
+  // One line per group, naming at most five nodes.
+  std::vector<std::string> notes(const ConstraintSet& set) const {
+    std::vector<std::string> lines;
+    for (const auto& [key, nodes] : groups_) {
+      const auto& [loser, winner, kind] = key;
+      const std::string& loserName = set.components_[loser];
+      const std::string& winnerName = set.components_[winner];
+      std::string s = loserName + ": " + conditionKindName(static_cast<ConditionKind>(kind)) +
+                      " condition dropped on " + std::to_string(nodes.size()) + " node(s) (";
+      for (size_t i = 0; i < nodes.size() && i < 5; ++i) s += (i ? ", " : "") + std::to_string(nodes[i]);
+      if (nodes.size() > 5) s += ", ...";
+      s += ") where " + winnerName + " (priority " + std::to_string(set.precedence(winnerName)) +
+           ") wins over priority " + std::to_string(set.precedence(loserName));
+      lines.push_back(s);
+    }
+    return lines;
+  }
+
+ private:
+  std::map<std::tuple<int, int, int>, std::vector<int>> groups_;
+};
+
+int ConstraintSet::priorityOf(const Condition& c) const { return precedence(components_[c.component]); }
+
+std::string ConstraintSet::describeCondition(const Condition& c) const {
+  std::string s = std::string(conditionKindName(c.kind)) + " ";
+  if (c.kind == ConditionKind::Fix) {
+    s += "at " + vecText(c.vector);
+  } else if (c.kind == ConditionKind::Plane) {
+    std::ostringstream o;
+    o.precision(9);
+    o << "n=" << vecText(c.vector) << " d=" << c.offset;
+    s += o.str();
+  } else {
+    s += "of nodes";
+    for (int j = 0; j < c.masterCount; ++j) s += " " + std::to_string(masters_[c.firstMaster + j]);
+  }
+  return s + " from " + components_[c.component] + " (priority " + std::to_string(priorityOf(c)) + ")";
+}
+
+// Two conditions of equal priority that disagree: nothing says which should win, so the
+// user must (by a priority). Names a's component, since a is the one being added.
+void ConstraintSet::throwConflict(const Condition& a, const Condition& b, const std::string& why) const {
+  throw InputError("conflicting constraints on " + describeNode(a.node) + ": " + describeCondition(b) +
+                       " and " + describeCondition(a) + (why.empty() ? std::string() : " (" + why + ")") +
+                       "; give the one that should win a higher priority",
+                   {}, components_[a.component], "priority");
+}
+
+// Step 2: intersects the fix and plane conditions of every node, in priority order. A
+// condition that empties the intersection loses to the first kept condition that makes
+// it empty if that one has a higher priority; otherwise the conflict is the user's.
+std::vector<Subspace> ConstraintSet::composeGeometric(const PriorityOrder& order, DropLog& drops) {
+  std::vector<Subspace> space(nodeCount_);
+  for (int n = 0; n < nodeCount_; ++n) {
     std::vector<int> kept;
     Subspace s;
-    for (int k = start[n]; k < start[n + 1]; ++k) {
-      Condition& g = conditions_[order[k]];
+    for (int k = order.begin(n); k < order.end(n); ++k) {
+      Condition& g = conditions_[order.order[k]];
       if (g.kind == ConditionKind::Follow) continue;
       Subspace next;
-      if (intersect(s, g, tol, next)) {
+      if (intersect(s, g, tolerance_, next)) {
         s = next;
-        kept.push_back(order[k]);
+        kept.push_back(order.order[k]);
         continue;
       }
-      // Empty intersection: find the first kept condition that makes it empty.
-      Subspace partial, tmp;
-      int culprit = kept.back();
-      for (int idx : kept) {
-        if (!intersect(partial, conditions_[idx], tol, tmp)) break;  // cannot happen: kept ones agree
-        partial = tmp;
-        if (!intersect(partial, g, tol, tmp)) {
-          culprit = idx;
-          break;
-        }
-      }
-      const Condition& w = conditions_[culprit];
-      if (prio(w) > prio(g)) {
-        drop(g, w);
+      const Condition& w = conditions_[firstDisagreeing(kept, g)];
+      if (priorityOf(w) > priorityOf(g)) {
+        drops.drop(g, w);
       } else {
-        conflict(g, w,
-                 g.kind == ConditionKind::Fix ? "the fixed position is off the other condition"
-                                              : "the planes have no common point with it");
+        throwConflict(g, w,
+                      g.kind == ConditionKind::Fix ? "the fixed position is off the other condition"
+                                                   : "the planes have no common point with it");
       }
     }
     space[n] = s;
   }
+  return space;
+}
 
-  // Phase B: follows, resolved by substitution in dependency order (depth first).
-  std::vector<char> state(N, 0);  // 0 unvisited, 1 in progress, 2 done
-  std::vector<Row> followRow(N);
-  std::vector<char> isFollow(N, 0);
-  std::vector<int> stack;
-  std::function<Row(int)> rowOf;
-  std::function<void(int)> resolve = [&](int n) {
-    if (state[n] == 2) return;
-    if (state[n] == 1) {
-      std::string chain;
-      auto it = std::find(stack.begin(), stack.end(), n);
-      for (; it != stack.end(); ++it) chain += std::to_string(*it) + " -> ";
-      chain += std::to_string(n);
-      std::string comps;
-      for (int k = start[n]; k < start[n + 1]; ++k)
-        if (conditions_[order[k]].kind == ConditionKind::Follow)
-          comps += " " + components_[conditions_[order[k]].component];
-      throw InputError("follow conditions form a cycle: " + chain + " (declared by" + comps + ")", {},
-                       components_[conditions_[order[start[n]]].component]);
-    }
-    state[n] = 1;
-    stack.push_back(n);
-    std::vector<int> follows, geometric;
-    for (int k = start[n]; k < start[n + 1]; ++k) {
-      const Condition& c = conditions_[order[k]];
-      if (c.dropped) continue;
-      (c.kind == ConditionKind::Follow ? follows : geometric).push_back(order[k]);
-    }
-    int chosen = -1;
+// The first of the (mutually agreeing) kept conditions after which adding g leaves an
+// empty intersection: the one g is in conflict with, named in messages.
+int ConstraintSet::firstDisagreeing(const std::vector<int>& kept, const Condition& g) const {
+  Subspace partial, tmp;
+  for (int idx : kept) {
+    if (!intersect(partial, conditions_[idx], tolerance_, tmp)) break;  // cannot happen: kept ones agree
+    partial = tmp;
+    if (!intersect(partial, g, tolerance_, tmp)) return idx;
+  }
+  return kept.back();
+}
+
+// Step 3: every follow condition replaced by the substituted row of its masters, masters
+// first. Iterative, with an explicit stack of the nodes being resolved (a chain of
+// follows may be as long as the mesh), the stack giving the cycle's path when a node
+// turns up again while it is still being resolved.
+//
+// For each node, its kept follows are weighed in priority order: the first is checked
+// against the node's fix/plane conditions (the higher priority wins; equal and
+// disagreeing is a conflict); later ones must give the same row or lose by priority.
+class ConstraintSet::FollowResolver {
+ public:
+  FollowResolver(ConstraintSet& set, const PriorityOrder& order, const std::vector<Subspace>& space,
+                 DropLog& drops)
+      : set_(set), order_(order), space_(space), drops_(drops) {
+    const int N = set.nodeCount_;
+    state_.assign(N, State::Unvisited);
+    followRow_.resize(N);
+    isFollow_.assign(N, 0);
+  }
+
+  void resolveAll() {
+    for (int n = 0; n < set_.nodeCount_; ++n) resolve(n);
+  }
+
+  bool isFollow(int n) const { return isFollow_[n] != 0; }
+  // Node n's row of P: its follow row, or the row of its own unknowns.
+  Row rowOf(int n) const { return isFollow_[n] ? followRow_[n] : rowOfSubspace(n, space_[n]); }
+
+ private:
+  enum class State : char { Unvisited, InProgress, Done };
+
+  // A node being resolved: where it stands in the weighing of its follows.
+  struct Frame {
+    int node = -1;
+    std::vector<int> follows, geometric;  // its kept conditions, in priority order
+    size_t next = 0;                      // the follow being weighed
+    int master = -1;                      // its next master to substitute; -1 before it starts
+    Row row;                              // that follow's row, while it is being substituted
+    std::vector<std::pair<int, Vec3>> terms;
+    int chosen = -1;  // the follow kept so far
     Row chosenRow;
-    for (int fi : follows) {
-      Condition& f = conditions_[fi];
-      if (chosen < 0) {
-        // Fixed by strictly higher-priority conditions: drop without substituting, so
-        // that such a node never takes part in a cycle.
-        Subspace hi, tmp;
-        int firstHi = -1;
-        for (int gi : geometric) {
-          if (prio(conditions_[gi]) <= prio(f)) break;
-          if (firstHi < 0) firstHi = gi;
-          intersect(hi, conditions_[gi], tol, tmp);
-          hi = tmp;
-        }
-        if (firstHi >= 0 && hi.dim == 0) {
-          drop(f, conditions_[firstHi]);
+  };
+
+  void resolve(int root) {
+    if (state_[root] == State::Done) return;
+    enter(root);
+    while (!stack_.empty()) {
+      const int pending = advance(stack_.back());
+      if (pending >= 0)
+        enter(pending);  // a master not yet resolved: it first
+      else
+        leave();
+    }
+  }
+
+  void enter(int n) {
+    if (state_[n] == State::InProgress) throwCycle(n);
+    state_[n] = State::InProgress;
+    Frame f;
+    f.node = n;
+    for (int k = order_.begin(n); k < order_.end(n); ++k) {
+      const Condition& c = set_.conditions_[order_.order[k]];
+      if (c.dropped) continue;
+      (c.kind == ConditionKind::Follow ? f.follows : f.geometric).push_back(order_.order[k]);
+    }
+    stack_.push_back(std::move(f));
+  }
+
+  void leave() {
+    Frame& f = stack_.back();
+    if (f.chosen >= 0) {
+      isFollow_[f.node] = 1;
+      followRow_[f.node] = std::move(f.chosenRow);
+    }
+    state_[f.node] = State::Done;
+    stack_.pop_back();
+  }
+
+  // Weighs the frame's follows until one needs a master that is not resolved yet (its
+  // index is returned) or all are weighed (-1).
+  int advance(Frame& fr) {
+    while (fr.next < fr.follows.size()) {
+      Condition& f = set_.conditions_[fr.follows[fr.next]];
+      if (fr.master < 0) {
+        if (fr.chosen < 0 && droppedBeforeSubstitution(fr, f)) {
+          ++fr.next;
           continue;
         }
+        fr.master = 0;
+        fr.row = Row();
+        fr.terms.clear();
       }
-      Row r;
-      {
-        std::vector<std::pair<int, Vec3>> acc;
-        for (int j = 0; j < f.masterCount; ++j) {
-          const int m = masters_[f.firstMaster + j];
-          const double w = weights_[f.firstMaster + j];
-          resolve(m);
-          const Row mr = rowOf(m);
-          r.c += w * mr.c;
-          for (const auto& t : mr.terms) acc.emplace_back(t.first, w * t.second);
-        }
-        std::sort(acc.begin(), acc.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-        for (const auto& t : acc) {
-          if (!r.terms.empty() && r.terms.back().first == t.first)
-            r.terms.back().second += t.second;
-          else
-            r.terms.push_back(t);
-        }
+      for (; fr.master < f.masterCount; ++fr.master) {
+        const int m = set_.masters_[f.firstMaster + fr.master];
+        if (state_[m] != State::Done) return m;
+        const double w = set_.weights_[f.firstMaster + fr.master];
+        const Row mr = rowOf(m);
+        fr.row.c += w * mr.c;
+        for (const auto& t : mr.terms) fr.terms.emplace_back(t.first, w * t.second);
       }
-      if (chosen >= 0) {  // a second follow: must give the same row, or lose by priority
-        if (rowsAgree(r, chosenRow, tol)) continue;
-        if (prio(conditions_[chosen]) > prio(f))
-          drop(f, conditions_[chosen]);
-        else
-          conflict(f, conditions_[chosen], "the two follow conditions give different positions");
-        continue;
-      }
-      std::vector<int> disagree;
-      for (int gi : geometric)
-        if (!rowSatisfies(r, conditions_[gi], tol)) disagree.push_back(gi);
-      int winner = -1;
-      for (int gi : disagree) {
-        if (prio(conditions_[gi]) == prio(f))
-          conflict(f, conditions_[gi], "the followed point does not satisfy it");
-        if (prio(conditions_[gi]) > prio(f) && winner < 0) winner = gi;
-      }
-      if (winner >= 0) {
-        drop(f, conditions_[winner]);
-        continue;
-      }
-      for (int gi : disagree) drop(conditions_[gi], f);
-      chosen = fi;
-      chosenRow = std::move(r);
+      mergeTerms(fr.row, fr.terms);
+      weigh(fr, fr.follows[fr.next]);
+      fr.master = -1;
+      ++fr.next;
     }
-    if (chosen >= 0) {
-      isFollow[n] = 1;
-      followRow[n] = std::move(chosenRow);
-    }
-    stack.pop_back();
-    state[n] = 2;
-  };
-  rowOf = [&](int n) -> Row { return isFollow[n] ? followRow[n] : rowOfSubspace(n, space[n]); };
-  for (int n = 0; n < N; ++n) resolve(n);
+    return -1;
+  }
 
-  // Numbering: the own unknowns of non-follow nodes, in node order.
+  // A node fixed by strictly higher-priority conditions drops its first follow without
+  // substituting the masters, so that such a node never takes part in a cycle.
+  bool droppedBeforeSubstitution(const Frame& fr, Condition& f) {
+    Subspace hi, tmp;
+    int firstHi = -1;
+    for (int gi : fr.geometric) {
+      if (set_.priorityOf(set_.conditions_[gi]) <= set_.priorityOf(f)) break;
+      if (firstHi < 0) firstHi = gi;
+      intersect(hi, set_.conditions_[gi], set_.tolerance_, tmp);
+      hi = tmp;
+    }
+    if (firstHi < 0 || hi.dim != 0) return false;
+    drops_.drop(f, set_.conditions_[firstHi]);
+    return true;
+  }
+
+  // Sums the masters' terms by unknown (sorted by key), as a row needs them.
+  static void mergeTerms(Row& r, std::vector<std::pair<int, Vec3>>& acc) {
+    std::sort(acc.begin(), acc.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    for (const auto& t : acc) {
+      if (!r.terms.empty() && r.terms.back().first == t.first)
+        r.terms.back().second += t.second;
+      else
+        r.terms.push_back(t);
+    }
+  }
+
+  // The follow fi's row (fr.row) against what the node already has.
+  void weigh(Frame& fr, int fi) {
+    Condition& f = set_.conditions_[fi];
+    const double tol = set_.tolerance_;
+    if (fr.chosen >= 0) {  // a second follow: must give the same row, or lose by priority
+      if (rowsAgree(fr.row, fr.chosenRow, tol)) return;
+      const Condition& kept = set_.conditions_[fr.chosen];
+      if (set_.priorityOf(kept) > set_.priorityOf(f))
+        drops_.drop(f, kept);
+      else
+        set_.throwConflict(f, kept, "the two follow conditions give different positions");
+      return;
+    }
+    std::vector<int> disagree;
+    for (int gi : fr.geometric)
+      if (!rowSatisfies(fr.row, set_.conditions_[gi], tol)) disagree.push_back(gi);
+    int winner = -1;
+    for (int gi : disagree) {
+      const Condition& g = set_.conditions_[gi];
+      if (set_.priorityOf(g) == set_.priorityOf(f))
+        set_.throwConflict(f, g, "the followed point does not satisfy it");
+      if (set_.priorityOf(g) > set_.priorityOf(f) && winner < 0) winner = gi;
+    }
+    if (winner >= 0) {
+      drops_.drop(f, set_.conditions_[winner]);
+      return;
+    }
+    for (int gi : disagree) drops_.drop(set_.conditions_[gi], f);
+    fr.chosen = fi;
+    fr.chosenRow = std::move(fr.row);
+  }
+
+  // n was met again while still being resolved: the path from its first visit.
+  [[noreturn]] void throwCycle(int n) const {
+    std::string chain;
+    auto it = std::find_if(stack_.begin(), stack_.end(), [n](const Frame& f) { return f.node == n; });
+    for (; it != stack_.end(); ++it) chain += std::to_string(it->node) + " -> ";
+    chain += std::to_string(n);
+    std::string comps;
+    for (int k = order_.begin(n); k < order_.end(n); ++k) {
+      const Condition& c = set_.conditions_[order_.order[k]];
+      if (c.kind == ConditionKind::Follow) comps += " " + set_.components_[c.component];
+    }
+    throw InputError("follow conditions form a cycle: " + chain + " (declared by" + comps + ")", {},
+                     set_.components_[set_.conditions_[order_.order[order_.begin(n)]].component]);
+  }
+
+  ConstraintSet& set_;
+  const PriorityOrder& order_;
+  const std::vector<Subspace>& space_;
+  DropLog& drops_;
+  std::vector<State> state_;
+  std::vector<Row> followRow_;
+  std::vector<char> isFollow_;
+  std::vector<Frame> stack_;
+};
+
+// Step 4: the own unknowns of the nodes that do not follow, numbered in node order, so
+// that the numbering depends only on the mesh and the conditions.
+int ConstraintSet::numberUnknowns(const FollowResolver& follows, const std::vector<Subspace>& space) {
+  const int N = nodeCount_;
   status_.assign(N, NodeStatus::Free);
   firstUnknown_.assign(N, -1);
   unknownCount_.assign(N, 0);
   int columns = 0;
   for (int n = 0; n < N; ++n) {
-    if (isFollow[n]) {
+    if (follows.isFollow(n)) {
       status_[n] = NodeStatus::Follow;
       continue;
     }
@@ -522,12 +663,18 @@ const AffineMap& ConstraintSet::build() {
       columns += dim;
     }
   }
+  return columns;
+}
 
+// Step 5: P (3N x columns) and c from every node's row, the row's keys turned into
+// columns by the numbering.
+void ConstraintSet::assembleMap(const FollowResolver& follows, int columns) {
+  const int N = nodeCount_;
   std::vector<Triplet> triplets;
   triplets.reserve(static_cast<size_t>(3) * columns + 64);
   map_.c = Vector::Zero(3 * static_cast<Eigen::Index>(N));
   for (int n = 0; n < N; ++n) {
-    const Row r = rowOf(n);
+    const Row r = follows.rowOf(n);
     map_.c.segment<3>(3 * n) = r.c;
     for (const auto& t : r.terms) {
       const int owner = t.first / 3, i = t.first % 3;
@@ -539,17 +686,23 @@ const AffineMap& ConstraintSet::build() {
   map_.P = SparseMatrix(3 * static_cast<Eigen::Index>(N), columns);
   map_.P.setFromTriplets(triplets.begin(), triplets.end());
   map_.P.makeCompressed();
+}
 
-  for (const auto& [key, nodes] : droppedGroups) {
-    const auto& [loser, winner, kind] = key;
-    std::string s = components_[loser] + ": " + conditionKindName(static_cast<ConditionKind>(kind)) +
-                    " condition dropped on " + std::to_string(nodes.size()) + " node(s) (";
-    for (size_t i = 0; i < nodes.size() && i < 5; ++i) s += (i ? ", " : "") + std::to_string(nodes[i]);
-    if (nodes.size() > 5) s += ", ...";
-    s += ") where " + components_[winner] + " (priority " + std::to_string(precedence(components_[winner])) +
-         ") wins over priority " + std::to_string(precedence(components_[loser]));
-    notes_.push_back(s);
+const AffineMap& ConstraintSet::build() {
+  built_ = false;
+  notes_.clear();
+  for (auto& c : conditions_) {  // a rebuild weighs every condition afresh
+    c.dropped = false;
+    c.droppedBy = -1;
   }
+  DropLog drops;
+  const PriorityOrder order(*this);
+  const std::vector<Subspace> space = composeGeometric(order, drops);
+  FollowResolver follows(*this, order, space, drops);
+  follows.resolveAll();
+  const int columns = numberUnknowns(follows, space);
+  assembleMap(follows, columns);
+  notes_ = drops.notes(*this);
   built_ = true;
   return map_;
 }

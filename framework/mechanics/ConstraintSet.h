@@ -56,6 +56,10 @@
 
 namespace sutura {
 
+namespace detail {
+struct Subspace;  // what a node's fix/plane conditions leave of space (ConstraintSet.cpp)
+}
+
 enum class ConditionKind { Fix, Plane, Follow };
 const char* conditionKindName(ConditionKind kind);
 
@@ -148,6 +152,18 @@ class ConstraintSet {
   int componentIndex(const std::string& component);
   void checkNode(int node, const std::string& component, const char* what) const;
   std::string describeNode(int node) const;
+
+  // The steps of build() (ConstraintSet.cpp).
+  struct PriorityOrder;
+  class DropLog;
+  class FollowResolver;
+  int priorityOf(const Condition& c) const;
+  std::string describeCondition(const Condition& c) const;
+  [[noreturn]] void throwConflict(const Condition& a, const Condition& b, const std::string& why) const;
+  std::vector<detail::Subspace> composeGeometric(const PriorityOrder& order, DropLog& drops);
+  int firstDisagreeing(const std::vector<int>& kept, const Condition& g) const;
+  int numberUnknowns(const FollowResolver& follows, const std::vector<detail::Subspace>& space);
+  void assembleMap(const FollowResolver& follows, int columns);
 
   int nodeCount_ = 0;
   Eigen::Matrix3Xd restPoints_;  // empty when unknown
