@@ -148,149 +148,243 @@ int automaticAngularLayers(const BreastShape& s) {
   }
 }
 
-TetMesh generateBreastMesh(const BreastShape& s, BreastMeshInfo* info) {
-  if (auto problems = shapeProblems(s); !problems.empty())
-    throw std::invalid_argument("breast shape: " + problems.front().first + " " + problems.front().second);
-  const Meridian mer(s);
-  const int n = s.meridianSubdivisions;
-  const int layers = s.angularLayers > 0 ? s.angularLayers : automaticAngularLayers(s);
+namespace {
+
+// ---------------------------------------------------------------------------------------
+// generateBreastMesh in stages, each a seam of its own:
+//   planLayers       the φ layers: their count, boundaries, rear sectors and the
+//                    coarsening of each lattice column (where per-side resolutions go)
+//   Lattice          the numbering of the nodes (i, j, k)
+//   latticeOffsets   the optional perturbation of the lattice
+//   placeNodes       lattice -> space (the meridian section swept in φ: where another
+//                    surface, e.g. star-shaped, would map its points)
+//   TetBuilder       the tetrahedra of every swept lattice triangle
+//   add*Regions      named surfaces, curves and points for the scenes
+// ---------------------------------------------------------------------------------------
+
+// The φ layers and the width of every lattice column's layers.
+struct LayerPlan {
+  int n = 0;                // meridian subdivisions
+  int layers = 0;           // fine φ layers
+  int iInner = 0;           // first lattice column of the rear slit
+  int mR = 0, mL = 0;       // layers under the right / left rear face
+  std::vector<int> level;   // coarsening level of column i
+  std::vector<int> width;   // of column i's layers, in fine layers: 2^level
+  std::vector<double> phi;  // layer boundaries, rad
+};
+
+// Rear layer counts multiples of 2^c for the largest c (at most the inner column's level)
+// that keeps the rear layers within [2/3, 3/2] of the nominal width; returns c.
+int planRearLayers(const BreastShape& s, LayerPlan& plan, double nominal) {
+  const double betaR = s.rearRightDeg * BreastShape::degree, betaL = s.rearLeftDeg * BreastShape::degree;
+  const int layers = plan.layers;
+  int& mR = plan.mR;
+  int& mL = plan.mL;
+  auto rearLayers = [&](double beta, int unit) {
+    return beta > 0 ? unit * std::max(1, static_cast<int>(std::lround(beta / (nominal * unit)))) : 0;
+  };
+  auto fits = [&](double beta, int count) {
+    return count == 0 || (beta / count >= nominal * 2 / 3 && beta / count <= nominal * 1.5);
+  };
+  int c = plan.level[std::max(plan.iInner, 1)];
+  for (; c > 0; --c) {
+    mR = rearLayers(betaR, 1 << c);
+    mL = rearLayers(betaL, 1 << c);
+    if (fits(betaR, mR) && fits(betaL, mL) && layers - mR - mL >= 1) break;
+  }
+  if (c == 0) {
+    mR = rearLayers(betaR, 1);
+    mL = rearLayers(betaL, 1);
+    while (layers - mR - mL < 1) (mR >= mL ? mR : mL)--;
+  }
+  return c;
+}
+
+// φ of each layer boundary: uniform, except that the rear sectors' edges fall on layers.
+// Where the rear slit runs (columns i >= iInner) they must be boundaries of the coarse
+// layers too, so those columns are coarsened to the rear layers' unit.
+LayerPlan planLayers(const BreastShape& s, const Meridian& mer) {
+  LayerPlan plan;
+  const int n = plan.n = s.meridianSubdivisions;
+  const int layers = plan.layers = s.angularLayers > 0 ? s.angularLayers : automaticAngularLayers(s);
   const double theta = s.keptAngle();
   const double phiStart = s.alphaRightDeg * BreastShape::degree;
-  const int iInner =
-      std::clamp(static_cast<int>(std::ceil(s.rearInnerRadius / (mer.a / n) - 1e-9)), 0, n - 1);
+  plan.iInner = std::clamp(static_cast<int>(std::ceil(s.rearInnerRadius / (mer.a / n) - 1e-9)), 0, n - 1);
 
   // Coarsening levels per column, limited by what the layer count allows.
-  std::vector<int> level = wantedLevels(s, layers);
+  std::vector<int>& level = plan.level = wantedLevels(s, layers);
   const int maxLevel = std::max(0, twos(layers) - symmetryTwos(s));
   for (int& m : level) m = std::min(m, maxLevel);
 
-  // φ of each layer boundary: uniform, except that the rear sectors' edges fall on layers.
-  // Where the rear slit runs (columns i >= iInner) they must be boundaries of the coarse
-  // layers too: the rear layer counts are made multiples of 2^c for the largest c that keeps
-  // the rear layers within [2/3, 3/2] of the nominal width, and those columns coarsened to c.
   const double nominal = theta / layers;
   const double betaR = s.rearRightDeg * BreastShape::degree, betaL = s.rearLeftDeg * BreastShape::degree;
-  int mR = 0, mL = 0;
   if (s.hasRearCut()) {
-    auto rearLayers = [&](double beta, int unit) {
-      return beta > 0 ? unit * std::max(1, static_cast<int>(std::lround(beta / (nominal * unit)))) : 0;
-    };
-    auto fits = [&](double beta, int count) {
-      return count == 0 || (beta / count >= nominal * 2 / 3 && beta / count <= nominal * 1.5);
-    };
-    int c = level[std::max(iInner, 1)];
-    for (; c > 0; --c) {
-      mR = rearLayers(betaR, 1 << c);
-      mL = rearLayers(betaL, 1 << c);
-      if (fits(betaR, mR) && fits(betaL, mL) && layers - mR - mL >= 1) break;
-    }
-    if (c == 0) {
-      mR = rearLayers(betaR, 1);
-      mL = rearLayers(betaL, 1);
-      while (layers - mR - mL < 1) (mR >= mL ? mR : mL)--;
-    }
-    for (int i = iInner; i <= n; ++i) level[i] = std::min(level[i], c);
+    const int c = planRearLayers(s, plan, nominal);
+    for (int i = plan.iInner; i <= n; ++i) level[i] = std::min(level[i], c);
   }
+  const int mR = plan.mR, mL = plan.mL;
   if ((betaR > 0 && mR == 0) || (betaL > 0 && mL == 0))
     throw std::invalid_argument("too few angular layers (" + std::to_string(layers) +
                                 ") for two rear sectors and the back between them; give more angularLayers");
   // Neighbouring columns differ by one level at most (2:1 interfaces).
   for (int i = n - 1; i >= 1; --i) level[i] = std::min(level[i], level[i + 1] + 1);
-  std::vector<int> width(n + 1);  // of column i's layers, in fine layers
-  for (int i = 0; i <= n; ++i) width[i] = 1 << level[i];
+  plan.width.resize(n + 1);
+  for (int i = 0; i <= n; ++i) plan.width[i] = 1 << level[i];
 
-  std::vector<double> phi(layers + 1);
+  plan.phi.resize(layers + 1);
   const int mid = layers - mR - mL;
   for (int k = 0; k <= layers; ++k) {
     if (k <= mR && mR > 0)
-      phi[k] = phiStart + betaR * k / mR;
+      plan.phi[k] = phiStart + betaR * k / mR;
     else if (k >= layers - mL && mL > 0)
-      phi[k] = phiStart + theta - betaL * (layers - k) / mL;
+      plan.phi[k] = phiStart + theta - betaL * (layers - k) / mL;
     else
-      phi[k] = phiStart + betaR + (theta - betaR - betaL) * (k - mR) / mid;
+      plan.phi[k] = phiStart + betaR + (theta - betaR - betaL) * (k - mR) / mid;
   }
+  return plan;
+}
 
-  // Lattice nodes (i, j), i + j <= n: i along the base O->B, j along the axis O->A.
-  // Axis nodes (i = 0) are shared by every layer; column i has nodes on the layer
-  // boundaries k that are multiples of width[i]. Numbered layer by layer.
-  std::vector<int> local((n + 1) * (n + 1), -1);
-  auto lat = [&](int i, int j) -> int& { return local[i * (n + 1) + j]; };
-  int perLayer = 0;
+// Lattice nodes (i, j), i + j <= n: i along the base O->B, j along the axis O->A.
+// Axis nodes (i = 0) are shared by every layer; column i has nodes on the layer
+// boundaries k that are multiples of width[i]. Numbered layer by layer.
+class Lattice {
+ public:
+  explicit Lattice(const LayerPlan& plan) : n_(plan.n), local_((n_ + 1) * (n_ + 1), -1) {
+    for (int i = 1; i <= n_; ++i)
+      for (int j = 0; i + j <= n_; ++j) local_[i * (n_ + 1) + j] = perLayer_++;
+    index_.assign((plan.layers + 1) * perLayer_, -1);
+    nodeCount_ = axisCount();
+    for (int k = 0; k <= plan.layers; ++k)
+      for (int i = 1; i <= n_; ++i)
+        if (k % plan.width[i] == 0)
+          for (int j = 0; i + j <= n_; ++j) index_[k * perLayer_ + lat(i, j)] = nodeCount_++;
+  }
+  int axisCount() const { return n_ + 1; }
+  int perLayer() const { return perLayer_; }  // off-axis lattice points of one layer
+  int nodeCount() const { return nodeCount_; }
+  // Index of the off-axis lattice point (i, j), i > 0, within a layer.
+  int lat(int i, int j) const { return local_[i * (n_ + 1) + j]; }
+  // Mesh node of (i, j) on layer boundary k (axis nodes: j, on every layer).
+  int node(int i, int j, int k) const { return i == 0 ? j : index_[k * perLayer_ + lat(i, j)]; }
+
+ private:
+  int n_;
+  std::vector<int> local_;
+  std::vector<int> index_;
+  int perLayer_ = 0;
+  int nodeCount_ = 0;
+};
+
+// Perturbation: a fixed random offset per lattice node in lattice coordinates, kept on
+// its boundary side (applied scaled by the layer fraction in placeNodes).
+std::vector<Vec2> latticeOffsets(const BreastShape& s, const Lattice& lattice) {
+  const int n = s.meridianSubdivisions;
+  std::vector<Vec2> offset(lattice.perLayer(), Vec2::Zero());
+  if (s.perturbation <= 0) return offset;
+  Uniform random(s.seed);
   for (int i = 1; i <= n; ++i)
-    for (int j = 0; i + j <= n; ++j) lat(i, j) = perLayer++;
-  const int axisCount = n + 1;
-  std::vector<int> index((layers + 1) * perLayer, -1);
-  int nodeCount = axisCount;
-  for (int k = 0; k <= layers; ++k)
-    for (int i = 1; i <= n; ++i)
-      if (k % width[i] == 0)
-        for (int j = 0; i + j <= n; ++j) index[k * perLayer + lat(i, j)] = nodeCount++;
-  auto node = [&](int i, int j, int k) { return i == 0 ? j : index[k * perLayer + lat(i, j)]; };
+    for (int j = 0; i + j <= n; ++j) {
+      const double u = random(), v = random();
+      Vec2 o(u, v);
+      if (i == n && j == 0)
+        o.setZero();  // rim corner B
+      else if (j == 0)
+        o = Vec2(u, 0);  // base: slide along the base
+      else if (i + j == n)
+        o = Vec2(u, -u) * 0.5;  // skin: slide along the arc
+      offset[lattice.lat(i, j)] = o * (s.perturbation / n);
+    }
+  return offset;
+}
 
-  // Perturbation: a fixed random offset per lattice node in lattice coordinates, kept on
-  // its boundary side, scaled by the layer fraction k/layers (0 at the right face, full at
-  // the left face), so neighbouring layers differ little and the faces do not match.
-  std::vector<Vec2> offset(perLayer, Vec2::Zero());
-  if (s.perturbation > 0) {
-    Uniform random(s.seed);
-    for (int i = 1; i <= n; ++i)
-      for (int j = 0; i + j <= n; ++j) {
-        const double u = random(), v = random();
-        Vec2 o(u, v);
-        if (i == n && j == 0)
-          o.setZero();  // rim corner B
-        else if (j == 0)
-          o = Vec2(u, 0);  // base: slide along the base
-        else if (i + j == n)
-          o = Vec2(u, -u) * 0.5;  // skin: slide along the arc
-        offset[lat(i, j)] = o * (s.perturbation / n);
-      }
-  }
+// What each mesh node is in the lattice, for the tetrahedra and the regions.
+struct NodeTags {
+  std::vector<int> layer, i, j;     // layer -1 for the axis nodes
+  std::vector<std::int64_t> order;  // the order that decides every diagonal
+};
 
-  // The order that decides every diagonal: (|2k - layers|, lattice node, k), axis nodes first.
-  // It is invariant under the mirror k -> layers - k up to the last key, which only decides
-  // between a node and its mirror image: for a symmetric shape those never share an element
-  // (layers/2 is a boundary of every column), so the tetrahedra are mirror images too.
-  TetMesh mesh;
+// Positions of every node, and their tags. The order (|2k - layers|, lattice node, k), axis
+// nodes first, is invariant under the mirror k -> layers - k up to the last key, which only
+// decides between a node and its mirror image: for a symmetric shape those never share an
+// element (layers/2 is a boundary of every column), so the tetrahedra are mirror images too.
+// The offsets are scaled by the layer fraction k/layers (0 at the right face, full at the
+// left face), so neighbouring layers differ little and the faces do not match.
+NodeTags placeNodes(const Meridian& mer, const LayerPlan& plan, const Lattice& lattice,
+                    const std::vector<Vec2>& offset, TetMesh& mesh) {
+  const int n = plan.n, layers = plan.layers, nodeCount = lattice.nodeCount();
   mesh.points.resize(3, nodeCount);
-  std::vector<int> nodeLayer(nodeCount, -1), nodeI(nodeCount, 0), nodeJ(nodeCount, 0);
-  std::vector<std::int64_t> order(nodeCount);
+  NodeTags tags;
+  tags.layer.assign(nodeCount, -1);
+  tags.i.assign(nodeCount, 0);
+  tags.j.assign(nodeCount, 0);
+  tags.order.resize(nodeCount);
   auto place = [&](int g, int i, int j, double lB, double lA, double ph) {
     const Vec2 m = mer.map(lB, lA);
     mesh.points.col(g) = Vec3(-m.x() * std::sin(ph), m.y(), -m.x() * std::cos(ph));
-    nodeI[g] = i;
-    nodeJ[g] = j;
+    tags.i[g] = i;
+    tags.j[g] = j;
   };
   for (int j = 0; j <= n; ++j) {
     place(j, 0, j, 0.0, double(j) / n, 0.0);
-    order[j] = j - axisCount;
+    tags.order[j] = j - lattice.axisCount();
   }
+  const int perLayer = lattice.perLayer();
   for (int k = 0; k <= layers; ++k)
     for (int i = 1; i <= n; ++i)
-      if (k % width[i] == 0)
+      if (k % plan.width[i] == 0)
         for (int j = 0; i + j <= n; ++j) {
-          const int g = node(i, j, k);
-          const Vec2 o = offset[lat(i, j)] * (double(k) / layers);
-          place(g, i, j, double(i) / n + o.x(), double(j) / n + o.y(), phi[k]);
-          nodeLayer[g] = k;
-          order[g] = (std::int64_t(std::abs(2 * k - layers)) * perLayer + lat(i, j)) * (layers + 1) + k;
+          const int g = lattice.node(i, j, k);
+          const Vec2 o = offset[lattice.lat(i, j)] * (double(k) / layers);
+          place(g, i, j, double(i) / n + o.x(), double(j) / n + o.y(), plan.phi[k]);
+          tags.layer[g] = k;
+          tags.order[g] =
+              (std::int64_t(std::abs(2 * k - layers)) * perLayer + lattice.lat(i, j)) * (layers + 1) + k;
         }
   // Exact positions where they matter: the rim on y = 0, the skin on the sphere.
-  for (int k = 0; k <= layers; ++k) mesh.points(1, node(n, 0, k)) = 0.0;
+  for (int k = 0; k <= layers; ++k) mesh.points(1, lattice.node(n, 0, k)) = 0.0;
   mesh.points.col(n) = Vec3(0, mer.h, 0);
+  return tags;
+}
 
-  // Tetrahedra.
-  auto before = [&](int a, int b) { return order[a] < order[b]; };
-  auto first = [&](int a, int b) { return before(a, b) ? a : b; };
-  auto addTet = [&](std::array<int, 4> t) {
+// The tetrahedra: every lattice triangle swept over its columns' layer, as a prism, a
+// pyramid or tetrahedron at the axis, or the 4-5 tetrahedra of a 2:1 interface. Every
+// quadrilateral is cut along the diagonal through its first node in NodeTags::order, so
+// that the faces shared by neighbours agree.
+class TetBuilder {
+ public:
+  using Lattice2 = std::array<int, 2>;  // (i, j)
+
+  TetBuilder(const LayerPlan& plan, const Lattice& lattice, const NodeTags& tags, TetMesh& mesh)
+      : plan_(plan), lattice_(lattice), order_(tags.order), mesh_(mesh) {}
+
+  void build() {
+    const int n = plan_.n;
+    for (int k = 0; k < plan_.layers; ++k)
+      for (int i = 0; i < n; ++i)
+        for (int j = 0; i + j < n; ++j) {
+          const std::array<Lattice2, 3> lower{{{i, j}, {i + 1, j}, {i, j + 1}}};
+          if (k % elementWidth(lower) == 0) sweep(lower, k);
+          if (i + j + 2 > n) continue;
+          const std::array<Lattice2, 3> upper{{{i + 1, j}, {i + 1, j + 1}, {i, j + 1}}};
+          if (k % elementWidth(upper) == 0) sweep(upper, k);
+        }
+  }
+
+ private:
+  bool before(int a, int b) const { return order_[a] < order_[b]; }
+  int first(int a, int b) const { return before(a, b) ? a : b; }
+  int width(const Lattice2& p) const { return plan_.width[p[0]]; }
+
+  void addTet(std::array<int, 4> t) {
     Mat3 D;
-    for (int c = 0; c < 3; ++c) D.col(c) = mesh.points.col(t[c + 1]) - mesh.points.col(t[0]);
+    for (int c = 0; c < 3; ++c) D.col(c) = mesh_.points.col(t[c + 1]) - mesh_.points.col(t[0]);
     if (D.determinant() < 0) std::swap(t[1], t[2]);
-    mesh.tets.push_back(t);
-  };
+    mesh_.tets.push_back(t);
+  }
+
   // Pyramid over the quadrilateral a-b-c-d (cyclic), split along the diagonal through its
   // first node in the order: the same rule as the prisms', so shared quadrilaterals agree.
-  auto pyramid = [&](int apex, int a, int b, int c, int d) {
+  void pyramid(int apex, int a, int b, int c, int d) {
     const int f = first(first(a, b), first(c, d));
     if (f == a || f == c) {
       addTet({apex, a, b, c});
@@ -299,12 +393,14 @@ TetMesh generateBreastMesh(const BreastShape& s, BreastMeshInfo* info) {
       addTet({apex, a, b, d});
       addTet({apex, b, c, d});
     }
-  };
+  }
+
   // Prism b-t into 3 tetrahedra (Dompierre et al. 1999): each quadrilateral's diagonal
   // through its first node.
-  auto prism = [&](const std::array<int, 3>& b, const std::array<int, 3>& t) {
+  void prism(const std::array<int, 3>& b, const std::array<int, 3>& t) {
     std::array<int, 6> v{b[0], b[1], b[2], t[0], t[1], t[2]};
-    const int at = static_cast<int>(std::min_element(v.begin(), v.end(), before) - v.begin());
+    const int at = static_cast<int>(
+        std::min_element(v.begin(), v.end(), [this](int x, int y) { return before(x, y); }) - v.begin());
     if (at >= 3) v = {t[0], t[1], t[2], b[0], b[1], b[2]};  // the first goes to the bottom
     const int r = at % 3;
     std::array<int, 6> w;
@@ -320,59 +416,67 @@ TetMesh generateBreastMesh(const BreastShape& s, BreastMeshInfo* info) {
       addTet({w[0], w[4], w[2], w[5]});
     }
     addTet({w[0], w[4], w[5], w[3]});
-  };
-  // The lattice triangle swept over [φ_k, φ_k+w], w the widest layer of its columns.
-  using Lattice = std::array<int, 2>;
-  auto elementWidth = [&](const std::array<Lattice, 3>& tri) {
-    int w = 0;
-    for (const Lattice& p : tri)
-      if (p[0] > 0) w = std::max(w, width[p[0]]);
-    return w;
-  };
-  auto sweep = [&](std::array<Lattice, 3> tri, int k) {
-    const int w = elementWidth(tri);
-    auto at = [&](const Lattice& p, int dk) { return node(p[0], p[1], k + dk); };
-    int onAxis = 0, coarse = 0;
-    for (const Lattice& p : tri) {
-      onAxis += p[0] == 0;
-      coarse += p[0] > 0 && width[p[0]] == w;
-    }
-    if (onAxis > 0) {
-      // Next to the axis (the other nodes in column 1): axis nodes first.
-      while (tri[0][0] != 0 || (onAxis == 2 && tri[1][0] != 0))
-        std::rotate(tri.begin(), tri.begin() + 1, tri.end());
-      if (onAxis == 2) return addTet({at(tri[0], 0), at(tri[1], 0), at(tri[2], 0), at(tri[2], w)});
-      return pyramid(at(tri[0], 0), at(tri[1], 0), at(tri[2], 0), at(tri[2], w), at(tri[1], w));
-    }
-    if (coarse == 3)
-      return prism({at(tri[0], 0), at(tri[1], 0), at(tri[2], 0)},
-                   {at(tri[0], w), at(tri[1], w), at(tri[2], w)});
-    // A 2:1 interface: coarse nodes on k and k + w only, fine ones also on k + w/2.
-    const int h = w / 2;
-    if (coarse == 1) {
-      while (width[tri[0][0]] != w) std::rotate(tri.begin(), tri.begin() + 1, tri.end());
-      const Lattice &p = tri[0], &q = tri[1], &r = tri[2];
-      pyramid(at(p, 0), at(q, 0), at(r, 0), at(r, h), at(q, h));
-      pyramid(at(p, w), at(q, h), at(r, h), at(r, w), at(q, w));
-      return addTet({at(p, 0), at(p, w), at(q, h), at(r, h)});
-    }
-    while (width[tri[2][0]] == w) std::rotate(tri.begin(), tri.begin() + 1, tri.end());
-    const Lattice &p = tri[0], &pp = tri[1], &q = tri[2];
-    addTet({at(p, 0), at(pp, 0), at(q, 0), at(q, h)});
-    addTet({at(p, w), at(pp, w), at(q, h), at(q, w)});
-    pyramid(at(q, h), at(p, 0), at(pp, 0), at(pp, w), at(p, w));
-  };
-  for (int k = 0; k < layers; ++k)
-    for (int i = 0; i < n; ++i)
-      for (int j = 0; i + j < n; ++j) {
-        const std::array<Lattice, 3> lower{{{i, j}, {i + 1, j}, {i, j + 1}}};
-        if (k % elementWidth(lower) == 0) sweep(lower, k);
-        if (i + j + 2 > n) continue;
-        const std::array<Lattice, 3> upper{{{i + 1, j}, {i + 1, j + 1}, {i, j + 1}}};
-        if (k % elementWidth(upper) == 0) sweep(upper, k);
-      }
+  }
 
-  // Surface regions from the outward boundary.
+  // The lattice triangle is swept over [φ_k, φ_k+w], w the widest layer of its columns.
+  int elementWidth(const std::array<Lattice2, 3>& tri) const {
+    int w = 0;
+    for (const Lattice2& p : tri)
+      if (p[0] > 0) w = std::max(w, width(p));
+    return w;
+  }
+
+  int at(const Lattice2& p, int k) const { return lattice_.node(p[0], p[1], k); }
+
+  void sweep(std::array<Lattice2, 3> tri, int k) {
+    const int w = elementWidth(tri);
+    int onAxis = 0, coarse = 0;
+    for (const Lattice2& p : tri) {
+      onAxis += p[0] == 0;
+      coarse += p[0] > 0 && width(p) == w;
+    }
+    if (onAxis > 0) return sweepAtAxis(tri, k, w, onAxis);
+    if (coarse == 3)
+      return prism({at(tri[0], k), at(tri[1], k), at(tri[2], k)},
+                   {at(tri[0], k + w), at(tri[1], k + w), at(tri[2], k + w)});
+    sweepInterface(tri, k, w, coarse);
+  }
+
+  // Next to the axis (the other nodes in column 1): axis nodes first.
+  void sweepAtAxis(std::array<Lattice2, 3> tri, int k, int w, int onAxis) {
+    while (tri[0][0] != 0 || (onAxis == 2 && tri[1][0] != 0))
+      std::rotate(tri.begin(), tri.begin() + 1, tri.end());
+    if (onAxis == 2) return addTet({at(tri[0], k), at(tri[1], k), at(tri[2], k), at(tri[2], k + w)});
+    pyramid(at(tri[0], k), at(tri[1], k), at(tri[2], k), at(tri[2], k + w), at(tri[1], k + w));
+  }
+
+  // A 2:1 interface: coarse nodes on k and k + w only, fine ones also on k + w/2.
+  void sweepInterface(std::array<Lattice2, 3> tri, int k, int w, int coarse) {
+    const int h = k + w / 2, e = k + w;
+    if (coarse == 1) {
+      while (width(tri[0]) != w) std::rotate(tri.begin(), tri.begin() + 1, tri.end());
+      const Lattice2 &p = tri[0], &q = tri[1], &r = tri[2];
+      pyramid(at(p, k), at(q, k), at(r, k), at(r, h), at(q, h));
+      pyramid(at(p, e), at(q, h), at(r, h), at(r, e), at(q, e));
+      return addTet({at(p, k), at(p, e), at(q, h), at(r, h)});
+    }
+    while (width(tri[2]) == w) std::rotate(tri.begin(), tri.begin() + 1, tri.end());
+    const Lattice2 &p = tri[0], &pp = tri[1], &q = tri[2];
+    addTet({at(p, k), at(pp, k), at(q, k), at(q, h)});
+    addTet({at(p, e), at(pp, e), at(q, h), at(q, e)});
+    pyramid(at(q, h), at(p, k), at(pp, k), at(pp, e), at(p, e));
+  }
+
+  const LayerPlan& plan_;
+  const Lattice& lattice_;
+  const std::vector<std::int64_t>& order_;
+  TetMesh& mesh_;
+};
+
+// The volume and the surface regions, from the outward boundary: a triangle is on the
+// base (back, or a rear face), the sphere (skin) or a cut face by where its nodes are.
+void addVolumeAndSurfaceRegions(const LayerPlan& plan, const NodeTags& tags, TetMesh& mesh) {
+  const int n = plan.n, layers = plan.layers, iInner = plan.iInner, mR = plan.mR, mL = plan.mL;
   Region all = makeRegion("all", RegionKind::Volume);
   for (int t = 0; t < mesh.tetCount(); ++t) all.tets.push_back(t);
   Region skin = makeRegion("skin", RegionKind::Surface), back = makeRegion("back", RegionKind::Surface),
@@ -386,12 +490,12 @@ TetMesh generateBreastMesh(const BreastShape& s, BreastMeshInfo* info) {
     bool base = true, sphere = true, right = true, left = true, inner = true;
     int kMin = layers, kMax = 0;
     for (int g : tri) {
-      base &= nodeJ[g] == 0;
-      sphere &= nodeI[g] + nodeJ[g] == n;
-      right &= nodeLayer[g] <= 0;
-      left &= nodeLayer[g] == -1 || nodeLayer[g] == layers;
-      inner &= nodeI[g] >= iInner;
-      if (nodeLayer[g] >= 0) kMin = std::min(kMin, nodeLayer[g]), kMax = std::max(kMax, nodeLayer[g]);
+      base &= tags.j[g] == 0;
+      sphere &= tags.i[g] + tags.j[g] == n;
+      right &= tags.layer[g] <= 0;
+      left &= tags.layer[g] == -1 || tags.layer[g] == layers;
+      inner &= tags.i[g] >= iInner;
+      if (tags.layer[g] >= 0) kMin = std::min(kMin, tags.layer[g]), kMax = std::max(kMax, tags.layer[g]);
     }
     if (base) {
       chassaignac.triangles.push_back(tri);
@@ -410,52 +514,76 @@ TetMesh generateBreastMesh(const BreastShape& s, BreastMeshInfo* info) {
     else
       throw std::logic_error("generateBreastMesh: unclassified boundary triangle");
   }
+  for (Region* r : {&all, &skin, &back, &cutL, &cutR, &cuts, &chassaignac}) mesh.addRegion(std::move(*r));
+  if (mL > 0) mesh.addRegion(std::move(rearL));
+  if (mR > 0) mesh.addRegion(std::move(rearR));
+}
 
-  // Curves, in chain order.
+// The curves (edges in chain order) and the apex.
+void addCurveAndPointRegions(const LayerPlan& plan, const Lattice& lattice, TetMesh& mesh) {
+  const int n = plan.n, layers = plan.layers, iInner = plan.iInner;
   auto curve = [](std::string name, const std::vector<int>& nodes) {
     Region r = makeRegion(std::move(name), RegionKind::Curve);
     for (size_t q = 0; q + 1 < nodes.size(); ++q) r.edges.push_back({nodes[q], nodes[q + 1]});
     return r;
   };
   std::vector<int> axisNodes, suR, suL, baseR, baseL, rimNodes;
-  for (int j = n; j >= 0; --j) axisNodes.push_back(node(0, j, 0));
+  for (int j = n; j >= 0; --j) axisNodes.push_back(lattice.node(0, j, 0));
   for (int i = 0; i <= n; ++i) {
-    suR.push_back(node(i, n - i, 0));
-    suL.push_back(node(i, n - i, layers));
-    baseR.push_back(node(i, 0, 0));
-    baseL.push_back(node(i, 0, layers));
+    suR.push_back(lattice.node(i, n - i, 0));
+    suL.push_back(lattice.node(i, n - i, layers));
+    baseR.push_back(lattice.node(i, 0, 0));
+    baseL.push_back(lattice.node(i, 0, layers));
   }
-  for (int k = 0; k <= layers; ++k) rimNodes.push_back(node(n, 0, k));
+  for (int k = 0; k <= layers; ++k) rimNodes.push_back(lattice.node(n, 0, k));
 
-  for (Region* r : {&all, &skin, &back, &cutL, &cutR, &cuts, &chassaignac}) mesh.addRegion(std::move(*r));
-  if (mL > 0) mesh.addRegion(std::move(rearL));
-  if (mR > 0) mesh.addRegion(std::move(rearR));
   mesh.addRegion(curve("axis", axisNodes));
   mesh.addRegion(curve("sutureRight", suR));
   mesh.addRegion(curve("sutureLeft", suL));
   mesh.addRegion(curve("baseLineRight", baseR));
   mesh.addRegion(curve("baseLineLeft", baseL));
-  if (mR > 0) mesh.addRegion(curve("rearLineRight", std::vector<int>(baseR.begin() + iInner, baseR.end())));
-  if (mL > 0) mesh.addRegion(curve("rearLineLeft", std::vector<int>(baseL.begin() + iInner, baseL.end())));
+  if (plan.mR > 0)
+    mesh.addRegion(curve("rearLineRight", std::vector<int>(baseR.begin() + iInner, baseR.end())));
+  if (plan.mL > 0)
+    mesh.addRegion(curve("rearLineLeft", std::vector<int>(baseL.begin() + iInner, baseL.end())));
   mesh.addRegion(curve("fold", rimNodes));
   Region apex = makeRegion("apex", RegionKind::Points);
   apex.nodes = {n};
   mesh.addRegion(apex);
-  mesh.validate();
+}
 
-  if (info) {
-    info->meridianSubdivisions = n;
-    info->angularLayers = layers;
-    info->rearLayersLeft = mL;
-    info->rearLayersRight = mR;
-    info->rearLeftDeg = mL > 0 ? s.rearLeftDeg : 0;
-    info->rearRightDeg = mR > 0 ? s.rearRightDeg : 0;
-    info->rearInnerRadius = s.hasRearCut() ? iInner * mer.a / n : 0;
-    info->axisLayers = layers / width[1];
-    info->coarseColumns =
-        static_cast<int>(std::count_if(level.begin() + 1, level.end(), [](int m) { return m > 0; }));
-    info->quality = mesh.quality();
-  }
+void describePlan(const BreastShape& s, const Meridian& mer, const LayerPlan& plan, const TetMesh& mesh,
+                  BreastMeshInfo& info) {
+  const int n = plan.n;
+  info.meridianSubdivisions = n;
+  info.angularLayers = plan.layers;
+  info.rearLayersLeft = plan.mL;
+  info.rearLayersRight = plan.mR;
+  info.rearLeftDeg = plan.mL > 0 ? s.rearLeftDeg : 0;
+  info.rearRightDeg = plan.mR > 0 ? s.rearRightDeg : 0;
+  info.rearInnerRadius = s.hasRearCut() ? plan.iInner * mer.a / n : 0;
+  info.axisLayers = plan.layers / plan.width[1];
+  info.coarseColumns =
+      static_cast<int>(std::count_if(plan.level.begin() + 1, plan.level.end(), [](int m) { return m > 0; }));
+  info.quality = mesh.quality();
+}
+
+}  // namespace
+
+TetMesh generateBreastMesh(const BreastShape& s, BreastMeshInfo* info) {
+  if (auto problems = shapeProblems(s); !problems.empty())
+    throw std::invalid_argument("breast shape: " + problems.front().first + " " + problems.front().second);
+  const Meridian mer(s);
+  const LayerPlan plan = planLayers(s, mer);
+  const Lattice lattice(plan);
+  const std::vector<Vec2> offsets = latticeOffsets(s, lattice);
+  TetMesh mesh;
+  const NodeTags tags = placeNodes(mer, plan, lattice, offsets, mesh);
+  TetBuilder(plan, lattice, tags, mesh).build();
+  addVolumeAndSurfaceRegions(plan, tags, mesh);
+  addCurveAndPointRegions(plan, lattice, mesh);
+  mesh.validate();
+  if (info) describePlan(s, mer, plan, mesh, *info);
   return mesh;
 }
 
