@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <utility>
 
 namespace sutura {
@@ -191,132 +192,164 @@ SearchResult valueSearch(Line& line, const LinePoint& origin, double alpha0, int
   return {true, line.best.alpha};
 }
 
-}  // namespace
+// One solve: the iterate (X, E, g), the counters its report gives, and the steps of an
+// iteration as functions.
+class ConjugateGradientRun {
+ public:
+  ConjugateGradientRun(const ConjugateGradientOptions& options, MinimizationProblem& original, Vector& X,
+                       const IterationObserver& observe)
+      : options_(options),
+        run_("ConjugateGradientSolver", original, observe),
+        problem_(run_.problem),
+        stop_(options.stop),
+        analytic_(options.gradient == GradientMode::Analytic),
+        n_(int(X.size())),
+        restartEvery_(options.restartInterval > 0 ? options.restartInterval : std::max(1, n_)),
+        X_(X) {}
 
-ConjugateGradientMinimizer::ConjugateGradientMinimizer(ConjugateGradientOptions options)
-    : options_(options) {}
+  SolveReport solve() {
+    E_ = problem_.value(X_);
+    if (!(E_ < kInf) || !gradientAt(X_, E_, g_)) {
+      g_.resize(0);
+      return finish(false,
+                    "conjugate gradients not started: the starting point is infeasible (some det F <= 0)");
+    }
+    if (maxNorm(g_) <= stop_.residualTolerance)
+      return finish(true, "converged at the starting point: residual " + sci(maxNorm(g_)) + " N");
+    return iterate();
+  }
 
-SolveReport ConjugateGradientMinimizer::minimize(MinimizationProblem& original, Vector& X,
-                                                 const IterationObserver& observe) {
-  MinimizerRun run("ConjugateGradientSolver", original, observe);
-  TimedProblem& problem = run.problem;
-  IterationLog& log = run.log;
-  const StoppingCriteria& stop = options_.stop;
-  const bool analytic = options_.gradient == GradientMode::Analytic;
-  const int n = int(X.size());
-  const int restartEvery = options_.restartInterval > 0 ? options_.restartInterval : std::max(1, n);
-  long lineEvaluations = 0;
-  int restarts = 0;
+ private:
+  SolveReport iterate() {
+    Vector d = -g_, gNew, Xnew;
+    double previousAlpha = 0, previousSlope = 0;
+    bool steepest = true;  // d is -g (a failed line search along it ends the solve)
+    for (int it = 1; it <= stop_.maxIterations; ++it) {
+      double slope = g_.dot(d);
+      if (!(slope < 0)) {  // not a descent direction: restart
+        d = -g_;
+        slope = -g_.squaredNorm();
+        steepest = true;
+        ++restarts_;
+      }
+      const double dmax = maxNorm(d);
+      const double alpha0 = firstTrialStep(d, slope, dmax, previousAlpha, previousSlope);
+      LinePoint origin;
+      origin.value = E_;
+      origin.slope = slope;
+      Line line(problem_, X_, d, analytic_);
+      const double slack = 1e-12 * std::abs(E_) + 1e-300;
+      SearchResult found = analytic_
+                               ? wolfeSearch(line, origin, alpha0, slack, options_.maxLineSearchEvaluations)
+                               : valueSearch(line, origin, alpha0, options_.maxLineSearchEvaluations);
+      lineEvaluations_ += line.evaluations;
+      const bool usable = line.best.feasible() && line.best.value <= E_ + slack && line.best.alpha > 0;
+      if (!found.ok || !usable) {
+        if (!steepest) {  // try again along steepest descent before giving up
+          d = -g_;
+          steepest = true;
+          ++restarts_;
+          previousAlpha = 0;
+          --it;
+          continue;
+        }
+        return finish(false, "not converged: line search failed at iteration " + std::to_string(it) +
+                                 " (no lower energy along steepest descent), residual " + sci(maxNorm(g_)) +
+                                 " N (tolerance " + sci(stop_.residualTolerance) + " N)");
+      }
+      double alpha = found.alpha, Enew = 0;
+      if (!acceptedPoint(line, d, alpha, Xnew, Enew, gNew))
+        return finish(false, "forward-difference gradient infeasible at a feasible iterate");
+      const double step = alpha * dmax;
+      // Polak-Ribiere+, restarted every restartEvery iterations.
+      double beta = std::max(0.0, gNew.dot(gNew - g_) / g_.squaredNorm());
+      if (it % restartEvery_ == 0 || beta == 0) {
+        beta = 0;
+        ++restarts_;
+      }
+      d = -gNew + beta * d;
+      steepest = beta == 0;
+      X_.swap(Xnew);
+      g_.swap(gNew);
+      E_ = Enew;
+      previousAlpha = alpha;
+      previousSlope = slope;
+      const double residual = maxNorm(g_);
+      run_.log.record(it, X_, E_, residual, step);
+      if (auto ending = stopsAfter(it, residual, step)) return *ending;
+    }
+    return finish(false, "not converged after " + std::to_string(stop_.maxIterations) +
+                             " iterations (maxIterations): residual " + sci(maxNorm(g_)) + " N (tolerance " +
+                             sci(stop_.residualTolerance) + " N)");
+  }
+
+  // Converged or stalled after iteration it: the report; otherwise none.
+  std::optional<SolveReport> stopsAfter(int it, double residual, double step) {
+    if (residual <= stop_.residualTolerance)
+      return finish(true, "converged after " + std::to_string(it) + " iterations: residual " + sci(residual) +
+                              " N (tolerance " + sci(stop_.residualTolerance) + " N)");
+    if (step <= stop_.stepTolerance)
+      return finish(false, "not converged: stalled after " + std::to_string(it) + " iterations, step " +
+                               sci(step) + " m below stepTolerance " + sci(stop_.stepTolerance) +
+                               " m, residual " + sci(residual) + " N (tolerance " +
+                               sci(stop_.residualTolerance) + " N)");
+    return std::nullopt;
+  }
 
   // Forward differences (the paper's §3.4); a backward difference where the forward
   // point is infeasible (a node next to an inverting element).
-  Vector probe;
-  auto gradientAt = [&](const Vector& Y, double EY, Vector& g) -> bool {
-    if (analytic) return problem.gradient(Y, g);
+  bool gradientAt(const Vector& Y, double EY, Vector& g) {
+    if (analytic_) return problem_.gradient(Y, g);
     const double eps = options_.differenceStep;
-    g.resize(n);
-    probe = Y;
-    for (int l = 0; l < n; ++l) {
-      probe[l] = Y[l] + eps;
-      double e = problem.value(probe);
+    g.resize(n_);
+    probe_ = Y;
+    for (int l = 0; l < n_; ++l) {
+      probe_[l] = Y[l] + eps;
+      double e = problem_.value(probe_);
       if (e < kInf) {
         g[l] = (e - EY) / eps;
       } else {
-        probe[l] = Y[l] - eps;
-        e = problem.value(probe);
+        probe_[l] = Y[l] - eps;
+        e = problem_.value(probe_);
         if (!(e < kInf)) return false;
         g[l] = (EY - e) / eps;
       }
-      probe[l] = Y[l];
+      probe_[l] = Y[l];
     }
     return true;
-  };
-
-  double E = problem.value(X);
-  Vector g;
-  auto finish = [&](bool converged, std::string message) {
-    std::string detail = " (gradient " + std::string(toString(options_.gradient)) + ", " +
-                         std::to_string(restarts) + " steepest-descent restarts, " +
-                         std::to_string(lineEvaluations) + " line-search evaluations)";
-    if (!analytic && g.size()) {
-      // Say how far the forward-difference residual is from the exact one.
-      Vector exact;
-      if (problem.gradient(X, exact)) detail += "; exact-gradient residual " + sci(maxNorm(exact)) + " N";
-    }
-    return run.finish(converged, std::move(message) + detail, E, g);
-  };
-  if (!(E < kInf) || !gradientAt(X, E, g)) {
-    g.resize(0);
-    return finish(false,
-                  "conjugate gradients not started: the starting point is infeasible (some det F <= 0)");
   }
-  if (maxNorm(g) <= stop.residualTolerance)
-    return finish(true, "converged at the starting point: residual " + sci(maxNorm(g)) + " N");
 
-  Vector d = -g, gNew, Xnew;
-  double previousAlpha = 0, previousSlope = 0;
-  bool steepest = true;  // d is -g (a failed line search along it ends the solve)
-  for (int it = 1; it <= stop.maxIterations; ++it) {
-    double slope = g.dot(d);
-    if (!(slope < 0)) {  // not a descent direction: restart
-      d = -g;
-      slope = -g.squaredNorm();
-      steepest = true;
-      ++restarts;
-    }
-    const double dmax = maxNorm(d);
-    // First trial step. Analytic: the line minimum of the local quadratic, from a slope
-    // difference along d (one gradient). Otherwise alpha_prev * slope_prev / slope
-    // (Nocedal & Wright eq. 3.60); at the start a step of 1e-4 of the size of X (m).
+  // First trial step. Analytic: the line minimum of the local quadratic, from a slope
+  // difference along d (one gradient). Otherwise alpha_prev * slope_prev / slope
+  // (Nocedal & Wright eq. 3.60); at the start a step of 1e-4 of the size of X (m).
+  double firstTrialStep(const Vector& d, double slope, double dmax, double previousAlpha,
+                        double previousSlope) {
+    if (!analytic_)
+      return previousAlpha > 0 ? previousAlpha * previousSlope / slope
+                               : 1e-4 * std::max(1e-2, maxNorm(X_)) / dmax;
     double alpha0 = 0;
-    if (analytic) {
-      double tau = 1e-7 * std::max(1.0, maxNorm(X)) / dmax;
-      for (int k = 0; k < 30 && alpha0 == 0; ++k, tau *= 0.25) {
-        Vector gp;
-        if (!problem.gradient(X + tau * d, gp)) continue;
-        const double curvature = (gp - g).dot(d) / tau;
-        alpha0 = curvature > 0 ? -slope / curvature : (previousAlpha > 0 ? previousAlpha : 1e-4 / dmax);
-      }
-      if (alpha0 == 0) alpha0 = tau;  // every probe inverted an element: start tiny
-    } else {
-      alpha0 = previousAlpha > 0 ? previousAlpha * previousSlope / slope
-                                 : 1e-4 * std::max(1e-2, maxNorm(X)) / dmax;
+    double tau = 1e-7 * std::max(1.0, maxNorm(X_)) / dmax;
+    for (int k = 0; k < 30 && alpha0 == 0; ++k, tau *= 0.25) {
+      Vector gp;
+      if (!problem_.gradient(X_ + tau * d, gp)) continue;
+      const double curvature = (gp - g_).dot(d) / tau;
+      alpha0 = curvature > 0 ? -slope / curvature : (previousAlpha > 0 ? previousAlpha : 1e-4 / dmax);
     }
+    if (alpha0 == 0) alpha0 = tau;  // every probe inverted an element: start tiny
+    return alpha0;
+  }
 
-    LinePoint origin;
-    origin.value = E;
-    origin.slope = slope;
-    Line line(problem, X, d, analytic);
-    const double slack = 1e-12 * std::abs(E) + 1e-300;
-    SearchResult found = analytic
-                             ? wolfeSearch(line, origin, alpha0, slack, options_.maxLineSearchEvaluations)
-                             : valueSearch(line, origin, alpha0, options_.maxLineSearchEvaluations);
-    lineEvaluations += line.evaluations;
-    const bool usable = line.best.feasible() && line.best.value <= E + slack && line.best.alpha > 0;
-    if (!found.ok || !usable) {
-      if (!steepest) {  // try again along steepest descent before giving up
-        d = -g;
-        steepest = true;
-        ++restarts;
-        previousAlpha = 0;
-        --it;
-        continue;
-      }
-      return finish(false, "not converged: line search failed at iteration " + std::to_string(it) +
-                               " (no lower energy along steepest descent), residual " + sci(maxNorm(g)) +
-                               " N (tolerance " + sci(stop.residualTolerance) + " N)");
-    }
-    // The accepted point: the search's answer for analytic mode (strong Wolfe), the lowest
-    // energy seen otherwise.
-    double alpha = found.alpha;
-    double Enew = 0;
-    if (analytic && alpha == line.best.alpha) {
+  // The accepted point: the search's answer for analytic mode (strong Wolfe), the lowest
+  // energy seen otherwise. False when its difference gradient is infeasible.
+  bool acceptedPoint(const Line& line, const Vector& d, double& alpha, Vector& Xnew, double& Enew,
+                     Vector& gNew) {
+    if (analytic_ && alpha == line.best.alpha) {
       Xnew = line.bestX;
       Enew = line.best.value;
       gNew = line.bestG;
-    } else if (analytic) {
-      Xnew = X + alpha * d;
-      if (!problem.valueAndGradient(Xnew, Enew, gNew)) {
+    } else if (analytic_) {
+      Xnew = X_ + alpha * d;
+      if (!problem_.valueAndGradient(Xnew, Enew, gNew)) {
         alpha = line.best.alpha;
         Xnew = line.bestX;
         Enew = line.best.value;
@@ -326,37 +359,46 @@ SolveReport ConjugateGradientMinimizer::minimize(MinimizationProblem& original, 
       alpha = line.best.alpha;
       Xnew = line.bestX;
       Enew = line.best.value;
-      if (!gradientAt(Xnew, Enew, gNew))
-        return finish(false, "forward-difference gradient infeasible at a feasible iterate");
+      if (!gradientAt(Xnew, Enew, gNew)) return false;
     }
-    const double step = alpha * dmax;
-    // Polak-Ribiere+, restarted every restartEvery iterations.
-    double beta = std::max(0.0, gNew.dot(gNew - g) / g.squaredNorm());
-    if (it % restartEvery == 0 || beta == 0) {
-      beta = 0;
-      ++restarts;
-    }
-    d = -gNew + beta * d;
-    steepest = beta == 0;
-    X.swap(Xnew);
-    g.swap(gNew);
-    E = Enew;
-    previousAlpha = alpha;
-    previousSlope = slope;
-    const double residual = maxNorm(g);
-    log.record(it, X, E, residual, step);
-    if (residual <= stop.residualTolerance)
-      return finish(true, "converged after " + std::to_string(it) + " iterations: residual " + sci(residual) +
-                              " N (tolerance " + sci(stop.residualTolerance) + " N)");
-    if (step <= stop.stepTolerance)
-      return finish(false, "not converged: stalled after " + std::to_string(it) + " iterations, step " +
-                               sci(step) + " m below stepTolerance " + sci(stop.stepTolerance) +
-                               " m, residual " + sci(residual) + " N (tolerance " +
-                               sci(stop.residualTolerance) + " N)");
+    return true;
   }
-  return finish(false, "not converged after " + std::to_string(stop.maxIterations) +
-                           " iterations (maxIterations): residual " + sci(maxNorm(g)) + " N (tolerance " +
-                           sci(stop.residualTolerance) + " N)");
+
+  SolveReport finish(bool converged, std::string message) {
+    std::string detail = " (gradient " + std::string(toString(options_.gradient)) + ", " +
+                         std::to_string(restarts_) + " steepest-descent restarts, " +
+                         std::to_string(lineEvaluations_) + " line-search evaluations)";
+    if (!analytic_ && g_.size()) {
+      // Say how far the forward-difference residual is from the exact one.
+      Vector exact;
+      if (problem_.gradient(X_, exact)) detail += "; exact-gradient residual " + sci(maxNorm(exact)) + " N";
+    }
+    return run_.finish(converged, std::move(message) + detail, E_, g_);
+  }
+
+  const ConjugateGradientOptions& options_;
+  MinimizerRun run_;
+  TimedProblem& problem_;
+  const StoppingCriteria& stop_;
+  const bool analytic_;
+  const int n_;
+  const int restartEvery_;
+  Vector& X_;
+  double E_ = 0;
+  Vector g_;
+  Vector probe_;
+  long lineEvaluations_ = 0;
+  int restarts_ = 0;
+};
+
+}  // namespace
+
+ConjugateGradientMinimizer::ConjugateGradientMinimizer(ConjugateGradientOptions options)
+    : options_(options) {}
+
+SolveReport ConjugateGradientMinimizer::minimize(MinimizationProblem& original, Vector& X,
+                                                 const IterationObserver& observe) {
+  return ConjugateGradientRun(options_, original, X, observe).solve();
 }
 
 }  // namespace sutura
