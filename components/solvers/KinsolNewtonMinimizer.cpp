@@ -35,8 +35,13 @@ namespace {
 
 // Everything one KINSOL solve needs; KINSOL's user_data.
 struct KinsolRun {
-  KinsolRun(MinimizationProblem& p, const KinsolOptions& o, const IterationObserver& obs)
-      : problem(p), options(o), observe(obs), step(stepOptions(o)) {}
+  KinsolRun(MinimizationProblem& p, const KinsolOptions& o, const IterationObserver& obs, SolveReport& r)
+      : problem(p),
+        options(o),
+        observe(obs),
+        step(stepOptions(o)),
+        report(&r),
+        log(problem, r, observe, clock) {}
   static NewtonStepOptions stepOptions(const KinsolOptions& o) {
     NewtonStepOptions s;
     s.kind = o.linearSolver;
@@ -72,23 +77,17 @@ struct KinsolRun {
   std::string lastKinsolError, linearError;
   Stopwatch clock;
   SolveReport* report = nullptr;
+  IterationLog log;  // after problem, report and clock: it refers to them
 
   bool usesNewtonRecording() const {
     return options.strategy == KinsolStrategy::LineSearch || options.strategy == KinsolStrategy::None ||
            options.strategy == KinsolStrategy::Energy;
   }
+  // The step is measured from the iterate of the last record.
   void record(long iteration, const Vector& X, double E, const Vector& G) {
-    IterationRecord r;
-    r.iteration = int(iteration);
-    r.energy = E;
-    r.residualNorm = maxNorm(G);
-    r.stepNorm = maxNorm(X - previousX);
-    r.minJacobian = problem.minJacobian(X);
-    r.elapsedSeconds = clock.seconds();
+    log.record(int(iteration), X, E, maxNorm(G), maxNorm(X - previousX));
     previousX = X;
     recorded = iteration;
-    report->history.push_back(r);
-    if (observe) observe(r);
   }
   // Newton strategies. KINSOL counts an iteration when it starts it, so a call made during
   // iteration k follows k - 1 completed iterations. The Jacobian is evaluated at the iterate
@@ -282,25 +281,120 @@ SolveReport KinsolNewtonMinimizer::minimize(MinimizationProblem& problem, Vector
                           });
 }
 
+namespace {
+
+// The report of a solve ending now, with the Newton step solver's statistics.
+SolveReport finishReport(KinsolRun& run, SolveReport& report, bool converged, std::string message) {
+  report.converged = converged;
+  report.message = std::move(message);
+  if (!run.step.fallbackNote().empty()) report.message += "; " + run.step.fallbackNote();
+  report.iterations = int(run.recorded);
+  report.seconds = run.clock.seconds();
+  report.assemblySeconds = run.problem.seconds;
+  report.linearSolveSeconds = run.step.statistics().seconds;
+  report.factorizations = run.step.statistics().factorizations;
+  return report;
+}
+
+// Fixed point: the Gershgorin bound of the Hessian rows, so that D^-1 H has spectral
+// radius <= 1 and the damped gradient iteration X - D^-1 grad E is stable (Anderson
+// acceleration speeds it up). False when the Hessian is infeasible at X.
+bool setFixedPointScaling(KinsolRun& run, const Vector& X) {
+  SparseMatrix H0;
+  if (!run.problem.hessian(X, H0)) return false;
+  run.D = Vector::Zero(X.size());
+  for (int c = 0; c < H0.outerSize(); ++c)
+    for (SparseMatrix::InnerIterator it(H0, c); it; ++it) run.D[it.row()] += std::abs(it.value());
+  const double floor = 1e-12 * std::max(run.D.maxCoeff(), 1e-300);
+  run.D = run.D.cwiseMax(floor);
+  return true;
+}
+
+// Creates and configures KINSOL for the run from X; the error message, empty on success.
+std::string setUpKinsol(SundialsObjects& s, KinsolRun& run, const KinsolOptions& options, const Vector& X) {
+  const StoppingCriteria& stop = options.stop;
+  const int n = int(X.size());
+  if (SUNContext_Create(nullptr, &s.ctx) != 0) return "SUNContext_Create failed";
+  s.u = N_VNew_Serial(n, s.ctx);
+  s.uscale = N_VNew_Serial(n, s.ctx);
+  s.fscale = N_VNew_Serial(n, s.ctx);
+  view(s.u) = X;
+  N_VConst(1.0, s.uscale);
+  if (options.strategy == KinsolStrategy::FixedPoint)
+    view(s.fscale) = run.D;  // |D (X - G(X))|_inf = |grad E|_inf: KINSOL's test in N too
+  else
+    N_VConst(1.0, s.fscale);
+  s.mem = KINCreate(s.ctx);
+  run.mem = s.mem;
+  const bool accelerated =
+      options.strategy == KinsolStrategy::Picard || options.strategy == KinsolStrategy::FixedPoint;
+  if (accelerated && options.andersonDepth > 0) KINSetMAA(s.mem, std::min<long>(options.andersonDepth, n));
+  const int flag = KINInit(s.mem, systemFunction, s.u);
+  if (flag != KIN_SUCCESS) return "KINInit failed: " + flagName(flag);
+  KINSetUserData(s.mem, &run);
+  KINSetErrHandlerFn(s.mem, errorHandler, &run);
+  KINSetFuncNormTol(s.mem, stop.residualTolerance);
+  KINSetScaledStepTol(s.mem, stop.stepTolerance);
+  KINSetNumMaxIters(s.mem, stop.maxIterations);
+  KINSetMaxSetupCalls(s.mem, std::max(1, options.maxSetupCalls));
+  // KINSOL's default largest Newton step is 1000 |X0|_2 but at least 1: from X0 = 0 that
+  // would cut a step of 1.5 m. Lengths are in m here: 1000 x max(|X0|_2, 1 m).
+  KINSetMaxNewtonStep(s.mem, 1000.0 * std::max(X.norm(), 1.0));
+  if (accelerated) KINSetReturnNewest(s.mem, SUNTRUE);
+  if (options.strategy != KinsolStrategy::FixedPoint) {
+    s.A = makeMatrix(s.ctx, &run.H);
+    s.LS = makeSolver(s.ctx, &run);
+    const int lsFlag = KINSetLinearSolver(s.mem, s.LS, s.A);
+    if (lsFlag != 0) return "KINSetLinearSolver failed: " + std::to_string(lsFlag);
+    KINSetJacFn(s.mem, jacobianFunction);
+  }
+  return {};
+}
+
+// The message of a finished KINSOL solve: how it ended and what the strategy did.
+std::string endingMessage(const KinsolRun& run, const KinsolOptions& options, const SolveReport& report,
+                          int flag, bool converged) {
+  const StoppingCriteria& stop = options.stop;
+  std::string how = run.earlyConverged ? std::string("residual test met") : flagName(flag);
+  std::string msg = (converged ? "converged (" : "not converged (") + how + ") after " +
+                    std::to_string(run.recorded) + " iterations: residual " + sci(report.residualNorm) +
+                    " N (tolerance " + sci(stop.residualTolerance) + " N), strategy " +
+                    toString(options.strategy);
+  if (options.strategy != KinsolStrategy::FixedPoint)
+    msg += ", linear solver " + std::string(toString(options.linearSolver));
+  const NewtonStepStatistics& st = run.step.statistics();
+  if (options.strategy != KinsolStrategy::FixedPoint) {
+    msg += ", " + std::to_string(st.factorizations) + " factorisations";
+    if (options.reuseFactorization)
+      msg += ", " + std::to_string(st.krylovSolves) + " steps by CG on a reused factorisation (" +
+             std::to_string(st.krylovIterations) + " CG iterations)";
+  }
+  if (options.strategy == KinsolStrategy::Energy) {
+    msg += ", " + std::to_string(run.shortenedSteps) + " steps shortened (" +
+           std::to_string(run.energyBacktracks) + " energy backtracks)";
+    if (st.largestShift > 0)
+      msg += ", Hessian not positive definite: shifted by up to " + sci(st.largestShift) + " diag|H| (" +
+             std::to_string(st.shiftedFactorizations) + " shifted factorisations)";
+  }
+  if (!converged && flag == KIN_STEP_LT_STPTOL)
+    msg += "; stalled: step below stepTolerance " + sci(stop.stepTolerance) + " m";
+  if (!converged && !run.linearError.empty()) msg += "; " + run.linearError;
+  if (!converged && !run.lastKinsolError.empty()) msg += "; KINSOL said: " + run.lastKinsolError;
+  if (!converged) msg += lastResiduals(report);
+  return msg;
+}
+
+}  // namespace
+
 SolveReport KinsolNewtonMinimizer::minimizeOnce(MinimizationProblem& problem, Vector& X,
                                                 const IterationObserver& observe) {
   SolveReport report;
   report.solver = "KinsolSolver";
-  KinsolRun run(problem, options_, observe);
-  run.report = &report;
+  KinsolRun run(problem, options_, observe, report);
   run.previousX = X;
   const StoppingCriteria& stop = options_.stop;
-  const int n = int(X.size());
   auto finish = [&](bool converged, std::string message) {
-    report.converged = converged;
-    report.message = std::move(message);
-    if (!run.step.fallbackNote().empty()) report.message += "; " + run.step.fallbackNote();
-    report.iterations = int(run.recorded);
-    report.seconds = run.clock.seconds();
-    report.assemblySeconds = run.problem.seconds;
-    report.linearSolveSeconds = run.step.statistics().seconds;
-    report.factorizations = run.step.statistics().factorizations;
-    return report;
+    return finishReport(run, report, converged, std::move(message));
   };
 
   // Starting point: must be feasible; already converged needs no KINSOL.
@@ -312,57 +406,12 @@ SolveReport KinsolNewtonMinimizer::minimizeOnce(MinimizationProblem& problem, Ve
   report.residualNorm = maxNorm(g);
   if (report.residualNorm <= stop.residualTolerance)
     return finish(true, "converged at the starting point: residual " + sci(report.residualNorm) + " N");
-
-  if (options_.strategy == KinsolStrategy::FixedPoint) {
-    // Gershgorin bound of the Hessian rows: D^-1 H has spectral radius <= 1, so the damped
-    // gradient iteration X - D^-1 grad E is stable; Anderson acceleration speeds it up.
-    SparseMatrix H0;
-    if (!run.problem.hessian(X, H0))
-      return finish(false, "KINSOL not started: Hessian infeasible at the start");
-    run.D = Vector::Zero(n);
-    for (int c = 0; c < H0.outerSize(); ++c)
-      for (SparseMatrix::InnerIterator it(H0, c); it; ++it) run.D[it.row()] += std::abs(it.value());
-    const double floor = 1e-12 * std::max(run.D.maxCoeff(), 1e-300);
-    run.D = run.D.cwiseMax(floor);
-  }
+  if (options_.strategy == KinsolStrategy::FixedPoint && !setFixedPointScaling(run, X))
+    return finish(false, "KINSOL not started: Hessian infeasible at the start");
 
   SundialsObjects s;
-  if (SUNContext_Create(nullptr, &s.ctx) != 0) return finish(false, "SUNContext_Create failed");
-  s.u = N_VNew_Serial(n, s.ctx);
-  s.uscale = N_VNew_Serial(n, s.ctx);
-  s.fscale = N_VNew_Serial(n, s.ctx);
-  view(s.u) = X;
-  N_VConst(1.0, s.uscale);
-  if (options_.strategy == KinsolStrategy::FixedPoint)
-    view(s.fscale) = run.D;  // |D (X - G(X))|_inf = |grad E|_inf: KINSOL's test in N too
-  else
-    N_VConst(1.0, s.fscale);
-  s.mem = KINCreate(s.ctx);
-  run.mem = s.mem;
-  const bool accelerated =
-      options_.strategy == KinsolStrategy::Picard || options_.strategy == KinsolStrategy::FixedPoint;
-  if (accelerated && options_.andersonDepth > 0) KINSetMAA(s.mem, std::min<long>(options_.andersonDepth, n));
-  int flag = KINInit(s.mem, systemFunction, s.u);
-  if (flag != KIN_SUCCESS) return finish(false, "KINInit failed: " + flagName(flag));
-  KINSetUserData(s.mem, &run);
-  KINSetErrHandlerFn(s.mem, errorHandler, &run);
-  KINSetFuncNormTol(s.mem, stop.residualTolerance);
-  KINSetScaledStepTol(s.mem, stop.stepTolerance);
-  KINSetNumMaxIters(s.mem, stop.maxIterations);
-  KINSetMaxSetupCalls(s.mem, std::max(1, options_.maxSetupCalls));
-  // KINSOL's default largest Newton step is 1000 |X0|_2 but at least 1: from X0 = 0 that
-  // would cut a step of 1.5 m. Lengths are in m here: 1000 x max(|X0|_2, 1 m).
-  KINSetMaxNewtonStep(s.mem, 1000.0 * std::max(X.norm(), 1.0));
-  if (accelerated) KINSetReturnNewest(s.mem, SUNTRUE);
-  if (options_.strategy != KinsolStrategy::FixedPoint) {
-    s.A = makeMatrix(s.ctx, &run.H);
-    s.LS = makeSolver(s.ctx, &run);
-    flag = KINSetLinearSolver(s.mem, s.LS, s.A);
-    if (flag != 0) return finish(false, "KINSetLinearSolver failed: " + std::to_string(flag));
-    KINSetJacFn(s.mem, jacobianFunction);
-  }
-
-  flag = KINSol(s.mem, s.u, kinsolStrategy(options_.strategy), s.uscale, s.fscale);
+  if (std::string error = setUpKinsol(s, run, options_, X); !error.empty()) return finish(false, error);
+  const int flag = KINSol(s.mem, s.u, kinsolStrategy(options_.strategy), s.uscale, s.fscale);
 
   X = run.earlyConverged ? run.earlySolution : Vector(view(s.u));
   // Judge convergence on the true gradient at the returned iterate, whatever KINSOL says.
@@ -376,33 +425,7 @@ SolveReport KinsolNewtonMinimizer::minimizeOnce(MinimizationProblem& problem, Ve
   KINGetNumNonlinSolvIters(s.mem, &nni);
   if (run.usesNewtonRecording() && nni > run.recorded) run.record(nni, X, E, g);  // the last iteration
   const bool converged = report.residualNorm <= stop.residualTolerance;
-  std::string how = run.earlyConverged ? std::string("residual test met") : flagName(flag);
-  std::string msg = (converged ? "converged (" : "not converged (") + how + ") after " +
-                    std::to_string(run.recorded) + " iterations: residual " + sci(report.residualNorm) +
-                    " N (tolerance " + sci(stop.residualTolerance) + " N), strategy " +
-                    toString(options_.strategy);
-  if (options_.strategy != KinsolStrategy::FixedPoint)
-    msg += ", linear solver " + std::string(toString(options_.linearSolver));
-  const NewtonStepStatistics& st = run.step.statistics();
-  if (options_.strategy != KinsolStrategy::FixedPoint) {
-    msg += ", " + std::to_string(st.factorizations) + " factorisations";
-    if (options_.reuseFactorization)
-      msg += ", " + std::to_string(st.krylovSolves) + " steps by CG on a reused factorisation (" +
-             std::to_string(st.krylovIterations) + " CG iterations)";
-  }
-  if (options_.strategy == KinsolStrategy::Energy) {
-    msg += ", " + std::to_string(run.shortenedSteps) + " steps shortened (" +
-           std::to_string(run.energyBacktracks) + " energy backtracks)";
-    if (st.largestShift > 0)
-      msg += ", Hessian not positive definite: shifted by up to " + sci(st.largestShift) + " diag|H| (" +
-             std::to_string(st.shiftedFactorizations) + " shifted factorisations)";
-  }
-  if (!converged && flag == KIN_STEP_LT_STPTOL)
-    msg += "; stalled: step below stepTolerance " + sci(stop.stepTolerance) + " m";
-  if (!converged && !run.linearError.empty()) msg += "; " + run.linearError;
-  if (!converged && !run.lastKinsolError.empty()) msg += "; KINSOL said: " + run.lastKinsolError;
-  if (!converged) msg += lastResiduals(report);
-  return finish(converged, msg);
+  return finish(converged, endingMessage(run, options_, report, flag, converged));
 }
 
 }  // namespace sutura
