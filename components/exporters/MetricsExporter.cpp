@@ -80,6 +80,40 @@ std::vector<const MechanicalState*> MetricsExporter::selectedStates() const {
   return chosen;
 }
 
+namespace {
+
+// "energy": the total and each term's part.
+void writeEnergy(JsonObject& energy, const StageResults& r) {
+  energy.set("total", number(r.totalEnergy));
+  JsonArray terms;
+  for (const TermEnergy& t : r.energies) {
+    JsonObject e;
+    e.set("term", t.label);
+    e.set("component", t.component);
+    e.set("energy", number(t.energy));
+    terms.emplace_back(std::move(e));
+  }
+  energy.set("terms", std::move(terms));
+}
+
+// "constraints": the largest residual, and each constraint component's summary.
+void writeConstraints(JsonObject& constraints, const StageResults& r) {
+  constraints.set("maxResidual", number(r.constraints.maxResidual));
+  JsonArray perComponent;
+  for (const ComponentResidual& c : r.constraints.perComponent) {
+    JsonObject e;
+    e.set("component", c.component);
+    e.set("nodes", c.nodes);
+    e.set("conditions", c.conditions);
+    e.set("dropped", c.dropped);
+    e.set("maxResidual", number(c.maxResidual));
+    perComponent.emplace_back(std::move(e));
+  }
+  constraints.set("components", std::move(perComponent));
+}
+
+}  // namespace
+
 JsonObject MetricsExporter::stageMetrics(const MechanicalState& state,
                                          std::vector<std::string>& lines) const {
   const TetMesh& rest = state.mesh();
@@ -110,31 +144,8 @@ JsonObject MetricsExporter::stageMetrics(const MechanicalState& state,
   volume.set("change", number(after - before));
   volume.set("relativeChange", number(before > 0 ? (after - before) / before : 0.0));
 
-  JsonObject& energy = m.child("energy");
-  energy.set("total", number(r.totalEnergy));
-  JsonArray terms;
-  for (const TermEnergy& t : r.energies) {
-    JsonObject e;
-    e.set("term", t.label);
-    e.set("component", t.component);
-    e.set("energy", number(t.energy));
-    terms.emplace_back(std::move(e));
-  }
-  energy.set("terms", std::move(terms));
-
-  JsonObject& constraints = m.child("constraints");
-  constraints.set("maxResidual", number(r.constraints.maxResidual));
-  JsonArray perComponent;
-  for (const ComponentResidual& c : r.constraints.perComponent) {
-    JsonObject e;
-    e.set("component", c.component);
-    e.set("nodes", c.nodes);
-    e.set("conditions", c.conditions);
-    e.set("dropped", c.dropped);
-    e.set("maxResidual", number(c.maxResidual));
-    perComponent.emplace_back(std::move(e));
-  }
-  constraints.set("components", std::move(perComponent));
+  writeEnergy(m.child("energy"), r);
+  writeConstraints(m.child("constraints"), r);
   m.set("minDetF", number(r.minJacobian));
   m.set("initialGuessResidual", number(r.initialGuessResidual));
 
@@ -146,6 +157,17 @@ JsonObject MetricsExporter::stageMetrics(const MechanicalState& state,
   lines.push_back(line);
 
   JsonObject& probes = m.child("probes");
+  apexProbe(rest, x, probes, lines);
+  projectionProbe(rest, x, probes, lines);
+  curveProbes(rest, x, probes, lines);
+  skinProbe(rest, x, probes, lines);
+  if (!state.converged()) lines.push_back("    NOT CONVERGED: " + r.solve.message);
+  return m;
+}
+
+// The apex region's centre: where it went.
+void MetricsExporter::apexProbe(const TetMesh& rest, const Vector& x, JsonObject& probes,
+                                std::vector<std::string>& lines) const {
   if (const Region* apex = optionalRegion(*this, rest, apexRegion, apexRegion(), RegionKind::Points)) {
     const Vec3 p0 = regionCentre(rest.positions(), *apex), p = regionCentre(x, *apex);
     JsonObject a;
@@ -157,19 +179,27 @@ JsonObject MetricsExporter::stageMetrics(const MechanicalState& state,
     probes.set("apex", std::move(a));
     lines.push_back("    apex '" + apexRegion() + "' at " + mm3(p) + ", moved " + mm((p - p0).norm()));
   }
-  {
-    const Vec3 d = projectionDirection().normalized();
-    const Eigen::Map<const Eigen::Matrix3Xd> solved(x.data(), 3, rest.nodeCount());
-    const double value = rest.nodeCount() ? (d.transpose() * solved).maxCoeff() : 0.0;
-    const double restValue = rest.nodeCount() ? (d.transpose() * rest.points).maxCoeff() : 0.0;
-    JsonObject pr;
-    pr.set("direction", vec3(d));
-    pr.set("rest", number(restValue));
-    pr.set("value", number(value));
-    pr.set("change", number(value - restValue));
-    probes.set("projection", std::move(pr));
-    lines.push_back("    projection " + mm(value) + " (rest " + mm(restValue) + ")");
-  }
+}
+
+// The furthest extent of the body along the projection direction, before and after.
+void MetricsExporter::projectionProbe(const TetMesh& rest, const Vector& x, JsonObject& probes,
+                                      std::vector<std::string>& lines) const {
+  const Vec3 d = projectionDirection().normalized();
+  const Eigen::Map<const Eigen::Matrix3Xd> solved(x.data(), 3, rest.nodeCount());
+  const double value = rest.nodeCount() ? (d.transpose() * solved).maxCoeff() : 0.0;
+  const double restValue = rest.nodeCount() ? (d.transpose() * rest.points).maxCoeff() : 0.0;
+  JsonObject pr;
+  pr.set("direction", vec3(d));
+  pr.set("rest", number(restValue));
+  pr.set("value", number(value));
+  pr.set("change", number(value - restValue));
+  probes.set("projection", std::move(pr));
+  lines.push_back("    projection " + mm(value) + " (rest " + mm(restValue) + ")");
+}
+
+// Length, chord and straightness of the named curves (default: every curve region).
+void MetricsExporter::curveProbes(const TetMesh& rest, const Vector& x, JsonObject& probes,
+                                  std::vector<std::string>& lines) const {
   std::vector<std::string> curveNames = curves();
   if (curveNames.empty())
     for (const auto& [name, region] : rest.regions)
@@ -193,6 +223,11 @@ JsonObject MetricsExporter::stageMetrics(const MechanicalState& state,
           (c.maxChordDeviation ? ", off straight by " + mm(*c.maxChordDeviation) : std::string()));
   }
   probes.set("curves", std::move(curveMetrics));
+}
+
+// The largest principal stretch of the skin region's triangles.
+void MetricsExporter::skinProbe(const TetMesh& rest, const Vector& x, JsonObject& probes,
+                                std::vector<std::string>& lines) const {
   if (const Region* skin = optionalRegion(*this, rest, skinRegion, skinRegion(), RegionKind::Surface)) {
     const std::vector<double> s = triangleMaxStretches(rest, x, skin->triangles);
     const double maxStretch = s.empty() ? 1.0 : *std::max_element(s.begin(), s.end());
@@ -202,8 +237,6 @@ JsonObject MetricsExporter::stageMetrics(const MechanicalState& state,
     probes.set("skin", std::move(e));
     lines.push_back("    max skin stretch " + format("%.4f", maxStretch) + " on '" + skinRegion() + "'");
   }
-  if (!state.converged()) lines.push_back("    NOT CONVERGED: " + r.solve.message);
-  return m;
 }
 
 JsonObject MetricsExporter::geometryReports(std::vector<std::string>& lines) const {

@@ -48,6 +48,15 @@ class MetricsExporter : public Component {
  private:
   std::vector<const MechanicalState*> selectedStates() const;
   JsonObject stageMetrics(const MechanicalState& state, std::vector<std::string>& summaryLines) const;
+  // One probe each: its entry in `probes` and its summary line.
+  void apexProbe(const TetMesh& rest, const Vector& x, JsonObject& probes,
+                 std::vector<std::string>& summaryLines) const;
+  void projectionProbe(const TetMesh& rest, const Vector& x, JsonObject& probes,
+                       std::vector<std::string>& summaryLines) const;
+  void curveProbes(const TetMesh& rest, const Vector& x, JsonObject& probes,
+                   std::vector<std::string>& summaryLines) const;
+  void skinProbe(const TetMesh& rest, const Vector& x, JsonObject& probes,
+                 std::vector<std::string>& summaryLines) const;
   // "geometry": the named quantities of every component that implements GeometryReport.h.
   JsonObject geometryReports(std::vector<std::string>& summaryLines) const;
 };
