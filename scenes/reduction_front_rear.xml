@@ -12,20 +12,20 @@
   Stage 1 sutures the cut faces, stage 2 lets the sutured breast hang in gravity (standing
   patient). The model and every choice: docs/model.md.
 
-  Coordinates (DESIGN.md §1): x lateral, y anterior (out of the chest), z up; trunk plane y = 0.
+  Coordinates (docs/notation.md §1): x lateral, y anterior (out of the chest), z up; trunk plane y = 0.
   Angles phi around the y axis are measured from -z, positive towards -x (the right of the
   frontal picture); the right cut face lies at phi = +alphaR, the left one at phi = -alphaL.
 -->
 <Scene>
   <!-- Pre-operative breast: sphere R = 9 cm centred 2 cm behind the trunk plane, 1026 mL before
-       incision (macromastia ~1000 mL, MRI n = 400; DESIGN.md §5). resolution 6 with 24
+       incision (macromastia ~1000 mL, MRI n = 400; docs/materials.md). resolution 6 with 24
        angular layers gives 1536 tetrahedra (the paper used 1539); the rear sectors' edges fall
        on layers, and an even layer count makes the mesh mirror-symmetric. Matching left/right meshes (perturbation 0): the case stays mirror-symmetric. -->
   <BreastGeometry name="breast" radius="0.09" truncation="0.02" alphaL="30" alphaR="30" resolution="6"
                   angularLayers="24" rearAngleLeft="30" rearAngleRight="30" rearInnerRadius="0"/>
 
   <Node name="suture">
-    <!-- Breast fat + gland: E = 3.0 kPa (in vivo aspiration, 7 volunteers, Payan group; DESIGN.md §5);
+    <!-- Breast fat + gland: E = 3.0 kPa (in vivo aspiration, 7 volunteers, Payan group; docs/materials.md);
          nu = 0.45 is an assumption (nearly incompressible soft tissue), giving mu = 1034 Pa, lambda = 9310 Pa. -->
     <NeoHookean name="tissue" mesh="@/breast" youngModulus="3000" poissonRatio="0.45"/>
     <!-- Skin: E = 56 kPa (in vivo aspiration), thickness 1.55 mm (in vivo suction study), nu = 0.5
@@ -52,7 +52,7 @@
                              master="rearLineLeft" start="0 0 0"/>
          Without it both lines slide on the same line Pi_theta ∩ {y = 0} without being joined. -->
 
-    <!-- First guess: the wedge closed by a smooth turn around the y axis (DESIGN.md §4), fading
+    <!-- First guess: the wedge closed by a smooth turn around the y axis (docs/model.md, "First guess"), fading
          in above the chest so the back stays in place; it follows the suture plane's angle. -->
     <WedgeClosingGuess name="closing" alphaL="@/breast.alphaL" alphaR="@/breast.alphaR" theta="@suturePlane.angle"/>
     <!-- (the rear faces rearLeft/rearRight turn with the closing, fading out across their sectors) -->
@@ -68,11 +68,11 @@
   <Node name="gravity">
     <NeoHookean name="tissue" mesh="@/breast" youngModulus="3000" poissonRatio="0.45"/>
     <SkinMembrane name="skin" mesh="@/breast" region="skin" youngModulus="56e3" thickness="1.55e-3" poissonRatio="0.5"/>
-    <!-- Density 1000 kg/m^3: upper end of 940-1000 kg/m^3 (mammaplasty specimens; DESIGN.md §5).
+    <!-- Density 1000 kg/m^3: upper end of 940-1000 kg/m^3 (mammaplasty specimens; docs/materials.md).
          Standing patient; supine: acceleration="0 -9.81 0", prone: "0 9.81 0". -->
     <Gravity name="gravity" mesh="@/breast" density="1000" acceleration="0 0 -9.81"/>
     <!-- Chassaignac (retro-mammary) layer J4 on Gamma_C. No published coefficient exists
-         (DESIGN.md §5); 500 Pa is the weight per area of a 5 cm column of tissue (1000 * 9.81 * 0.05). -->
+         (docs/materials.md); 500 Pa is the weight per area of a 5 cm column of tissue (1000 * 9.81 * 0.05). -->
     <ChassaignacLayer name="chassaignac" mesh="@/breast" region="chassaignac" coefficient="500"/>
 
     <!-- The fold gamma_D (the whole rim where skin meets chest) is fixed: highest priority. -->

@@ -8,13 +8,13 @@
   and knitting) with gravity added, started from the solved suture state.
   The model and every choice: docs/model.md, "Beyond the paper".
 
-  Coordinates (DESIGN.md §1): x lateral, y anterior (out of the chest), z up; trunk plane y = 0.
+  Coordinates (docs/notation.md §1): x lateral, y anterior (out of the chest), z up; trunk plane y = 0.
   Angles phi around the y axis are measured from -z, positive towards -x (the right of the
   frontal picture); the right cut face lies at phi = +alphaR, the left one at phi = -alphaL.
 -->
 <Scene>
   <!-- Pre-operative breast: sphere R = 9 cm centred 2 cm behind the trunk plane, 1026 mL before
-       incision (macromastia ~1000 mL, MRI n = 400; DESIGN.md §5). resolution 6 gives 1216
+       incision (macromastia ~1000 mL, MRI n = 400; docs/materials.md). resolution 6 gives 1216
        tetrahedra (the paper used 1246). Matching left/right meshes here (perturbation 0), so
        the symmetric result can be checked for symmetry. -->
   <!-- The base is RELEASED next to each cut face over 30 deg (BreastGeometry's rear sectors from
@@ -27,7 +27,7 @@
                   rearAngleLeft="30" rearAngleRight="30" rearInnerRadius="0"/>
 
   <Node name="suture">
-    <!-- Breast fat + gland: E = 3.0 kPa (in vivo aspiration, 7 volunteers, Payan group; DESIGN.md §5);
+    <!-- Breast fat + gland: E = 3.0 kPa (in vivo aspiration, 7 volunteers, Payan group; docs/materials.md);
          nu = 0.45 is an assumption (nearly incompressible soft tissue), giving mu = 1034 Pa, lambda = 9310 Pa. -->
     <NeoHookean name="tissue" mesh="@/breast" youngModulus="3000" poissonRatio="0.45"/>
     <!-- Skin: E = 56 kPa (in vivo aspiration), thickness 1.55 mm (in vivo suction study), nu = 0.5
@@ -53,7 +53,7 @@
          relative arc length from the apex A. -->
     <KnittingConstraint name="knitting" mesh="@/breast" slave="sutureRight" master="sutureLeft" startRegion="apex"/>
 
-    <!-- First guess: the wedge closed by a smooth turn around the y axis (DESIGN.md §4), fading
+    <!-- First guess: the wedge closed by a smooth turn around the y axis (docs/model.md, "First guess"), fading
          in above the chest so the back stays in place; it follows the suture plane's angle. -->
     <WedgeClosingGuess name="closing" alphaL="@/breast.alphaL" alphaR="@/breast.alphaR" theta="@suturePlane.angle"/>
     <MechanicalState name="state" mesh="@/breast" initialGuess="@closing"/>
@@ -80,7 +80,7 @@
   <Node name="gravity">
     <NeoHookean name="tissue" mesh="@/breast" youngModulus="3000" poissonRatio="0.45"/>
     <SkinMembrane name="skin" mesh="@/breast" region="skin" youngModulus="56e3" thickness="1.55e-3" poissonRatio="0.5"/>
-    <!-- Density 1000 kg/m^3: upper end of 940-1000 kg/m^3 (mammaplasty specimens; DESIGN.md §5).
+    <!-- Density 1000 kg/m^3: upper end of 940-1000 kg/m^3 (mammaplasty specimens; docs/materials.md).
          Standing patient; supine: acceleration="0 -9.81 0", prone: "0 9.81 0". -->
     <Gravity name="gravity" mesh="@/breast" density="1000" acceleration="0 0 -9.81"/>
     <!-- Chassaignac (retro-mammary) layer J4 on Gamma_C, c = 500 Pa as in reduction_symmetric.xml
