@@ -17,11 +17,19 @@ option(SUTURA_BUILD_TESTS "Build the unit and scene tests" ON)
 option(SUTURA_BUILD_BENCH "Build the benchmark programs" ON)
 option(SUTURA_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 
-add_compile_options(-Wall -Wextra)
+option(SUTURA_WERROR "Treat compiler warnings as errors (tools/test and CI turn it on)" OFF)
+
+# The warnings of our own targets: linked PRIVATE to each of them (never to what they export),
+# so that warnings stay ours and do not leak into a user's build of a plugin.
+add_library(sutura_warnings INTERFACE)
+target_compile_options(sutura_warnings INTERFACE -Wall -Wextra)
 # GCC 12 reports -Wrestrict on plain std::string concatenation inlined from libstdc++
 # (GCC bug 105329, a false positive); it would hide real warnings in the noise.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
-  add_compile_options(-Wno-restrict)
+  target_compile_options(sutura_warnings INTERFACE -Wno-restrict)
+endif()
+if(SUTURA_WERROR)
+  target_compile_options(sutura_warnings INTERFACE -Werror)
 endif()
 if(SUTURA_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)

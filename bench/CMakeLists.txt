@@ -3,5 +3,5 @@ file(GLOB SUTURA_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.c
 foreach(src ${SUTURA_BENCH_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE sutura_components benchmark::benchmark)
+  target_link_libraries(${name} PRIVATE sutura_components benchmark::benchmark sutura_warnings)
 endforeach()

@@ -1,7 +1,7 @@
-// Assembly speed of the reduced system (DESIGN.md §4, issue "Speed"): elements per second
-// for the energy value, the reduced gradient Pᵀ∇E and the reduced Hessian PᵀHP of the
-// neo-Hookean term on structured boxes of about 10k, 100k and 1M tetrahedra (the face
-// x = 0 fixed, the face x = L on a plane, the rest free), and the peak memory.
+// Assembly speed of the reduced system (docs/architecture.md, "Mechanics" and "Why blocks of elements are
+// coloured"): elements per second for the energy value, the reduced gradient Pᵀ∇E and the reduced Hessian
+// PᵀHP of the neo-Hookean term on structured boxes of about 10k, 100k and 1M tetrahedra (the face x = 0
+// fixed, the face x = L on a plane, the rest free), and the peak memory.
 //
 //   build/bin/bench_assembly                 10k, 100k, 1M tetrahedra
 //   build/bin/bench_assembly 100000          one size

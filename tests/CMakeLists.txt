@@ -5,13 +5,13 @@ file(GLOB_RECURSE SUTURA_TEST_SUPPORT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_D
 add_library(sutura_test_support STATIC ${SUTURA_TEST_SUPPORT} ${CMAKE_CURRENT_SOURCE_DIR}/support/TestPaths.h)
 set_target_properties(sutura_test_support PROPERTIES LINKER_LANGUAGE CXX)
 target_include_directories(sutura_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(sutura_test_support PUBLIC sutura_components GTest::gtest)
+target_link_libraries(sutura_test_support PUBLIC sutura_components GTest::gtest PRIVATE sutura_warnings)
 target_compile_definitions(sutura_test_support PUBLIC SUTURA_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   SUTURA_BINARY_DIR="${CMAKE_BINARY_DIR}")
 foreach(src ${SUTURA_UNIT_TESTS})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE sutura_test_support GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE sutura_test_support GTest::gtest_main sutura_warnings)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
 endforeach()
 # Tests of the study tool's pieces (tools/study, library sutura_study).

@@ -1,7 +1,7 @@
 file(GLOB SUTURA_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 if(SUTURA_CLI_SOURCES)
   add_executable(sutura ${SUTURA_CLI_SOURCES})
-  target_link_libraries(sutura PRIVATE sutura_components)
+  target_link_libraries(sutura PRIVATE sutura_components sutura_warnings)
   set_target_properties(sutura PROPERTIES ENABLE_EXPORTS ON)  # plugins resolve framework symbols from here
 endif()
 
@@ -12,8 +12,8 @@ file(GLOB SUTURA_STUDY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/stu
 list(REMOVE_ITEM SUTURA_STUDY_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/study/main.cpp)
 if(SUTURA_STUDY_SOURCES)
   add_library(sutura_study STATIC ${SUTURA_STUDY_SOURCES})
-  target_link_libraries(sutura_study PUBLIC sutura_components)
+  target_link_libraries(sutura_study PUBLIC sutura_components PRIVATE sutura_warnings)
   target_include_directories(sutura_study PUBLIC ${CMAKE_SOURCE_DIR})
   add_executable(sutura-study ${CMAKE_CURRENT_SOURCE_DIR}/study/main.cpp)
-  target_link_libraries(sutura-study PRIVATE sutura_study)
+  target_link_libraries(sutura-study PRIVATE sutura_study sutura_warnings)
 endif()

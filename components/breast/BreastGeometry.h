@@ -1,6 +1,6 @@
 #pragma once
 // <BreastGeometry>: the pre-operative breast of the paper (§6) with its incisions, meshed
-// in memory (BreastMeshGenerator.h), every region of DESIGN.md §1 tagged. The default
+// in memory (BreastMeshGenerator.h), every region of docs/notation.md §2 tagged. The default
 // scene needs no mesh file; a Gmsh mesh with the same region names can replace it.
 //
 //   <BreastGeometry name="breast" radius="0.09" truncation="0.02" alphaL="30" alphaR="30"
@@ -15,7 +15,7 @@ namespace sutura {
 class BreastGeometry : public Component, public MeshProvider, public GeometryReport {
  public:
   // Defaults: R = 9 cm, d = 2 cm give 1026 mL before incision, the macromastia volume
-  // (~1000 mL, MRI study of 400 women, DESIGN.md §5); base diameter 17.5 cm, projection 7 cm.
+  // (~1000 mL, MRI study of 400 women, docs/materials.md); base diameter 17.5 cm, projection 7 cm.
   Data<double> radius{this, "radius", 0.09, "Radius R of the sphere the breast is cut from", "m", Positive()};
   Data<double> truncation{
       this,

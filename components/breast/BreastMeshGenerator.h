@@ -11,7 +11,7 @@
 // mirror-symmetric shape gets a mirror-symmetric mesh; prisms touching the axis γ0 degenerate
 // to a pyramid (2 tetrahedra) or one tetrahedron.
 //
-// Regions (names used by the scenes; DESIGN.md §1 symbols):
+// Regions (names used by the scenes; symbols of docs/notation.md §2):
 //   all (volume); skin ΓF, back ΓB, cutLeft ΓL, cutRight ΓR, chassaignac ΓC = back ∪
 //   rearLeft ∪ rearRight, rearLeft ΓBL, rearRight ΓBR (surfaces; rear ones only with a
 //   rear cut); axis γ0 (from A to the chest), sutureLeft γL, sutureRight γR (from A to

@@ -1,5 +1,5 @@
 #pragma once
-// The pre-operative breast of the paper (§6) in DESIGN.md §1 coordinates: a sphere of
+// The pre-operative breast of the paper (§6) in the coordinates of docs/notation.md §1: a sphere of
 // radius R centred at (0, -d, 0), truncated by the trunk plane y = 0 (keep y >= 0),
 // minus the frontal wedge incision between the half-planes φ = -αL and φ = +αR around
 // the y axis. φ is measured from -z, positive towards -x (the frontal picture's right),

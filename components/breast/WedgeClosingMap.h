@@ -1,5 +1,5 @@
 #pragma once
-// A first guess for the suture stage (DESIGN.md §4): close the frontal wedge by turning
+// A first guess for the suture stage (docs/model.md, "First guess"): close the frontal wedge by turning
 // every node around the y axis, so that the guess already satisfies the constraints
 // (cut faces on the suture plane Πθ, back fixed, rear faces on the trunk plane) without
 // inverting elements.
@@ -9,7 +9,8 @@
 //     φ̂(φ) = θ + (φ - αR) · 2π / Θ,   Θ = 2π - αL - αR,   δ(φ) = φ̂(φ) - φ,
 // and a node moves to φ + b δ(φ) at its own radius ρ and height y, with the blend
 //     b = 1                                   on the cut faces (any height: the cut-face
-//                                             plane wins over the fixed back, DESIGN.md §1),
+//                                             plane wins over the fixed back, docs/model.md "Stage 1:
+//                                             suture"),
 //     b = s(y) + (1 - s(y)) w(φ, ρ)           elsewhere,
 // s(y) = smootherstep(y / blendHeight) (0, with zero slope, on the trunk plane: the back
 // stays fixed and the nodes just above it barely turn) and
@@ -27,8 +28,8 @@
 // guess is clearly not inverted (tests/unit/breast/test_wedge_closing.cpp).
 #include <vector>
 
+#include "framework/base/Types.h"
 #include "framework/mechanics/TetMesh.h"
-#include "framework/mechanics/Types.h"
 
 namespace sutura::breast {
 

@@ -3,7 +3,7 @@
 // each; two planes on one node leave the line where they meet). The plane is given by a
 // point and a normal, or as the half-plane at an angle around an axis
 // (framework/mechanics/constraints/Planes.h): by default the axis is the y axis through
-// the origin and the angle φ is measured from −z (DESIGN.md §1), so angle="θ" is the
+// the origin and the angle φ is measured from −z (docs/notation.md §1), so angle="θ" is the
 // paper's suture plane f_x = tan θ f_z.
 //
 //   <PlaneConstraint mesh="@/breast" region="back" point="0 0 0" normal="0 1 0"/>   trunk plane y = 0

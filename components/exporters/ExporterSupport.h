@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "framework/mechanics/MechanicalState.h"
+#include "framework/stage/MechanicalState.h"
 
 namespace sutura {
 

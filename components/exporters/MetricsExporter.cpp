@@ -11,7 +11,7 @@
 #include "components/exporters/GeometryReport.h"
 #include "framework/core/Scene.h"
 #include "framework/io/Json.h"
-#include "framework/io/StageNaming.h"
+#include "framework/stage/StageNaming.h"
 
 namespace sutura {
 namespace {

@@ -16,7 +16,7 @@
 // keyed by its path without the leading '/', its named scalar quantities (SI units), e.g. a
 // generator's exact volumes ("geometry": {"breast": {"removedVolume": ...}}).
 #include "framework/core/Component.h"
-#include "framework/mechanics/MechanicalState.h"
+#include "framework/stage/MechanicalState.h"
 
 namespace sutura {
 

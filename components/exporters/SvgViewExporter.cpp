@@ -4,9 +4,9 @@
 
 #include "components/exporters/ExporterSupport.h"
 #include "components/exporters/GeometricProbes.h"
-#include "framework/io/StageNaming.h"
 #include "framework/io/SvgViewRenderer.h"
 #include "framework/mechanics/mesh/CurveChains.h"
+#include "framework/stage/StageNaming.h"
 
 namespace sutura {
 namespace {
@@ -83,7 +83,7 @@ void SvgViewExporter::run(RunContext& context) {
   if (!s.converged())
     options.warning = "NOT CONVERGED" +
                       (s.results().solve.message.empty() ? std::string() : ": " + s.results().solve.message);
-  if (colourBy().is("stretch")) {
+  if (colourBy() == SvgColouring::Stretch) {
     options.triangleValues = triangleMaxStretches(rest, x, surface);
     options.colourLabel = "skin stretch";
   }

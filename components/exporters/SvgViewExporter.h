@@ -6,9 +6,13 @@
 //   <SvgViewExporter state="@/suture/state" curves="suture_left suture_right"/>
 //   writes suture_frontal.svg and suture_lateral.svg
 #include "framework/core/Component.h"
-#include "framework/mechanics/MechanicalState.h"
+#include "framework/stage/MechanicalState.h"
 
 namespace sutura {
+
+// How the skin is coloured: shaded, or by the largest principal stretch of each triangle.
+enum class SvgColouring { None, Stretch };
+SUTURA_ENUM_WORDS(SvgColouring, {SvgColouring::None, "none"}, {SvgColouring::Stretch, "stretch"})
 
 class SvgViewExporter : public Component {
  public:
@@ -24,8 +28,8 @@ class SvgViewExporter : public Component {
       this, "curves", std::vector<std::string>{},
       "Curve regions drawn as lines on top of the surface (empty: every curve "
       "region of the mesh)"};
-  Data<Choice> colourBy{
-      this, "colourBy", Choice("none", {"none", "stretch"}),
+  Data<SvgColouring> colourBy{
+      this, "colourBy", SvgColouring::None,
       "Surface colouring: none (shaded skin colour) or stretch (largest principal stretch of "
       "each boundary triangle, with a legend)"};
   Data<int> width{this, "width", 640, "Picture width", "px", AtLeast(64)};

@@ -4,8 +4,8 @@
 
 #include "components/exporters/ExporterSupport.h"
 #include "components/exporters/GeometricProbes.h"
-#include "framework/io/StageNaming.h"
 #include "framework/io/VtuWriter.h"
+#include "framework/stage/StageNaming.h"
 
 namespace sutura {
 namespace {
@@ -40,7 +40,7 @@ void VtuExporter::run(RunContext& context) {
   const TetMesh& rest = s.mesh();
   const Vector& x = s.positions();
   const StageResults& results = s.results();
-  const VtuEncoding how = encoding().is("ascii") ? VtuEncoding::Ascii : VtuEncoding::Base64;
+  const VtuEncoding how = encoding();
   const std::string stem = stageFileStem(s);
 
   VtuWriter volume(rest.points);

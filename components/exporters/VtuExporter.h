@@ -16,7 +16,8 @@
 // mesh has no such region) with the same point data and the cell data skinStretch (largest
 // principal stretch of each triangle).
 #include "framework/core/Component.h"
-#include "framework/mechanics/MechanicalState.h"
+#include "framework/io/VtuWriter.h"
+#include "framework/stage/MechanicalState.h"
 
 namespace sutura {
 
@@ -33,8 +34,8 @@ class VtuExporter : public Component {
       this, "skinRegion", "skin",
       "Surface region written as the skin (default 'skin'; when the mesh has no region "
       "of that name and the field was not set, the boundary surface)"};
-  Data<Choice> encoding{
-      this, "encoding", Choice("base64", {"base64", "ascii"}),
+  Data<VtuEncoding> encoding{
+      this, "encoding", VtuEncoding::Base64,
       "base64: compact binary inline data; ascii: readable text, every double at full precision"};
 
   void run(RunContext& context) override;

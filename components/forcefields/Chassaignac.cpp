@@ -1,36 +1,27 @@
 #include "components/forcefields/Chassaignac.h"
 
+#include <cassert>
 #include <cmath>
-#include <sstream>
 
 #include <Eigen/Dense>
 
-#include "components/forcefields/ForceFieldRegions.h"
-#include "framework/core/Error.h"
-
 namespace sutura {
 
-ChassaignacTerm::ChassaignacTerm(const TetMesh& rest, const std::string& region, double coefficient,
-                                 double epsilon)
-    : coefficient_(coefficient), epsilon_(epsilon) {
-  requireNonNegative(coefficient, "ChassaignacLayer", "coefficient");
-  requirePositive(epsilon, "ChassaignacLayer", "epsilon");
-  nodes_ = selectTriangles(rest, region, "ChassaignacLayer");
+ChassaignacTerm::ChassaignacTerm(const TetMesh& rest, std::vector<std::array<int, 3>> triangles,
+                                 double coefficient, double epsilon)
+    : coefficient_(coefficient), epsilon_(epsilon), nodes_(std::move(triangles)) {
+  assert(std::isfinite(coefficient) && coefficient >= 0 && std::isfinite(epsilon) && epsilon > 0);
   const int count = static_cast<int>(nodes_.size());
   restPositions_.resize(count);
   area_.resize(count);
   for (int e = 0; e < count; ++e) {
     const auto& tri = nodes_[e];
+    for ([[maybe_unused]] int n : tri) assert(n >= 0 && n < rest.nodeCount());
     for (int a = 0; a < 3; ++a) Eigen::Map<Vec3>(restPositions_[e].data() + 3 * a) = rest.points.col(tri[a]);
     const Vec3 e1 = rest.points.col(tri[1]) - rest.points.col(tri[0]);
     const Vec3 e2 = rest.points.col(tri[2]) - rest.points.col(tri[0]);
     const double twiceArea = e1.cross(e2).norm();
-    if (!(twiceArea > 1e-14 * (e1.squaredNorm() + e2.squaredNorm())) || !std::isfinite(twiceArea)) {
-      std::ostringstream s;
-      s << "triangle " << e << " of region '" << region << "' (nodes " << tri[0] << ", " << tri[1] << ", "
-        << tri[2] << ") has zero rest area";
-      throw MeshError(s.str(), {}, "ChassaignacLayer", "region");
-    }
+    assert(twiceArea > 0 && std::isfinite(twiceArea));
     area_[e] = 0.5 * twiceArea;
   }
 }

@@ -7,7 +7,7 @@
 // φ(0) = 0, φ(u) → |u| − ε for |u| >> ε, and for |u| << ε it is the spring |u|²/(2ε).
 //
 // Units: c in Pa (J4 = c × length × area); ε in m. No published value of c exists
-// (DESIGN.md §5): c is the tangential traction (Pa) the layer opposes to a sliding of the
+// (docs/materials.md): c is the tangential traction (Pa) the layer opposes to a sliding of the
 // back by more than ε. For scale, the weight of a 5 cm column of tissue is
 // ρ g h ≈ 1000 × 9.81 × 0.05 ≈ 500 Pa. ε defaults to 1e-4 m (0.1 mm), well below the
 // centimetre displacements of the gravity stage, so J4 ≈ the paper's c|u| there.
@@ -24,10 +24,11 @@ class ChassaignacTerm : public EnergyTerm {
  public:
   static constexpr double kDefaultEpsilon = 1e-4;  // m
 
-  // `region`: a Surface region of `rest` (required); `coefficient` c >= 0 in Pa;
-  // `epsilon` ε > 0 in m. Throws InputError for bad parameters or region, MeshError for
-  // a rest triangle of zero area.
-  ChassaignacTerm(const TetMesh& rest, const std::string& region, double coefficient,
+  // `triangles`: the layer's triangles of `rest` (node triples, e.g. a Surface region's);
+  // `coefficient` c >= 0 in Pa; `epsilon` ε > 0 in m. Preconditions (asserted; the
+  // ChassaignacLayer component checks them): those values finite, valid node indices, no
+  // triangle of zero rest area.
+  ChassaignacTerm(const TetMesh& rest, std::vector<std::array<int, 3>> triangles, double coefficient,
                   double epsilon = kDefaultEpsilon);
 
   std::string label() const override { return "ChassaignacLayer"; }

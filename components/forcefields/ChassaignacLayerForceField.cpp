@@ -8,14 +8,12 @@ SUTURA_REGISTER_COMPONENT(
     ChassaignacLayerForceField, "ChassaignacLayer", "forcefield",
     "Retro-mammary sliding layer on a surface region: the paper's J4 with a smoothed norm");
 
-void ChassaignacLayerForceField::init() {
-  const TetMesh& m = linkedMesh();
-  guarded([&] { return selectTriangles(m, region(), "ChassaignacLayer"); });
-}
+void ChassaignacLayerForceField::init() { triangles_ = selectTriangles(*this, linkedMesh(), region); }
 
 std::unique_ptr<EnergyTerm> ChassaignacLayerForceField::makeTerm(const TetMesh& rest) const {
   checkRest(rest);
-  return guarded([&] { return std::make_unique<ChassaignacTerm>(rest, region(), coefficient(), epsilon()); });
+  requirePositiveAreas(*this, rest, triangles_, region);
+  return std::make_unique<ChassaignacTerm>(rest, triangles_, coefficient(), epsilon());
 }
 
 }  // namespace sutura

@@ -5,7 +5,7 @@
 //
 //   <ChassaignacLayer mesh="@/breast" region="back" coefficient="500" epsilon="1e-4"/>
 //
-// No published value of c exists (DESIGN.md §5), so `coefficient` has no default.
+// No published value of c exists (docs/materials.md), so `coefficient` has no default.
 #include "components/forcefields/Chassaignac.h"
 #include "components/forcefields/ForceFieldComponent.h"
 
@@ -31,6 +31,9 @@ class ChassaignacLayerForceField : public ForceFieldComponent {
 
   void init() override;
   std::unique_ptr<EnergyTerm> makeTerm(const TetMesh& rest) const override;
+
+ private:
+  std::vector<std::array<int, 3>> triangles_;  // the region's triangles, resolved by init()
 };
 
 }  // namespace sutura

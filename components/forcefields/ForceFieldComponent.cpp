@@ -6,14 +6,6 @@ namespace sutura {
 
 const TetMesh& ForceFieldComponent::linkedMesh() const { return sutura::linkedMesh(*this, mesh); }
 
-void ForceFieldComponent::rethrowAsOwn(const InputError& e) const {
-  SourceLocation where = location();
-  if (!e.field().empty())
-    if (BaseData* f = findField(e.field()); f && !f->givenAt().text().empty()) where = f->givenAt();
-  if (dynamic_cast<const MeshError*>(&e)) throw MeshError(e.message(), where, label(), e.field());
-  throw InputError(e.message(), where, label(), e.field());
-}
-
 void ForceFieldComponent::checkRest(const TetMesh& rest) const { requireSameTopology(*this, mesh, rest); }
 
 Constraint OpenInterval(double lo, double hi) {

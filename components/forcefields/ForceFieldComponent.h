@@ -1,7 +1,7 @@
 #pragma once
-// What the force-field components share: the `mesh` link, and the translation of the
-// energy terms' input errors (which name the term and the parameter) into errors of the
-// component (scene file:line, component path, field).
+// What the force-field components share: the `mesh` link and the rest-shape check. A
+// force-field component validates its fields and resolves its region once, in init()
+// (ForceFieldRegions.h), and hands checked values to its energy term, which only asserts.
 #include <memory>
 #include <utility>
 
@@ -19,17 +19,6 @@ class ForceFieldComponent : public Component, public EnergyComponent {
  protected:
   // The linked mesh, ready to read (fails when it is not).
   const TetMesh& linkedMesh() const;
-  // Runs `build` (which constructs an energy term) and rethrows its InputError/MeshError
-  // as an error of this component.
-  template <class Build>
-  auto guarded(Build&& build) const -> decltype(build()) {
-    try {
-      return build();
-    } catch (const InputError& e) {
-      rethrowAsOwn(e);
-    }
-  }
-  [[noreturn]] void rethrowAsOwn(const InputError& e) const;
   // makeTerm's checks on the stage's rest configuration.
   void checkRest(const TetMesh& rest) const;
 };

@@ -1,32 +1,36 @@
 #pragma once
-// Region selection and parameter checks shared by the force fields: an energy term names
-// the mesh region it acts on; a wrong name or kind is an input error that lists what the
-// mesh offers, so the user can fix the scene without reading code.
+// What force-field components check once, so that their energy terms need not: the mesh
+// region a term acts on (a wrong name or kind is an error of the component's `region`
+// field that lists what the mesh offers), and the rest elements of the stage (an inverted
+// or degenerate one is a MeshError of the component). The terms (NeoHookean.h, ...) take
+// the selected elements and only assert.
 #include <array>
 #include <string>
 #include <vector>
 
+#include "framework/core/Component.h"
 #include "framework/mechanics/TetMesh.h"
 
 namespace sutura {
 
-// The region `name` of `mesh`, which must be of `kind`. Throws InputError (field
-// `field` of component `component`) naming the region and listing the known regions
-// (with their kinds) when it is missing or of another kind.
-const Region& requireRegion(const TetMesh& mesh, const std::string& name, RegionKind kind,
-                            const std::string& component, const std::string& field = "region");
+// Tetrahedron indices of the Volume region named by `region`, or of every tetrahedron
+// when it is empty. Fails (field `region` of `owner`) when the region is missing, of
+// another kind, or empty.
+std::vector<int> selectTetrahedra(const Component& owner, const TetMesh& mesh,
+                                  const Data<std::string>& region);
 
-// Tetrahedron indices of a Volume region, or of every tetrahedron when `name` is empty.
-std::vector<int> selectTetrahedra(const TetMesh& mesh, const std::string& name, const std::string& component);
+// Triangles (node triples) of the Surface region named by `region`, which must exist and
+// be non-empty.
+std::vector<std::array<int, 3>> selectTriangles(const Component& owner, const TetMesh& mesh,
+                                                const Data<std::string>& region);
 
-// Triangles of a Surface region (node triples); the region must exist and be non-empty.
-std::vector<std::array<int, 3>> selectTriangles(const TetMesh& mesh, const std::string& name,
-                                                const std::string& component);
+// Every tetrahedron of `tets` has a positive, finite rest volume in `rest`: else a
+// MeshError of `owner` naming the tetrahedron.
+void requirePositiveVolumes(const Component& owner, const TetMesh& rest, const std::vector<int>& tets);
 
-// Parameter checks: throw InputError naming `component` and `field` with the value
-// received. Non-finite values are rejected by all of them.
-void requirePositive(double value, const std::string& component, const std::string& field);
-void requireNonNegative(double value, const std::string& component, const std::string& field);
-void requireFinite(double value, const std::string& component, const std::string& field);
+// Every triangle has a rest area above round-off of its edge lengths: else a MeshError of
+// `owner` (field `region`) naming the triangle.
+void requirePositiveAreas(const Component& owner, const TetMesh& rest,
+                          const std::vector<std::array<int, 3>>& triangles, const Data<std::string>& region);
 
 }  // namespace sutura

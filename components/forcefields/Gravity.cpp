@@ -1,39 +1,39 @@
 #include "components/forcefields/Gravity.h"
 
+#include <cassert>
 #include <cmath>
-#include <sstream>
+#include <numeric>
 
 #include <Eigen/Dense>
 
-#include "components/forcefields/ForceFieldRegions.h"
-#include "framework/core/Error.h"
-
 namespace sutura {
 
+namespace {
+
+std::vector<int> allTetrahedra(const TetMesh& mesh) {
+  std::vector<int> tets(mesh.tetCount());
+  std::iota(tets.begin(), tets.end(), 0);
+  return tets;
+}
+
+}  // namespace
+
+GravityTerm::GravityTerm(const TetMesh& rest, double density, const Vec3& acceleration)
+    : GravityTerm(rest, density, acceleration, allTetrahedra(rest)) {}
+
 GravityTerm::GravityTerm(const TetMesh& rest, double density, const Vec3& acceleration,
-                         const std::string& region)
+                         const std::vector<int>& tets)
     : density_(density), acceleration_(acceleration) {
-  requirePositive(density, "Gravity", "density");
-  for (int k = 0; k < 3; ++k) requireFinite(acceleration[k], "Gravity", "acceleration");
-  const std::vector<int> tets = selectTetrahedra(rest, region, "Gravity");
+  assert(std::isfinite(density) && density > 0 && acceleration.allFinite());
   nodes_.resize(tets.size());
   nodeForce_.resize(tets.size());
   for (size_t e = 0; e < tets.size(); ++e) {
+    assert(tets[e] >= 0 && tets[e] < rest.tetCount());
     const auto& tet = rest.tets[tets[e]];
-    for (int n : tet)
-      if (n < 0 || n >= rest.nodeCount())
-        throw MeshError("tetrahedron " + std::to_string(tets[e]) + " refers to node " + std::to_string(n) +
-                            " (the mesh has " + std::to_string(rest.nodeCount()) + " nodes)",
-                        {}, "Gravity", "");
     Mat3 dm;
     for (int k = 0; k < 3; ++k) dm.col(k) = rest.points.col(tet[k + 1]) - rest.points.col(tet[0]);
     const double volume = dm.determinant() / 6.0;
-    if (!(volume > 0) || !std::isfinite(volume)) {
-      std::ostringstream s;
-      s << "tetrahedron " << tets[e] << " has non-positive rest volume " << volume
-        << " m^3 (inverted or degenerate)";
-      throw MeshError(s.str(), {}, "Gravity", "");
-    }
+    assert(volume > 0 && std::isfinite(volume));
     nodes_[e] = tet;
     totalVolume_ += volume;
     nodeForce_[e] = (0.25 * volume * density) * acceleration;

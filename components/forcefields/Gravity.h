@@ -16,10 +16,11 @@ namespace sutura {
 class GravityTerm : public EnergyTerm {
  public:
   // `density` ρ > 0 in kg/m³ (rest configuration: mass per unit rest volume);
-  // `acceleration` a_g in m/s² (standing patient: (0, 0, −9.81)); `region`: a Volume
-  // region, empty for every tetrahedron. Throws InputError / MeshError like NeoHookeanTerm.
-  GravityTerm(const TetMesh& rest, double density, const Vec3& acceleration = Vec3(0.0, 0.0, -9.81),
-              const std::string& region = "");
+  // `acceleration` a_g in m/s², finite (standing patient: (0, 0, −9.81)); `tets`: the mesh
+  // tetrahedra it acts on (the first form: every one). Preconditions (asserted; the Gravity
+  // component checks them): as NeoHookeanTerm's.
+  GravityTerm(const TetMesh& rest, double density, const Vec3& acceleration = Vec3(0.0, 0.0, -9.81));
+  GravityTerm(const TetMesh& rest, double density, const Vec3& acceleration, const std::vector<int>& tets);
 
   std::string label() const override { return "Gravity"; }
   int nodesPerElement() const override { return 4; }

@@ -9,14 +9,14 @@ SUTURA_REGISTER_COMPONENT(
     "Gravity on a volume region: the paper's J3 (density in kg/m^3, acceleration in m/s^2)");
 
 void GravityForceField::init() {
-  const TetMesh& m = linkedMesh();
-  const std::vector<int> tets = guarded([&] { return selectTetrahedra(m, region(), "Gravity"); });
-  if (tets.empty()) fail(mesh, "the mesh has no tetrahedra");
+  tets_ = selectTetrahedra(*this, linkedMesh(), region);
+  if (tets_.empty()) fail(mesh, "the mesh has no tetrahedra");
 }
 
 std::unique_ptr<EnergyTerm> GravityForceField::makeTerm(const TetMesh& rest) const {
   checkRest(rest);
-  return guarded([&] { return std::make_unique<GravityTerm>(rest, density(), acceleration(), region()); });
+  requirePositiveVolumes(*this, rest, tets_);
+  return std::make_unique<GravityTerm>(rest, density(), acceleration(), tets_);
 }
 
 }  // namespace sutura

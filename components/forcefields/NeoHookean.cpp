@@ -1,13 +1,11 @@
 #include "components/forcefields/NeoHookean.h"
 
+#include <cassert>
 #include <cmath>
 #include <limits>
-#include <sstream>
+#include <numeric>
 
 #include <Eigen/Dense>
-
-#include "components/forcefields/ForceFieldRegions.h"
-#include "framework/core/Error.h"
 
 namespace sutura {
 
@@ -26,48 +24,42 @@ inline Mat43 shapeGradients(const Mat3& dmInv) {
   return d;
 }
 
+std::vector<int> allTetrahedra(const TetMesh& mesh) {
+  std::vector<int> tets(mesh.tetCount());
+  std::iota(tets.begin(), tets.end(), 0);
+  return tets;
+}
+
 }  // namespace
 
 LameParameters lameFromYoungPoisson(double youngModulus, double poissonRatio) {
-  requirePositive(youngModulus, "NeoHookean", "youngModulus");
-  if (!(std::isfinite(poissonRatio) && poissonRatio > -1.0 && poissonRatio < 0.5)) {
-    std::ostringstream s;
-    s << "must lie in (-1, 0.5) for a compressible solid, got " << poissonRatio;
-    throw InputError(s.str(), {}, "NeoHookean", "poissonRatio");
-  }
+  assert(std::isfinite(youngModulus) && youngModulus > 0);
+  assert(std::isfinite(poissonRatio) && poissonRatio > -1.0 && poissonRatio < 0.5);
   LameParameters p;
   p.mu = youngModulus / (2.0 * (1.0 + poissonRatio));
   p.lambda = youngModulus * poissonRatio / ((1.0 + poissonRatio) * (1.0 - 2.0 * poissonRatio));
   return p;
 }
 
-NeoHookeanTerm::NeoHookeanTerm(const TetMesh& rest, double mu, double lambda, const std::string& region)
-    : mu_(mu), lambda_(lambda) {
-  requirePositive(mu, "NeoHookean", "mu");
-  requireNonNegative(lambda, "NeoHookean", "lambda");
-  meshTet_ = selectTetrahedra(rest, region, "NeoHookean");
+NeoHookeanTerm::NeoHookeanTerm(const TetMesh& rest, double mu, double lambda)
+    : NeoHookeanTerm(rest, mu, lambda, allTetrahedra(rest)) {}
+
+NeoHookeanTerm::NeoHookeanTerm(const TetMesh& rest, double mu, double lambda, std::vector<int> tets)
+    : mu_(mu), lambda_(lambda), meshTet_(std::move(tets)) {
+  assert(std::isfinite(mu) && mu > 0 && std::isfinite(lambda) && lambda >= 0);
   const int count = static_cast<int>(meshTet_.size());
   nodes_.resize(count);
   dmInv_.resize(count);
   volume_.resize(count);
   for (int e = 0; e < count; ++e) {
     const int t = meshTet_[e];
+    assert(t >= 0 && t < rest.tetCount());
     const auto& tet = rest.tets[t];
-    for (int n : tet)
-      if (n < 0 || n >= rest.nodeCount())
-        throw MeshError("tetrahedron " + std::to_string(t) + " refers to node " + std::to_string(n) +
-                            " (the mesh has " + std::to_string(rest.nodeCount()) + " nodes)",
-                        {}, "NeoHookean", "");
     nodes_[e] = tet;
     Mat3 dm;
     for (int k = 0; k < 3; ++k) dm.col(k) = rest.points.col(tet[k + 1]) - rest.points.col(tet[0]);
     const double det = dm.determinant();
-    if (!(det > 0) || !std::isfinite(det)) {
-      std::ostringstream s;
-      s << "tetrahedron " << t << " has non-positive rest volume " << det / 6.0
-        << " m^3 (inverted or degenerate)";
-      throw MeshError(s.str(), {}, "NeoHookean", "");
-    }
+    assert(det > 0 && std::isfinite(det));
     volume_[e] = det / 6.0;
     Eigen::Map<Mat3>(dmInv_[e].data()) = dm.inverse();
   }

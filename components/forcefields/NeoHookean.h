@@ -19,18 +19,19 @@ struct LameParameters {
 
 // Isotropic 3D conversion from Young's modulus E (Pa) and Poisson's ratio ν:
 //   μ = E / (2 (1 + ν)),   λ = E ν / ((1 + ν)(1 − 2ν)).
-// Requires E > 0 and −1 < ν < 0.5 (ν = 0.5 would make λ infinite); throws InputError
-// naming `youngModulus` or `poissonRatio` otherwise.
-// Example (DESIGN.md §5): E = 3 kPa, ν = 0.45 gives μ = 1034.5 Pa, λ = 9310.3 Pa.
+// Precondition (asserted): E > 0 and −1 < ν < 0.5 (ν = 0.5 would make λ infinite); the
+// NeoHookean component's field limits guarantee it.
+// Example (docs/materials.md): E = 3 kPa, ν = 0.45 gives μ = 1034.5 Pa, λ = 9310.3 Pa.
 LameParameters lameFromYoungPoisson(double youngModulus, double poissonRatio);
 
 class NeoHookeanTerm : public EnergyTerm {
  public:
-  // `rest`: the rest configuration (its points) and connectivity. `mu` > 0 and
-  // `lambda` >= 0 in Pa. `region`: a Volume region name, empty for every tetrahedron.
-  // Throws InputError for bad parameters or an unknown region, MeshError for a rest
-  // tetrahedron with non-positive volume (naming it).
-  NeoHookeanTerm(const TetMesh& rest, double mu, double lambda, const std::string& region = "");
+  // `rest`: the rest configuration (its points) and connectivity; `tets`: the mesh
+  // tetrahedra the energy acts on (the first form: every one). Preconditions (asserted;
+  // the NeoHookean component checks them, ForceFieldRegions.h): `mu` > 0 and `lambda` >= 0
+  // in Pa, finite; valid tetrahedron indices; a positive rest volume for each.
+  NeoHookeanTerm(const TetMesh& rest, double mu, double lambda);
+  NeoHookeanTerm(const TetMesh& rest, double mu, double lambda, std::vector<int> tets);
 
   std::string label() const override { return "NeoHookean"; }
   int nodesPerElement() const override { return 4; }

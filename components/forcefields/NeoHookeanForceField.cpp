@@ -16,17 +16,16 @@ void NeoHookeanForceField::init() {
          "give the material either as mu and lambda or as youngModulus and poissonRatio, not both");
   if (lame && !(mu.isSet() && lambda.isSet()))
     fail(mu.isSet() ? lambda : mu, "mu and lambda must be given together");
-  parameters_ = lame ? LameParameters{mu(), lambda()}
-                     : guarded([&] { return lameFromYoungPoisson(youngModulus(), poissonRatio()); });
-  const TetMesh& m = linkedMesh();
-  const std::vector<int> tets = guarded([&] { return selectTetrahedra(m, region(), "NeoHookean"); });
-  if (tets.empty()) fail(mesh, "the mesh has no tetrahedra");
+  // The field limits (mu > 0, lambda >= 0, E > 0, -1 < nu < 0.5) are checked before init().
+  parameters_ = lame ? LameParameters{mu(), lambda()} : lameFromYoungPoisson(youngModulus(), poissonRatio());
+  tets_ = selectTetrahedra(*this, linkedMesh(), region);
+  if (tets_.empty()) fail(mesh, "the mesh has no tetrahedra");
 }
 
 std::unique_ptr<EnergyTerm> NeoHookeanForceField::makeTerm(const TetMesh& rest) const {
   checkRest(rest);
-  return guarded(
-      [&] { return std::make_unique<NeoHookeanTerm>(rest, parameters_.mu, parameters_.lambda, region()); });
+  requirePositiveVolumes(*this, rest, tets_);
+  return std::make_unique<NeoHookeanTerm>(rest, parameters_.mu, parameters_.lambda, tets_);
 }
 
 }  // namespace sutura

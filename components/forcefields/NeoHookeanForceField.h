@@ -7,7 +7,7 @@
 //   <NeoHookean mesh="@/breast" youngModulus="3000" poissonRatio="0.45"/>
 //
 // Defaults: E = 3.0 kPa, the in vivo breast (fat + gland) modulus measured by aspiration
-// on 7 volunteers (Payan group; DESIGN.md §5), and ν = 0.45 (nearly incompressible soft
+// on 7 volunteers (Payan group; docs/materials.md), and ν = 0.45 (nearly incompressible soft
 // tissue; an assumption, not a measurement): μ = 1034.5 Pa, λ = 9310.3 Pa.
 #include "components/forcefields/ForceFieldComponent.h"
 #include "components/forcefields/NeoHookean.h"
@@ -36,7 +36,7 @@ class NeoHookeanForceField : public ForceFieldComponent {
       this,
       "youngModulus",
       kDefaultYoungModulus,
-      "Young's modulus E (instead of mu/lambda; default: in vivo breast tissue, DESIGN.md §5)",
+      "Young's modulus E (instead of mu/lambda; default: in vivo breast tissue, docs/materials.md)",
       "Pa",
       Positive()};
   Data<double> poissonRatio{this,
@@ -53,6 +53,7 @@ class NeoHookeanForceField : public ForceFieldComponent {
 
  private:
   LameParameters parameters_;
+  std::vector<int> tets_;  // the region's tetrahedra, resolved by init()
 };
 
 }  // namespace sutura

@@ -1,13 +1,10 @@
 #include "components/forcefields/SkinMembrane.h"
 
+#include <cassert>
 #include <cmath>
 #include <limits>
-#include <sstream>
 
 #include <Eigen/Dense>
-
-#include "components/forcefields/ForceFieldRegions.h"
-#include "framework/core/Error.h"
 
 namespace sutura {
 
@@ -20,40 +17,29 @@ using Mat9 = Eigen::Matrix<double, 9, 9>;
 }  // namespace
 
 LameParameters membraneLameFromYoungPoisson(double youngModulus, double poissonRatio, double thickness) {
-  requirePositive(youngModulus, "SkinMembrane", "youngModulus");
-  requirePositive(thickness, "SkinMembrane", "thickness");
-  if (!(std::isfinite(poissonRatio) && poissonRatio > -1.0 && poissonRatio <= 0.5)) {
-    std::ostringstream s;
-    s << "must lie in (-1, 0.5], got " << poissonRatio;
-    throw InputError(s.str(), {}, "SkinMembrane", "poissonRatio");
-  }
+  assert(std::isfinite(youngModulus) && youngModulus > 0 && std::isfinite(thickness) && thickness > 0);
+  assert(std::isfinite(poissonRatio) && poissonRatio > -1.0 && poissonRatio <= 0.5);
   LameParameters p;
   p.mu = youngModulus * thickness / (2.0 * (1.0 + poissonRatio));
   p.lambda = youngModulus * thickness * poissonRatio / (1.0 - poissonRatio * poissonRatio);
   return p;
 }
 
-SkinMembraneTerm::SkinMembraneTerm(const TetMesh& rest, const std::string& region, double mu, double lambda)
-    : mu_(mu), lambda_(lambda) {
-  requirePositive(mu, "SkinMembrane", "mu");
-  requireNonNegative(lambda, "SkinMembrane", "lambda");
-  nodes_ = selectTriangles(rest, region, "SkinMembrane");
+SkinMembraneTerm::SkinMembraneTerm(const TetMesh& rest, std::vector<std::array<int, 3>> triangles, double mu,
+                                   double lambda)
+    : mu_(mu), lambda_(lambda), nodes_(std::move(triangles)) {
+  assert(std::isfinite(mu) && mu > 0 && std::isfinite(lambda) && lambda >= 0);
   const int count = static_cast<int>(nodes_.size());
   dmInv_.resize(count);
   area_.resize(count);
   for (int e = 0; e < count; ++e) {
     const auto& tri = nodes_[e];
+    for ([[maybe_unused]] int n : tri) assert(n >= 0 && n < rest.nodeCount());
     const Vec3 e1 = rest.points.col(tri[1]) - rest.points.col(tri[0]);
     const Vec3 e2 = rest.points.col(tri[2]) - rest.points.col(tri[0]);
     const Vec3 normal = e1.cross(e2);
     const double len1 = e1.norm(), twiceArea = normal.norm();
-    // Relative test: a sliver whose area is round-off of its edge lengths is degenerate.
-    if (!(twiceArea > 1e-14 * e1.squaredNorm() + 1e-14 * e2.squaredNorm()) || !std::isfinite(twiceArea)) {
-      std::ostringstream s;
-      s << "triangle " << e << " of region '" << region << "' (nodes " << tri[0] << ", " << tri[1] << ", "
-        << tri[2] << ") has zero rest area";
-      throw MeshError(s.str(), {}, "SkinMembrane", "region");
-    }
+    assert(twiceArea > 0 && std::isfinite(twiceArea));
     // Orthonormal frame (t1, t2) of the rest triangle; Dm = rest edges in that frame.
     const Vec3 t1 = e1 / len1;
     const Vec3 t2 = normal.cross(e1) / (twiceArea * len1);

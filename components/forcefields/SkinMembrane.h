@@ -1,6 +1,6 @@
 #pragma once
 // Skin membrane on a Surface region: the paper's W_sk (§2.2, §3.3.2) per unit REST area,
-// written rotation-invariantly (DESIGN.md §1). For a linear triangle with rest edges Dm
+// written rotation-invariantly (docs/notation.md §3). For a linear triangle with rest edges Dm
 // (2×2, in an orthonormal frame of the rest triangle) and deformed edges Ds (3×2):
 //   F∥ = Ds Dm⁻¹ (3×2),  C = F∥ᵀF∥ = Dm⁻ᵀ DsᵀDs Dm⁻¹ (2×2),  J = sqrt(det C) (area ratio),
 //   W_sk = μs/2 (tr C − 2 − ln det C) + λs/2 (J − 1)².
@@ -22,17 +22,18 @@ namespace sutura {
 // modulus E (Pa) and Poisson's ratio ν, under plane stress (the sheet's normal stress is
 // zero), so that the small-strain limit of W_sk is the plane-stress energy of the sheet:
 //   μs = E h / (2 (1 + ν)),   λs = E h ν / (1 − ν²).
-// ν = 0.5 (incompressible skin) is allowed: λs = 2 μs. Requires E > 0, h > 0, −1 < ν <= 0.5;
-// throws InputError naming `youngModulus`, `thickness` or `poissonRatio`.
+// ν = 0.5 (incompressible skin) is allowed: λs = 2 μs. Precondition (asserted; the
+// SkinMembrane component's field limits guarantee it): E > 0, h > 0, −1 < ν <= 0.5.
 // Example: E = 56 kPa (aspiration), h = 1.55 mm, ν = 0.5 -> μs = 28.9 N/m, λs = 57.9 N/m.
 LameParameters membraneLameFromYoungPoisson(double youngModulus, double poissonRatio, double thickness);
 
 class SkinMembraneTerm : public EnergyTerm {
  public:
-  // `rest`: rest configuration; `region`: a Surface region of it (required). `mu` > 0 and
-  // `lambda` >= 0 in N/m. Throws InputError for bad parameters or region, MeshError for
-  // a rest triangle of zero area (naming it).
-  SkinMembraneTerm(const TetMesh& rest, const std::string& region, double mu, double lambda);
+  // `rest`: rest configuration; `triangles`: the skin triangles (node triples, e.g. a
+  // Surface region's). Preconditions (asserted; the SkinMembrane component checks them,
+  // ForceFieldRegions.h): `mu` > 0 and `lambda` >= 0 in N/m, finite; valid node indices;
+  // no triangle of zero rest area.
+  SkinMembraneTerm(const TetMesh& rest, std::vector<std::array<int, 3>> triangles, double mu, double lambda);
 
   std::string label() const override { return "SkinMembrane"; }
   int nodesPerElement() const override { return 3; }

@@ -19,17 +19,16 @@ void SkinMembraneForceField::init() {
         "give the skin either as mu and lambda (N/m) or as youngModulus, thickness and poissonRatio, not both");
   if (lame && !(mu.isSet() && lambda.isSet()))
     fail(mu.isSet() ? lambda : mu, "mu and lambda must be given together");
-  parameters_ = lame ? LameParameters{mu(), lambda()} : guarded([&] {
-    return membraneLameFromYoungPoisson(youngModulus(), poissonRatio(), thickness());
-  });
-  const TetMesh& m = linkedMesh();
-  guarded([&] { return selectTriangles(m, region(), "SkinMembrane"); });
+  // The field limits (mu > 0, lambda >= 0, E > 0, h > 0, -1 < nu <= 0.5) are checked before init().
+  parameters_ = lame ? LameParameters{mu(), lambda()}
+                     : membraneLameFromYoungPoisson(youngModulus(), poissonRatio(), thickness());
+  triangles_ = selectTriangles(*this, linkedMesh(), region);
 }
 
 std::unique_ptr<EnergyTerm> SkinMembraneForceField::makeTerm(const TetMesh& rest) const {
   checkRest(rest);
-  return guarded(
-      [&] { return std::make_unique<SkinMembraneTerm>(rest, region(), parameters_.mu, parameters_.lambda); });
+  requirePositiveAreas(*this, rest, triangles_, region);
+  return std::make_unique<SkinMembraneTerm>(rest, triangles_, parameters_.mu, parameters_.lambda);
 }
 
 }  // namespace sutura

@@ -8,7 +8,7 @@
 //   <SkinMembrane mesh="@/breast" region="skin" youngModulus="56e3" thickness="1.55e-3"/>
 //
 // Defaults: E = 56 kPa (breast skin, in vivo aspiration), h = 1.55 mm (in vivo suction
-// study), ν = 0.5 (incompressible skin, an assumption); DESIGN.md §5. They give
+// study), ν = 0.5 (incompressible skin, an assumption); docs/materials.md. They give
 // μs = 28.9 N/m, λs = 57.9 N/m.
 #include "components/forcefields/ForceFieldComponent.h"
 #include "components/forcefields/SkinMembrane.h"
@@ -41,7 +41,7 @@ class SkinMembraneForceField : public ForceFieldComponent {
       this,
       "youngModulus",
       kDefaultYoungModulus,
-      "Young's modulus E of the skin (instead of mu/lambda; default: in vivo aspiration, DESIGN.md §5)",
+      "Young's modulus E of the skin (instead of mu/lambda; default: in vivo aspiration, docs/materials.md)",
       "Pa",
       Positive()};
   Data<double> thickness{this, "thickness", kDefaultThickness, "Skin thickness h (with youngModulus)",
@@ -59,6 +59,7 @@ class SkinMembraneForceField : public ForceFieldComponent {
 
  private:
   LameParameters parameters_;
+  std::vector<std::array<int, 3>> triangles_;  // the region's triangles, resolved by init()
 };
 
 }  // namespace sutura

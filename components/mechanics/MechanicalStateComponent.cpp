@@ -1,6 +1,6 @@
 // Registration of the framework's MechanicalState (the class lives in framework/mechanics
 // so that exporters and stages can use it without depending on components).
-#include "framework/mechanics/MechanicalState.h"
+#include "framework/stage/MechanicalState.h"
 
 namespace sutura {
 SUTURA_REGISTER_COMPONENT(

@@ -7,10 +7,6 @@
 
 namespace sutura {
 
-const char* toString(GradientMode m) {
-  return m == GradientMode::Analytic ? "analytic" : "forwardDifference";
-}
-
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();

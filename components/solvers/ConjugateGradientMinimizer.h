@@ -11,11 +11,14 @@
 // their accuracy is limited to about eps |H| / 2 + 1e-16 |E| / eps (N), so the force
 // tolerance must be looser than that.
 #include "components/solvers/SolverSupport.h"
+#include "framework/base/EnumWords.h"
 
 namespace sutura {
 
 enum class GradientMode { Analytic, ForwardDifference };
-const char* toString(GradientMode m);
+SUTURA_ENUM_WORDS(GradientMode, {GradientMode::Analytic, "analytic"},
+                  {GradientMode::ForwardDifference, "forwardDifference"})
+inline const char* toString(GradientMode m) { return enumWord(m); }
 
 struct ConjugateGradientOptions {
   GradientMode gradient = GradientMode::Analytic;

@@ -10,8 +10,8 @@ namespace sutura {
 
 class ConjugateGradientSolver : public Component, public SolverComponent {
  public:
-  Data<Choice> gradient{
-      this, "gradient", Choice("analytic", {"analytic", "forwardDifference"}),
+  Data<GradientMode> gradient{
+      this, "gradient", GradientMode::Analytic,
       "analytic: the exact gradient; forwardDifference: the paper's (E(X + eps e_l) - E(X)) / eps, "
       "one energy per unknown (the speed baseline; accuracy about eps |H| / 2 + 1e-16 |E| / eps, "
       "so use a looser forceTolerance)"};
@@ -23,8 +23,7 @@ class ConjugateGradientSolver : public Component, public SolverComponent {
 
   std::unique_ptr<Minimizer> makeMinimizer() const override {
     ConjugateGradientOptions o;
-    o.gradient =
-        gradient().is("forwardDifference") ? GradientMode::ForwardDifference : GradientMode::Analytic;
+    o.gradient = gradient();
     o.stop = stop.criteria();
     o.differenceStep = differenceStep();
     o.restartInterval = restartInterval();

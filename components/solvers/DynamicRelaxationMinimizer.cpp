@@ -5,8 +5,6 @@
 
 namespace sutura {
 
-const char* toString(RelaxationDamping d) { return d == RelaxationDamping::Kinetic ? "kinetic" : "adaptive"; }
-
 namespace {
 
 // Gershgorin row sums of the Hessian: M_ii = safety/4 sum_j |H_ij| bounds the spectral

@@ -7,6 +7,7 @@
 // Computational Methods for Transient Analysis (1983), ch. 5, and Barnes, Int J Space
 // Struct 14 (1999) for kinetic damping.
 #include "components/solvers/SolverSupport.h"
+#include "framework/base/EnumWords.h"
 
 namespace sutura {
 
@@ -19,7 +20,9 @@ enum class RelaxationDamping {
   // lowest mode.
   Adaptive,
 };
-const char* toString(RelaxationDamping d);
+SUTURA_ENUM_WORDS(RelaxationDamping, {RelaxationDamping::Kinetic, "kinetic"},
+                  {RelaxationDamping::Adaptive, "adaptive"})
+inline const char* toString(RelaxationDamping d) { return enumWord(d); }
 
 struct DynamicRelaxationOptions {
   RelaxationDamping damping = RelaxationDamping::Kinetic;

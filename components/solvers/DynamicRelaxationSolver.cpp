@@ -10,8 +10,8 @@ namespace sutura {
 
 class DynamicRelaxationSolver : public Component, public SolverComponent {
  public:
-  Data<Choice> damping{
-      this, "damping", Choice("kinetic", {"kinetic", "adaptive"}),
+  Data<RelaxationDamping> damping{
+      this, "damping", RelaxationDamping::Kinetic,
       "kinetic: undamped motion restarted from rest at each kinetic-energy peak (Cundall; Barnes "
       "1999); adaptive: viscous damping re-estimated each step to damp the lowest mode critically "
       "(Underwood 1983)"};
@@ -30,7 +30,7 @@ class DynamicRelaxationSolver : public Component, public SolverComponent {
 
   std::unique_ptr<Minimizer> makeMinimizer() const override {
     DynamicRelaxationOptions o;
-    o.damping = damping().is("adaptive") ? RelaxationDamping::Adaptive : RelaxationDamping::Kinetic;
+    o.damping = damping();
     o.stop = stop.criteria();
     o.massSafety = massSafety();
     o.massUpdateInterval = massUpdateInterval();

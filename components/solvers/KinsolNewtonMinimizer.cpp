@@ -15,22 +15,6 @@
 
 namespace sutura {
 
-const char* toString(KinsolStrategy s) {
-  switch (s) {
-    case KinsolStrategy::LineSearch:
-      return "linesearch";
-    case KinsolStrategy::None:
-      return "none";
-    case KinsolStrategy::Energy:
-      return "energy";
-    case KinsolStrategy::Picard:
-      return "picard";
-    case KinsolStrategy::FixedPoint:
-      return "fixedpoint";
-  }
-  return "?";
-}
-
 namespace {
 
 // Everything one KINSOL solve needs; KINSOL's user_data.

@@ -5,6 +5,7 @@
 
 #include "components/solvers/SolverSupport.h"
 #include "components/solvers/SparseDirectSolver.h"
+#include "framework/base/EnumWords.h"
 
 namespace sutura {
 
@@ -18,7 +19,10 @@ enum class KinsolStrategy {
                // refreshes it (KINSOL 6.4 asked for it every iteration in our tests, whatever maxSetupCalls)
   FixedPoint,  // KIN_FP: X <- X - D^-1 grad E(X), D = Gershgorin diagonal of H(X0), Anderson-accelerated
 };
-const char* toString(KinsolStrategy s);
+SUTURA_ENUM_WORDS(KinsolStrategy, {KinsolStrategy::LineSearch, "linesearch"}, {KinsolStrategy::None, "none"},
+                  {KinsolStrategy::Energy, "energy"}, {KinsolStrategy::Picard, "picard"},
+                  {KinsolStrategy::FixedPoint, "fixedpoint"})
+inline const char* toString(KinsolStrategy s) { return enumWord(s); }
 
 struct KinsolOptions {
   KinsolStrategy strategy = KinsolStrategy::LineSearch;

@@ -10,16 +10,16 @@ namespace sutura {
 
 class KinsolSolver : public Component, public SolverComponent {
  public:
-  Data<Choice> strategy{
-      this, "strategy", Choice("linesearch", {"linesearch", "none", "energy", "picard", "fixedpoint"}),
+  Data<KinsolStrategy> strategy{
+      this, "strategy", KinsolStrategy::LineSearch,
       "Globalisation: linesearch (Newton with backtracking on |grad E|^2/2), none (full Newton "
       "steps, shortened only to stay feasible), energy (Newton steps shortened by a "
       "backtracking line search until the energy decreases enough, the Hessian shifted where it is "
       "not positive definite: the robust choice for hyperelastic minimisation, used by every scene "
       "of sutura; the default linesearch works on |grad E|^2 and stalls or crawls there), picard (X - L^-1 grad E with the Hessian L, Anderson-accelerated), "
       "fixedpoint (X - D^-1 grad E with a Gershgorin diagonal D, Anderson-accelerated)"};
-  Data<Choice> linearSolver{
-      this, "linearSolver", Choice("cholmod", {"cholmod", "klu", "ldlt"}),
+  Data<LinearSolverKind> linearSolver{
+      this, "linearSolver", LinearSolverKind::Cholmod,
       "Sparse direct solver of the Newton systems: cholmod (SuiteSparse Cholesky), klu "
       "(SuiteSparse LU), ldlt (Eigen SimplicialLDLT). A Hessian that is not positive definite "
       "is factorised by KLU instead (and said so)"};
@@ -55,16 +55,8 @@ class KinsolSolver : public Component, public SolverComponent {
   std::unique_ptr<Minimizer> makeMinimizer() const override {
     KinsolOptions o;
     o.loadSteps = loadSteps();
-    const std::string& s = strategy().value();
-    o.strategy = s == "none"         ? KinsolStrategy::None
-                 : s == "energy"     ? KinsolStrategy::Energy
-                 : s == "picard"     ? KinsolStrategy::Picard
-                 : s == "fixedpoint" ? KinsolStrategy::FixedPoint
-                                     : KinsolStrategy::LineSearch;
-    const std::string& l = linearSolver().value();
-    o.linearSolver = l == "klu"    ? LinearSolverKind::Klu
-                     : l == "ldlt" ? LinearSolverKind::Ldlt
-                                   : LinearSolverKind::Cholmod;
+    o.strategy = strategy();
+    o.linearSolver = linearSolver();
     o.stop = stop.criteria();
     o.maxSetupCalls = maxSetupCalls();
     o.andersonDepth = andersonDepth();

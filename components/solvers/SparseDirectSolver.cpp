@@ -11,18 +11,6 @@
 
 namespace sutura {
 
-const char* toString(LinearSolverKind k) {
-  switch (k) {
-    case LinearSolverKind::Cholmod:
-      return "cholmod";
-    case LinearSolverKind::Klu:
-      return "klu";
-    case LinearSolverKind::Ldlt:
-      return "ldlt";
-  }
-  return "?";
-}
-
 namespace {
 // Remembers a sparsity pattern to tell when the symbolic analysis must be redone.
 struct Pattern {

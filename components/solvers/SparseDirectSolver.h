@@ -6,11 +6,14 @@
 #include <memory>
 #include <string>
 
-#include "framework/mechanics/Types.h"
+#include "framework/base/EnumWords.h"
+#include "framework/base/Types.h"
 
 namespace sutura {
 
 enum class LinearSolverKind { Cholmod, Klu, Ldlt };
+SUTURA_ENUM_WORDS(LinearSolverKind, {LinearSolverKind::Cholmod, "cholmod"}, {LinearSolverKind::Klu, "klu"},
+                  {LinearSolverKind::Ldlt, "ldlt"})
 
 class SparseDirectSolver {
  public:
@@ -55,6 +58,6 @@ class SparseDirectSolver {
   std::string lastError_;
 };
 
-const char* toString(LinearSolverKind k);
+inline const char* toString(LinearSolverKind k) { return enumWord(k); }
 
 }  // namespace sutura

@@ -15,8 +15,8 @@
 #include <string_view>
 #include <vector>
 
+#include "framework/base/Error.h"
 #include "framework/core/Data.h"
-#include "framework/core/Error.h"
 #include "framework/core/Factory.h"
 #include "framework/core/Link.h"
 #include "framework/core/Messages.h"

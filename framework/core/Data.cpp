@@ -104,25 +104,7 @@ std::string checkNumbers(const Range& values, const Constraint& c) {
 
 }  // namespace
 
-// ---- Choice, FilePath ----
-
-Choice::Choice(std::string value, std::vector<std::string> allowed)
-    : value_(std::move(value)), allowed_(std::move(allowed)) {}
-
-bool Choice::allows(std::string_view word) const {
-  for (const auto& a : allowed_)
-    if (a == word) return true;
-  return false;
-}
-
-std::string Choice::allowedText() const {
-  std::string s;
-  for (const auto& a : allowed_) {
-    if (!s.empty()) s += "|";
-    s += a;
-  }
-  return s;
-}
+// ---- FilePath ----
 
 std::string FilePath::resolved() const {
   if (text_.empty()) return {};
@@ -382,17 +364,18 @@ std::string DataTraits<std::vector<std::string>>::check(const std::vector<std::s
   return c.checkLength(v.size());
 }
 
-std::optional<std::string> DataTraits<Choice>::parse(std::string_view text, Choice& out,
-                                                     const ParseContext&) {
+std::optional<std::string> parseWord(std::string_view text, const std::vector<std::string>& words,
+                                     std::size_t& index) {
   std::string_view word = trim(text);
-  if (!out.allows(word)) {
-    std::string msg = quoted(word) + " is not one of " + out.allowedText();
-    return msg + didYouMean(word, out.allowed());
-  }
-  out.setWord(std::string(word));
-  return std::nullopt;
+  for (std::size_t i = 0; i < words.size(); ++i)
+    if (words[i] == word) {
+      index = i;
+      return std::nullopt;
+    }
+  std::string allowed;
+  for (const auto& w : words) allowed += (allowed.empty() ? "" : "|") + w;
+  return quoted(word) + " is not one of " + allowed + didYouMean(word, words);
 }
-std::string DataTraits<Choice>::check(const Choice&, const Constraint&) { return {}; }
 
 std::optional<std::string> DataTraits<FilePath>::parse(std::string_view text, FilePath& out,
                                                        const ParseContext& context) {

@@ -18,31 +18,13 @@
 #include <typeinfo>
 #include <vector>
 
-#include "framework/core/Error.h"
-#include "framework/mechanics/Types.h"
+#include "framework/base/EnumWords.h"
+#include "framework/base/Error.h"
+#include "framework/base/Types.h"
 
 namespace sutura {
 
 class Component;
-
-// One word from a fixed list (an enumeration in the scene).
-class Choice {
- public:
-  Choice() = default;
-  Choice(std::string value, std::vector<std::string> allowed);
-  const std::string& value() const { return value_; }
-  const std::string& str() const { return value_; }
-  const std::vector<std::string>& allowed() const { return allowed_; }
-  bool allows(std::string_view word) const;
-  bool is(std::string_view word) const { return value_ == word; }
-  bool operator==(std::string_view word) const { return value_ == word; }
-  std::string allowedText() const;                              // "a|b|c"
-  void setWord(std::string word) { value_ = std::move(word); }  // no check: callers check allows()
-
- private:
-  std::string value_;
-  std::vector<std::string> allowed_;
-};
 
 // A file name as written in the scene, resolved against the folder of the scene file that
 // wrote it (not the working directory). A default given in C++ resolves against the
@@ -161,12 +143,25 @@ struct DataTraits<std::vector<std::string>> {
   static std::string print(const std::vector<std::string>& v);
   static std::string check(const std::vector<std::string>& v, const Constraint& c);
 };
-template <>
-struct DataTraits<Choice> {
-  static std::string typeName() { return "choice"; }
-  static std::optional<std::string> parse(std::string_view text, Choice& out, const ParseContext&);
-  static std::string print(const Choice& v) { return v.value(); }
-  static std::string check(const Choice& v, const Constraint& c);
+// One word of `words` (strict, with "did you mean"): its index, or the error.
+std::optional<std::string> parseWord(std::string_view text, const std::vector<std::string>& words,
+                                     std::size_t& index);
+
+// An enumeration with a word table (SUTURA_ENUM_WORDS, framework/base/EnumWords.h): the
+// scene writes one of its words, `sutura help` lists them.
+template <WordedEnum E>
+struct DataTraits<E> {
+  static std::string typeName() { return "one of " + enumWordList<E>(); }
+  static std::optional<std::string> parse(std::string_view text, E& out, const ParseContext&) {
+    std::vector<std::string> words;
+    for (const EnumWord<E>& w : enumWords(E{})) words.emplace_back(w.word);
+    std::size_t index = 0;
+    if (auto error = parseWord(text, words, index)) return error;
+    out = enumWords(E{})[index].value;
+    return std::nullopt;
+  }
+  static std::string print(const E& v) { return enumWord(v); }
+  static std::string check(const E&, const Constraint&) { return {}; }
 };
 template <>
 struct DataTraits<FilePath> {
@@ -264,12 +259,7 @@ class Data : public BaseData {
     hasDefault_ = true;
   }
 
-  std::string typeName() const override {
-    if constexpr (std::is_same_v<T, Choice>)
-      return "one of " + default_.allowedText();
-    else
-      return DataTraits<T>::typeName();
-  }
+  std::string typeName() const override { return DataTraits<T>::typeName(); }
   std::string defaultText() const override {
     return hasDefault_ ? DataTraits<T>::print(default_) : std::string();
   }
@@ -283,15 +273,7 @@ class Data : public BaseData {
     markSet();
     return true;
   }
-  std::string checkValue() const override {
-    std::string why = DataTraits<T>::check(value(), constraint());
-    if constexpr (std::is_same_v<T, Choice>) {
-      // A linked choice must still be one of this field's words.
-      if (why.empty() && !default_.allows(value().value()))
-        why = "'" + value().value() + "' is not one of " + default_.allowedText();
-    }
-    return why;
-  }
+  std::string checkValue() const override { return DataTraits<T>::check(value(), constraint()); }
 
  protected:
   struct NoDefault {};
@@ -302,7 +284,6 @@ class Data : public BaseData {
         default_(zero()) {}
   std::optional<std::string> parseValue(std::string_view text, const ParseContext& context) override {
     T parsed = value_;
-    if constexpr (std::is_same_v<T, Choice>) parsed = default_;  // keeps the allowed words
     if (auto error = DataTraits<T>::parse(text, parsed, context)) return error;
     value_ = std::move(parsed);
     source_ = nullptr;

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "framework/core/Error.h"
+#include "framework/base/Error.h"
 
 namespace sutura {
 

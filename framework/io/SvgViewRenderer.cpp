@@ -6,7 +6,7 @@
 #include <numeric>
 #include <sstream>
 
-#include "framework/core/Error.h"
+#include "framework/base/Error.h"
 
 namespace sutura {
 

@@ -6,7 +6,7 @@
 #include <cstring>
 #include <fstream>
 
-#include "framework/core/Error.h"
+#include "framework/base/Error.h"
 
 namespace sutura {
 

@@ -8,11 +8,13 @@
 #include <string>
 #include <vector>
 
-#include "framework/mechanics/Types.h"
+#include "framework/base/EnumWords.h"
+#include "framework/base/Types.h"
 
 namespace sutura {
 
 enum class VtuEncoding { Ascii, Base64 };
+SUTURA_ENUM_WORDS(VtuEncoding, {VtuEncoding::Base64, "base64"}, {VtuEncoding::Ascii, "ascii"})
 
 class VtuWriter {
  public:

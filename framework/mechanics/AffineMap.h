@@ -5,7 +5,7 @@
 // that constraint components declare.
 #include <vector>
 
-#include "framework/mechanics/Types.h"
+#include "framework/base/Types.h"
 
 namespace sutura {
 

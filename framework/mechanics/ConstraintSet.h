@@ -1,6 +1,6 @@
 #pragma once
 // Conditions on node positions, declared by constraint components, composed by build()
-// into one affine map x = P X + c (AffineMap.h; DESIGN.md §2; the paper's operators B
+// into one affine map x = P X + c (AffineMap.h; docs/constraints.md; the paper's operators B
 // and C, §3.2 and §5.1).
 //
 // Conditions (each tagged with the path of the component that declares it):
@@ -49,10 +49,10 @@
 #include <string>
 #include <vector>
 
-#include "framework/core/Error.h"
+#include "framework/base/Error.h"
+#include "framework/base/Types.h"
 #include "framework/mechanics/AffineMap.h"
 #include "framework/mechanics/TetMesh.h"
-#include "framework/mechanics/Types.h"
 
 namespace sutura {
 

@@ -4,7 +4,7 @@
 // know nothing else of the mechanics.
 #include <limits>
 
-#include "framework/mechanics/Types.h"
+#include "framework/base/Types.h"
 
 namespace sutura {
 

@@ -1,6 +1,6 @@
 #pragma once
 // The energy of the free unknowns X: E(X) = Σ_terms Σ_elements W_e((P X + c)_e), with
-// gradient Pᵀ∇E and Hessian PᵀHP assembled directly (DESIGN.md §4): a scatter plan is
+// gradient Pᵀ∇E and Hessian PᵀHP assembled directly (docs/architecture.md, "Mechanics"): a scatter plan is
 // computed once (per element: its nodes' rows of P grouped by "reduced node" — a node
 // that owns unknowns — and, per pair of reduced nodes, the position of their block in
 // the CSC value array of the reduced Hessian). No sparse matrix product per iteration.

@@ -1,14 +1,43 @@
 #pragma once
-// Solving one stage: gather the node's force fields and constraint mappings, compose the
-// constraints into x = P X + c, project the initial guess, minimise with the node's
-// solver, and record everything outputs need.
-#include "framework/core/RunContext.h"
-#include "framework/mechanics/MechanicalState.h"
+// Solving one stage once its pieces are gathered (framework/stage/MechanicalState.cpp does
+// the gathering from the scene): compose the constraints into x = P X + c, project the
+// initial guess, refuse an inverted start, minimise, and record everything outputs need.
+// Knows nothing of the object model: it reports through the callbacks it is given.
+#include <chrono>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "framework/mechanics/ConstraintSet.h"
+#include "framework/mechanics/EnergyTerm.h"
+#include "framework/mechanics/Minimizer.h"
+#include "framework/mechanics/StageResults.h"
+#include "framework/mechanics/TetMesh.h"
 
 namespace sutura {
 
-// Solves the stage of `state`'s node. A solver that does not converge leaves its last
-// iterate in the state, marks the run as not converged (exit 3) and returns normally.
-void solveStage(MechanicalState& state, RunContext& context);
+struct StageProblem {
+  const TetMesh* rest = nullptr;            // the stage's rest configuration
+  std::vector<const EnergyTerm*> terms;     // at least one
+  std::vector<std::string> termComponents;  // who declared each term (same order)
+  ConstraintSet* constraints = nullptr;     // conditions declared, build() not yet called
+  Minimizer* minimizer = nullptr;
+  std::string solverName;  // when the minimiser's report names none
+  Vector guess;            // 3N positions, projected onto the constraints
+  std::chrono::steady_clock::time_point setupStart = std::chrono::steady_clock::now();
+};
+
+struct StageReporting {
+  std::function<void(const std::string&)> info;  // constraint notes, as they are decided
+  IterationObserver iteration;                   // after every iteration
+};
+
+struct StageSolution {
+  Vector positions;  // the last iterate when the minimiser did not converge
+  StageResults results;
+};
+
+// Preconditions: rest, constraints and minimizer set; terms not empty; guess of size 3N.
+StageSolution solveStage(const StageProblem& problem, const StageReporting& report);
 
 }  // namespace sutura

@@ -6,7 +6,7 @@
 #include <numbers>
 #include <sstream>
 
-#include "framework/core/Error.h"
+#include "framework/base/Error.h"
 #include "framework/mechanics/mesh/MeshValidation.h"
 #include "framework/mechanics/mesh/SurfaceExtraction.h"
 

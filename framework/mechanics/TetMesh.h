@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "framework/mechanics/Types.h"
+#include "framework/base/Types.h"
 
 namespace sutura {
 

@@ -8,7 +8,7 @@
 #include <set>
 #include <sstream>
 
-#include "framework/core/Error.h"
+#include "framework/base/Error.h"
 
 namespace fs = std::filesystem;
 

@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <string>
 
-#include "framework/core/Error.h"
+#include "framework/base/Error.h"
 #include "framework/core/SceneLoader.h"
 
 namespace fs = std::filesystem;

@@ -10,9 +10,9 @@
 
 #include "framework/core/Factory.h"
 #include "framework/core/Scene.h"
-#include "framework/io/StageNaming.h"
-#include "framework/mechanics/MechanicalState.h"
 #include "framework/mechanics/SolverComponent.h"
+#include "framework/stage/MechanicalState.h"
+#include "framework/stage/StageNaming.h"
 
 namespace fs = std::filesystem;
 

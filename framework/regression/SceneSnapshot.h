@@ -7,7 +7,7 @@
 #include <utility>
 #include <vector>
 
-#include "framework/mechanics/Types.h"
+#include "framework/base/Types.h"
 #include "framework/regression/RegressionList.h"
 
 namespace sutura {

@@ -2,7 +2,7 @@
 
 #include <filesystem>
 
-#include "framework/core/Error.h"
+#include "framework/base/Error.h"
 
 namespace sutura::cli {
 

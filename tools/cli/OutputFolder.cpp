@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "framework/core/Error.h"
+#include "framework/base/Error.h"
 
 namespace sutura::cli {
 

@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <iostream>
 
-#include "framework/core/Error.h"
+#include "framework/base/Error.h"
 #include "framework/core/Factory.h"
 #include "framework/regression/RegressionCompare.h"
 #include "framework/regression/RegressionList.h"

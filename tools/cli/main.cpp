@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "framework/core/Error.h"
+#include "framework/base/Error.h"
 #include "tools/cli/CheckCommand.h"
 #include "tools/cli/CommandLine.h"
 #include "tools/cli/ComponentsCommand.h"

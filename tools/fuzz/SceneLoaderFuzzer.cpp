@@ -15,6 +15,9 @@
 
 namespace sutura::fuzz {
 
+enum class FuzzMode { Linear, Quadratic };
+SUTURA_ENUM_WORDS(FuzzMode, {FuzzMode::Linear, "linear"}, {FuzzMode::Quadratic, "quadratic"})
+
 // Fields of every kind, registered also under the names the seed scenes use, so that the
 // seeds reach field parsing and linking.
 class FuzzProbe : public Component {
@@ -22,7 +25,7 @@ class FuzzProbe : public Component {
   Data<double> value{this, "value", 1.0, "A length", "m", NonNegative()};
   Data<int> repeat{this, "repeat", 1, "An integer", InRange(0, 1000)};
   Data<Vec3> direction{this, "direction", Vec3(0, 0, 1), "Three numbers"};
-  Data<Choice> mode{this, "mode", Choice("linear", {"linear", "quadratic"}), "A word"};
+  Data<FuzzMode> mode{this, "mode", FuzzMode::Linear, "A word"};
   Data<bool> converge{this, "converge", true, "A boolean"};
   Data<std::vector<int>> indices{this, "indices", {}, "Indices", NonNegative()};
   Data<std::vector<double>> list{this, "list", {}, "Numbers", Length(2)};

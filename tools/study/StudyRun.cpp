@@ -12,11 +12,11 @@
 #include <stdexcept>
 
 #include "components/exporters/GeometricProbes.h"
-#include "framework/core/Error.h"
+#include "framework/base/Error.h"
 #include "framework/core/Scene.h"
 #include "framework/core/SceneLoader.h"
-#include "framework/io/StageNaming.h"
-#include "framework/mechanics/MechanicalState.h"
+#include "framework/stage/MechanicalState.h"
+#include "framework/stage/StageNaming.h"
 
 namespace sutura::study {
 namespace {

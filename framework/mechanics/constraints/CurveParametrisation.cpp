@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <unordered_set>
 
-#include "framework/core/Error.h"
+#include "framework/base/Error.h"
 #include "framework/mechanics/mesh/CurveChains.h"
 
 namespace sutura::constraints {

@@ -4,8 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "framework/base/Types.h"
 #include "framework/mechanics/TetMesh.h"
-#include "framework/mechanics/Types.h"
 
 namespace sutura::constraints {
 

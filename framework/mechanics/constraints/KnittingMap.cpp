@@ -2,7 +2,7 @@
 
 #include <string>
 
-#include "framework/core/Error.h"
+#include "framework/base/Error.h"
 
 namespace sutura::constraints {
 

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "framework/core/Error.h"
+#include "framework/base/Error.h"
 
 namespace sutura::constraints {
 

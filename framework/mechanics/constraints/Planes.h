@@ -1,6 +1,6 @@
 #pragma once
 // Plane definitions for plane constraints: n·x = d with n a unit vector.
-#include "framework/mechanics/Types.h"
+#include "framework/base/Types.h"
 
 namespace sutura::constraints {
 
@@ -22,7 +22,7 @@ PlaneEquation planeThroughPoint(const Vec3& point, const Vec3& normal);
 // i.e. φ turns from r towards a × r, counter-clockwise seen from the tip of a (right-hand
 // rule). Its plane has the unit normal n = a × d(φ) = cos φ (a × r) − sin φ r (pointing
 // towards increasing φ) and offset n·axisPoint.
-// Example (DESIGN.md §1): axis y, reference −z: d(φ) = (−sin φ, 0, −cos φ) and the plane
+// Example (docs/notation.md §1): axis y, reference −z: d(φ) = (−sin φ, 0, −cos φ) and the plane
 // is x = tan(φ) z, the paper's f_x = tan(θ) f_z.
 struct HalfPlane {
   PlaneEquation plane;

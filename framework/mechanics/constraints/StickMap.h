@@ -11,7 +11,7 @@
 #include <array>
 #include <vector>
 
-#include "framework/mechanics/Types.h"
+#include "framework/base/Types.h"
 #include "framework/mechanics/constraints/FollowPoint.h"
 
 namespace sutura::constraints {

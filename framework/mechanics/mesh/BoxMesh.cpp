@@ -3,7 +3,7 @@
 #include <cmath>
 #include <string>
 
-#include "framework/core/Error.h"
+#include "framework/base/Error.h"
 #include "framework/mechanics/mesh/SurfaceExtraction.h"
 
 namespace sutura::mesh {

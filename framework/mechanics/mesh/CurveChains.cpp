@@ -4,7 +4,7 @@
 #include <set>
 #include <unordered_map>
 
-#include "framework/core/Error.h"
+#include "framework/base/Error.h"
 
 namespace sutura::mesh {
 

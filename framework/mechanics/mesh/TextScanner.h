@@ -7,7 +7,7 @@
 #include <string_view>
 #include <vector>
 
-#include "framework/core/Error.h"
+#include "framework/base/Error.h"
 
 namespace sutura::mesh {
 

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "framework/core/Error.h"
+#include "framework/base/Error.h"
 #include "framework/mechanics/mesh/MeshBuilder.h"
 
 namespace sutura::mesh {

@@ -9,12 +9,15 @@
 
 namespace sutura::example {
 
+enum class ReportMode { Linear, Quadratic };
+SUTURA_ENUM_WORDS(ReportMode, {ReportMode::Linear, "linear"}, {ReportMode::Quadratic, "quadratic"})
+
 class ExampleOutput : public Component {
  public:
   Data<double> value{this, "value", 1.0, "A length to report", "m", NonNegative()};
   Data<int> repeat{this, "repeat", 1, "How many lines to write", InRange(0, 1000)};
   Data<Vec3> direction{this, "direction", Vec3(0, 0, 1), "A direction (3 numbers)"};
-  Data<Choice> mode{this, "mode", Choice("linear", {"linear", "quadratic"}), "How the value is reported"};
+  Data<ReportMode> mode{this, "mode", ReportMode::Linear, "How the value is reported"};
   Data<bool> converge{this, "converge", true,
                       "false: the run reports that it did not converge (to test exit code 3)"};
   Data<std::vector<int>> indices{
@@ -32,7 +35,7 @@ class ExampleOutput : public Component {
 
   void run(RunContext& context) override {
     std::ofstream out(context.outputFile(name() + ".txt"));
-    double v = mode().is("quadratic") ? value() * value() : value();
+    double v = mode() == ReportMode::Quadratic ? value() * value() : value();
     for (int k = 0; k < repeat(); ++k) out << v << '\n';
     if (other) out << "other " << other->path() << '\n';
     if (!out) fail("cannot write " + context.outputFile(name() + ".txt").string());
@@ -40,7 +43,7 @@ class ExampleOutput : public Component {
   }
 
   std::vector<std::string> summary() const override {
-    return {"reports " + mode().value() + " value " + std::to_string(value())};
+    return {"reports " + std::string(enumWord(mode())) + " value " + std::to_string(value())};
   }
 };
 

@@ -13,8 +13,8 @@
 #include "framework/core/RunContext.h"
 #include "framework/core/SceneLoader.h"
 #include "framework/io/SvgViewRenderer.h"
-#include "framework/mechanics/MechanicalState.h"
 #include "framework/mechanics/mesh/CurveChains.h"
+#include "framework/stage/MechanicalState.h"
 
 namespace sutura::breast {
 namespace {

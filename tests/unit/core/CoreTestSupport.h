@@ -12,6 +12,9 @@
 
 namespace sutura::test {
 
+enum class ProbeMode { Fast, Exact };
+SUTURA_ENUM_WORDS(ProbeMode, {ProbeMode::Fast, "fast"}, {ProbeMode::Exact, "exact"})
+
 // Every kind of field, with limits that the tests can break.
 class TestProbe : public Component {
  public:
@@ -22,7 +25,7 @@ class TestProbe : public Component {
   Data<std::vector<double>> list{this, "list", {}, "Numbers"};
   Data<std::vector<int>> indices{this, "indices", {}, "Node indices", NonNegative()};
   Data<std::vector<std::string>> words{this, "words", {}, "Words"};
-  Data<Choice> mode{this, "mode", Choice("fast", {"fast", "exact"}), "How to work"};
+  Data<ProbeMode> mode{this, "mode", ProbeMode::Fast, "How to work"};
   Data<FilePath> file{this, "file", FilePath(), "A file"};
   Data<std::string> text{this, "text", "", "Free text"};
   Link<TestProbe> peer{this, "peer", "Another probe"};

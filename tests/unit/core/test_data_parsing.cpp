@@ -73,10 +73,16 @@ TEST(DataParsing, IndexLists) {
 }
 
 TEST(DataParsing, EnumerationsListTheirWords) {
-  EXPECT_TRUE(probeOf(*loadAndInit(probeScene("mode=\"exact\""))).mode().is("exact"));
+  EXPECT_TRUE(probeOf(*loadAndInit(probeScene("mode=\"exact\""))).mode() == test::ProbeMode::Exact);
   std::string e = errorOfScene(probeScene("mode=\"exakt\""));
   EXPECT_CONTAINS(e, "'exakt' is not one of fast|exact");
   EXPECT_CONTAINS(e, "did you mean exact");
+  // The field prints, documents and defaults by the same words.
+  auto scene = loadAndInit(probeScene("mode=\" exact \""));
+  EXPECT_EQ(probeOf(*scene).mode.valueText(), "exact");
+  EXPECT_EQ(probeOf(*scene).mode.defaultText(), "fast");
+  EXPECT_EQ(probeOf(*scene).mode.typeName(), "one of fast|exact");
+  EXPECT_STREQ(enumWord(test::ProbeMode::Fast), "fast");
 }
 
 TEST(DataParsing, PathsAreRelativeToTheScene) {

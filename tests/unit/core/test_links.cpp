@@ -53,7 +53,7 @@ TEST(Links, FieldLinkReadsTheSourceValue) {
   TestProbe& a = probe(*scene, "a");
   TestProbe& b = probe(*scene, "b");
   EXPECT_DOUBLE_EQ(a.number(), 2.5);
-  EXPECT_TRUE(a.mode().is("exact"));
+  EXPECT_TRUE(a.mode() == test::ProbeMode::Exact);
   EXPECT_EQ(a.number.source(), &b.number);
   b.number.setValue(4.0);  // the link reads, it does not copy
   EXPECT_DOUBLE_EQ(a.number(), 4.0);

@@ -189,7 +189,8 @@ TEST(SceneLoader, OverridesSetFields) {
   auto* p = dynamic_cast<TestProbe*>(scene->root().child("stage")->component("p"));
   EXPECT_DOUBLE_EQ(p->number(), 2.5);
   EXPECT_EQ(p->count(), 4);
-  EXPECT_TRUE(dynamic_cast<TestProbe*>(scene->root().component("TestProbe"))->mode().is("exact"));
+  EXPECT_TRUE(dynamic_cast<TestProbe*>(scene->root().component("TestProbe"))->mode() ==
+              test::ProbeMode::Exact);
 }
 
 TEST(SceneLoader, OverridesThatNameNothingAreErrors) {

@@ -60,7 +60,7 @@ TEST(ForceFieldComponents, NeoHookeanMaterialPairs) {
     EXPECT_NEAR(ff.parameters().mu, 2000 / 2.6, 1e-12);
     EXPECT_NEAR(ff.parameters().lambda, 2000 * 0.3 / (1.3 * 0.4), 1e-9);
   }
-  {  // defaults: E = 3 kPa, ν = 0.45 (DESIGN.md §5)
+  {  // defaults: E = 3 kPa, ν = 0.45 (docs/materials.md)
     auto b = build("NeoHookean", {});
     auto& ff = dynamic_cast<NeoHookeanForceField&>(*b.component);
     EXPECT_NEAR(ff.parameters().mu, 1034.48275862069, 1e-9);
@@ -152,10 +152,44 @@ TEST(ForceFieldComponents, TermsAreBuiltOnTheStageRestShape) {
   } catch (const InputError& e) {
     EXPECT_EQ(e.field(), "mesh");
   }
-  // An inverted rest element is a MeshError of the component.
+  // An inverted rest element is a MeshError of the component, naming the tetrahedron.
   TetMesh inverted = b.mesh();
   std::swap(inverted.tets[2][1], inverted.tets[2][2]);
-  EXPECT_THROW(ff.makeTerm(inverted), MeshError);
+  try {
+    ff.makeTerm(inverted);
+    FAIL() << "inverted rest tetrahedron accepted";
+  } catch (const MeshError& e) {
+    EXPECT_EQ(e.component(), ff.label());
+    EXPECT_NE(std::string(e.what()).find("tetrahedron 2 has non-positive rest volume"), std::string::npos)
+        << e.what();
+  }
+}
+
+// The components check the stage's rest elements before their terms see them (the terms
+// only assert): a degenerate element is a MeshError of the component.
+TEST(ForceFieldComponents, DegenerateRestElementsAreMeshErrorsOfTheComponent) {
+  {
+    auto b = build("Gravity", {});
+    TetMesh inverted = b.mesh();
+    std::swap(inverted.tets[0][1], inverted.tets[0][2]);
+    const auto& ff = dynamic_cast<const GravityForceField&>(*b.component);
+    EXPECT_THROW(ff.makeTerm(inverted), MeshError);
+  }
+  for (const std::string type : {"SkinMembrane", "ChassaignacLayer"}) {
+    Fields fields{{"region", "zmax"}};
+    if (type == "ChassaignacLayer") fields.push_back({"coefficient", "500"});
+    auto b = build(type, fields);
+    TetMesh flat = b.mesh();
+    const auto& tri = flat.region("zmax").triangles.front();
+    flat.points.col(tri[1]) = flat.points.col(tri[0]);  // a triangle of zero area
+    try {
+      dynamic_cast<const EnergyComponent&>(*b.component).makeTerm(flat);
+      ADD_FAILURE() << type << " accepted a triangle of zero rest area";
+    } catch (const MeshError& e) {
+      EXPECT_EQ(e.field(), "region") << type;
+      EXPECT_NE(std::string(e.what()).find("zero rest area"), std::string::npos) << e.what();
+    }
+  }
 }
 
 }  // namespace

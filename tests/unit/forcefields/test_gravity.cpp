@@ -6,7 +6,7 @@
 #include <random>
 
 #include "components/forcefields/Gravity.h"
-#include "framework/core/Error.h"
+#include "framework/base/Error.h"
 #include "tests/unit/forcefields/ForceFieldTestSupport.h"
 
 namespace sutura {
@@ -87,12 +87,8 @@ TEST(Gravity, RotatingBodyAndGravityTogetherChangesNothing) {
   EXPECT_NEAR(moved.value - r.value, -term.totalMass() * a.dot(t), 1e-12);
 }
 
-TEST(Gravity, RejectsBadInputAndNonFinitePositions) {
+TEST(Gravity, RejectsNonFinitePositions) {
   const TetMesh mesh = test::makeBox(1, 1, 1);
-  EXPECT_THROW(GravityTerm(mesh, 0.0), InputError);
-  EXPECT_THROW(GravityTerm(mesh, -1.0), InputError);
-  EXPECT_THROW(GravityTerm(mesh, 1.0, Vec3(0, 0, NAN)), InputError);
-  EXPECT_THROW(GravityTerm(mesh, 1.0, Vec3(0, 0, -9.81), "boundary"), InputError);
   const GravityTerm term(mesh, 1000.0);
   Vector xe = test::elementPositions(term, 0, test::flatten(mesh.points));
   xe[5] = INFINITY;

@@ -6,7 +6,7 @@
 #include <random>
 
 #include "components/forcefields/NeoHookean.h"
-#include "framework/core/Error.h"
+#include "framework/base/Error.h"
 #include "tests/unit/forcefields/ForceFieldTestSupport.h"
 
 namespace sutura {
@@ -14,7 +14,7 @@ namespace {
 
 using test::DenseMatrix;
 
-// Breast tissue from DESIGN.md §5: E = 3 kPa, ν = 0.45.
+// Breast tissue from docs/materials.md: E = 3 kPa, ν = 0.45.
 constexpr double kMu = 1034.4827586206898, kLambda = 9310.3448275862102;
 
 double closedFormW(const Mat3& F, double mu, double lambda) {
@@ -61,36 +61,6 @@ TEST(NeoHookean, YoungPoissonConversionMatchesFormula) {
   const LameParameters q = lameFromYoungPoisson(1.0, 0.0);
   EXPECT_DOUBLE_EQ(q.mu, 0.5);
   EXPECT_DOUBLE_EQ(q.lambda, 0.0);
-  EXPECT_THROW(lameFromYoungPoisson(3000.0, 0.5), InputError);
-  EXPECT_THROW(lameFromYoungPoisson(3000.0, -1.0), InputError);
-  EXPECT_THROW(lameFromYoungPoisson(0.0, 0.3), InputError);
-  EXPECT_THROW(lameFromYoungPoisson(NAN, 0.3), InputError);
-}
-
-TEST(NeoHookean, RejectsBadParametersAndRegions) {
-  const TetMesh mesh = test::makeBox(1, 1, 1);
-  EXPECT_THROW(NeoHookeanTerm(mesh, 0.0, 1.0), InputError);
-  EXPECT_THROW(NeoHookeanTerm(mesh, -1.0, 1.0), InputError);
-  EXPECT_THROW(NeoHookeanTerm(mesh, 1.0, -1e-9), InputError);
-  EXPECT_THROW(NeoHookeanTerm(mesh, INFINITY, 1.0), InputError);
-  EXPECT_NO_THROW(NeoHookeanTerm(mesh, 1.0, 0.0));
-  try {
-    NeoHookeanTerm(mesh, 1.0, 1.0, "breast");
-    FAIL() << "unknown region accepted";
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.field(), "region");
-    const std::string what = e.what();
-    EXPECT_NE(what.find("'breast'"), std::string::npos) << what;
-    EXPECT_NE(what.find("'all' (volume)"), std::string::npos) << what;
-    EXPECT_NE(what.find("'boundary' (surface)"), std::string::npos) << what;
-  }
-  EXPECT_THROW(NeoHookeanTerm(mesh, 1.0, 1.0, "boundary"), InputError);  // a surface, not a volume
-  try {
-    NeoHookeanTerm(mesh, -2.0, 1.0);
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.field(), "mu");
-    EXPECT_NE(std::string(e.what()).find("-2"), std::string::npos);
-  }
 }
 
 TEST(NeoHookean, RegionSelectsItsTetrahedra) {
@@ -100,23 +70,12 @@ TEST(NeoHookean, RegionSelectsItsTetrahedra) {
   half.kind = RegionKind::Volume;
   for (int t = 0; t < 6; ++t) half.tets.push_back(t);
   mesh.regions["left"] = half;
-  const NeoHookeanTerm term(mesh, 1.0, 1.0, "left");
+  const NeoHookeanTerm term(mesh, 1.0, 1.0, mesh.regions.at("left").tets);
   ASSERT_EQ(term.elementCount(), 6);
   double volume = 0;
   for (int e = 0; e < 6; ++e) volume += term.restVolume(e);
   EXPECT_NEAR(volume, 0.5, 1e-14);
   EXPECT_EQ(NeoHookeanTerm(mesh, 1.0, 1.0).elementCount(), 12);
-}
-
-TEST(NeoHookean, DegenerateRestTetrahedronIsAMeshErrorNamingIt) {
-  TetMesh mesh = test::makeBox(1, 1, 1);
-  std::swap(mesh.tets[3][1], mesh.tets[3][2]);  // inverted
-  try {
-    NeoHookeanTerm(mesh, 1.0, 1.0);
-    FAIL() << "inverted rest tetrahedron accepted";
-  } catch (const MeshError& e) {
-    EXPECT_NE(std::string(e.what()).find("tetrahedron 3"), std::string::npos) << e.what();
-  }
 }
 
 TEST(NeoHookean, RestStateIsStressFree) {

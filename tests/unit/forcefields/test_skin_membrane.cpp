@@ -7,7 +7,7 @@
 #include <random>
 
 #include "components/forcefields/SkinMembrane.h"
-#include "framework/core/Error.h"
+#include "framework/base/Error.h"
 #include "tests/unit/forcefields/ForceFieldTestSupport.h"
 
 namespace sutura {
@@ -15,7 +15,7 @@ namespace {
 
 using test::DenseMatrix;
 
-// Skin from DESIGN.md §5: E = 56 kPa, h = 1.55 mm, ν = 0.5.
+// Skin from docs/materials.md: E = 56 kPa, h = 1.55 mm, ν = 0.5.
 constexpr double kMu = 56e3 * 1.55e-3 / 3.0, kLambda = 2 * kMu;
 
 double closedFormW(double mu, double lambda, double a, double b, double gamma = 0) {
@@ -103,27 +103,13 @@ TEST(SkinMembrane, PlaneStressConversion) {
   const LameParameters q = membraneLameFromYoungPoisson(1.0, 0.25, 2.0);
   EXPECT_NEAR(q.mu, 2.0 / 2.5, 1e-15);
   EXPECT_NEAR(q.lambda, 2.0 * 0.25 / (1 - 0.0625), 1e-15);
-  EXPECT_THROW(membraneLameFromYoungPoisson(1.0, 0.51, 1.0), InputError);
-  EXPECT_THROW(membraneLameFromYoungPoisson(1.0, 0.3, 0.0), InputError);
-  EXPECT_THROW(membraneLameFromYoungPoisson(-1.0, 0.3, 1.0), InputError);
-}
-
-TEST(SkinMembrane, RejectsBadParametersAndRegions) {
-  const TetMesh mesh = flatSheet(2, 2, 1, 1);
-  EXPECT_THROW(SkinMembraneTerm(mesh, "skin", 0.0, 1.0), InputError);
-  EXPECT_THROW(SkinMembraneTerm(mesh, "skin", 1.0, -1.0), InputError);
-  EXPECT_THROW(SkinMembraneTerm(mesh, "", 1.0, 1.0), InputError);
-  EXPECT_THROW(SkinMembraneTerm(mesh, "back", 1.0, 1.0), InputError);
-  TetMesh flat = mesh;
-  flat.points.col(1) = flat.points.col(0);  // a triangle of zero area
-  EXPECT_THROW(SkinMembraneTerm(flat, "skin", 1.0, 1.0), MeshError);
 }
 
 TEST(SkinMembrane, DerivativesMatchCentralDifferences) {
   std::mt19937 rng(5);
   const TetMesh mesh = flatSheet(3, 2, 0.04, 0.03, &rng);
   for (double lambda : {kLambda, 0.0}) {
-    const SkinMembraneTerm term(mesh, "skin", kMu, lambda);
+    const SkinMembraneTerm term(mesh, mesh.regions.at("skin").triangles, kMu, lambda);
     std::uniform_real_distribution<double> u(-1, 1);
     for (int trial = 0; trial < 3; ++trial) {
       Mat3 F = Mat3::Identity();
@@ -147,7 +133,7 @@ TEST(SkinMembrane, FlatSheetHomogeneousStretchAndShearClosedForm) {
   std::mt19937 rng(8);
   const double lx = 0.05, ly = 0.04;
   const TetMesh mesh = flatSheet(4, 3, lx, ly, &rng);
-  const SkinMembraneTerm term(mesh, "skin", kMu, kLambda);
+  const SkinMembraneTerm term(mesh, mesh.regions.at("skin").triangles, kMu, kLambda);
   const struct {
     double a, b, g;
   } cases[] = {{1.2, 1.0, 0}, {0.8, 1.3, 0}, {1.1, 1.1, 0}, {1.0, 1.0, 0.4}, {1.15, 0.9, 0.2}};
@@ -174,7 +160,7 @@ TEST(SkinMembrane, UniaxialMembraneTensionClosedForm) {
   // the line force on the face x = L is that tension times the face length.
   const double lx = 0.03, ly = 0.02;
   const TetMesh mesh = flatSheet(3, 2, lx, ly);
-  const SkinMembraneTerm term(mesh, "skin", kMu, kLambda);
+  const SkinMembraneTerm term(mesh, mesh.regions.at("skin").triangles, kMu, kLambda);
   for (double s : {0.9, 1.25}) {
     const auto r = test::assemble(term, mapped(mesh, Vec3(s, 1, 1).asDiagonal()), false);
     double force = 0;
@@ -191,7 +177,7 @@ TEST(SkinMembrane, SphereInflationClosedForm) {
   // any triangulation; the radial force Σ g·X is A0 dW/ds.
   const double R = 0.08;
   const TetMesh mesh = sphere(2, R);
-  const SkinMembraneTerm term(mesh, "skin", kMu, kLambda);
+  const SkinMembraneTerm term(mesh, mesh.regions.at("skin").triangles, kMu, kLambda);
   double area = 0;
   for (int e = 0; e < term.elementCount(); ++e) area += term.restArea(e);
   EXPECT_NEAR(area, 4 * M_PI * R * R, 0.02 * 4 * M_PI * R * R);  // the polyhedron is close to the sphere
@@ -215,7 +201,7 @@ TEST(SkinMembrane, SphereInflationClosedForm) {
 TEST(SkinMembrane, InvariantUnderRigidMotion) {
   std::mt19937 rng(13);
   const TetMesh mesh = sphere(1, 0.05);
-  const SkinMembraneTerm term(mesh, "skin", kMu, kLambda);
+  const SkinMembraneTerm term(mesh, mesh.regions.at("skin").triangles, kMu, kLambda);
   std::uniform_real_distribution<double> u(-1, 1);
   Vector x = mapped(mesh, Mat3::Identity() * 1.1);
   for (int i = 0; i < x.size(); ++i) x[i] += 0.003 * u(rng);
@@ -239,7 +225,7 @@ TEST(SkinMembrane, InvariantUnderRigidMotion) {
 
 TEST(SkinMembrane, CollapsedTriangleIsInfeasibleWithoutNaN) {
   const TetMesh mesh = flatSheet(1, 1, 1, 1);
-  const SkinMembraneTerm term(mesh, "skin", kMu, kLambda);
+  const SkinMembraneTerm term(mesh, mesh.regions.at("skin").triangles, kMu, kLambda);
   Vector xe = test::elementPositions(term, 0, test::flatten(mesh.points));
   double v = 3.0;
   Vector g(9);

@@ -9,7 +9,7 @@
 
 #include "framework/core/SceneLoader.h"
 #include "framework/io/Json.h"
-#include "framework/mechanics/MechanicalState.h"
+#include "framework/stage/MechanicalState.h"
 
 namespace sutura {
 namespace {

@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "components/exporters/GeometricProbes.h"
-#include "framework/core/Error.h"
+#include "framework/base/Error.h"
 #include "framework/mechanics/mesh/BoxMesh.h"
 
 namespace sutura {

@@ -11,7 +11,7 @@
 #include <fstream>
 #include <map>
 
-#include "framework/core/Error.h"
+#include "framework/base/Error.h"
 #include "framework/io/SvgViewRenderer.h"
 
 namespace sutura {

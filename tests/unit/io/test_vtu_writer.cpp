@@ -10,7 +10,7 @@
 #include <limits>
 #include <sstream>
 
-#include "framework/core/Error.h"
+#include "framework/base/Error.h"
 #include "framework/io/VtuWriter.h"
 
 namespace sutura {

@@ -86,10 +86,10 @@ TEST(ReducedEnergy, DerivativesMatchCentralDifferencesThroughEveryConstraint) {
   const AffineMap& map = set.map();
   // The knitting pulls B's top edge down onto A's side (an algebra test, not a surgery):
   // the solid is A alone, so that every element stays feasible.
-  const NeoHookeanTerm solid(mesh, 1034.5, 9310.3, "a_all");
-  const SkinMembraneTerm skin(mesh, "b_zmax", 28.9, 57.9);
+  const NeoHookeanTerm solid(mesh, 1034.5, 9310.3, mesh.region("a_all").tets);
+  const SkinMembraneTerm skin(mesh, mesh.region("b_zmax").triangles, 28.9, 57.9);
   const GravityTerm gravity(mesh, 1000.0);
-  const ChassaignacTerm layer(mesh, "a_ymin", 500.0, 1e-3);
+  const ChassaignacTerm layer(mesh, mesh.region("a_ymin").triangles, 500.0, 1e-3);
   ReducedSystem system({&solid, &skin, &gravity, &layer}, map);
   std::mt19937 rng(23);
   // Near the rest shape with the followers moved to their points (reduce() is a least-

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "framework/core/Error.h"
+#include "framework/base/Error.h"
 #include "framework/mechanics/TetMesh.h"
 
 namespace sutura {

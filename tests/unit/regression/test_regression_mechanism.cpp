@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <limits>
 
-#include "framework/core/Error.h"
+#include "framework/base/Error.h"
 #include "framework/regression/RegressionCompare.h"
 #include "framework/regression/RegressionList.h"
 #include "framework/regression/SceneSnapshot.h"

@@ -26,7 +26,7 @@ struct HyperelasticBlock {
   int tetCount() const { return mesh.tetCount(); }
   Vector positions(const Vector& X) const { return map.apply(X); }
 
-  // Breast-like soft tissue by default: E = 3 kPa, nu = 0.45 (DESIGN.md §5: mu = 1034.5 Pa,
+  // Breast-like soft tissue by default: E = 3 kPa, nu = 0.45 (docs/materials.md: mu = 1034.5 Pa,
   // lambda = 9310.3 Pa), density 1000 kg/m^3. The face `fixedFace` is clamped at rest.
   static std::unique_ptr<HyperelasticBlock> gravityLoaded(const Vec3& size, const std::array<int, 3>& cells,
                                                           const Vec3& acceleration = Vec3(0, -9.81, 0),

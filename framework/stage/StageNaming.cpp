@@ -1,8 +1,8 @@
-#include "framework/io/StageNaming.h"
+#include "framework/stage/StageNaming.h"
 
 #include <algorithm>
 
-#include "framework/mechanics/MechanicalState.h"
+#include "framework/stage/MechanicalState.h"
 
 namespace sutura {
 

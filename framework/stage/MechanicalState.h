@@ -1,7 +1,8 @@
 #pragma once
 // The positions a stage solves for: one per solving node. Its node's force fields,
-// constraint mappings and its one solver act on it; run() solves the stage
-// (StageSolve.h) and keeps the result for exporters and later stages.
+// constraint mappings and its one solver act on it; run() gathers them from the node,
+// solves the stage (framework/mechanics/StageSolve.h) and keeps the result for exporters
+// and later stages.
 //
 //   <MechanicalState name="state" mesh="@/breast"/>                    rest = the mesh
 //   <MechanicalState name="state" mesh="@/breast" rest="@/suture/state"/> rest = the sutured shape
@@ -40,7 +41,7 @@ class MechanicalState : public Component, public MeshProvider, public InitialGue
   // Another stage may start from this one's solution.
   Vector initialPositions(const TetMesh& rest) const override;
 
-  // --- StageSolve's use ---
+  // --- run()'s use ---
   void setRest(TetMesh rest) {
     rest_ = std::move(rest);
     haveRest_ = true;
