@@ -18,6 +18,7 @@ GravityTerm::GravityTerm(const TetMesh& rest, double density, const Vec3& accele
   const std::vector<int> tets = selectTetrahedra(rest, region, "Gravity");
   nodes_.resize(tets.size());
   nodeForce_.resize(tets.size());
+  restSum_.resize(tets.size());
   for (size_t e = 0; e < tets.size(); ++e) {
     const auto& tet = rest.tets[tets[e]];
     for (int n : tet)
@@ -37,6 +38,8 @@ GravityTerm::GravityTerm(const TetMesh& rest, double density, const Vec3& accele
     nodes_[e] = tet;
     totalVolume_ += volume;
     nodeForce_[e] = (0.25 * volume * density) * acceleration;
+    restSum_[e] = Vec3::Zero();
+    for (int n : tet) restSum_[e] += rest.points.col(n);
   }
 }
 
@@ -45,7 +48,9 @@ double GravityTerm::totalMass() const { return density_ * totalVolume_; }
 bool GravityTerm::evaluateElement(int e, const double* xe, double& value, double* grad, double* hess) const {
   const Eigen::Map<const Eigen::Matrix<double, 3, 4>> x(xe);
   const Vec3& f = nodeForce_[e];
-  value = -f.dot(x.rowwise().sum());
+  // Relative to the rest shape: −ρ a·u, u = x − X (the same minimiser as −ρ a·x, and
+  // independent of where the origin is).
+  value = -f.dot(x.rowwise().sum() - restSum_[e]);
   if (!std::isfinite(value)) return false;
   if (grad)
     for (int a = 0; a < 4; ++a) Eigen::Map<Vec3>(grad + 3 * a) = -f;

@@ -1,9 +1,11 @@
 #pragma once
 // Gravity: the paper's J3 (§5.2), the work of a uniform body force with the tetrahedron's
-// mass lumped equally on its four nodes:
-//   J3 = −Σ_tets |τ|/4 ρ a_g · (f1 + f2 + f3 + f4)
-// (exact for linear elements: it equals −∫ ρ a_g · f dV). Linear in the positions, so
-// its Hessian is zero. Energy unit J.
+// mass lumped equally on its four nodes, measured from the stage's rest shape X:
+//   J3 = −Σ_tets |τ|/4 ρ a_g · (u1 + u2 + u3 + u4),   u = f − X
+// (exact for linear elements: it equals −∫ ρ a_g · u dV). The paper's −ρ a_g · f differs
+// from it by a constant (ρ a_g · Σ X), so the minimiser is the same, but the reported energy
+// does not depend on where the origin is and compares with other codes' −ρ a·u. Linear in
+// the positions, so its Hessian is zero. Energy unit J.
 #include <array>
 #include <string>
 #include <vector>
@@ -40,6 +42,7 @@ class GravityTerm : public EnergyTerm {
   std::vector<std::array<int, 4>> nodes_;
   double totalVolume_ = 0;       // m³
   std::vector<Vec3> nodeForce_;  // |τ|/4 ρ a_g per element: the force on each of its nodes, N
+  std::vector<Vec3> restSum_;    // sum of the element's four rest positions, m
 };
 
 }  // namespace sutura

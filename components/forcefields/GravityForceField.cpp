@@ -6,7 +6,8 @@ namespace sutura {
 
 SUTURA_REGISTER_COMPONENT(
     GravityForceField, "Gravity", "forcefield",
-    "Gravity on a volume region: the paper's J3 (density in kg/m^3, acceleration in m/s^2)");
+    "Gravity on a volume region: the paper's J3 (density in kg/m^3, acceleration in m/s^2), reported as "
+    "-rho a.u, the displacement u from the stage's rest shape (origin independent; same minimiser as -rho a.x)");
 
 void GravityForceField::init() {
   const TetMesh& m = linkedMesh();

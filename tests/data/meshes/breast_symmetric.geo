@@ -48,7 +48,9 @@ EndFor
 // A planar face through the y axis at angle phi spans x in [0, -a sin phi] (or [-a sin phi, 0])
 // and z in [-a cos phi, 0]: |xmax| or |xmin| tells the four such faces apart.
 back[] = {}; rearLeft[] = {}; rearRight[] = {}; cutLeft[] = {}; cutRight[] = {}; skin[] = {};
-boundary[] = Abs(Boundary{ Volume{body[]}; });
+// CombinedBoundary: the faces between the fragment volumes (the half-planes above) are not
+// boundary; Boundary{} of several volumes would return them too, and they would become skin.
+boundary[] = Abs(CombinedBoundary{ Volume{body[]}; });
 For i In {0 : #boundary[] - 1}
   s = boundary[i];
   bb[] = BoundingBox Surface{s};
@@ -72,7 +74,7 @@ axis[] = Curve In BoundingBox{-tol, -tol, -tol, tol, 1, tol};
 sutureLeft[] = {};
 sutureRight[] = {};
 fold[] = {};
-curves[] = Abs(Boundary{ Surface{skin[]}; });
+curves[] = Abs(CombinedBoundary{ Surface{skin[]}; });
 For i In {0 : #curves[] - 1}
   c = curves[i];
   bb[] = BoundingBox Curve{c};
@@ -103,6 +105,29 @@ Physical Curve("sutureRight") = {sutureRight[]};
 Physical Curve("fold") = {fold[]};
 Physical Point("apex") = {apex[]};
 
-Mesh.CharacteristicLengthMax = 0.016;
-Mesh.CharacteristicLengthMin = 0.01;
+// Element size: lc (m), and lcLeft for x > 0 (the side of the left cut face); unequal sizes give truly
+// non-matching halves (different node counts on the two cut faces and suture lines), e.g.
+//   gmsh -3 -format msh41 -setnumber lc 0.012 -setnumber lcLeft 0.006 breast_symmetric.geo \
+//     -o breast_nonmatching.msh   (2595 nodes; cut faces 320 and 101 triangles, suture lines 21
+//     and 11 edges: tests/references/reduction_nonmatching_gmsh.ref)
+If (!Exists(lc))
+  lc = 0.016;
+EndIf
+If (!Exists(lcLeft))
+  lcLeft = lc;
+EndIf
+If (lcLeft == lc)
+  Mesh.CharacteristicLengthMax = lc;
+  Mesh.CharacteristicLengthMin = 0.625 * lc;
+Else
+  Field[1] = Box;
+  Field[1].XMin = 0; Field[1].XMax = 1; Field[1].YMin = -1; Field[1].YMax = 1;
+  Field[1].ZMin = -1; Field[1].ZMax = 1;
+  Field[1].VIn = lcLeft; Field[1].VOut = lc;
+  Background Field = 1;
+  Mesh.CharacteristicLengthFromPoints = 0;
+  Mesh.CharacteristicLengthExtendFromBoundary = 0;
+  Mesh.CharacteristicLengthMin = 0.625 * (lc < lcLeft ? lc : lcLeft);
+  Mesh.CharacteristicLengthMax = (lc > lcLeft ? lc : lcLeft);
+EndIf
 Mesh.Optimize = 1;
