@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "framework/mechanics/constraints/StickMap.h"
+#include "framework/mechanics/mesh/RegionChecks.h"
 
 namespace sutura {
 
@@ -16,6 +17,11 @@ void StickConstraint::init() {
   const TetMesh& m = linkedMesh();
   findRegion(m, slave(), "slave");
   findRegion(m, master(), "master", {RegionKind::Surface, RegionKind::Curve});
+  if (!allowInteriorFaces())
+    for (const auto* field : {&slave, &master})
+      guarded(field->name(), [&] {
+        mesh::requireBoundarySurface(m, (*field)(), label(), field->name(), allowInteriorFaces.name());
+      });
 }
 
 std::vector<constraints::FollowPoint> StickConstraint::followPoints(const TetMesh& rest) const {

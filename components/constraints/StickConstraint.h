@@ -27,6 +27,9 @@ class StickConstraint : public ConstraintMapping {
       "master element",
       "",
       NonNegative()};
+  Data<bool> allowInteriorFaces{this, "allowInteriorFaces", false,
+                                "Accept surface regions with triangles inside the body (by default slave and "
+                                "master surfaces must be boundary faces of the volume mesh)"};
 
   void init() override;
   void addConditions(ConstraintSet& set, const TetMesh& rest) const override;

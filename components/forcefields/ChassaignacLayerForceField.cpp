@@ -1,6 +1,7 @@
 #include "components/forcefields/ChassaignacLayerForceField.h"
 
 #include "components/forcefields/ForceFieldRegions.h"
+#include "framework/mechanics/mesh/RegionChecks.h"
 
 namespace sutura {
 
@@ -11,6 +12,10 @@ SUTURA_REGISTER_COMPONENT(
 void ChassaignacLayerForceField::init() {
   const TetMesh& m = linkedMesh();
   guarded([&] { return selectTriangles(m, region(), "ChassaignacLayer"); });
+  if (!allowInteriorFaces())
+    guarded([&] {
+      mesh::requireBoundarySurface(m, region(), "ChassaignacLayer", "region", allowInteriorFaces.name());
+    });
 }
 
 std::unique_ptr<EnergyTerm> ChassaignacLayerForceField::makeTerm(const TetMesh& rest) const {

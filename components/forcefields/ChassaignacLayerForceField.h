@@ -15,6 +15,10 @@ class ChassaignacLayerForceField : public ForceFieldComponent {
  public:
   RequiredData<std::string> region{this, "region",
                                    "Surface region that slides on the chest (the paper's Γ_C)", NonEmpty()};
+  Data<bool> allowInteriorFaces{
+      this, "allowInteriorFaces", false,
+      "Accept triangles of the region inside the body (by default every one must be a "
+      "boundary face of the volume mesh)"};
   RequiredData<double> coefficient{
       this, "coefficient",
       "Chassaignac coefficient c: tangential traction opposing a sliding larger than epsilon "

@@ -1,6 +1,7 @@
 #include "components/forcefields/SkinMembraneForceField.h"
 
 #include "components/forcefields/ForceFieldRegions.h"
+#include "framework/mechanics/mesh/RegionChecks.h"
 
 namespace sutura {
 
@@ -24,6 +25,10 @@ void SkinMembraneForceField::init() {
   });
   const TetMesh& m = linkedMesh();
   guarded([&] { return selectTriangles(m, region(), "SkinMembrane"); });
+  if (!allowInteriorFaces())
+    guarded([&] {
+      mesh::requireBoundarySurface(m, region(), "SkinMembrane", "region", allowInteriorFaces.name());
+    });
 }
 
 std::unique_ptr<EnergyTerm> SkinMembraneForceField::makeTerm(const TetMesh& rest) const {

@@ -23,6 +23,10 @@ class SkinMembraneForceField : public ForceFieldComponent {
 
   RequiredData<std::string> region{this, "region", "Surface region of the mesh that carries the skin",
                                    NonEmpty()};
+  Data<bool> allowInteriorFaces{
+      this, "allowInteriorFaces", false,
+      "Accept triangles of the region inside the body (by default every one must be a "
+      "boundary face of the volume mesh: a membrane inside the tissue is a meshing error)"};
   Data<double> mu{
       this,
       "mu",

@@ -2,6 +2,8 @@
 
 #include <filesystem>
 
+#include "framework/mechanics/mesh/RegionChecks.h"
+
 namespace sutura {
 
 void MeshSource::rethrowAsOwn(const InputError& e, const std::string& field) const {
@@ -28,6 +30,7 @@ void MeshSource::setMesh(TetMesh mesh, const std::string& field) {
   quality_ = mesh.quality();
   mesh_ = std::move(mesh);
   info(describeMesh(mesh_, quality_));
+  for (const std::string& w : mesh::regionWarnings(mesh_)) warn(w);
 }
 
 void MeshSource::scale(TetMesh& mesh, double factor) {

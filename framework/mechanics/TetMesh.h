@@ -27,6 +27,9 @@ struct Region {
       triangles;                          // Surface: node triples (outward orientation when on the boundary)
   std::vector<std::array<int, 2>> edges;  // Curve: node pairs, in chain order when the curve is a chain
   std::vector<int> nodes;                 // every region: its nodes, sorted, unique
+  // Surface: how many boundary triangles the file listed facing inward (turned outward by
+  // orientSurfaceRegionsOutward); reported by `sutura check`.
+  int flippedTriangles = 0;
 };
 
 struct MeshQuality {

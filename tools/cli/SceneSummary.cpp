@@ -6,6 +6,7 @@
 
 #include "framework/core/Scene.h"
 #include "framework/mechanics/MeshProvider.h"
+#include "framework/mechanics/mesh/RegionChecks.h"
 
 namespace sutura::cli {
 
@@ -22,10 +23,8 @@ void printMesh(const TetMesh& mesh, const std::string& indent, std::ostream& out
   if (mesh.tetCount() > 0) out << ", volume " << number(mesh.totalVolume()) << " m^3";
   out << '\n';
   if (!mesh.regions.empty()) {
-    out << indent << "regions:";
-    for (const auto& [name, region] : mesh.regions)
-      out << ' ' << name << " (" << regionKindName(region.kind) << ", " << region.nodes.size() << " nodes)";
-    out << '\n';
+    out << indent << "regions:\n";
+    for (const std::string& line : mesh::describeRegions(mesh)) out << indent << "  " << line << '\n';
   }
   if (mesh.tetCount() == 0) return;
   MeshQuality q = mesh.quality();

@@ -94,6 +94,11 @@ class GmshParser {
     }
     if (!haveNodes) s_.fail(s_.line(), "no $Nodes section (truncated file?)");
     if (!haveElements) s_.fail(s_.line(), "no $Elements section (truncated file?)");
+    // A named group without elements is a region that names nothing (reported by the
+    // region checks), not a name that silently disappears.
+    for (const auto& [key, named] : physicalNames_)
+      if (key.first >= 1 && key.first <= 3)
+        builder_.region(named.first, regionKindOfDimension(key.first), named.second);
     return builder_.build(s_.line() > 1 ? s_.line() - 1 : 1);
   }
 

@@ -81,13 +81,16 @@ bool sameOrientation(const Triangle& a, const Triangle& b) {
   return false;
 }
 
-int orientWith(const BoundaryIndex& index, std::vector<Triangle>& triangles) {
+int orientWith(const BoundaryIndex& index, std::vector<Triangle>& triangles, int* flipped = nullptr) {
   int onBoundary = 0;
   for (auto& tri : triangles) {
     const Triangle* outward = index.find(tri);
     if (!outward) continue;
     ++onBoundary;
-    if (!sameOrientation(*outward, tri)) std::swap(tri[1], tri[2]);
+    if (!sameOrientation(*outward, tri)) {
+      std::swap(tri[1], tri[2]);
+      if (flipped) ++*flipped;
+    }
   }
   return onBoundary;
 }
@@ -102,7 +105,7 @@ void orientSurfaceRegionsOutward(TetMesh& mesh) {
   for (const auto& [name, r] : mesh.regions) any = any || !r.triangles.empty();
   if (!any) return;
   const BoundaryIndex index(mesh);
-  for (auto& [name, r] : mesh.regions) orientWith(index, r.triangles);
+  for (auto& [name, r] : mesh.regions) orientWith(index, r.triangles, &r.flippedTriangles);
 }
 
 Vec3 areaVector(const TetMesh& mesh, const Triangle& tri) {
