@@ -74,6 +74,18 @@ sutura_cli_test(help.plugin_component EXIT 0 ARGS "help|ExampleOutput|--plugin|s
 # Good scenes.
 sutura_cli_test(check.plugin EXIT 0 ARGS "check|${SUTURA_SCENES}/plugin_example.xml" TEXT "parsed, linked and initialised")
 sutura_cli_test(check.include EXIT 0 ARGS "check|${SUTURA_SCENES}/include_main.xml" TEXT "ExampleOutput 'part'")
+# The region report of `sutura check`: each deliberate mistake of region_shapes.msh named.
+sutura_cli_test(check.region_report.plane EXIT 0 ARGS "check|${SUTURA_SCENES}/region_report.xml"
+  TEXT "the rest nodes of region 'top' are up to 0.001 m from the plane")
+sutura_cli_test(check.region_report.chains EXIT 0 ARGS "check|${SUTURA_SCENES}/region_report.xml"
+  REGEX "warning: corner: curve, 18 edges, length 3 m, not a chain.*warning: twoEdges: curve, 12 edges, length 2 m, 2 chains")
+sutura_cli_test(check.region_report.inward EXIT 0 ARGS "check|${SUTURA_SCENES}/region_report.xml"
+  TEXT "bottom: surface, 90 triangles, area 1 m^2, 90 on the boundary (90 listed facing inward, turned outward)")
+sutura_cli_test(check.region_report.uncovered EXIT 0 ARGS "check|${SUTURA_SCENES}/region_report.xml"
+  REGEX "boundary: 552 triangles, 360 in no named surface region")
+sutura_cli_test(check.region_report.duplicates EXIT 0
+  ARGS "check|${SUTURA_SCENES}/region_report.xml|--set|mesh.file=${CMAKE_CURRENT_SOURCE_DIR}/data/meshes/bad/duplicate_nodes.msh|--set|stage/base.region=all|--set|stage/lid.region=all"
+  TEXT "nodes at the same position as another node")
 sutura_cli_test(run.plugin EXIT 0 ARGS "run|${SUTURA_SCENES}/plugin_example.xml|--out|${SUTURA_CLI_OUT}/plugin|--set|out.value=3"
   CLEAN ${SUTURA_CLI_OUT}/plugin EXISTS ${SUTURA_CLI_OUT}/plugin/copy.txt)
 sutura_cli_test(run.default_out EXIT 0 ARGS "run|${SUTURA_SCENES}/include_main.xml"

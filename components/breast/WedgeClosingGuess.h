@@ -7,11 +7,12 @@
 //
 // Works for any mesh whose cut faces are named regions (generated or read from Gmsh).
 #include "framework/core/Component.h"
+#include "framework/mechanics/Continuation.h"
 #include "framework/mechanics/InitialGuessSource.h"
 
 namespace sutura {
 
-class WedgeClosingGuess : public Component, public InitialGuessSource {
+class WedgeClosingGuess : public Component, public InitialGuessSource, public ContinuationSource {
  public:
   Data<double> alphaL{this,  "alphaL",
                       30.0,  "Left wedge angle: the left cut face lies at phi = -alphaL",
@@ -40,10 +41,27 @@ class WedgeClosingGuess : public Component, public InitialGuessSource {
       "the fold corners unfolded when a face turns far, shorter ones give Newton a smoother start)",
       "m",
       NonNegative()};
+  Data<int> closingSteps{
+      this,
+      "closingSteps",
+      0,
+      "Close by continuation in this many steps (the cut-face planes turned from their open angles to theta, "
+      "each step solved from the last, knitting in the last step; 1: one step from this guess); 0 = automatic: "
+      "one step when this guess is good (min det F >= 0.2 on the constraints), else steps halved until each "
+      "step's guess is and its solve converges",
+      "",
+      NonNegative()};
 
   void init() override;
   double thetaDegrees() const;
   Vector initialPositions(const TetMesh& rest) const override;
+  int continuationSteps() const override { return closingSteps(); }
+  Vector continuationGuess(const TetMesh& rest, const Vector& previous, double previousT,
+                           double t) const override;
+
+ private:
+  struct Plan;
+  Plan plan(const TetMesh& rest) const;
 };
 
 }  // namespace sutura

@@ -54,7 +54,7 @@ double automaticBlendHeight(const TetMesh& rest, WedgeClosing closing, const Clo
   return best;
 }
 
-Vector closeWedge(const TetMesh& rest, const WedgeClosing& c, const ClosingNodes& nodes) {
+std::vector<double> closingTurns(const TetMesh& rest, const WedgeClosing& c, const ClosingNodes& nodes) {
   const double aL = c.alphaLeftDeg * kDeg, aR = c.alphaRightDeg * kDeg, th = c.thetaDeg * kDeg;
   const double kept = 2 * kPi - aL - aR;
   if (!(kept > 0)) throw std::invalid_argument("wedge closing: alphaL + alphaR must be below 360 degrees");
@@ -107,7 +107,7 @@ Vector closeWedge(const TetMesh& rest, const WedgeClosing& c, const ClosingNodes
     return w;
   };
 
-  Vector x = rest.positions();
+  std::vector<double> turn(N, 0.0);
   for (int n = 0; n < N; ++n) {
     const double r = radius(n);
     if (r <= axisTolerance) continue;  // on the axis: a rotation leaves it in place
@@ -118,11 +118,28 @@ Vector closeWedge(const TetMesh& rest, const WedgeClosing& c, const ClosingNodes
       const double s = smootherstep(rest.points(1, n) / c.blendHeight);
       b = s + (1 - s) * rearWeight(phi, r);
     }
-    const double turned = phi + b * delta;
-    x[3 * n + 0] = -r * std::sin(turned);
-    x[3 * n + 2] = -r * std::cos(turned);
+    // A node exactly on a face turns from the face's angle (its φ may differ by round-off).
+    // Wrapped to (-π, π]: the kept range runs past π, atan2 does not.
+    turn[n] = std::remainder(phi + b * delta - angleAroundAxis(rest.points.col(n)), 2 * kPi);
   }
-  return x;
+  return turn;
+}
+
+Vector turnAroundAxis(const Vector& x, const std::vector<double>& turn, double fraction) {
+  Vector out = x;
+  for (std::size_t n = 0; n < turn.size(); ++n) {
+    if (turn[n] == 0) continue;
+    const double a = fraction * turn[n], c = std::cos(a), s = std::sin(a);
+    // x = -r sin φ, z = -r cos φ: turning φ by a gives x' = x c + z s, z' = z c - x s.
+    const double px = x[3 * n + 0], pz = x[3 * n + 2];
+    out[3 * n + 0] = px * c + pz * s;
+    out[3 * n + 2] = pz * c - px * s;
+  }
+  return out;
+}
+
+Vector closeWedge(const TetMesh& rest, const WedgeClosing& c, const ClosingNodes& nodes) {
+  return turnAroundAxis(rest.positions(), closingTurns(rest, c, nodes), 1.0);
 }
 
 }  // namespace sutura::breast

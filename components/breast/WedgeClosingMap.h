@@ -50,6 +50,13 @@ double angleAroundAxis(const Vec3& p);
 // or blendHeight <= 0.
 Vector closeWedge(const TetMesh& rest, const WedgeClosing& closing, const ClosingNodes& nodes);
 
+// The turn of each node around the y axis (rad, signed, φ increasing) that closeWedge()
+// applies: closeWedge(rest) = turnAroundAxis(rest.positions(), closingTurns(rest), 1).
+std::vector<double> closingTurns(const TetMesh& rest, const WedgeClosing& closing, const ClosingNodes& nodes);
+// Positions x (3N) with node n turned around the y axis by fraction * turn[n]: a part of
+// the closing applied to any configuration (the continuation steps of the suture stage).
+Vector turnAroundAxis(const Vector& x, const std::vector<double>& turn, double fraction);
+
 // Smallest det F over the tetrahedra of positions x (3N) against the rest mesh.
 double minJacobian(const TetMesh& rest, const Vector& x);
 

@@ -43,4 +43,9 @@ void KnittingConstraint::addConditions(ConstraintSet& set, const TetMesh& rest) 
   });
 }
 
+void KnittingConstraint::addConditionsAt(ConstraintSet& set, const TetMesh& rest, double t) const {
+  if (t >= 1) return addConditions(set, rest);
+  begin(set, rest);
+}
+
 }  // namespace sutura

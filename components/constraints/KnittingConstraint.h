@@ -8,11 +8,14 @@
 //   <KnittingConstraint mesh="@/breast" slave="sutureRight" master="sutureLeft" start="0 0.05 0"/>
 //   <KnittingConstraint mesh="@/breast" slave="sutureRight" master="sutureLeft" startRegion="apex"/>
 #include "components/constraints/ConstraintMapping.h"
+#include "framework/mechanics/Continuation.h"
 #include "framework/mechanics/constraints/FollowPoint.h"
 
 namespace sutura {
 
-class KnittingConstraint : public ConstraintMapping {
+// In a stage closed by continuation (Continuation.h) the knitting holds in the last step
+// only (t = 1): before it, the curves lie on cut faces that are still apart.
+class KnittingConstraint : public ConstraintMapping, public ContinuableConstraint {
  public:
   RequiredData<std::string> slave{this, "slave", "Curve region whose nodes follow the master curve",
                                   NonEmpty()};
@@ -25,6 +28,7 @@ class KnittingConstraint : public ConstraintMapping {
 
   void init() override;
   void addConditions(ConstraintSet& set, const TetMesh& rest) const override;
+  void addConditionsAt(ConstraintSet& set, const TetMesh& rest, double t) const override;
   // The follow points on configuration `rest` (for reports and tests).
   std::vector<constraints::FollowPoint> followPoints(const TetMesh& rest) const;
 

@@ -9,11 +9,16 @@
 //   <PlaneConstraint mesh="@/breast" region="back" point="0 0 0" normal="0 1 0"/>   trunk plane y = 0
 //   <PlaneConstraint mesh="@/breast" region="cutFaces" angle="7.5"/>               suture plane Π_θ
 #include "components/constraints/ConstraintMapping.h"
+#include "framework/mechanics/Continuation.h"
 #include "framework/mechanics/constraints/Planes.h"
 
 namespace sutura {
 
-class PlaneConstraint : public ConstraintMapping {
+// In a stage closed by continuation (Continuation.h), a plane given by angle turns with it:
+// at parameter t each node's half-plane is at φ_n + t (angle − φ_n), φ_n the node's own
+// angle in the rest shape (a cut face at its open angle is turned onto the suture plane);
+// a plane given by point and normal stays.
+class PlaneConstraint : public ConstraintMapping, public ContinuableConstraint {
  public:
   RequiredData<std::string> region{this, "region", "Region whose nodes slide on the plane (any kind)",
                                    NonEmpty()};
@@ -29,12 +34,17 @@ class PlaneConstraint : public ConstraintMapping {
                        "Direction where φ = 0 (with angle; made orthogonal to the axis)"};
 
   void init() override;
+  // The largest distance of the region's nodes from the plane on the linked mesh.
+  std::vector<std::string> summary() const override;
   void addConditions(ConstraintSet& set, const TetMesh& rest) const override;
+  void addConditionsAt(ConstraintSet& set, const TetMesh& rest, double t) const override;
   // The plane in use (valid after init()).
   const constraints::PlaneEquation& plane() const { return plane_; }
 
  private:
   constraints::PlaneEquation plane_;
+  double restDistance_ = 0;  // m, largest distance of the region's rest nodes from the plane
+  double regionSize_ = 0;    // m, diagonal of the region's bounding box
 };
 
 }  // namespace sutura

@@ -10,6 +10,7 @@
 #include <memory>
 
 #include "framework/mechanics/ConstraintComponent.h"
+#include "framework/mechanics/Continuation.h"
 #include "framework/mechanics/EnergyComponent.h"
 #include "framework/mechanics/ReducedSystem.h"
 #include "framework/mechanics/SolveProgress.h"
@@ -76,6 +77,60 @@ std::vector<double> tetEnergyDensities(const TetMesh& rest, const ReducedSystem&
   return density;
 }
 
+// Smallest min det F a continuation step's guess must have to be solved from (else the step
+// is halved), and the smallest step.
+constexpr double kStepJacobian = 0.2;
+constexpr double kSmallestStep = 1.0 / 256;
+
+// The constraints of `node` at continuation parameter t (1: the stage's own), built.
+std::unique_ptr<ConstraintSet> buildConstraints(Node& node, const TetMesh& rest, double t) {
+  auto set = std::make_unique<ConstraintSet>(rest);
+  for (ConstraintComponent* mapping : node.findComponent<ConstraintComponent>()) {
+    const auto* continuable = dynamic_cast<const ContinuableConstraint*>(mapping);
+    if (continuable && t < 1)
+      continuable->addConditionsAt(*set, rest, t);
+    else
+      mapping->addConditions(*set, rest);
+  }
+  set->build();
+  return set;
+}
+
+// The unknowns that reproduce `positions` best, from the nodes that own unknowns only:
+// followers (knitted, stuck) are then placed by their masters instead of dragging them
+// towards themselves.
+Vector project(const ConstraintSet& set, const TetMesh& rest, const Vector& positions) {
+  std::vector<int> ownRows;
+  for (int n = 0; n < rest.nodeCount(); ++n)
+    if (set.unknownCount(n) > 0)
+      for (int d = 0; d < 3; ++d) ownRows.push_back(3 * n + d);
+  return set.map().reduce(positions, ownRows);
+}
+
+// Appends one step's report to the merged one (iterations and times continue).
+void appendStep(SolveReport& merged, const SolveReport& r) {
+  for (IterationRecord h : r.history) {
+    h.iteration += merged.iterations;
+    h.elapsedSeconds += merged.seconds;
+    merged.history.push_back(h);
+  }
+  merged.iterations += r.iterations;
+  merged.seconds += r.seconds;
+  merged.assemblySeconds += r.assemblySeconds;
+  merged.linearSolveSeconds += r.linearSolveSeconds;
+  merged.factorizations += r.factorizations;
+  merged.solver = r.solver;
+  merged.energy = r.energy;
+  merged.residualNorm = r.residualNorm;
+  merged.converged = r.converged;
+}
+
+std::string fixed(double v, int digits) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.*f", digits, v);
+  return b;
+}
+
 }  // namespace
 
 void solveStage(MechanicalState& state, RunContext& context) {
@@ -97,10 +152,9 @@ void solveStage(MechanicalState& state, RunContext& context) {
   if (terms.empty())
     state.fail("node '" + node->path() + "' has no force field: there is nothing to minimise");
 
-  ConstraintSet constraints(rest);
-  for (ConstraintComponent* mapping : node->findComponent<ConstraintComponent>())
-    mapping->addConditions(constraints, rest);
-  const AffineMap& map = constraints.build();
+  const std::unique_ptr<ConstraintSet> finalConstraints = buildConstraints(*node, rest, 1.0);
+  const ConstraintSet& constraints = *finalConstraints;
+  const AffineMap& map = constraints.map();
   for (const std::string& note : constraints.notes()) state.info(note);
 
   std::vector<const EnergyTerm*> termPointers;
@@ -118,19 +172,77 @@ void solveStage(MechanicalState& state, RunContext& context) {
   if (guess.size() != 3 * rest.nodeCount())
     state.fail(state.initialGuess, "the initial guess has " + std::to_string(guess.size() / 3) +
                                        " nodes, the mesh " + std::to_string(rest.nodeCount()));
-  // Project the guess from the nodes that own unknowns only: followers (knitted, stuck)
-  // are then placed by their masters instead of dragging them towards themselves.
-  std::vector<int> ownRows;
-  for (int n = 0; n < rest.nodeCount(); ++n)
-    if (constraints.unknownCount(n) > 0)
-      for (int d = 0; d < 3; ++d) ownRows.push_back(3 * n + d);
-  Vector X = map.reduce(guess, ownRows);
+  Vector X = project(constraints, rest, guess);
   results.initialGuessResidual = (map.apply(X) - guess).lpNorm<Eigen::Infinity>();
   results.setupSeconds = secondsSince(start);
 
   SolveProgress progress(stage, std::cerr, context.stderrIsTerminal());
   const double startJacobian = system.minJacobian(X);
-  if (!(startJacobian > 0)) {
+  const auto* continuation = dynamic_cast<const ContinuationSource*>(state.initialGuess.get());
+  const int steps = continuation ? continuation->continuationSteps() : 1;
+  const bool continued = continuation && (steps > 1 || (steps == 0 && !(startJacobian >= kStepJacobian)));
+  if (continued) {
+    // Continuation: from the rest shape (t = 0) to the stage's conditions (t = 1), each
+    // step solved from the last. A fixed step count takes every step (unless a guess
+    // inverts); automatic steps start at 1/2 and are halved while a guess is poor or a
+    // solve fails, and doubled after a success.
+    const std::string solverName =
+        dynamic_cast<Component*>(solver) ? dynamic_cast<Component*>(solver)->className() : "solver";
+    SolveReport merged;
+    merged.solver = solverName;
+    Vector x = rest.positions();
+    double t = 0, dt = steps > 1 ? 1.0 / steps : 0.5;
+    int taken = 0, halvings = 0;
+    std::string failure, path;
+    while (t < 1 && failure.empty()) {
+      const double next = (steps > 1 && taken + 1 == steps) || t + dt > 1 - 1e-12 ? 1.0 : t + dt;
+      std::unique_ptr<ConstraintSet> stepSet = next < 1 ? buildConstraints(*node, rest, next) : nullptr;
+      const ConstraintSet& set = stepSet ? *stepSet : constraints;
+      ReducedSystem stepSystem(termPointers, set.map());
+      Vector Xs = project(set, rest, continuation->continuationGuess(rest, x, t, next));
+      const double j = stepSystem.minJacobian(Xs);
+      SolveReport r;
+      if (j >= kStepJacobian || (steps > 1 && j > 0)) {
+        std::unique_ptr<Minimizer> stepMinimizer = solver->makeMinimizer();
+        const int offset = merged.iterations;
+        const double elapsed = merged.seconds;
+        r = stepMinimizer->minimize(stepSystem, Xs, [&](const IterationRecord& record) {
+          IterationRecord shifted = record;
+          shifted.iteration += offset;
+          shifted.elapsedSeconds += elapsed;
+          progress.iteration(shifted);
+        });
+        appendStep(merged, r);
+        merged.message = r.message;
+      }
+      if (r.converged) {
+        x = set.map().apply(Xs);
+        path += (path.empty() ? "" : ", ") + fixed(next, 3);
+        t = next;
+        ++taken;
+        if (t >= 1) X = Xs;
+        if (steps <= 1) dt = std::min(2 * dt, 0.5);
+        continue;
+      }
+      const std::string why = j >= kStepJacobian || (steps > 1 && j > 0)
+                                  ? "the solve did not converge (" + r.message + ")"
+                                  : "its guess has min det F " + fixed(j, 3);
+      if (steps > 1 || dt / 2 < kSmallestStep) {
+        failure = "closing by continuation stopped at t = " + fixed(next, 4) + " (after t = " + fixed(t, 4) +
+                  "): " + why;
+        X = project(constraints, rest, x);
+      } else {
+        dt /= 2;
+        ++halvings;
+      }
+    }
+    merged.converged = failure.empty();
+    merged.message = merged.converged ? "closing by continuation in " + std::to_string(taken) +
+                                            " steps (t = " + path + "; " + std::to_string(halvings) +
+                                            " steps halved), last step: " + merged.message
+                                      : failure;
+    results.solve = merged;
+  } else if (!(startJacobian > 0)) {
     results.solve.converged = false;
     results.solve.solver =
         dynamic_cast<Component*>(solver) ? dynamic_cast<Component*>(solver)->className() : "solver";

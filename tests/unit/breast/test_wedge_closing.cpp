@@ -132,6 +132,41 @@ TEST(WedgeClosing, GuessKeepsTheBackAndPutsTheFacesOnTheSuturePlane) {
   }
 }
 
+// The continuation steps of the suture stage turn each node by a part of its closing turn:
+// the cut faces then lie on the half-planes turned part-way from their open angles to θ.
+TEST(WedgeClosing, PartOfTheClosingTurnsTheFacesPartWay) {
+  BreastShape s;
+  s.alphaLeftDeg = 15;
+  s.alphaRightDeg = 45;
+  s.rearLeftDeg = s.rearRightDeg = 30;
+  const TetMesh m = generateBreastMesh(s);
+  WedgeClosing closing{15, 45, 15, 0.03};
+  const std::vector<double> turns = closingTurns(m, closing, closingNodes(m));
+  const Vector full = closeWedge(m, closing, closingNodes(m));
+  EXPECT_LT((turnAroundAxis(m.positions(), turns, 1.0) - full).lpNorm<Eigen::Infinity>(), 1e-15);
+  for (double t : {0.25, 0.5}) {
+    // Half the turn, then the other half from there, is the whole turn.
+    const Vector part = turnAroundAxis(m.positions(), turns, t);
+    EXPECT_LT((turnAroundAxis(part, turns, 1 - t) - full).lpNorm<Eigen::Infinity>(), 1e-15);
+    for (const auto& [region, from] : {std::pair{"cutLeft", -15.0}, std::pair{"cutRight", 45.0}}) {
+      const auto half =
+          constraints::halfPlaneAtAngle(Vec3::Zero(), Vec3::UnitY(), -Vec3::UnitZ(), from + t * (15 - from));
+      for (int n : m.region(region).nodes) {
+        EXPECT_NEAR(half.plane.signedDistance(part.segment<3>(3 * n)), 0.0, 1e-12) << region << " t " << t;
+        EXPECT_TRUE(half.contains(part.segment<3>(3 * n), 1e-12));
+      }
+    }
+    EXPECT_GT(minJacobian(m, part), 0.0) << t;
+  }
+  // The fixed back does not turn.
+  std::set<int> cut(m.region("cutFaces").nodes.begin(), m.region("cutFaces").nodes.end());
+  for (int n : m.region("back").nodes) {
+    if (!cut.count(n)) {
+      EXPECT_LT(std::abs(turns[n]), 1e-12) << n;
+    }
+  }
+}
+
 TEST(WedgeClosing, ComponentDefaultsAndChecks) {
   auto scene = loadSceneFromString(R"(<Scene>
       <BreastGeometry name="breast" alphaL="15" alphaR="45"/>
