@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "framework/base/Error.h"
+#include "framework/mechanics/mesh/RegionChecks.h"
 
 namespace sutura {
 
@@ -108,6 +109,16 @@ void requirePositiveAreas(const Component& owner, const TetMesh& rest,
         << tri[2] << ") has zero rest area";
       failMesh(owner, region.name(), s.str());
     }
+  }
+}
+
+void requireBoundaryTriangles(const Component& owner, const TetMesh& mesh, const Data<std::string>& region,
+                              const Data<bool>& allowInterior) {
+  if (allowInterior()) return;
+  try {
+    mesh::requireBoundarySurface(mesh, region(), owner.label(), region.name(), allowInterior.name());
+  } catch (const InputError& e) {
+    owner.fail(region, e.message());
   }
 }
 

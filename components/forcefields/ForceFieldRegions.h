@@ -33,4 +33,10 @@ void requirePositiveVolumes(const Component& owner, const TetMesh& rest, const s
 void requirePositiveAreas(const Component& owner, const TetMesh& rest,
                           const std::vector<std::array<int, 3>>& triangles, const Data<std::string>& region);
 
+// Every triangle of the Surface region `region` is a boundary face of the volume mesh (a
+// face of exactly one tetrahedron), unless `allowInterior` is true: else an error of field
+// `region` that says how many are not and where the first one is.
+void requireBoundaryTriangles(const Component& owner, const TetMesh& mesh, const Data<std::string>& region,
+                              const Data<bool>& allowInterior);
+
 }  // namespace sutura

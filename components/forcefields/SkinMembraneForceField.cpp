@@ -1,6 +1,7 @@
 #include "components/forcefields/SkinMembraneForceField.h"
 
 #include "components/forcefields/ForceFieldRegions.h"
+#include "framework/mechanics/mesh/RegionChecks.h"
 
 namespace sutura {
 
@@ -23,6 +24,7 @@ void SkinMembraneForceField::init() {
   parameters_ = lame ? LameParameters{mu(), lambda()}
                      : membraneLameFromYoungPoisson(youngModulus(), poissonRatio(), thickness());
   triangles_ = selectTriangles(*this, linkedMesh(), region);
+  requireBoundaryTriangles(*this, linkedMesh(), region, allowInteriorFaces);
 }
 
 std::unique_ptr<EnergyTerm> SkinMembraneForceField::makeTerm(const TetMesh& rest) const {

@@ -5,10 +5,12 @@
 // Knows nothing of the object model: it reports through the callbacks it is given.
 #include <chrono>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "framework/mechanics/ConstraintSet.h"
+#include "framework/mechanics/Continuation.h"
 #include "framework/mechanics/EnergyTerm.h"
 #include "framework/mechanics/Minimizer.h"
 #include "framework/mechanics/StageResults.h"
@@ -25,6 +27,12 @@ struct StageProblem {
   std::string solverName;  // when the minimiser's report names none
   Vector guess;            // 3N positions, projected onto the constraints
   std::chrono::steady_clock::time_point setupStart = std::chrono::steady_clock::now();
+  // Closing by continuation (Continuation.h), when the initial guess drives one: the
+  // stage's conditions declared at a parameter t < 1 (not built), and a fresh minimiser
+  // for each step.
+  const ContinuationSource* continuation = nullptr;
+  std::function<std::unique_ptr<ConstraintSet>(double t)> constraintsAt;
+  std::function<std::unique_ptr<Minimizer>()> makeMinimizer;
 };
 
 struct StageReporting {

@@ -71,9 +71,9 @@ void MechanicalState::run(RunContext& context) {
   }
   if (terms.empty()) fail("node '" + node->path() + "' has no force field: there is nothing to minimise");
 
+  const std::vector<ConstraintComponent*> mappings = node->findComponent<ConstraintComponent>();
   ConstraintSet constraints(rest);
-  for (ConstraintComponent* mapping : node->findComponent<ConstraintComponent>())
-    mapping->addConditions(constraints, rest);
+  for (ConstraintComponent* mapping : mappings) mapping->addConditions(constraints, rest);
   problem.constraints = &constraints;
 
   SolverComponent* solver = node->findOneComponent<SolverComponent>();
@@ -82,6 +82,21 @@ void MechanicalState::run(RunContext& context) {
   auto* solverComponent = dynamic_cast<Component*>(solver);
   problem.solverName = solverComponent ? solverComponent->className() : "solver";
 
+  // A guess that closes by continuation (Continuation.h) also says how the conditions
+  // change along it.
+  problem.continuation = dynamic_cast<const ContinuationSource*>(initialGuess.get());
+  problem.constraintsAt = [&](double t) {
+    auto set = std::make_unique<ConstraintSet>(rest);
+    for (ConstraintComponent* mapping : mappings) {
+      const auto* continuable = dynamic_cast<const ContinuableConstraint*>(mapping);
+      if (continuable)
+        continuable->addConditionsAt(*set, rest, t);
+      else
+        mapping->addConditions(*set, rest);
+    }
+    return set;
+  };
+  problem.makeMinimizer = [solver] { return solver->makeMinimizer(); };
   problem.guess = initialGuess ? initialGuess->initialPositions(rest) : rest.positions();
   if (problem.guess.size() != 3 * rest.nodeCount())
     fail(initialGuess, "the initial guess has " + std::to_string(problem.guess.size() / 3) +
