@@ -288,7 +288,7 @@ void MetricsExporter::run(RunContext& context) {
   metrics.set("geometry", geometryReports(geometryLines));
   writeTextFile(context.outputFile(file()), toJson(JsonValue(std::move(metrics))) + "\n");
 
-  if (!summary()) return;
+  if (!summaryField()) return;
   std::cout
       << "\n"
       << (scene && !scene->file().empty() ? scene->file() : std::string("scene")) << ": " << file() << "\n"

@@ -40,7 +40,7 @@ class MetricsExporter : public Component {
                                         "reported (empty: every curve region)"};
   Data<std::string> skinRegion{this, "skinRegion", "skin",
                                "Surface region whose largest principal stretch is reported"};
-  Data<bool> summary{this, "summary", true, "Print a one-screen summary on stdout"};
+  Data<bool> summaryField{this, "summary", true, "Print a one-screen summary on stdout"};
 
   void init() override;
   void run(RunContext& context) override;

@@ -43,7 +43,7 @@ void SvgViewExporter::init() {
 }
 
 void SvgViewExporter::run(RunContext& context) {
-  const MechanicalState& s = solvedState(*this, state);
+  const MechanicalState& s = solvedState(*this, stateLink);
   const TetMesh& rest = s.mesh();
   const Vector& x = s.positions();
   const Eigen::Matrix3Xd solved = Eigen::Map<const Eigen::Matrix3Xd>(x.data(), 3, rest.nodeCount());

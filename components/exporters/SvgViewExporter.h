@@ -12,7 +12,7 @@ namespace sutura {
 
 class SvgViewExporter : public Component {
  public:
-  RequiredLink<MechanicalState> state{this, "state", "Solved stage to draw, e.g. @/gravity/state"};
+  RequiredLink<MechanicalState> stateLink{this, "state", "Solved stage to draw, e.g. @/gravity/state"};
   Data<std::string> file{this, "file", "{stage}_{view}.svg",
                          "File name in the output folder; {stage} and {view} are replaced", NonEmpty()};
   Data<std::vector<std::string>> views{

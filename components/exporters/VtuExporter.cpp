@@ -36,7 +36,7 @@ void addRunData(VtuWriter& vtu, const MechanicalState& state) {
 }  // namespace
 
 void VtuExporter::run(RunContext& context) {
-  const MechanicalState& s = solvedState(*this, state);
+  const MechanicalState& s = solvedState(*this, stateLink);
   const TetMesh& rest = s.mesh();
   const Vector& x = s.positions();
   const StageResults& results = s.results();

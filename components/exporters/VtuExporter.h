@@ -22,7 +22,7 @@ namespace sutura {
 
 class VtuExporter : public Component {
  public:
-  RequiredLink<MechanicalState> state{this, "state", "Solved stage to write, e.g. @/gravity/state"};
+  RequiredLink<MechanicalState> stateLink{this, "state", "Solved stage to write, e.g. @/gravity/state"};
   Data<std::string> file{this, "file", "{stage}.vtu",
                          "Volume file name in the output folder; {stage} is replaced by the stage name",
                          NonEmpty()};

@@ -12,7 +12,7 @@ void GmshLoader::init() {
   const std::string path = file().resolved();
   requireReadableFile(file, path);
   TetMesh mesh = guardedRead("file", [&] { return mesh::readGmsh(path); });
-  MeshSource::scale(mesh, scale());
+  scale(mesh, scaleField());
   setMesh(std::move(mesh), "file");
 }
 

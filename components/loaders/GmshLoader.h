@@ -10,8 +10,8 @@ namespace sutura {
 class GmshLoader : public MeshSource {
  public:
   RequiredData<FilePath> file{this, "file", "MSH file (relative to the scene file)", NonEmpty()};
-  Data<double> scale{this, "scale",   1.0, "Factor from the file's length unit to metres (0.001 for mm)",
-                     "",   Positive()};
+  Data<double> scaleField{this, "scale",   1.0, "Factor from the file's length unit to metres (0.001 for mm)",
+                          "",   Positive()};
 
   void init() override;
 };

@@ -28,7 +28,7 @@ void VtkLoader::init() {
   const std::string path = file().resolved();
   requireReadableFile(file, path);
   TetMesh mesh = guardedRead("file", [&] { return mesh::readVtk(path, options); });
-  MeshSource::scale(mesh, scale());
+  scale(mesh, scaleField());
   setMesh(std::move(mesh), "file");
 }
 

@@ -14,8 +14,8 @@ class VtkLoader : public MeshSource {
  public:
   RequiredData<FilePath> file{this, "file", "Legacy .vtk or XML .vtu file (relative to the scene file)",
                               NonEmpty()};
-  Data<double> scale{this, "scale",   1.0, "Factor from the file's length unit to metres (0.001 for mm)",
-                     "",   Positive()};
+  Data<double> scaleField{this, "scale",   1.0, "Factor from the file's length unit to metres (0.001 for mm)",
+                          "",   Positive()};
   Data<std::string> cellTags{
       this, "cellTags", "",
       "Integer cell array of region tags (default: the file's first integer cell array, if any)"};

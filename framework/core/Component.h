@@ -13,6 +13,7 @@
 // Initialized (init() done) -> Ran (run() done); Failed when a step threw.
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <vector>
 
 #include "framework/core/Data.h"
@@ -92,6 +93,49 @@ class Component {
                           "Name of this component, unique in its node (default: the component's type)"};
 };
 
+// The public methods of Component, for the field-name check below: keep in step with the
+// class (tests/unit/core/test_field_names.cpp fails to compile on a name that is not one).
+// clang-format off
+#define SUTURA_COMPONENT_METHOD_NAMES(X, A)                                                  \
+  X(A, init) X(A, run) X(A, summary)                                                         \
+  X(A, name) X(A, className) X(A, path) X(A, label) X(A, location) X(A, node) X(A, state)     \
+  X(A, fail) X(A, warn) X(A, info) X(A, messages) X(A, fields) X(A, findField)               \
+  X(A, addField) X(A, setClassName) X(A, setLocation) X(A, setNode) X(A, setMessages)        \
+  X(A, setState) X(A, setDefaultName) X(A, nameField)
+// clang-format on
+
+// A field must not hide a method of Component (docs/architecture.md, "Object model"): in
+// `Data<bool> summary{this, "summary", ...}`, `exporter.summary()` would be the field, no
+// longer Component::summary(). The compiler's own name lookup decides: `&T::summary` is a
+// pointer to a data member exactly when a member of T (or of a base between T and
+// Component) hides the method. SUTURA_REGISTER_COMPONENT applies the check to every
+// registered component (a plugin's too), so a hiding field does not compile.
+namespace detail {
+#define SUTURA_DETAIL_DATA_MEMBER_TEST(unused, method)                  \
+  template <class T, class = void>                                      \
+  struct DataMemberNamed_##method : std::false_type {};                 \
+  template <class T>                                                    \
+  struct DataMemberNamed_##method<T, std::void_t<decltype(&T::method)>> \
+      : std::is_member_object_pointer<decltype(&T::method)> {};
+SUTURA_COMPONENT_METHOD_NAMES(SUTURA_DETAIL_DATA_MEMBER_TEST, )
+#undef SUTURA_DETAIL_DATA_MEMBER_TEST
+
+#define SUTURA_DETAIL_OR_DATA_MEMBER(T, method) || DataMemberNamed_##method<T>::value
+// True when a data member of T hides one of Component's methods.
+template <class T>
+constexpr bool fieldHidesComponentMethod() {
+  return false SUTURA_COMPONENT_METHOD_NAMES(SUTURA_DETAIL_OR_DATA_MEMBER, T);
+}
+#undef SUTURA_DETAIL_OR_DATA_MEMBER
+}  // namespace detail
+
 }  // namespace sutura
+
+// One static_assert per method name, so that the error names the field.
+#define SUTURA_DETAIL_ASSERT_NOT_HIDDEN(Class, method)                                                  \
+  static_assert(!::sutura::detail::DataMemberNamed_##method<Class>::value, #Class                       \
+                ": a field member named '" #method "' hides Component::" #method "(); name it " #method \
+                "Field or " #method "Link (docs/architecture.md, Object model)");
+#define SUTURA_CHECK_FIELD_NAMES(Class) SUTURA_COMPONENT_METHOD_NAMES(SUTURA_DETAIL_ASSERT_NOT_HIDDEN, Class)
 
 #include "framework/core/Node.h"

@@ -87,7 +87,10 @@ std::string didYouMean(std::string_view word, const std::vector<std::string>& ca
 #define SUTURA_CONCAT_IMPL(a, b) a##b
 #define SUTURA_CONCAT(a, b) SUTURA_CONCAT_IMPL(a, b)
 
+// Also checks, at compile time, that no field member of Class hides a method of Component
+// (SUTURA_CHECK_FIELD_NAMES, Component.h).
 #define SUTURA_REGISTER_COMPONENT(Class, xmlName, category, description)                                  \
+  SUTURA_CHECK_FIELD_NAMES(Class)                                                                         \
   static const ::sutura::ComponentRegistrar<Class> SUTURA_CONCAT(suturaComponentRegistrar_, __COUNTER__)( \
       xmlName, category, description)
 

@@ -5,7 +5,7 @@
 // searching up the tree.
 //
 //   Link<MeshProvider> mesh{this, "mesh", "Mesh to read (e.g. @/breast)"};
-//   RequiredLink<MechanicalState> state{this, "state", "..."};
+//   RequiredLink<MechanicalState> stateLink{this, "state", "..."};  // not `state`: Component::state()
 //   ... mesh.get()->mesh() ...   // valid from init() on
 //
 // T may be any class a component implements (dynamic_cast), or Node to name a node.

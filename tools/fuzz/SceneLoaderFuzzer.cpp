@@ -31,7 +31,7 @@ class FuzzProbe : public Component {
   Data<std::string> text{this, "text", "", "Text", NonEmpty()};
   Link<Component> other{this, "other", "Any component"};
   Link<FuzzProbe> peer{this, "peer", "Another probe"};
-  Link<Node> node{this, "node", "A node"};
+  Link<Node> nodeLink{this, "node", "A node"};
 };
 
 class FuzzNeeds : public Component {
