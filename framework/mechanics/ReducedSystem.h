@@ -1,15 +1,19 @@
 #pragma once
 // The energy of the free unknowns X: E(X) = Σ_terms Σ_elements W_e((P X + c)_e), with
 // gradient Pᵀ∇E and Hessian PᵀHP assembled directly (DESIGN.md §4): a scatter plan is
-// computed once (per element: its nodes' rows of P grouped by "reduced node" — a node
-// that owns unknowns — and, per pair of reduced nodes, the position of their block in
-// the CSC value array of the reduced Hessian). No sparse matrix product per iteration.
+// computed once (per element: the unknowns it touches, each of its coordinates' row of P
+// as (unknown, weight) pairs, and, per pair of those unknowns, the position of their
+// entry in the CSC value array of the reduced Hessian). No sparse matrix product per
+// iteration.
 //
-// Threads: OpenMP on all cores. Elements are coloured so that no two elements of one
-// colour touch the same reduced node; colours run in sequence, the elements of a colour
-// in parallel, so gradient and Hessian are bitwise identical for any thread count. The
-// energy is summed in fixed chunks, then the chunk sums in order: also bitwise
-// independent of the thread count.
+// Threads: OpenMP, for terms of at least kParallelElements elements (ReducedSystem.cpp;
+// smaller terms run on one thread). Each term's elements are grouped in blocks of
+// consecutive elements, and the blocks are coloured so that no two blocks of one colour
+// share an unknown; colours run in sequence, the blocks of a colour in parallel and the
+// elements of a block in order, so every gradient and Hessian entry receives its
+// contributions in the same order and is bitwise identical for any thread count. The
+// energy keeps one value per element, summed in element order after the term: also
+// bitwise independent of the thread count.
 //
 // Infeasible configurations (an element returns false or a non-finite value): value()
 // is +inf, gradient()/hessian() return false; never NaN.

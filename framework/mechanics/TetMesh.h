@@ -34,7 +34,7 @@ struct MeshQuality {
   double minVolume = 0;       // m^3
   double maxAspectRatio = 0;  // circumradius / (3 * inradius): 1 for a regular tetrahedron
   int worstAspectTet = -1;
-  // Added by the mesh module (compatible extension): where the other extremes are.
+  // The tetrahedra where the other extremes occur (-1 when there is none).
   int minVolumeTet = -1, minDihedralTet = -1, maxDihedralTet = -1;
   int tetCount = 0;
 };
