@@ -59,6 +59,16 @@ class MeshBuilder {
   [[noreturn]] void fail(int line, const std::string& message) const {
     throw MeshError(message, {file_, line});
   }
+  // The steps of build(), in order.
+  // Index of node `id` in nodeX_ (an error at `line` of `element` when undefined).
+  int nodeIndexOf(long long id, long long element, int line) const;
+  // Per node of the file (nodeX_ order): its index in the mesh, -1 when no tetrahedron
+  // uses it (the kept nodes stay in file order).
+  std::vector<int> renumberNodes() const;
+  // Points and tetrahedra, every tetrahedron checked (an error at its line).
+  TetMesh tetrahedra(const std::vector<int>& newIndex) const;
+  // Every region with its tetrahedra, cells and tagged nodes as listed (repeats kept).
+  std::vector<Region> regionMembers(const std::vector<int>& newIndex) const;
 
   std::string file_;
   std::vector<long long> nodeIds_;
