@@ -8,8 +8,14 @@
 
 namespace sutura::mesh {
 
-std::optional<std::vector<CurveChain>> orderIntoChains(const std::vector<Edge>& edges) {
-  std::unordered_map<int, std::vector<int>> incident;  // node -> edge indices
+namespace {
+
+using Incidence = std::unordered_map<int, std::vector<int>>;  // node -> edge indices
+
+// The edges at each node; nothing when the edges are not simple chains (an edge from a
+// node to itself, a repeated edge, a node with three or more edges).
+std::optional<Incidence> incidentEdges(const std::vector<Edge>& edges) {
+  Incidence incident;
   std::set<std::pair<int, int>> seen;
   for (int e = 0; e < static_cast<int>(edges.size()); ++e) {
     const auto [a, b] = edges[e];
@@ -20,65 +26,98 @@ std::optional<std::vector<CurveChain>> orderIntoChains(const std::vector<Edge>& 
   }
   for (const auto& [node, list] : incident)
     if (list.size() > 2) return std::nullopt;
+  return incident;
+}
 
-  std::vector<char> used(edges.size(), 0);
-  std::vector<CurveChain> chains;
-  for (int first = 0; first < static_cast<int>(edges.size()); ++first) {
-    if (used[first]) continue;
-    // Walk from the first edge forward and backward to collect the whole chain.
-    std::vector<int> chainEdges;
-    auto walk = [&](int startNode, int viaEdge,
-                    std::vector<int>& nodesOut) -> bool {  // returns true if it came back around
-      int node = startNode, edge = viaEdge;
-      while (true) {
-        const auto& list = incident[node];
-        int next = -1;
-        for (int e : list)
-          if (e != edge && !used[e]) next = e;
-        if (next < 0) {
-          for (int e : list)
-            if (e != edge && e == first) return true;  // closed the loop
-          return false;
-        }
-        used[next] = 1;
-        chainEdges.push_back(next);
-        node = edges[next][0] == node ? edges[next][1] : edges[next][0];
-        edge = next;
-        nodesOut.push_back(node);
-      }
-    };
-    chainEdges.push_back(first);
-    used[first] = 1;
-    std::vector<int> forward{edges[first][0], edges[first][1]};
+// Collects chains one at a time, marking the edges it has taken.
+class ChainTracer {
+ public:
+  ChainTracer(const std::vector<Edge>& edges, const Incidence& incident)
+      : edges_(edges), incident_(incident), used_(edges.size(), 0) {}
+
+  bool used(int edge) const { return used_[edge] != 0; }
+
+  // The whole chain through edge `first` (not yet used), in the direction of `first`;
+  // `chainEdges` gets the chain's edges.
+  CurveChain trace(int first, std::vector<int>& chainEdges) {
+    chainEdges.assign(1, first);
+    used_[first] = 1;
+    std::vector<int> forward{edges_[first][0], edges_[first][1]};
     CurveChain chain;
-    chain.closed = walk(edges[first][1], first, forward);
+    chain.closed = walk(first, edges_[first][1], first, forward, chainEdges);
     if (chain.closed) {
       forward.pop_back();  // the walk ended back on the start node
       chain.nodes = forward;
     } else {
       std::vector<int> backward;
-      walk(edges[first][0], first, backward);
+      walk(first, edges_[first][0], first, backward, chainEdges);
       chain.nodes.assign(backward.rbegin(), backward.rend());
       chain.nodes.insert(chain.nodes.end(), forward.begin(), forward.end());
     }
-    // Direction: the one most input edges agree with; ties keep the first edge's direction.
-    std::set<std::pair<int, int>> directed;
-    const int n = static_cast<int>(chain.nodes.size());
-    const int segments = chain.closed ? n : n - 1;
-    for (int i = 0; i < segments; ++i) directed.insert({chain.nodes[i], chain.nodes[(i + 1) % n]});
-    int agree = 0, disagree = 0;
-    for (int e : chainEdges) {
-      if (directed.count({edges[e][0], edges[e][1]}))
-        ++agree;
-      else if (directed.count({edges[e][1], edges[e][0]}))
-        ++disagree;
+    return chain;
+  }
+
+ private:
+  // Walks from `startNode`, arrived at through `viaEdge`, along unused edges, appending
+  // the nodes reached to `nodesOut`; true when it came back around to edge `first`.
+  bool walk(int first, int startNode, int viaEdge, std::vector<int>& nodesOut, std::vector<int>& chainEdges) {
+    int node = startNode, edge = viaEdge;
+    while (true) {
+      const std::vector<int>& list = incident_.at(node);
+      int next = -1;
+      for (int e : list)
+        if (e != edge && !used_[e]) next = e;
+      if (next < 0) {
+        for (int e : list)
+          if (e != edge && e == first) return true;  // closed the loop
+        return false;
+      }
+      used_[next] = 1;
+      chainEdges.push_back(next);
+      node = edges_[next][0] == node ? edges_[next][1] : edges_[next][0];
+      edge = next;
+      nodesOut.push_back(node);
     }
-    if (disagree > agree) {
-      if (chain.closed)
-        std::reverse(chain.nodes.begin() + 1, chain.nodes.end());  // keep the start node
-      else
-        std::reverse(chain.nodes.begin(), chain.nodes.end());
-    }
+  }
+
+  const std::vector<Edge>& edges_;
+  const Incidence& incident_;
+  std::vector<char> used_;
+};
+
+// Direction: the one most input edges agree with; ties keep the first edge's direction.
+void orientByMajority(CurveChain& chain, const std::vector<int>& chainEdges, const std::vector<Edge>& edges) {
+  std::set<std::pair<int, int>> directed;
+  const int n = static_cast<int>(chain.nodes.size());
+  const int segments = chain.closed ? n : n - 1;
+  for (int i = 0; i < segments; ++i) directed.insert({chain.nodes[i], chain.nodes[(i + 1) % n]});
+  int agree = 0, disagree = 0;
+  for (int e : chainEdges) {
+    if (directed.count({edges[e][0], edges[e][1]}))
+      ++agree;
+    else if (directed.count({edges[e][1], edges[e][0]}))
+      ++disagree;
+  }
+  if (disagree > agree) {
+    if (chain.closed)
+      std::reverse(chain.nodes.begin() + 1, chain.nodes.end());  // keep the start node
+    else
+      std::reverse(chain.nodes.begin(), chain.nodes.end());
+  }
+}
+
+}  // namespace
+
+std::optional<std::vector<CurveChain>> orderIntoChains(const std::vector<Edge>& edges) {
+  const std::optional<Incidence> incident = incidentEdges(edges);
+  if (!incident) return std::nullopt;
+  ChainTracer tracer(edges, *incident);
+  std::vector<CurveChain> chains;
+  std::vector<int> chainEdges;
+  for (int first = 0; first < static_cast<int>(edges.size()); ++first) {
+    if (tracer.used(first)) continue;
+    CurveChain chain = tracer.trace(first, chainEdges);
+    orientByMajority(chain, chainEdges, edges);
     chains.push_back(std::move(chain));
   }
   return chains;
