@@ -23,6 +23,86 @@ struct Sector {
   double width = 0, inner = 0;
 };
 
+// The closing's angles in radians: αL, αR, θ and the kept angle Θ = 2π - αL - αR.
+struct ClosingAngles {
+  double aL = 0, aR = 0, th = 0, kept = 0;
+};
+
+// Throws std::invalid_argument for angles or a blend height that make no closing.
+ClosingAngles checkedAngles(const WedgeClosing& c) {
+  ClosingAngles a;
+  a.aL = c.alphaLeftDeg * kDeg;
+  a.aR = c.alphaRightDeg * kDeg;
+  a.th = c.thetaDeg * kDeg;
+  a.kept = 2 * kPi - a.aL - a.aR;
+  if (!(a.kept > 0)) throw std::invalid_argument("wedge closing: alphaL + alphaR must be below 360 degrees");
+  if (!(a.th >= -a.aL - 1e-12 && a.th <= a.aR + 1e-12))
+    throw std::invalid_argument("wedge closing: theta must lie inside the wedge, in [-alphaL, alphaR]");
+  if (!(c.blendHeight > 0)) throw std::invalid_argument("wedge closing: blendHeight must be > 0");
+  return a;
+}
+
+// Where the nodes of the rest mesh lie around the y axis: their distance ρ from it,
+// their angle φ in the kept range and whether they are on a cut face.
+class WedgeFrame {
+ public:
+  WedgeFrame(const TetMesh& rest, const ClosingAngles& angles, const ClosingNodes& nodes)
+      : rest_(rest), a_(angles), role_(rest.nodeCount(), 0) {
+    double scale = 0;
+    for (int n = 0; n < rest.nodeCount(); ++n) scale = std::max(scale, rest.points.col(n).norm());
+    axisTolerance_ = 1e-9 * std::max(scale, 1e-3);
+    for (int n : nodes.cutRight) role_[n] = 1;
+    for (int n : nodes.cutLeft) role_[n] = 2;
+  }
+
+  double radius(int n) const { return std::hypot(rest_.points(0, n), rest_.points(2, n)); }
+  // On the axis: a rotation leaves the node in place.
+  bool onAxis(double radius) const { return radius <= axisTolerance_; }
+  bool onCutFace(int n) const { return role_[n] != 0; }
+  // φ in the kept range [αR, 2π - αL] (a node exactly on a face gets the face's value).
+  double keptAngle(int n) const {
+    if (role_[n] == 1) return a_.aR;
+    if (role_[n] == 2) return 2 * kPi - a_.aL;
+    double phi = angleAroundAxis(rest_.points.col(n));
+    if (phi < a_.aR - 1e-9) phi += 2 * kPi;
+    return std::clamp(phi, a_.aR, 2 * kPi - a_.aL);
+  }
+  // A rear sector measured from its nodes (the right one from αR up, the left one from
+  // 2π - αL down).
+  Sector sector(const std::vector<int>& list, bool right) const {
+    Sector s;
+    s.inner = std::numeric_limits<double>::infinity();
+    for (int n : list) {
+      const double r = radius(n);
+      if (onAxis(r)) {
+        s.inner = 0;
+        continue;
+      }
+      s.present = true;
+      s.width = std::max(s.width, right ? keptAngle(n) - a_.aR : 2 * kPi - a_.aL - keptAngle(n));
+      s.inner = std::min(s.inner, r);
+    }
+    s.present = s.present && s.width > 1e-9;
+    return s;
+  }
+
+ private:
+  const TetMesh& rest_;
+  ClosingAngles a_;
+  std::vector<char> role_;  // 1: cut right, 2: cut left
+  double axisTolerance_ = 0;
+};
+
+// The weight w(φ, ρ) of the rear sectors: 1 on their cut-face edge, 0 beyond them.
+double rearWeight(const ClosingAngles& a, const Sector& rearR, const Sector& rearL, double phi, double r) {
+  double w = 0;
+  if (rearR.present && r >= rearR.inner * (1 - 1e-9) && phi <= a.aR + rearR.width)
+    w = std::max(w, smootherstep(1 - (phi - a.aR) / rearR.width));
+  if (rearL.present && r >= rearL.inner * (1 - 1e-9) && phi >= 2 * kPi - a.aL - rearL.width)
+    w = std::max(w, smootherstep(1 - (2 * kPi - a.aL - phi) / rearL.width));
+  return w;
+}
+
 }  // namespace
 
 double angleAroundAxis(const Vec3& p) { return std::atan2(-p.x(), -p.z()); }
@@ -55,68 +135,20 @@ double automaticBlendHeight(const TetMesh& rest, WedgeClosing closing, const Clo
 }
 
 Vector closeWedge(const TetMesh& rest, const WedgeClosing& c, const ClosingNodes& nodes) {
-  const double aL = c.alphaLeftDeg * kDeg, aR = c.alphaRightDeg * kDeg, th = c.thetaDeg * kDeg;
-  const double kept = 2 * kPi - aL - aR;
-  if (!(kept > 0)) throw std::invalid_argument("wedge closing: alphaL + alphaR must be below 360 degrees");
-  if (!(th >= -aL - 1e-12 && th <= aR + 1e-12))
-    throw std::invalid_argument("wedge closing: theta must lie inside the wedge, in [-alphaL, alphaR]");
-  if (!(c.blendHeight > 0)) throw std::invalid_argument("wedge closing: blendHeight must be > 0");
-
-  const int N = rest.nodeCount();
-  double scale = 0;
-  for (int n = 0; n < N; ++n) scale = std::max(scale, rest.points.col(n).norm());
-  const double axisTolerance = 1e-9 * std::max(scale, 1e-3);
-
-  // φ in the kept range [αR, 2π - αL] (a node exactly on a face gets the face's value).
-  std::vector<char> role(N, 0);  // 1: cut right, 2: cut left
-  for (int n : nodes.cutRight) role[n] = 1;
-  for (int n : nodes.cutLeft) role[n] = 2;
-  auto keptAngle = [&](int n) {
-    if (role[n] == 1) return aR;
-    if (role[n] == 2) return 2 * kPi - aL;
-    double phi = angleAroundAxis(rest.points.col(n));
-    if (phi < aR - 1e-9) phi += 2 * kPi;
-    return std::clamp(phi, aR, 2 * kPi - aL);
-  };
-  auto radius = [&](int n) { return std::hypot(rest.points(0, n), rest.points(2, n)); };
-
-  // Rear sectors measured from their nodes.
-  auto sector = [&](const std::vector<int>& list, bool right) {
-    Sector s;
-    s.inner = std::numeric_limits<double>::infinity();
-    for (int n : list) {
-      const double r = radius(n);
-      if (r <= axisTolerance) {
-        s.inner = 0;
-        continue;
-      }
-      s.present = true;
-      s.width = std::max(s.width, right ? keptAngle(n) - aR : 2 * kPi - aL - keptAngle(n));
-      s.inner = std::min(s.inner, r);
-    }
-    s.present = s.present && s.width > 1e-9;
-    return s;
-  };
-  const Sector rearR = sector(nodes.slidingRight, true), rearL = sector(nodes.slidingLeft, false);
-  auto rearWeight = [&](double phi, double r) {
-    double w = 0;
-    if (rearR.present && r >= rearR.inner * (1 - 1e-9) && phi <= aR + rearR.width)
-      w = std::max(w, smootherstep(1 - (phi - aR) / rearR.width));
-    if (rearL.present && r >= rearL.inner * (1 - 1e-9) && phi >= 2 * kPi - aL - rearL.width)
-      w = std::max(w, smootherstep(1 - (2 * kPi - aL - phi) / rearL.width));
-    return w;
-  };
+  const ClosingAngles a = checkedAngles(c);
+  const WedgeFrame frame(rest, a, nodes);
+  const Sector rearR = frame.sector(nodes.slidingRight, true), rearL = frame.sector(nodes.slidingLeft, false);
 
   Vector x = rest.positions();
-  for (int n = 0; n < N; ++n) {
-    const double r = radius(n);
-    if (r <= axisTolerance) continue;  // on the axis: a rotation leaves it in place
-    const double phi = keptAngle(n);
-    const double delta = th + (phi - aR) * 2 * kPi / kept - phi;
+  for (int n = 0; n < rest.nodeCount(); ++n) {
+    const double r = frame.radius(n);
+    if (frame.onAxis(r)) continue;
+    const double phi = frame.keptAngle(n);
+    const double delta = a.th + (phi - a.aR) * 2 * kPi / a.kept - phi;
     double b = 1;
-    if (role[n] == 0) {
+    if (!frame.onCutFace(n)) {
       const double s = smootherstep(rest.points(1, n) / c.blendHeight);
-      b = s + (1 - s) * rearWeight(phi, r);
+      b = s + (1 - s) * rearWeight(a, rearR, rearL, phi, r);
     }
     const double turned = phi + b * delta;
     x[3 * n + 0] = -r * std::sin(turned);
