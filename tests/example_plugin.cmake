@@ -4,7 +4,7 @@
 add_library(sutura_example MODULE ${CMAKE_CURRENT_SOURCE_DIR}/plugins/example/ExamplePlugin.cpp)
 target_include_directories(sutura_example PRIVATE ${CMAKE_SOURCE_DIR})
 target_link_libraries(sutura_example PRIVATE Eigen3::Eigen)
-foreach(program test_required_plugin test_scene_loader)
+foreach(program test_required_plugin test_scene_loader test_untrusted_input)
   if(TARGET ${program})
     set_target_properties(${program} PROPERTIES ENABLE_EXPORTS ON)
     add_dependencies(${program} sutura_example)

@@ -7,6 +7,7 @@
 #include <random>
 #include <stdexcept>
 
+#include "framework/core/MemoryBudget.h"
 #include "framework/mechanics/mesh/SurfaceExtraction.h"
 
 namespace sutura::breast {
@@ -207,6 +208,11 @@ LayerPlan planLayers(const BreastShape& s, const Meridian& mer) {
   LayerPlan plan;
   const int n = plan.n = s.meridianSubdivisions;
   const int layers = plan.layers = s.angularLayers > 0 ? s.angularLayers : automaticAngularLayers(s);
+  // At most 6 tetrahedra per meridian cell and layer: refuse before allocating what cannot fit.
+  checkMemoryEstimate(tetMeshRunBytes(double(n + 1) * (n + 1) * (layers + 1), 6.0 * n * n * layers),
+                      "a breast mesh of resolution " + std::to_string(n) + " and " + std::to_string(layers) +
+                          " angular layers",
+                      {}, {}, "resolution");
   const double theta = s.keptAngle();
   const double phiStart = s.alphaRightDeg * BreastShape::degree;
   plan.iInner = std::clamp(static_cast<int>(std::ceil(s.rearInnerRadius / (mer.a / n) - 1e-9)), 0, n - 1);

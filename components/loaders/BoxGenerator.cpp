@@ -1,5 +1,6 @@
 #include "components/loaders/BoxGenerator.h"
 
+#include "framework/core/MemoryBudget.h"
 #include "framework/mechanics/mesh/BoxMesh.h"
 
 namespace sutura {
@@ -10,9 +11,13 @@ SUTURA_REGISTER_COMPONENT(
 
 void BoxGenerator::init() {
   const std::vector<int>& d = divisions();
-  const long long cells = static_cast<long long>(d[0]) * d[1] * d[2];
-  if (cells > 50'000'000LL)
-    fail(divisions, "too many cells (" + std::to_string(cells) + "); at most 50 million");
+  // In double: the product of three ints overflows long long (and would wrap past the cap).
+  const double cells = double(d[0]) * double(d[1]) * double(d[2]);
+  if (cells > 50'000'000.0)
+    fail(divisions, "too many cells (" + std::to_string(d[0]) + " x " + std::to_string(d[1]) + " x " +
+                        std::to_string(d[2]) + "); at most 50 million");
+  const double nodes = double(d[0] + 1LL) * double(d[1] + 1LL) * double(d[2] + 1LL);
+  checkMemoryEstimate(tetMeshRunBytes(nodes, 6 * cells), "this box", location(), label(), "divisions");
   TetMesh mesh = guardedRead("size", [&] { return mesh::makeBoxMesh(origin(), size(), {d[0], d[1], d[2]}); });
   setMesh(std::move(mesh), "size");
 }

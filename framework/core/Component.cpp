@@ -68,6 +68,7 @@ void Component::addField(BaseData* field) { fields_.push_back(field); }
 void Component::setDefaultName(std::string name) {
   // A default name is not "given": isSet() stays false.
   name_.setDefault(std::move(name));
+  if (node_) node_->nameChanged(*this);
 }
 
 }  // namespace sutura

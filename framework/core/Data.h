@@ -247,7 +247,12 @@ class Data : public BaseData {
       : Data(owner, name, std::move(defaultValue), std::move(help), std::string(), std::move(constraint)) {}
 
   // The value: the source's when linked to another field.
-  const T& value() const { return source_ ? source_->value() : value_; }
+  // (A loop, not a recursion: a long chain of field links cannot overflow the stack.)
+  const T& value() const {
+    const Data<T>* d = this;
+    while (d->source_) d = d->source_;
+    return d->value_;
+  }
   const T& operator()() const { return value(); }
   // Sets the value from C++ (cuts a field link).
   void setValue(T v) {

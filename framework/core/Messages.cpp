@@ -2,6 +2,8 @@
 
 #include <iostream>
 
+#include "framework/core/PrintableText.h"
+
 namespace sutura {
 
 const char* severityName(Severity severity) {
@@ -20,7 +22,8 @@ std::string Message::format() const {
   std::string s = std::string(severityName(severity)) + ": ";
   if (!where.text().empty()) s += where.text() + ": ";
   if (!component.empty()) s += component + ": ";
-  return s + text;
+  // Text in messages often quotes files: never raw to a terminal, never unbounded.
+  return printableMessage(s + text);
 }
 
 void Messages::add(Message message) {

@@ -4,6 +4,7 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <unordered_map>
 #include <variant>
 #include <vector>
 
@@ -32,8 +33,10 @@ class Node {
   using Entry = std::variant<Component*, Node*>;
   const std::vector<Entry>& entries() const { return entries_; }
 
-  Node* child(std::string_view name) const;           // nullptr when none
-  Component* component(std::string_view name) const;  // by name(), nullptr when none
+  // By name, in constant time (a hashed index: scenes with many thousands of siblings load
+  // in linear time). nullptr when none.
+  Node* child(std::string_view name) const;
+  Component* component(std::string_view name) const;  // by name()
 
   // Every component of this node (not of its children, not of its parents) that is a T.
   template <class T>
@@ -53,7 +56,8 @@ class Node {
 
   // True when a component or a child node of this node has that name.
   bool hasName(std::string_view name) const { return component(name) || child(name); }
-  // `base` when no component or child node has that name, else base2, base3, ...
+  // `base` when no component or child node has that name, else base2, base3, ... (a
+  // counter per base name: naming n unnamed siblings costs n steps, not n^2).
   std::string unusedName(const std::string& base) const;
 
   // --- building (loader, tests) ---
@@ -61,6 +65,9 @@ class Node {
   Node& addChild(std::string name);
   void setLocation(SourceLocation where) { location_ = std::move(where); }
   void setName(std::string name) { name_ = std::move(name); }
+  // A component of this node has a new name: indexes it (Component::setDefaultName, the
+  // loader and Scene::create call it after setting a name).
+  void nameChanged(Component& component);
 
  private:
   [[noreturn]] void failSeveral(const std::string& type, std::size_t count) const;
@@ -73,6 +80,11 @@ class Node {
   std::vector<Node*> children_;
   std::vector<Component*> components_;
   std::vector<Entry> entries_;
+  // name -> the first component / child node that has it (stale entries are checked against
+  // the current name on lookup).
+  mutable std::unordered_map<std::string, Component*> componentIndex_;
+  std::unordered_map<std::string, Node*> childIndex_;
+  mutable std::unordered_map<std::string, long long> nextSuffix_;
 };
 
 }  // namespace sutura

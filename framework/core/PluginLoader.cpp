@@ -1,14 +1,18 @@
 #include "framework/core/PluginLoader.h"
 
 #include <dlfcn.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
+#include <iostream>
 #include <map>
 #include <mutex>
 
+#include "framework/core/ElfSymbols.h"
 #include "framework/core/Factory.h"
+#include "framework/core/PrintableText.h"
 
 namespace sutura {
 
@@ -26,6 +30,15 @@ std::map<std::string, std::string>& loadedPlugins() {
 std::mutex& pluginMutex() {
   static std::mutex m;
   return m;
+}
+
+struct Policy {
+  bool allowed = true;
+  std::vector<std::string> dirs;  // --plugin-dir
+};
+Policy& policy() {
+  static Policy p;
+  return p;
 }
 
 // The folder of the running program (build/bin), "" when unknown.
@@ -51,15 +64,17 @@ struct LibraryScope {
 
 }  // namespace
 
-std::vector<std::string> pluginSearchPath(const std::string& sceneDir) {
+std::vector<std::string> pluginSearchPath() {
   std::vector<std::string> dirs;
   auto add = [&](const std::string& d) {
-    if (d.empty()) return;
+    // Only absolute folders: a relative one would mean another folder in every working folder.
+    if (d.empty() || d.front() != '/') return;
     std::string normal = fs::path(d).lexically_normal().string();
     for (const auto& known : dirs)
       if (known == normal) return;
     dirs.push_back(normal);
   };
+  for (const auto& d : policy().dirs) add(d);
   if (const char* env = std::getenv("SUTURA_PLUGIN_PATH")) {
     std::string list = env;
     for (std::size_t start = 0;;) {
@@ -69,9 +84,34 @@ std::vector<std::string> pluginSearchPath(const std::string& sceneDir) {
       start = colon + 1;
     }
   }
-  add(sceneDir);
   if (std::string bin = programDir(); !bin.empty()) add((fs::path(bin).parent_path() / "lib").string());
   return dirs;
+}
+
+void setPluginDirs(std::vector<std::string> absoluteDirs) {
+  std::lock_guard<std::mutex> lock(pluginMutex());
+  policy().dirs = std::move(absoluteDirs);
+}
+
+void setPluginsAllowed(bool allowed) {
+  std::lock_guard<std::mutex> lock(pluginMutex());
+  policy().allowed = allowed;
+}
+
+bool pluginsAllowed() {
+  std::lock_guard<std::mutex> lock(pluginMutex());
+  return policy().allowed;
+}
+
+std::string pluginFileProblem(const std::string& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) return "cannot be examined";
+  if (!S_ISREG(st.st_mode)) return "is not a regular file";
+  if (st.st_mode & (S_IWGRP | S_IWOTH))
+    return "is writable by other users (group or world): anyone could change the code it runs; "
+           "chmod go-w it";
+  if (st.st_uid != ::getuid() && st.st_uid != 0) return "belongs to another user (neither you nor root)";
+  return {};
 }
 
 bool isPluginLoaded(const std::string& name) {
@@ -79,30 +119,48 @@ bool isPluginLoaded(const std::string& name) {
   return loadedPlugins().count(name) != 0;
 }
 
-std::string loadPlugin(const std::string& name, const std::string& sceneDir, const SourceLocation& where) {
+std::string loadPlugin(const std::string& name, const SourceLocation& where) {
   std::lock_guard<std::mutex> lock(pluginMutex());
+  if (!policy().allowed)
+    throw InputError("plugin '" + printableText(name) +
+                         "' refused: plugins are switched off (--no-plugins); a plugin is code, and "
+                         "loading one means trusting whoever wrote it",
+                     where);
   if (!validPluginName(name))
-    throw InputError("plugin name '" + name +
+    throw InputError("plugin name '" + printableText(name) +
                          "' is not valid: letters, digits, '_' and '-' only (the library is libNAME.so)",
                      where);
   if (auto it = loadedPlugins().find(name); it != loadedPlugins().end()) return it->second;
 
-  std::vector<std::string> dirs = pluginSearchPath(sceneDir);
+  std::vector<std::string> dirs = pluginSearchPath();
   std::string fileName = "lib" + name + ".so";
   std::string file;
   for (const auto& d : dirs) {
     std::error_code ec;
     fs::path candidate = fs::path(d) / fileName;
-    if (fs::is_regular_file(candidate, ec)) {
-      file = candidate.string();
-      break;
-    }
+    if (!fs::exists(candidate, ec)) continue;
+    // The real file (symbolic links resolved), checked before dlopen runs any of its code.
+    fs::path real = fs::canonical(candidate, ec);
+    if (ec) throw InputError("plugin '" + name + "': cannot resolve " + candidate.string(), where);
+    if (std::string why = pluginFileProblem(real.string()); !why.empty())
+      throw InputError("plugin '" + name + "': " + real.string() + " " + why + "; it was not loaded", where);
+    // Its entry point, read from the file: a library that is no sutura plugin is refused
+    // before dlopen runs its constructors.
+    std::string why;
+    if (!elfDefinesSymbol(real.string(), "sutura_component_library_name", why))
+      throw InputError("plugin '" + name + "' (" + real.string() +
+                           ") is not a sutura component library: it " + why +
+                           " (SUTURA_COMPONENT_LIBRARY(\"" + name + "\")); it was not loaded",
+                       where);
+    file = real.string();
+    break;
   }
   if (file.empty()) {
     std::string searched;
     for (const auto& d : dirs) searched += "\n  " + d;
     throw InputError("plugin '" + name + "' not found: no " + fileName + " in" + searched +
-                         "\nbuild the plugin, or add its folder to SUTURA_PLUGIN_PATH",
+                         "\nbuild the plugin, or add its folder to SUTURA_PLUGIN_PATH (absolute) or give "
+                         "--plugin-dir DIR; a scene's own folder is never searched",
                      where);
   }
 
@@ -139,6 +197,7 @@ std::string loadPlugin(const std::string& name, const std::string& sceneDir, con
                      where);
   }
   loadedPlugins().emplace(name, file);
+  std::cerr << "sutura: loaded plugin " << name << " from " << file << '\n';
   return file;
 }
 

@@ -6,15 +6,16 @@ namespace sutura {
 
 RequiredPlugin::RequiredPlugin() {
   name_.setHelp(
-      "The component library to load: libNAME.so, searched in SUTURA_PLUGIN_PATH, the scene's folder, "
-      "then the lib/ folder of the sutura build");
+      "The component library to load: libNAME.so, searched in the --plugin-dir folders, the absolute "
+      "folders of SUTURA_PLUGIN_PATH, then the lib/ folder of the sutura build (never the scene's folder). A "
+      "plugin is code: loading one is trusting it");
 }
 
-void RequiredPlugin::load(const std::string& sceneDir) {
+void RequiredPlugin::load() {
   if (!nameField().isSet())
     fail("name", "which plugin? e.g. <RequiredPlugin name=\"myplugin\"/> loads libmyplugin.so");
   try {
-    loadedFile_ = loadPlugin(name(), sceneDir, location());
+    loadedFile_ = loadPlugin(name(), location());
   } catch (const InputError& e) {
     fail(nameField(), e.message());
   }
@@ -22,7 +23,7 @@ void RequiredPlugin::load(const std::string& sceneDir) {
 
 void RequiredPlugin::init() {
   // Loaded while the scene was read; a RequiredPlugin made in C++ loads here.
-  if (loadedFile_.empty()) load({});
+  if (loadedFile_.empty()) load();
 }
 
 SUTURA_REGISTER_COMPONENT(

@@ -8,8 +8,9 @@ namespace sutura {
 class RequiredPlugin : public Component {
  public:
   RequiredPlugin();
-  // Loads the library named by the "name" field (called by the loader right after parsing).
-  void load(const std::string& sceneDir);
+  // Loads the library named by the "name" field (called by the loader right after parsing),
+  // from the folders of PluginLoader.h (never the scene's folder).
+  void load();
   const std::string& loadedFile() const { return loadedFile_; }
   void init() override;
 

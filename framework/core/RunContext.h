@@ -5,6 +5,9 @@
 #include <string>
 #include <vector>
 
+#include "framework/core/Error.h"
+#include "framework/core/OutputName.h"
+
 namespace sutura {
 
 class Messages;
@@ -17,8 +20,12 @@ class RunContext {
   // A temporary folder, renamed to the final output folder when the whole run is done.
   // Exists when run() is called.
   const std::filesystem::path& outputDir() const { return outputDir_; }
-  // outputDir() / fileName
-  std::filesystem::path outputFile(const std::string& fileName) const { return outputDir_ / fileName; }
+  // outputDir() / fileName. `fileName` must be a plain name (OutputName.h): InputError
+  // otherwise, so that nothing is ever written outside the results folder.
+  std::filesystem::path outputFile(const std::string& fileName) const {
+    if (std::string why = outputNameProblem(fileName); !why.empty()) throw InputError(why);
+    return outputDir_ / fileName;
+  }
   Messages& messages() const { return *messages_; }
   // True when progress bars make sense.
   bool stderrIsTerminal() const { return stderrIsTerminal_; }

@@ -4,6 +4,7 @@
 #include <functional>
 #include <map>
 #include <set>
+#include <unordered_map>
 
 #include "framework/core/Factory.h"
 
@@ -33,6 +34,8 @@ std::vector<std::string> namesIn(const Node& node) {
 }
 
 std::string nodeLabel(const Node& node) { return node.parent() ? "node " + node.path() : "the root node"; }
+
+std::string fieldPath(const BaseData& field) { return field.owner()->path() + "." + field.name(); }
 
 // The error thrown by a component, with the component's place added when it lacks it.
 [[noreturn]] void rethrowWithContext(const InputError& e, const Component& c) {
@@ -200,49 +203,81 @@ void Scene::link() {
       if (t.component != c) dependsOn_[c].push_back(t.component);
     }
   }
-  // Field-link cycles: a chain of sources that comes back.
-  for (Component* c : all)
-    for (BaseData* f : c->fields()) {
-      std::vector<const BaseData*> chain{f};
-      std::set<const BaseData*> seen{f};
-      for (const BaseData* s = f->source(); s; s = s->source()) {
-        chain.push_back(s);
-        if (!seen.insert(s).second) {
-          std::string text;
-          for (const BaseData* g : chain) {
-            if (!text.empty()) text += " -> ";
-            text += g->owner()->path() + "." + g->name();
+  // Field-link cycles: a chain of sources that comes back. Each field has at most one source,
+  // so one walk per field that stops at the first field already walked finds every cycle in
+  // linear time (a long chain @a.f -> @b.f -> ... costs its length, not its square).
+  {
+    enum class Walk { OnPath, Done };
+    std::unordered_map<const BaseData*, Walk> walked;
+    for (Component* c : all)
+      for (BaseData* f : c->fields()) {
+        std::vector<const BaseData*> chain;
+        const BaseData* s = f;
+        for (; s; s = s->source()) {
+          auto it = walked.find(s);
+          if (it == walked.end()) {
+            walked.emplace(s, Walk::OnPath);
+            chain.push_back(s);
+            continue;
           }
-          throw InputError("field links form a cycle: " + text, f->givenAt(), c->label(), f->name());
+          if (it->second == Walk::OnPath) {
+            std::string text;
+            std::size_t first = 0;
+            while (chain[first] != s) ++first;
+            for (std::size_t k = first; k < chain.size(); ++k) text += fieldPath(*chain[k]) + " -> ";
+            text += fieldPath(*s);
+            throw InputError("field links form a cycle: " + text, f->givenAt(), c->label(), f->name());
+          }
+          break;
+        }
+        for (const BaseData* g : chain) walked[g] = Walk::Done;
+      }
+  }
+  // Component-link cycles (A links B, B links A): no init order can serve both. An iterative
+  // depth-first walk: a chain of thousands of links cannot overflow the stack.
+  {
+    enum class Mark { None, Open, Done };
+    std::unordered_map<const Component*, Mark> mark;
+    struct Frame {
+      Component* component;
+      std::size_t next;
+    };
+    std::vector<Frame> stack;
+    std::vector<std::pair<Component*, const BaseLink*>> path;  // the link taken out of each open frame
+    for (Component* start : all) {
+      if (mark[start] != Mark::None) continue;
+      mark[start] = Mark::Open;
+      stack.push_back({start, 0});
+      while (!stack.empty()) {
+        Frame& top = stack.back();
+        const auto& out = linksTo[top.component];
+        if (top.next == out.size()) {
+          mark[top.component] = Mark::Done;
+          stack.pop_back();
+          if (!path.empty()) path.pop_back();
+          continue;
+        }
+        const auto [target, link] = out[top.next++];
+        Component* from = top.component;
+        Mark& m = mark[target];
+        if (m == Mark::Open) {
+          path.emplace_back(from, link);
+          std::size_t first = 0;
+          while (path[first].first != target) ++first;
+          std::string text;
+          for (std::size_t k = first; k < path.size(); ++k)
+            text += path[k].first->path() + "." + path[k].second->name() + " -> ";
+          text += target->path();
+          throw InputError("component links form a cycle: " + text, link->givenAt(), from->label(),
+                           link->name());
+        }
+        if (m == Mark::None) {
+          m = Mark::Open;
+          path.emplace_back(from, link);
+          stack.push_back({target, 0});
         }
       }
     }
-  // Component-link cycles (A links B, B links A): no init order can serve both.
-  {
-    enum class Mark { None, Open, Done };
-    std::map<const Component*, Mark> mark;
-    std::vector<std::pair<Component*, const BaseLink*>> stack;
-    std::function<void(Component*)> visit = [&](Component* c) {
-      mark[c] = Mark::Open;
-      for (const auto& [target, link] : linksTo[c]) {
-        stack.emplace_back(c, link);
-        if (mark[target] == Mark::Open) {
-          std::size_t first = 0;
-          while (stack[first].first != target) ++first;
-          std::string text;
-          for (std::size_t k = first; k < stack.size(); ++k)
-            text += stack[k].first->path() + "." + stack[k].second->name() + " -> ";
-          text += target->path();
-          throw InputError("component links form a cycle: " + text, link->givenAt(), c->label(),
-                           link->name());
-        }
-        if (mark[target] == Mark::None) visit(target);
-        stack.pop_back();
-      }
-      mark[c] = Mark::Done;
-    };
-    for (Component* c : all)
-      if (mark[c] == Mark::None) visit(c);
   }
   for (Component* c : all) c->setState(ComponentState::Linked);
   linked_ = true;
@@ -344,7 +379,10 @@ Component& Scene::create(Node& node, const std::string& className,
     }
     f->read(value, c.location(), context);
   }
-  if (!c.nameField().isSet()) c.setDefaultName(node.unusedName(c.className()));
+  if (!c.nameField().isSet())
+    c.setDefaultName(node.unusedName(c.className()));
+  else
+    node.nameChanged(c);
   c.setState(ComponentState::Parsed);
   return c;
 }

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "framework/core/Factory.h"
+#include "framework/core/InputFile.h"
 #include "framework/core/RequiredPlugin.h"
 
 namespace sutura {
@@ -27,6 +28,12 @@ constexpr std::uintmax_t kMaxSceneBytes = 64u << 20;
 constexpr std::size_t kMaxIncludeDepth = 32;
 // Files read in all, counting repeats: bounds a file that includes another many times over.
 constexpr std::size_t kMaxIncludedFiles = 10000;
+// Bytes read in all, the main file and every include counted each time it is read: a small
+// file whose includes fan out (100 x 100 x a 2 MiB part) is refused after this much, not
+// after gigabytes.
+constexpr std::uintmax_t kMaxTotalSceneBytes = 64u << 20;
+// Elements (components and nodes) in all: a real scene has tens; each costs memory.
+constexpr std::size_t kMaxElements = 100000;
 
 // Keeps user text short and printable in messages.
 std::string shown(std::string_view text, std::size_t max = 60) { return printableText(text, max); }
@@ -163,6 +170,7 @@ std::string readSceneFile(const fs::path& path, const std::string& shownName,
     throw InputError(prefix + " '" + shownName + "' is " + std::to_string(size >> 20) +
                          " MiB; a scene file is at most " + std::to_string(kMaxSceneBytes >> 20) + " MiB",
                      where);
+  noteInputFile(path.string());
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError("cannot read " + prefix + " '" + shownName + "': " + std::strerror(errno), where);
   std::ostringstream text;
@@ -192,6 +200,12 @@ class SceneBuilder {
         for (std::size_t j = k; j < includeStack_.size(); ++j) chain += includeStack_[j].second + " -> ";
         throw InputError("include cycle: " + chain + shownName, includedFrom);
       }
+    bytesRead_ += text.size();
+    if (bytesRead_ > kMaxTotalSceneBytes)
+      throw InputError("the scene and its includes amount to more than " +
+                           std::to_string(kMaxTotalSceneBytes >> 20) +
+                           " MiB of text (includes that fan out?); a scene is at most that",
+                       includedFrom.text().empty() ? SourceLocation{shownName, 0} : includedFrom);
     if (++filesRead_ > kMaxIncludedFiles)
       throw InputError("more than " + std::to_string(kMaxIncludedFiles) +
                            " files included in all (an include that fans out?)",
@@ -279,6 +293,7 @@ class SceneBuilder {
                          {source.name, a->GetLineNum()});
     }
     if (!name) throw InputError("a <Node> needs a name, e.g. <Node name=\"suture\">", where);
+    countElement(where);
     checkName(name, where, "<Node>");
     requireUnique(parent, name, where);
     Node& child = parent.addChild(name);
@@ -323,6 +338,7 @@ class SceneBuilder {
     if (isPlugin && !options_.allowPlugins)
       throw InputError("<RequiredPlugin> is not allowed here: loading component libraries is switched off",
                        where);
+    countElement(where);
     std::unique_ptr<Component> made = Factory::instance().create(type);
     if (!made)
       throw InputError(
@@ -351,6 +367,7 @@ class SceneBuilder {
       checkName(a->Value(), at, c.label());
       requireUnique(node, a->Value(), at);
       c.nameField().read(a->Value(), at, context);
+      node.nameChanged(c);
     }
     for (const tinyxml2::XMLAttribute* a = e.FirstAttribute(); a; a = a->Next()) {
       if (std::strcmp(a->Name(), "name") == 0) continue;
@@ -363,12 +380,21 @@ class SceneBuilder {
       field->read(a->Value(), at, context);
     }
     c.setState(ComponentState::Parsed);
-    if (isPlugin) static_cast<RequiredPlugin&>(c).load(source.baseDir);
+    if (isPlugin) static_cast<RequiredPlugin&>(c).load();
   }
 
   const LoadOptions& options_;
   std::vector<std::pair<std::string, std::string>> includeStack_;  // (absolute file, shown name)
   std::size_t filesRead_ = 0;
+  std::uintmax_t bytesRead_ = 0;
+  std::size_t elements_ = 0;
+
+  void countElement(const SourceLocation& where) {
+    if (++elements_ > kMaxElements)
+      throw InputError("more than " + std::to_string(kMaxElements) +
+                           " components and nodes in all; a scene is not that large",
+                       where);
+  }
 };
 
 // Components without a name get their class name, made unique among siblings; done after

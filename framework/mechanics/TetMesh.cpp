@@ -162,7 +162,9 @@ void TetMesh::validate() const {
                       (source.empty() ? std::string() : " in " + source));
   for (int t = 0; t < tetCount(); ++t)
     if (auto problem = mesh::tetDefect(*this, t)) throw MeshError(describeTet(t) + ": " + *problem);
-  for (const auto& [name, r] : regions) {
+  for (const auto& entry : regions) {
+    const std::string& name = entry.first;  // (a named variable: lambdas cannot capture bindings in clang 14)
+    const Region& r = entry.second;
     auto bad = [&](const std::string& what) {
       throw MeshError("region '" + name + "' refers to " + what +
                       (source.empty() ? std::string() : " in " + source));

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "framework/core/Error.h"
+#include "framework/core/PrintableText.h"
 
 namespace fs = std::filesystem;
 
@@ -59,6 +60,9 @@ const RegressionExclusion* RegressionList::findExclusion(const std::string& name
 }
 
 std::string RegressionList::referencePath(const RegressionEntry& entry) const {
+  // Plain names only (checked when the list is read); checked again here, where it matters.
+  if (entry.name.empty() || entry.name.find('/') != std::string::npos || entry.name.front() == '.')
+    throw InputError("regression scene name '" + printableText(entry.name) + "' is not a plain file name");
   return (fs::path(referenceDir) / (entry.name + ".ref")).string();
 }
 
@@ -103,6 +107,13 @@ RegressionList parseRegressionList(const std::string& text, const std::string& f
     const std::string& key = w[0];
     if (key == "scene") {
       if (w.size() != 2) throw error("expected 'scene NAME'");
+      // The name is a file name twice over (NAME.xml in the scenes folder, NAME.ref in the
+      // references folder): a plain name only, so that --update never writes elsewhere.
+      if (w[1] == "." || w[1] == ".." || w[1].find_first_of("/\\") != std::string::npos ||
+          w[1].front() == '.')
+        throw error("scene name '" + printableText(w[1]) +
+                    "' must be a plain file name (no '/', no leading '.'): its reference is NAME.ref in the "
+                    "references folder");
       if (!names.insert(w[1]).second) throw error("scene '" + w[1] + "' is listed twice");
       RegressionEntry e;
       e.name = w[1];

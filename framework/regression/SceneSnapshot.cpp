@@ -9,6 +9,8 @@
 #include <sstream>
 
 #include "framework/core/Factory.h"
+#include "framework/core/InputFile.h"
+#include "framework/core/PrintableText.h"
 #include "framework/core/Scene.h"
 #include "framework/io/StageNaming.h"
 #include "framework/mechanics/MechanicalState.h"
@@ -180,13 +182,14 @@ SceneSnapshot parseReference(const std::string& text, const std::string& fileNam
   };
   auto number = [&](const std::string& t) {
     double v = 0;
-    if (!readDouble(t, v)) throw error("'" + t + "' is not a number");
+    if (!readDouble(t, v)) throw error("'" + printableText(t) + "' is not a number");
     return v;
   };
   auto integer = [&](const std::string& t) {
     int v = 0;
     auto [p, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
-    if (ec != std::errc() || p != t.data() + t.size() || v < 0) throw error("'" + t + "' is not a count");
+    if (ec != std::errc() || p != t.data() + t.size() || v < 0)
+      throw error("'" + printableText(t) + "' is not a count");
     return v;
   };
   if (!next(line) || line != kMagic)
@@ -218,12 +221,12 @@ SceneSnapshot parseReference(const std::string& text, const std::string& fileNam
           else if (t.rfind("rel=", 0) == 0)
             s.tolerance.relative = number(t.substr(4));
           else
-            throw error("bad tolerance '" + t + "'");
+            throw error("bad tolerance '" + printableText(t) + "'");
         }
       } else
-        throw error("unknown header line '" + key + "'");
+        throw error("unknown header line '" + printableText(key) + "'");
     } else if (ended) {
-      throw error("'" + key + "' after the end of stage '" + stage->name + "'");
+      throw error("'" + printableText(key) + "' after the end of stage '" + printableText(stage->name) + "'");
     } else if (key == "converged")
       stage->converged = value == "1";
     else if (key == "message")
@@ -240,6 +243,10 @@ SceneSnapshot parseReference(const std::string& text, const std::string& fileNam
       (key == "scalar" ? stage->scalars : stage->info).emplace_back(name, number(v));
     } else if (key == "positions") {
       const int count = integer(value);
+      // Each position is a line of at least 8 characters ("0 0 0 0\n"): a count the file
+      // cannot hold is refused before anything is allocated for it.
+      if (static_cast<std::size_t>(count) > text.size() / 8)
+        throw error("'positions " + std::to_string(count) + "' claims more positions than the file can hold");
       stage->positions.resize(3 * static_cast<Eigen::Index>(count));
       for (int n = 0; n < count; ++n) {
         if (!next(line)) throw error("the file ends inside the positions of stage '" + stage->name + "'");
@@ -254,18 +261,14 @@ SceneSnapshot parseReference(const std::string& text, const std::string& fileNam
     } else if (key == "end") {
       ended = true;
     } else
-      throw error("unknown stage line '" + key + "'");
+      throw error("unknown stage line '" + printableText(key) + "'");
   }
   if (!ended) throw error("stage '" + stage->name + "' has no 'end' (truncated file?)");
   return s;
 }
 
 SceneSnapshot readReferenceFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError("cannot read the reference " + path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return parseReference(text.str(), path);
+  return parseReference(readInputFile(path, "reference file"), path);
 }
 
 void writeReferenceFile(const std::string& path, const SceneSnapshot& snapshot) {

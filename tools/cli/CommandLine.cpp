@@ -1,8 +1,10 @@
 #include "tools/cli/CommandLine.h"
 
+#include <charconv>
 #include <filesystem>
 #include <iostream>
 
+#include "framework/core/InputFile.h"
 #include "framework/core/PluginLoader.h"
 #include "framework/core/Scene.h"
 
@@ -29,6 +31,23 @@ SceneArguments parseSceneArguments(const std::vector<std::string>& args, const A
       if (parsed.out) throw UsageError(command + ": --out given twice");
       parsed.out = valueOf(i, "--out");
       if (parsed.out->empty()) throw UsageError(command + ": --out needs a folder");
+    } else if (is(a, "--plugin-dir")) {
+      const std::string dir = valueOf(i, "--plugin-dir");
+      std::error_code ec;
+      const std::filesystem::path absolute = std::filesystem::absolute(dir, ec);
+      if (dir.empty() || ec || !std::filesystem::is_directory(absolute, ec))
+        throw UsageError(command + ": --plugin-dir '" + dir + "' is not a folder");
+      parsed.pluginDirs.push_back(absolute.lexically_normal().string());
+    } else if (a == "--no-plugins") {
+      parsed.noPlugins = true;
+    } else if (is(a, "--max-input-mib")) {
+      const std::string v = valueOf(i, "--max-input-mib");
+      unsigned long long n = 0;
+      const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), n);
+      if (ec != std::errc() || end != v.data() + v.size() || n < 1 || n > (1ull << 20))
+        throw UsageError(command + ": --max-input-mib takes a number of MiB in [1, 1048576], not '" + v +
+                         "'");
+      parsed.maxInputMib = n;
     } else if (allowed.plugins && is(a, "--plugin"))
       parsed.plugins.push_back(valueOf(i, "--plugin"));
     else if (a.size() > 1 && a[0] == '-')
@@ -40,6 +59,9 @@ SceneArguments parseSceneArguments(const std::vector<std::string>& args, const A
     else
       parsed.scene = a;
   }
+  if (!parsed.pluginDirs.empty()) setPluginDirs(parsed.pluginDirs);
+  if (parsed.noPlugins) setPluginsAllowed(false);
+  if (parsed.maxInputMib) setInputFileLimit(*parsed.maxInputMib << 20);
   return parsed;
 }
 
@@ -50,9 +72,7 @@ void echoSceneMessages(Scene& scene) {
 }
 
 void loadPlugins(const std::vector<std::string>& plugins) {
-  std::error_code ec;
-  std::string here = std::filesystem::current_path(ec).string();
-  for (const auto& p : plugins) loadPlugin(p, here, {"--plugin " + p, 0});
+  for (const auto& p : plugins) loadPlugin(p, {"--plugin " + p, 0});
 }
 
 }  // namespace sutura::cli

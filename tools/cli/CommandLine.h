@@ -1,6 +1,8 @@
 #pragma once
 // Parsing of the arguments shared by the scene commands (run, check):
 //   SCENE [--set node/component.field=value]... [--out DIR] [--plugin NAME]...
+//   and, for every command that takes them, the trust options:
+//   [--plugin-dir DIR]... [--no-plugins] [--max-input-mib N]
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -19,10 +21,13 @@ class UsageError : public std::runtime_error {
 };
 
 struct SceneArguments {
-  std::string scene;                 // "" when none was given
-  std::vector<std::string> sets;     // --set texts, in order (later ones win)
-  std::optional<std::string> out;    // --out DIR
-  std::vector<std::string> plugins;  // --plugin NAME (components and help)
+  std::string scene;                              // "" when none was given
+  std::vector<std::string> sets;                  // --set texts, in order (later ones win)
+  std::optional<std::string> out;                 // --out DIR
+  std::vector<std::string> plugins;               // --plugin NAME (components and help)
+  std::vector<std::string> pluginDirs;            // --plugin-dir DIR (absolute)
+  bool noPlugins = false;                         // --no-plugins
+  std::optional<unsigned long long> maxInputMib;  // --max-input-mib N
 };
 
 struct AllowedOptions {
@@ -30,6 +35,7 @@ struct AllowedOptions {
 };
 
 // Throws UsageError for an unknown option, a missing option value or a second scene.
+// Applies the trust options (PluginLoader.h, InputFile.h) for the rest of the process.
 SceneArguments parseSceneArguments(const std::vector<std::string>& args, const AllowedOptions& allowed,
                                    const std::string& command);
 

@@ -9,6 +9,7 @@
 
 #include "framework/core/Error.h"
 #include "framework/core/Factory.h"
+#include "framework/core/PrintableText.h"
 #include "framework/regression/RegressionCompare.h"
 #include "framework/regression/RegressionList.h"
 #include "framework/regression/RegressionRun.h"
@@ -205,8 +206,9 @@ int runRegressCommand(const std::vector<std::string>& args) {
       rows.push_back({entry->name, "-", 0, 0, RegressionStatus::Error, e.what()});
     }
   }
-  std::cout << formatRegressionTable(rows);
-  for (const auto& n : notes) std::cout << n << '\n';
+  // The details quote files (references, scenes): never raw to the terminal.
+  std::cout << printableMessage(formatRegressionTable(rows), 1u << 20);
+  for (const auto& n : notes) std::cout << printableMessage(n) << '\n';
   const bool ok = allPassed(rows);
   int failed = 0;
   for (const auto& r : rows) failed += r.status != RegressionStatus::Pass;

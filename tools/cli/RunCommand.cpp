@@ -6,6 +6,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "framework/core/OutputName.h"
 #include "framework/core/SceneLoader.h"
 #include "framework/io/Json.h"
 #include "tools/cli/CommandLine.h"
@@ -62,14 +63,14 @@ int runRunCommand(const std::vector<std::string>& args) {
   OutputFolder folder(outDir);  // removed again unless committed
   RunContext context(folder.temporary(), scene->messages(), ::isatty(STDERR_FILENO) != 0);
   scene->run(context);
-  writeRunRecord(folder.temporary() / OutputFolder::kMarkerFile, scenePath, a.sets, *scene, context);
+  writeRunRecord(folder.temporary() / kRunRecordFile, scenePath, a.sets, *scene, context);
   folder.commit();
 
   if (!context.converged()) {
     std::cerr << "sutura: not converged:";
     for (const auto& r : context.notConvergedReasons()) std::cerr << "\n  " << r;
     std::cerr << "\nthe last state was written to " << outDir.string() << " (marked as not converged in "
-              << OutputFolder::kMarkerFile << ")\n";
+              << kRunRecordFile << ")\n";
     return kNotConverged;
   }
   std::cout << "results: " << outDir.string() << '\n';

@@ -21,6 +21,12 @@ usage:
         scene regression tests against tests/references/.
   sutura --help | --version
 
+trust options (run, check, components, help):
+  --no-plugins          refuse every <RequiredPlugin> (for scenes from others)
+  --plugin-dir DIR      also load plugins from DIR; a scene's own folder is never
+                        searched: a plugin is code, loading one is trusting it
+  --max-input-mib N     the size limit of one mesh or input file (default 256)
+
 --set node/component.field=value overrides a field of the scene, e.g.
   --set sag/NeoHookean.mu=2000   (the path as in the scene: node names, then the
   component's name, which is its type unless it was given a name)

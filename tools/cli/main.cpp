@@ -5,11 +5,13 @@
 #include <vector>
 
 #include "framework/core/Error.h"
+#include "framework/core/PrintableText.h"
 #include "tools/cli/CheckCommand.h"
 #include "tools/cli/CommandLine.h"
 #include "tools/cli/ComponentsCommand.h"
 #include "tools/cli/ExitCodes.h"
 #include "tools/cli/HelpCommand.h"
+#include "tools/cli/InterruptCleanup.h"
 #include "tools/cli/RegressCommand.h"
 #include "tools/cli/RunCommand.h"
 #include "tools/cli/Usage.h"
@@ -47,23 +49,24 @@ int dispatch(const std::vector<std::string>& args) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  installInterruptCleanup();  // first: before any thread exists
   std::vector<std::string> args(argv + 1, argv + argc);
   try {
     return dispatch(args);
   } catch (const UsageError& e) {
-    std::cerr << "sutura: " << e.what() << "\nsee sutura --help\n";
+    std::cerr << "sutura: " << sutura::printableMessage(e.what()) << "\nsee sutura --help\n";
     return kUsageError;
   } catch (const sutura::InputError& e) {
-    std::cerr << "error: " << e.what() << '\n';
+    std::cerr << "error: " << sutura::printableMessage(e.what()) << '\n';
     return kInputError;
   } catch (const sutura::ConvergenceError& e) {
-    std::cerr << "not converged: " << e.what() << '\n';
+    std::cerr << "not converged: " << sutura::printableMessage(e.what()) << '\n';
     return kNotConverged;
   } catch (const std::bad_alloc&) {
     std::cerr << "error: out of memory\n";
     return kInternalError;
   } catch (const std::exception& e) {
-    std::cerr << "internal error: " << e.what()
+    std::cerr << "internal error: " << sutura::printableMessage(e.what())
               << "\nthis is a defect of sutura; please report it with the scene\n";
     return kInternalError;
   }

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "framework/core/Error.h"
+#include "framework/core/MemoryBudget.h"
 #include "framework/mechanics/mesh/SurfaceExtraction.h"
 
 namespace sutura::mesh {
@@ -16,11 +17,15 @@ TetMesh makeBoxMesh(const Vec3& origin, const Vec3& size, const std::array<int, 
     if (divisions[k] < 1) throw InputError("box divisions must be at least 1 along each axis");
   }
   const long long nx = divisions[0], ny = divisions[1], nz = divisions[2];
-  const long long nodes = (nx + 1) * (ny + 1) * (nz + 1), tets = 6 * nx * ny * nz;
+  // The sizes in double first: the products of three ints overflow long long.
+  const double nodesEstimate = double(nx + 1) * double(ny + 1) * double(nz + 1),
+               tetsEstimate = 6.0 * double(nx) * double(ny) * double(nz);
+  const std::string cells = std::to_string(nx) + " x " + std::to_string(ny) + " x " + std::to_string(nz);
   // 3 coordinates per node index into Vector of int-indexed sparse matrices later.
-  if (nodes > (1LL << 29) || tets > (1LL << 30))
-    throw InputError("box with " + std::to_string(nx) + " x " + std::to_string(ny) + " x " +
-                     std::to_string(nz) + " cells is too large");
+  if (nodesEstimate > double(1LL << 29) || tetsEstimate > double(1LL << 30))
+    throw InputError("box with " + cells + " cells is too large");
+  checkMemoryEstimate(tetMeshRunBytes(nodesEstimate, tetsEstimate), "a box of " + cells + " cells");
+  const long long nodes = (nx + 1) * (ny + 1) * (nz + 1), tets = 6 * nx * ny * nz;
   auto id = [&](long long i, long long j, long long k) {
     return static_cast<int>(i + (nx + 1) * (j + (ny + 1) * k));
   };

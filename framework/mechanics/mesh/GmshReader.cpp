@@ -121,6 +121,11 @@ class GmshParser {
   long long integer(const Line& line, size_t i, const std::string& what) {
     return s_.toInt({line.tokens[i], line.number}, what);
   }
+  // A tag stored as int: range-checked before it is narrowed (and before abs()).
+  int tag(const Line& line, size_t i, const std::string& what) {
+    return static_cast<int>(s_.toIntIn({line.tokens[i], line.number}, what, -kMaxTag, kMaxTag));
+  }
+  static constexpr long long kMaxTag = 2147483647;
   double number(const Line& line, size_t i, const std::string& what) {
     return s_.toDouble({line.tokens[i], line.number}, what);
   }
@@ -160,7 +165,8 @@ class GmshParser {
     for (long long i = 0; i < n; ++i) {
       const Line line = next("$PhysicalNames");
       if (line.tokens.size() < 3) s_.fail(line.number, "physical name: expected 'dimension tag \"name\"'");
-      const long long dim = integer(line, 0, "physical dimension"), tag = integer(line, 1, "physical tag");
+      const long long dim = integer(line, 0, "physical dimension");
+      const int physical = tag(line, 1, "physical tag");
       if (dim < 0 || dim > 3)
         s_.fail(line.number, "physical dimension " + std::to_string(dim) + " is not 0, 1, 2 or 3");
       const size_t open = line.text.find('"'), close = line.text.rfind('"');
@@ -168,7 +174,12 @@ class GmshParser {
         s_.fail(line.number, "physical name must be in double quotes");
       const std::string name(line.text.substr(open + 1, close - open - 1));
       if (name.empty()) s_.fail(line.number, "empty physical name");
-      physicalNames_[{static_cast<int>(dim), static_cast<int>(tag)}] = {name, line.number};
+      const auto [it, added] = physicalNames_.emplace(std::make_pair(static_cast<int>(dim), physical),
+                                                      std::make_pair(name, line.number));
+      if (!added)
+        s_.fail(line.number, "physical group (dimension " + std::to_string(dim) + ", tag " +
+                                 std::to_string(physical) + ") is named twice (first at line " +
+                                 std::to_string(it->second.second) + ")");
     }
     expectEnd("PhysicalNames");
   }
@@ -184,14 +195,15 @@ class GmshParser {
         const size_t physAt = d == 0 ? 4 : 7;  // after tag and coordinates / bounding box
         if (line.tokens.size() < physAt + 1)
           s_.fail(line.number, std::string(kindWord(d)) + " entity: too few values");
-        const int tag = static_cast<int>(integer(line, 0, "entity tag"));
+        const int entityTag = tag(line, 0, "entity tag");
         const long long np = count(line, physAt, "number of physical tags");
         if (line.tokens.size() < physAt + 1 + np)
-          s_.fail(line.number, "entity " + std::to_string(tag) + ": fewer physical tags than announced");
+          s_.fail(line.number,
+                  "entity " + std::to_string(entityTag) + ": fewer physical tags than announced");
         std::vector<int> tags;
         for (long long k = 0; k < np; ++k)
-          tags.push_back(std::abs(static_cast<int>(integer(line, physAt + 1 + k, "physical tag"))));
-        entityPhysicals_[{d, tag}] = tags;
+          tags.push_back(std::abs(tag(line, physAt + 1 + k, "physical tag")));
+        entityPhysicals_[{d, entityTag}] = tags;
       }
     expectEnd("Entities");
   }
@@ -302,7 +314,8 @@ class GmshParser {
     for (long long b = 0; b < blocks; ++b) {
       const Line bh = next("$Elements");
       expectTokens(bh, 4, "element block header (entity dimension, entity tag, element type, count)");
-      const long long dim = integer(bh, 0, "entity dimension"), entity = integer(bh, 1, "entity tag");
+      const long long dim = integer(bh, 0, "entity dimension");
+      const int entity = tag(bh, 1, "entity tag");
       const long long code = integer(bh, 2, "element type"), n = count(bh, 3, "number of elements in block");
       const GmshType* type = gmshType(code);
       if (!type) s_.fail(bh.number, "unknown Gmsh element type " + std::to_string(code));
@@ -310,8 +323,7 @@ class GmshParser {
         s_.fail(bh.number,
                 "element block of dimension " + std::to_string(dim) + " holds " + type->name + " elements");
       std::vector<int> tags;
-      if (auto it = entityPhysicals_.find({type->dim, static_cast<int>(entity)});
-          it != entityPhysicals_.end())
+      if (auto it = entityPhysicals_.find({type->dim, entity}); it != entityPhysicals_.end())
         tags = it->second;
       const int set = regionSetFor(type->dim, tags, bh.number);
       const bool keep = accept(*type, set, tags, bh.number);
@@ -349,8 +361,8 @@ class GmshParser {
           "element " + std::to_string(id) + " (" + type->name + ", " + std::to_string(ntags) + " tags)");
       std::vector<int> tags;
       if (ntags >= 1) {
-        const long long physical = integer(line, 3, "physical tag");
-        if (physical != 0) tags.push_back(static_cast<int>(std::abs(physical)));
+        const int physical = tag(line, 3, "physical tag");
+        if (physical != 0) tags.push_back(std::abs(physical));
       }
       const int set = regionSetFor(type->dim, tags, line.number);
       if (accept(*type, set, tags, line.number)) add(*type, id, line, 3 + static_cast<size_t>(ntags), set);

@@ -6,15 +6,14 @@
 #include <fstream>
 #include <sstream>
 
+#include "framework/core/InputFile.h"
+#include "framework/core/PrintableText.h"
+
 namespace sutura::mesh {
 namespace {
 bool isSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\v' || c == '\f'; }
 
-std::string shown(std::string_view token) {
-  std::string s(token.substr(0, 40));
-  if (token.size() > 40) s += "...";
-  return "'" + s + "'";
-}
+std::string shown(std::string_view token) { return "'" + printableText(token, 40) + "'"; }
 }  // namespace
 
 TextScanner::TextScanner(std::string text, std::string file)
@@ -26,15 +25,7 @@ TextScanner::TextScanner(std::string text, std::string file, int firstLine)
 TextScanner TextScanner::fromFile(const std::string& path) { return TextScanner(readText(path), path); }
 
 std::string TextScanner::readText(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw MeshError("mesh file not found", {path, 0});
-  if (!std::filesystem::is_regular_file(path, ec)) throw MeshError("not a regular file", {path, 0});
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw MeshError("cannot open mesh file for reading", {path, 0});
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  if (in.bad()) throw MeshError("error while reading mesh file", {path, 0});
-  return buffer.str();
+  return readInputFile<MeshError>(path, "mesh file");
 }
 
 bool TextScanner::nextLine(Line& out) {
@@ -106,6 +97,15 @@ long long TextScanner::toInt(const Token& token, const std::string& what) const 
     fail(token.line, what + " " + shown(token.text) + " is out of range");
   if (ec != std::errc() || ptr != s.data() + s.size() || s.empty())
     fail(token.line, "expected an integer for " + what + ", found " + shown(token.text));
+  return value;
+}
+
+long long TextScanner::toIntIn(const Token& token, const std::string& what, long long min,
+                               long long max) const {
+  const long long value = toInt(token, what);
+  if (value < min || value > max)
+    fail(token.line, what + " " + shown(token.text) + " is out of range [" + std::to_string(min) + ", " +
+                         std::to_string(max) + "]");
   return value;
 }
 

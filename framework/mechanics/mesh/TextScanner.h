@@ -27,7 +27,8 @@ class TextScanner {
   TextScanner(std::string text, std::string file);
   // Text that starts at line `firstLine` of `file` (e.g. the contents of an XML element).
   TextScanner(std::string text, std::string file, int firstLine);
-  // Throws MeshError when the file is missing, not a regular file or unreadable.
+  // Throws MeshError when the file is missing, not a regular file, larger than
+  // inputFileLimit() (InputFile.h) or unreadable.
   static TextScanner fromFile(const std::string& path);
   // The whole file, with the same checks and errors as fromFile().
   static std::string readText(const std::string& path);
@@ -48,6 +49,8 @@ class TextScanner {
   [[noreturn]] void fail(int line, const std::string& message) const { throw MeshError(message, at(line)); }
 
   long long toInt(const Token& token, const std::string& what) const;
+  // An integer in [min, max]: what a file says is range-checked before it is narrowed.
+  long long toIntIn(const Token& token, const std::string& what, long long min, long long max) const;
   double toDouble(const Token& token, const std::string& what) const;
   // Token-stream shortcuts.
   long long expectInt(const std::string& what) { return toInt(expectToken(what), what); }

@@ -33,9 +33,10 @@ struct VtkArray {
   std::string name;
   bool integerType = false;  // declared with an integer type
   int components = 1;
-  std::vector<double> values;  // tuples, component-major inside a tuple
-  std::vector<int> lines;      // line of each tuple
-  int line = 0;                // where the array starts
+  std::vector<double> values;       // tuples, component-major inside a tuple
+  std::vector<long long> integers;  // instead of values, for arrays read as integers (cells)
+  std::vector<int> lines;           // line of each tuple
+  int line = 0;                     // where the array starts
 };
 
 struct VtkGrid {

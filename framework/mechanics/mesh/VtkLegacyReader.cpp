@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cctype>
 
+#include "framework/core/PrintableText.h"
 #include "framework/mechanics/mesh/TextScanner.h"
 #include "framework/mechanics/mesh/VtkReader.h"
 
@@ -41,13 +42,13 @@ class LegacyParser {
     if (upper(format.text) == "BINARY")
       s_.fail(format.line, "binary legacy VTK files are not supported; save as ASCII");
     if (upper(format.text) != "ASCII")
-      s_.fail(format.line, "expected ASCII on the third line, found '" + std::string(format.text) + "'");
+      s_.fail(format.line, "expected ASCII on the third line, found '" + printableText(format.text) + "'");
     const Token dataset = s_.expectToken("DATASET");
     if (upper(dataset.text) != "DATASET")
-      s_.fail(dataset.line, "expected DATASET, found '" + std::string(dataset.text) + "'");
+      s_.fail(dataset.line, "expected DATASET, found '" + printableText(dataset.text) + "'");
     const Token kind = s_.expectToken("data set type");
     if (upper(kind.text) != "UNSTRUCTURED_GRID")
-      s_.fail(kind.line, "data set type " + std::string(kind.text) +
+      s_.fail(kind.line, "data set type " + printableText(kind.text) +
                              " is not supported; a tetrahedral UNSTRUCTURED_GRID is needed");
     bool havePoints = false, haveCells = false, haveTypes = false;
     std::vector<long long> cellTypes;
@@ -63,7 +64,8 @@ class LegacyParser {
       } else if (key == "CELL_TYPES") {
         typesLine = t->line;
         const long long n = count("number of cell types");
-        for (long long i = 0; i < n; ++i) cellTypes.push_back(s_.expectInt("cell type"));
+        for (long long i = 0; i < n; ++i)
+          cellTypes.push_back(s_.toIntIn(s_.expectToken("cell type"), "cell type", 0, 255));
         haveTypes = true;
       } else if (key == "CELL_DATA" || key == "POINT_DATA") {
         attributes_ = key == "CELL_DATA" ? &grid_.cellArrays : &grid_.pointArrays;
@@ -77,7 +79,7 @@ class LegacyParser {
                  key == "TEXTURE_COORDINATES" || key == "COLOR_SCALARS" || key == "LOOKUP_TABLE") {
         readAttribute(key, *t);
       } else {
-        s_.fail(t->line, "unexpected '" + std::string(t->text) +
+        s_.fail(t->line, "unexpected '" + printableText(t->text) +
                              "' (expected POINTS, CELLS, CELL_TYPES, CELL_DATA or POINT_DATA)");
       }
     }
@@ -98,6 +100,18 @@ class LegacyParser {
     const long long n = s_.toInt(t, what);
     if (n < 0) s_.fail(t.line, what + " is negative");
     return n;
+  }
+  // A count stored as int (numbers of components): range-checked before it is narrowed.
+  int smallCount(const std::string& what, int max) {
+    return static_cast<int>(s_.toIntIn(s_.expectToken(what), what, 0, max));
+  }
+  // tuples x components values, refused when the product cannot be a real array.
+  long long product(long long tuples, long long components, int line, const std::string& what) {
+    long long total = 0;
+    if (__builtin_mul_overflow(tuples, components, &total))
+      s_.fail(line, what + ": " + std::to_string(tuples) + " x " + std::to_string(components) +
+                        " values is more than any file holds");
+    return total;
   }
 
   void readPoints(const Token& at) {
@@ -123,13 +137,13 @@ class LegacyParser {
       // CELLS nOffsets nConnectivity / OFFSETS type ... / CONNECTIVITY type ...
       const Token o = s_.expectToken("OFFSETS");
       if (upper(o.text) != "OFFSETS")
-        s_.fail(o.line, "expected OFFSETS, found '" + std::string(o.text) + "'");
+        s_.fail(o.line, "expected OFFSETS, found '" + printableText(o.text) + "'");
       s_.expectToken("offset type");
       std::vector<long long> offsets;
       for (long long i = 0; i < first; ++i) offsets.push_back(s_.expectInt("cell offset"));
       const Token c = s_.expectToken("CONNECTIVITY");
       if (upper(c.text) != "CONNECTIVITY")
-        s_.fail(c.line, "expected CONNECTIVITY, found '" + std::string(c.text) + "'");
+        s_.fail(c.line, "expected CONNECTIVITY, found '" + printableText(c.text) + "'");
       s_.expectToken("connectivity type");
       std::vector<long long> conn;
       std::vector<int> lines;
@@ -143,6 +157,9 @@ class LegacyParser {
         s_.fail(o.line, "OFFSETS must run from 0 to the connectivity size " + std::to_string(second));
       for (size_t i = 0; i + 1 < offsets.size(); ++i) {
         if (offsets[i + 1] < offsets[i]) s_.fail(o.line, "OFFSETS decrease at cell " + std::to_string(i));
+        if (offsets[i + 1] > second)
+          s_.fail(o.line, "offset " + std::to_string(offsets[i + 1]) + " of cell " + std::to_string(i) +
+                              " is beyond the connectivity size " + std::to_string(second));
         VtkCell cell;
         cell.nodes.assign(conn.begin() + offsets[i], conn.begin() + offsets[i + 1]);
         cell.line = offsets[i] < second ? lines[offsets[i]] : c.line;
@@ -180,7 +197,7 @@ class LegacyParser {
 
   // Values of one array: stored when it may be a region tag array, else only counted.
   void readValues(VtkArray& array, long long tuples, bool store) {
-    const long long total = tuples * array.components;
+    const long long total = product(tuples, array.components, array.line, "array '" + array.name + "'");
     for (long long i = 0; i < total; ++i) {
       const Token t = s_.expectToken("values of array '" + array.name + "'");
       if (!store) continue;
@@ -197,14 +214,15 @@ class LegacyParser {
   }
 
   void requireAttributes(const Token& at) {
-    if (!attributes_) s_.fail(at.line, std::string(at.text) + " outside CELL_DATA or POINT_DATA");
+    if (!attributes_) s_.fail(at.line, printableText(at.text) + " outside CELL_DATA or POINT_DATA");
   }
 
   void readAttribute(const std::string& key, const Token& at) {
     if (key == "LOOKUP_TABLE") {  // a colour table: name size, then 4 values per entry
       s_.expectToken("lookup table name");
       const long long n = count("lookup table size");
-      for (long long i = 0; i < 4 * n; ++i) s_.expectToken("lookup table values");
+      const long long values = product(n, 4, at.line, "lookup table");
+      for (long long i = 0; i < values; ++i) s_.expectToken("lookup table values");
       return;
     }
     requireAttributes(at);
@@ -215,7 +233,8 @@ class LegacyParser {
       const std::string type(s_.expectToken("data type").text);
       array.integerType = isIntegerType(type);
       if (auto n = s_.peekToken(); n && n->line == at.line)
-        array.components = static_cast<int>(s_.expectInt("number of components"));
+        array.components = static_cast<int>(
+            s_.toIntIn(s_.expectToken("number of components"), "number of components", 1, 4));
       if (array.components < 1 || array.components > 4)
         s_.fail(at.line, "SCALARS must have 1 to 4 components");
       if (auto n = s_.peekToken(); n && upper(n->text) == "LOOKUP_TABLE") {
@@ -223,9 +242,9 @@ class LegacyParser {
         s_.expectToken("lookup table name");
       }
     } else if (key == "COLOR_SCALARS") {
-      array.components = static_cast<int>(count("number of colour components"));
+      array.components = smallCount("number of colour components", 1000);
     } else if (key == "TEXTURE_COORDINATES") {
-      array.components = static_cast<int>(count("texture dimension"));
+      array.components = smallCount("texture dimension", 1000);
       s_.expectToken("data type");
     } else {
       array.components = key == "TENSORS" ? 9 : 3;
@@ -245,7 +264,7 @@ class LegacyParser {
       VtkArray array;
       array.name = std::string(name.text);
       array.line = name.line;
-      array.components = static_cast<int>(count("number of components"));
+      array.components = smallCount("number of components", 1000);
       if (array.components < 1 || array.components > 1000)
         s_.fail(name.line, "bad number of components for '" + array.name + "'");
       const long long tuples = count("number of tuples");

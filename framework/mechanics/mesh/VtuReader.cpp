@@ -75,21 +75,27 @@ class VtuParser {
     }
     if (!conn || !offs || !types)
       fail(cells->GetLineNum(), "<Cells> needs the DataArrays 'connectivity', 'offsets' and 'types'");
-    const VtkArray offsets = readArray(offs, nCells, true, 1);
-    const VtkArray typeCodes = readArray(types, nCells, true, 1);
-    const VtkArray connectivity = readArray(conn, -1, true, 1);
+    // Indices, offsets and cell types are integers: read as integers (1.9 is an error, not 1).
+    const VtkArray offsets = readArray(offs, nCells, true, 1, true);
+    const VtkArray typeCodes = readArray(types, nCells, true, 1, true);
+    const VtkArray connectivity = readArray(conn, -1, true, 1, true);
+    const long long connectivitySize = static_cast<long long>(connectivity.integers.size());
     long long begin = 0;
     for (long long c = 0; c < nCells; ++c) {
-      const long long end = static_cast<long long>(offsets.values[c]);
-      if (end < begin || end > static_cast<long long>(connectivity.values.size()))
+      const long long end = offsets.integers[c];
+      if (end < begin || end > connectivitySize)
         fail(offsets.lines[c], "offset " + std::to_string(end) + " of cell " + std::to_string(c) +
                                    " is out of range [" + std::to_string(begin) + ", " +
-                                   std::to_string(connectivity.values.size()) + "]");
+                                   std::to_string(connectivitySize) + "]");
       VtkCell cell;
-      cell.type = static_cast<int>(typeCodes.values[c]);
+      const long long type = typeCodes.integers[c];
+      if (type < 0 || type > 255)
+        fail(typeCodes.lines[c], "cell type " + std::to_string(type) + " of cell " + std::to_string(c) +
+                                     " is out of range [0, 255]");
+      cell.type = static_cast<int>(type);
       cell.line = begin < end ? connectivity.lines[begin] : offsets.lines[c];
       for (long long k = begin; k < end; ++k) {
-        const long long n = static_cast<long long>(connectivity.values[k]);
+        const long long n = connectivity.integers[k];
         if (n < 0 || n >= nPoints)
           fail(connectivity.lines[k], "cell " + std::to_string(c) + " refers to point " + std::to_string(n) +
                                           ", out of range [0, " + std::to_string(nPoints) + ")");
@@ -98,8 +104,8 @@ class VtuParser {
       grid_.cells.push_back(std::move(cell));
       begin = end;
     }
-    if (begin != static_cast<long long>(connectivity.values.size()))
-      fail(conn->GetLineNum(), "connectivity has " + std::to_string(connectivity.values.size()) +
+    if (begin != connectivitySize)
+      fail(conn->GetLineNum(), "connectivity has " + std::to_string(connectivitySize) +
                                    " entries, the offsets use " + std::to_string(begin));
 
     readAttributes(piece->FirstChildElement("CellData"), nCells, grid_.cellArrays, true);
@@ -125,7 +131,8 @@ class VtuParser {
 
   // The values of a DataArray: `tuples` tuples (-1: any number) of `components` numbers
   // (the NumberOfComponents attribute, when given, must agree unless components is 0).
-  VtkArray readArray(const XMLElement* e, long long tuples, bool store, int components) {
+  VtkArray readArray(const XMLElement* e, long long tuples, bool store, int components,
+                     bool integers = false) {
     VtkArray a;
     a.line = e->GetLineNum();
     a.name = e->Attribute("Name") ? e->Attribute("Name") : "";
@@ -137,8 +144,8 @@ class VtuParser {
     int declared = 1;
     if (const char* nc = e->Attribute("NumberOfComponents")) {
       TextScanner s(nc, file_, a.line);
-      declared = static_cast<int>(s.expectInt("NumberOfComponents"));
-      if (declared < 1 || declared > 1000) fail(a.line, "bad NumberOfComponents");
+      declared =
+          static_cast<int>(s.toIntIn(s.expectToken("NumberOfComponents"), "NumberOfComponents", 1, 1000));
     }
     if (components > 0 && declared != components)
       fail(a.line, "DataArray '" + a.name + "' has " + std::to_string(declared) + " components, expected " +
@@ -154,23 +161,30 @@ class VtuParser {
     for (const char* c = value; *c == ' ' || *c == '\t' || *c == '\r' || *c == '\n'; ++c)
       if (*c == '\n') --firstLine;
     TextScanner s(value, file_, firstLine);
+    long long expected = -1;  // tuples x components, checked for overflow
+    if (tuples >= 0 && __builtin_mul_overflow(tuples, static_cast<long long>(a.components), &expected))
+      fail(a.line, "DataArray '" + a.name + "': " + std::to_string(tuples) + " tuples of " +
+                       std::to_string(a.components) + " components is more than any file holds");
     long long index = 0;
     while (auto t = s.nextToken()) {
-      if (store) {
+      if (store && integers) {
+        a.integers.push_back(s.toInt(*t, "value of DataArray '" + a.name + "'"));
+        if (index % a.components == 0) a.lines.push_back(t->line);
+      } else if (store) {
         a.values.push_back(s.toDouble(*t, "value of DataArray '" + a.name + "'"));
         if (index % a.components == 0) a.lines.push_back(t->line);
       }
       ++index;
-      if (tuples >= 0 && index > tuples * a.components)
-        fail(t->line, "DataArray '" + a.name + "' has more than the " +
-                          std::to_string(tuples * a.components) + " values expected");
+      if (tuples >= 0 && index > expected)
+        fail(t->line,
+             "DataArray '" + a.name + "' has more than the " + std::to_string(expected) + " values expected");
     }
     if (index % a.components != 0)
       fail(s.line(), "DataArray '" + a.name + "' has " + std::to_string(index) +
                          " values, not a multiple of its " + std::to_string(a.components) + " components");
-    if (tuples >= 0 && index != tuples * a.components)
+    if (tuples >= 0 && index != expected)
       fail(s.line(), "DataArray '" + a.name + "' ends after " + std::to_string(index) + " values, " +
-                         std::to_string(tuples * a.components) + " expected (truncated?)");
+                         std::to_string(expected) + " expected (truncated?)");
     return a;
   }
 

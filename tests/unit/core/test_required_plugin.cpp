@@ -4,6 +4,11 @@
 #include "framework/core/PluginLoader.h"
 #include "framework/core/RequiredPlugin.h"
 
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
 using namespace sutura;
 using namespace sutura::test;
 
@@ -55,16 +60,50 @@ TEST(RequiredPlugin, AMissingPluginIsAClearError) {
   EXPECT_CONTAINS(e, "SUTURA_PLUGIN_PATH");
   EXPECT_CONTAINS(errorOfScene("<Scene>\n  <RequiredPlugin/>\n</Scene>"), "which plugin?");
   EXPECT_CONTAINS(errorOfScene("<Scene>\n  <RequiredPlugin name=\"..-x\"/>\n</Scene>"), "may not contain");
-  EXPECT_CONTAINS(inputErrorOf([] { loadPlugin("a b", "", {}); }), "is not valid");
+  EXPECT_CONTAINS(inputErrorOf([] { loadPlugin("a b", {}); }), "is not valid");
 }
 
-TEST(RequiredPlugin, SearchPathStartsWithTheEnvironment) {
-  ::setenv("SUTURA_PLUGIN_PATH", "/opt/one::/opt/two", 1);
-  std::vector<std::string> path = pluginSearchPath("/scenes");
-  ASSERT_GE(path.size(), 4u);
-  EXPECT_EQ(path[0], "/opt/one");
-  EXPECT_EQ(path[1], "/opt/two");
-  EXPECT_EQ(path[2], "/scenes");
+TEST(RequiredPlugin, SearchPathIsChosenByTheUserNeverByTheScene) {
+  // Relative and empty entries of the environment are ignored; no scene folder is searched.
+  ::setenv("SUTURA_PLUGIN_PATH", "/opt/one::relative:./here:/opt/two", 1);
+  setPluginDirs({"/chosen"});
+  std::vector<std::string> path = pluginSearchPath();
+  ASSERT_EQ(path.size(), 4u);
+  EXPECT_EQ(path[0], "/chosen");
+  EXPECT_EQ(path[1], "/opt/one");
+  EXPECT_EQ(path[2], "/opt/two");
   EXPECT_NE(path[3].find("lib"), std::string::npos);
   ::unsetenv("SUTURA_PLUGIN_PATH");
+  setPluginDirs({});
+}
+
+TEST(RequiredPlugin, NoPluginsRefusesEveryPlugin) {
+  setPluginsAllowed(false);
+  EXPECT_CONTAINS(
+      errorOfScene("<Scene>\n  <RequiredPlugin name=\"sutura_example\"/>\n</Scene>"),
+      "test.xml:2: RequiredPlugin 'sutura_example' field 'name': plugin 'sutura_example' refused: "
+      "plugins are switched off (--no-plugins)");
+  setPluginsAllowed(true);
+}
+
+TEST(RequiredPlugin, UnsafeFilesAreRefusedBeforeLoading) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("sutura-plugin-test-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const fs::path file = dir / "libx.so";
+  std::ofstream(file) << "not a library\n";
+  fs::permissions(file, fs::perms::owner_read | fs::perms::owner_write);
+  EXPECT_EQ(pluginFileProblem(file.string()), "");
+  fs::permissions(file, fs::perms::others_write, fs::perm_options::add);
+  EXPECT_CONTAINS(pluginFileProblem(file.string()), "writable by other users");
+  fs::permissions(file, fs::perms::others_write, fs::perm_options::remove);
+  fs::permissions(file, fs::perms::group_write, fs::perm_options::add);
+  EXPECT_CONTAINS(pluginFileProblem(file.string()), "writable by other users");
+  EXPECT_CONTAINS(pluginFileProblem(dir.string()), "not a regular file");
+  fs::permissions(file, fs::perms::group_write, fs::perm_options::remove);
+  // Not an ELF library: refused from the file, before dlopen.
+  setPluginDirs({dir.string()});
+  EXPECT_CONTAINS(inputErrorOf([] { loadPlugin("x", {}); }), "is not a 64-bit ELF shared library");
+  setPluginDirs({});
+  fs::remove_all(dir);
 }

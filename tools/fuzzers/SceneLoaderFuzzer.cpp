@@ -1,7 +1,7 @@
 // libFuzzer harness for the scene loader: any input must load, link and init, or fail with
 // an InputError; anything else (a crash, a sanitizer report, another exception, a hang) is a
 // defect. Lines at the start of the input of the form "--set X" become overrides.
-// Built and run by tools/fuzz-scene-loader; not part of the test suite.
+// Built and run by tools/fuzz (target scene_loader); not part of the test suite.
 #include <unistd.h>
 
 #include <cstdint>
