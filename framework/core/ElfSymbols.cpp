@@ -39,7 +39,8 @@ bool elfDefinesSymbol(const std::string& path, const std::string& name, std::str
     return false;
   }
   for (const Elf64_Shdr& s : sections) {
-    if (s.sh_type != SHT_DYNSYM || s.sh_link >= sections.size() || s.sh_entsize != sizeof(Elf64_Sym)) continue;
+    if (s.sh_type != SHT_DYNSYM || s.sh_link >= sections.size() || s.sh_entsize != sizeof(Elf64_Sym))
+      continue;
     const Elf64_Shdr& strings = sections[s.sh_link];
     if (s.sh_size > fileSize || strings.sh_size > fileSize) break;
     std::vector<Elf64_Sym> symbols(s.sh_size / sizeof(Elf64_Sym));
@@ -48,7 +49,8 @@ bool elfDefinesSymbol(const std::string& path, const std::string& name, std::str
         !readAt(in, strings.sh_offset, names.data(), strings.sh_size, fileSize))
       break;
     for (const Elf64_Sym& sym : symbols)
-      if (sym.st_name < strings.sh_size && sym.st_shndx != SHN_UNDEF && name == &names[sym.st_name]) return true;
+      if (sym.st_name < strings.sh_size && sym.st_shndx != SHN_UNDEF && name == &names[sym.st_name])
+        return true;
     why = "does not define " + name;
     return false;
   }

@@ -6,8 +6,8 @@
 #include <filesystem>
 #include <fstream>
 #include <mutex>
-#include <vector>
 #include <sstream>
+#include <vector>
 
 #include "framework/core/PrintableText.h"
 
@@ -47,7 +47,8 @@ std::string inputFileProblem(const std::string& path, const std::string& what) {
   if (ec) return "cannot read the size of the " + what + ": " + ec.message();
   if (size > inputFileLimit())
     return what + " is " + std::to_string(size >> 20) + " MiB, more than the limit of " +
-           std::to_string(inputFileLimit() >> 20) + " MiB (raise it with --max-input-mib if the file is right)";
+           std::to_string(inputFileLimit() >> 20) +
+           " MiB (raise it with --max-input-mib if the file is right)";
   return {};
 }
 

@@ -12,7 +12,8 @@ namespace sutura {
 std::uint64_t memoryBudgetBytes() {
   std::uint64_t total = UINT64_MAX;
   const long pages = ::sysconf(_SC_PHYS_PAGES), pageSize = ::sysconf(_SC_PAGESIZE);
-  if (pages > 0 && pageSize > 0) total = static_cast<std::uint64_t>(pages) * static_cast<std::uint64_t>(pageSize);
+  if (pages > 0 && pageSize > 0)
+    total = static_cast<std::uint64_t>(pages) * static_cast<std::uint64_t>(pageSize);
   rlimit limit{};
   if (::getrlimit(RLIMIT_AS, &limit) == 0 && limit.rlim_cur != RLIM_INFINITY)
     total = std::min<std::uint64_t>(total, limit.rlim_cur);

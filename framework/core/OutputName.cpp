@@ -16,7 +16,8 @@ std::string outputNameProblem(std::string_view name) {
   for (char c : name)
     if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f)
       return "output file name " + shown + " contains control characters";
-  if (name == kRunRecordFile) return std::string("output file name ") + shown + " is kept for the run's record";
+  if (name == kRunRecordFile)
+    return std::string("output file name ") + shown + " is kept for the run's record";
   return {};
 }
 

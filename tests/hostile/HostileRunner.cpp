@@ -65,8 +65,10 @@ std::map<std::string, std::string> Sandbox::snapshot() const {
     struct stat st {};
     if (::lstat(path.c_str(), &st) != 0) continue;
     std::ostringstream d;
-    d << (S_ISDIR(st.st_mode) ? "dir" : S_ISLNK(st.st_mode) ? "link" : "file") << " mode " << std::oct
-      << (st.st_mode & 07777) << std::dec;
+    d << (S_ISDIR(st.st_mode)   ? "dir"
+          : S_ISLNK(st.st_mode) ? "link"
+                                : "file")
+      << " mode " << std::oct << (st.st_mode & 07777) << std::dec;
     if (!S_ISDIR(st.st_mode))
       d << " size " << st.st_size << " mtime " << st.st_mtim.tv_sec << "." << st.st_mtim.tv_nsec;
     entries[path.substr(root_.string().size())] = d.str();
@@ -92,8 +94,8 @@ std::string describeChanges(const std::map<std::string, std::string>& before,
 namespace {
 
 [[noreturn]] void execChild(const std::string& program, const std::vector<std::string>& args,
-                            const fs::path& workDir, const std::vector<std::string>& env, const Limits& limits,
-                            int outFd) {
+                            const fs::path& workDir, const std::vector<std::string>& env,
+                            const Limits& limits, int outFd) {
   ::dup2(outFd, 1);
   ::dup2(outFd, 2);
   ::close(outFd);

@@ -20,7 +20,7 @@
 namespace sutura::hostile {
 
 struct Limits {
-  double seconds = 20;                       // killed past this
+  double seconds = 20;                           // killed past this
   unsigned long long addressSpace = 3ull << 30;  // bytes
 };
 

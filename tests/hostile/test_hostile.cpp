@@ -109,8 +109,8 @@ std::string vtuTet(const std::string& connectivity, const std::string& offsets, 
 // One tetrahedron, MSH 2.2 (the element on line 15).
 std::string msh22(const std::string& names, const std::string& element) {
   return "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$PhysicalNames\n" + names +
-         "$EndPhysicalNames\n$Nodes\n4\n1 0 0 0\n2 1 0 0\n3 0 1 0\n4 0 0 1\n$EndNodes\n$Elements\n1\n" + element +
-         "\n$EndElements\n";
+         "$EndPhysicalNames\n$Nodes\n4\n1 0 0 0\n2 1 0 0\n3 0 1 0\n4 0 0 1\n$EndNodes\n$Elements\n1\n" +
+         element + "\n$EndElements\n";
 }
 const std::string kOneName = "1\n3 1 \"body\"\n";
 
@@ -131,13 +131,16 @@ std::vector<Case> pluginCases() {
     fs::create_directories(s.in() / where);
     fs::copy_file(exampleLibrary(), s.in() / where / "libplanted.so");
   };
-  c.push_back({"plugin", "scene_folder_not_searched",
+  c.push_back({"plugin",
+               "scene_folder_not_searched",
                [planted](Sandbox& s) {
                  planted(s, ".");
                  s.write("scene.xml", "<Scene>\n<RequiredPlugin name=\"planted\"/>\n</Scene>\n");
                  return std::vector<std::string>{"check", (s.in() / "scene.xml").string()};
                },
-               1, "scene.xml:2", {},
+               1,
+               "scene.xml:2",
+               {},
                [](const Sandbox&, const Outcome& o) {
                  EXPECT_EQ(o.output.find("loaded plugin"), std::string::npos);
                  EXPECT_NE(o.output.find("never searched"), std::string::npos);
@@ -157,13 +160,16 @@ std::vector<Case> pluginCases() {
                  return std::vector<std::string>{"check", (s.in() / "scene.xml").string()};
                },
                1, "scene.xml:2"});
-  c.push_back({"plugin", "relative_plugin_path_ignored",
+  c.push_back({"plugin",
+               "relative_plugin_path_ignored",
                [](Sandbox& s) {
                  fs::copy_file(exampleLibrary(), s.work() / "libplanted.so");
                  s.write("scene.xml", "<Scene>\n<RequiredPlugin name=\"planted\"/>\n</Scene>\n");
                  return std::vector<std::string>{"check", (s.in() / "scene.xml").string()};
                },
-               1, "scene.xml:2", {"SUTURA_PLUGIN_PATH=.:plugins::"}});
+               1,
+               "scene.xml:2",
+               {"SUTURA_PLUGIN_PATH=.:plugins::"}});
   c.push_back({"plugin", "no_plugins_refuses_a_trusted_one",
                [](Sandbox& s) {
                  s.write("scene.xml", "<Scene>\n<RequiredPlugin name=\"sutura_example\"/>\n</Scene>\n");
@@ -174,14 +180,15 @@ std::vector<Case> pluginCases() {
                [](Sandbox& s) {
                  s.write("part.xml", "<Scene>\n\n<RequiredPlugin name=\"sutura_example\"/>\n</Scene>\n");
                  s.write("scene.xml", "<Scene>\n<Include file=\"part.xml\"/>\n</Scene>\n");
-                 return std::vector<std::string>{"run", (s.in() / "scene.xml").string(), "--no-plugins", "--out",
-                                                 "results"};
+                 return std::vector<std::string>{"run", (s.in() / "scene.xml").string(), "--no-plugins",
+                                                 "--out", "results"};
                },
                1, "part.xml:3"});
   c.push_back({"plugin", "world_writable_library_refused",
                [planted](Sandbox& s) {
                  planted(s, "plugins");
-                 fs::permissions(s.in() / "plugins/libplanted.so", fs::perms::others_write, fs::perm_options::add);
+                 fs::permissions(s.in() / "plugins/libplanted.so", fs::perms::others_write,
+                                 fs::perm_options::add);
                  s.write("scene.xml", "<Scene>\n<RequiredPlugin name=\"planted\"/>\n</Scene>\n");
                  return std::vector<std::string>{"check", (s.in() / "scene.xml").string(), "--plugin-dir",
                                                  (s.in() / "plugins").string()};
@@ -190,7 +197,8 @@ std::vector<Case> pluginCases() {
   c.push_back({"plugin", "group_writable_library_refused",
                [planted](Sandbox& s) {
                  planted(s, "plugins");
-                 fs::permissions(s.in() / "plugins/libplanted.so", fs::perms::group_write, fs::perm_options::add);
+                 fs::permissions(s.in() / "plugins/libplanted.so", fs::perms::group_write,
+                                 fs::perm_options::add);
                  s.write("scene.xml", "<Scene>\n<RequiredPlugin name=\"planted\"/>\n</Scene>\n");
                  return std::vector<std::string>{"check", (s.in() / "scene.xml").string(), "--plugin-dir",
                                                  (s.in() / "plugins").string()};
@@ -288,20 +296,24 @@ std::vector<Case> outputCases() {
       std::string good =
           "  <MetricsExporter name=\"first\" file=\"first.json\" apexRegion=\"xmax_ymax_zmax\" "
           "skinRegion=\"boundary\"/>\n";
-      c.push_back({"outputs", ename + "_" + nname,
-                   [exporter, name, good](Sandbox& s) {
-                     std::string line = exporter;
-                     std::string n = name;
-                     if (auto at = n.find("@OUTSIDE@"); at != std::string::npos)
-                       n.replace(at, 9, s.outside().string());
-                     line.replace(line.find("@NAME@"), 6, n);
-                     s.write("scene.xml", blockScene(good + line));
-                     return std::vector<std::string>{"run", (s.in() / "scene.xml").string(), "--out", "results"};
-                   },
-                   1, "scene.xml:11", {},
-                   [](const Sandbox& s, const Outcome&) {
-                     EXPECT_FALSE(fs::exists(s.results())) << "a failed run leaves no results folder";
-                   }});
+      c.push_back(
+          {"outputs",
+           ename + "_" + nname,
+           [exporter, name, good](Sandbox& s) {
+             std::string line = exporter;
+             std::string n = name;
+             if (auto at = n.find("@OUTSIDE@"); at != std::string::npos)
+               n.replace(at, 9, s.outside().string());
+             line.replace(line.find("@NAME@"), 6, n);
+             s.write("scene.xml", blockScene(good + line));
+             return std::vector<std::string>{"run", (s.in() / "scene.xml").string(), "--out", "results"};
+           },
+           1,
+           "scene.xml:11",
+           {},
+           [](const Sandbox& s, const Outcome&) {
+             EXPECT_FALSE(fs::exists(s.results())) << "a failed run leaves no results folder";
+           }});
     }
   return c;
 }
@@ -350,73 +362,89 @@ std::vector<Case> folderCases() {
                  return std::vector<std::string>{"run", scene(s), "--out", s.root().string()};
                },
                1, "working folder"});
-  c.push_back({"folders", "working_folder", [scene](Sandbox& s) {
+  c.push_back({"folders", "working_folder",
+               [scene](Sandbox& s) {
                  return std::vector<std::string>{"run", scene(s), "--out", "."};
                },
                1, "working folder"});
-  c.push_back({"folders", "root_folder", [scene](Sandbox& s) {
+  c.push_back({"folders", "root_folder",
+               [scene](Sandbox& s) {
                  return std::vector<std::string>{"run", scene(s), "--out", "/"};
                },
                1, "working folder"});
-  c.push_back({"folders", "an_existing_file", [scene](Sandbox& s) {
+  c.push_back({"folders", "an_existing_file",
+               [scene](Sandbox& s) {
                  std::ofstream(s.work() / "file.txt") << "x\n";
                  return std::vector<std::string>{"run", scene(s), "--out", "file.txt"};
                },
                1, "not a folder"});
-  c.push_back({"folders", "marker_with_wrong_header", [scene](Sandbox& s) {
+  c.push_back({"folders", "marker_with_wrong_header",
+               [scene](Sandbox& s) {
                  fs::create_directories(s.work() / "mine");
                  std::ofstream(s.work() / "mine/.sutura-results") << "results\nfile notes.txt\n";
                  std::ofstream(s.work() / "mine/notes.txt") << "mine\n";
                  return std::vector<std::string>{"run", scene(s), "--out", "mine"};
                },
                1, "mine"});
-  c.push_back({"folders", "marker_listing_a_parent", [scene](Sandbox& s) {
+  c.push_back({"folders", "marker_listing_a_parent",
+               [scene](Sandbox& s) {
                  fs::create_directories(s.work() / "mine");
                  std::ofstream(s.work() / "mine/.sutura-results")
                      << "sutura results folder, format 1\nfile ../notes.txt\n";
                  return std::vector<std::string>{"run", scene(s), "--out", "mine"};
                },
                1, "mine"});
-  c.push_back({"folders", "link_to_a_user_folder", [scene](Sandbox& s) {
+  c.push_back({"folders", "link_to_a_user_folder",
+               [scene](Sandbox& s) {
                  fs::create_symlink(s.outside(), s.work() / "linked");
                  return std::vector<std::string>{"run", scene(s), "--out", "linked"};
                },
                1, "linked"});
-  c.push_back({"folders", "empty_folder_is_used", [scene](Sandbox& s) {
+  c.push_back({"folders",
+               "empty_folder_is_used",
+               [scene](Sandbox& s) {
                  fs::create_directories(s.results());
                  return std::vector<std::string>{"run", scene(s), "--out", "results"};
                },
-               0, "results",
+               0,
+               "results",
                {},
                [](const Sandbox& s, const Outcome&) {
                  EXPECT_TRUE(fs::exists(s.results() / "run.json"));
                  EXPECT_TRUE(fs::exists(s.results() / ".sutura-results"));
                }});
-  c.push_back({"folders", "replace_keeps_the_users_files", [scene](Sandbox& s) {
+  c.push_back({"folders",
+               "replace_keeps_the_users_files",
+               [scene](Sandbox& s) {
                  const std::string file = scene(s);
                  Outcome first = runProgram(program(), {"run", file, "--out", "results"}, s.work());
                  EXPECT_EQ(first.exitCode, 0) << first.output;
                  std::ofstream(s.results() / "my-notes.txt") << "keep me\n";
                  return std::vector<std::string>{"run", file, "--out", "results"};
                },
-               0, "results",
+               0,
+               "results",
                {},
                [](const Sandbox& s, const Outcome&) {
                  EXPECT_TRUE(fs::exists(s.results() / "my-notes.txt"));
                  EXPECT_TRUE(fs::exists(s.results() / "run.json"));
                }});
-  c.push_back({"folders", "stale_partial_of_a_dead_process_is_removed", [scene](Sandbox& s) {
+  c.push_back({"folders",
+               "stale_partial_of_a_dead_process_is_removed",
+               [scene](Sandbox& s) {
                  char host[256] = {};
                  ::gethostname(host, sizeof host - 1);
                  fs::create_directories(s.work() / (std::string(".results.partial-") + host + "-999999999"));
                  // (pid 999999999 cannot exist: pids are at most 2^22)
                  return std::vector<std::string>{"run", scene(s), "--out", "results"};
                },
-               0, "results",
+               0,
+               "results",
                {},
                [](const Sandbox& s, const Outcome&) {
                  for (const auto& e : fs::directory_iterator(s.work()))
-                   EXPECT_EQ(e.path().filename().string().find(".results.partial"), std::string::npos) << e.path();
+                   EXPECT_EQ(e.path().filename().string().find(".results.partial"), std::string::npos)
+                       << e.path();
                }});
   return c;
 }
@@ -444,10 +472,12 @@ std::vector<Case> crashCases() {
                   const std::string& needle, const std::string& tail = "") {
     return Case{"crash", name,
                 [n, element, tail](Sandbox& s) {
-                  std::string text = "<Scene>\n  <BoxGenerator name=\"block\" size=\"1 1 1\" divisions=\"1 1 1\"/>\n";
+                  std::string text =
+                      "<Scene>\n  <BoxGenerator name=\"block\" size=\"1 1 1\" divisions=\"1 1 1\"/>\n";
                   for (std::size_t i = 0; i < n; ++i) {
                     std::string e = element;
-                    for (std::size_t at; (at = e.find("@I@")) != std::string::npos;) e.replace(at, 3, std::to_string(i));
+                    for (std::size_t at; (at = e.find("@I@")) != std::string::npos;)
+                      e.replace(at, 3, std::to_string(i));
                     for (std::size_t at; (at = e.find("@J@")) != std::string::npos;)
                       e.replace(at, 3, std::to_string(i + 1 == n ? (tail.empty() ? 0 : n) : i + 1));
                     text += e + "\n";
@@ -461,14 +491,15 @@ std::vector<Case> crashCases() {
   c.push_back(chain("component_link_chain_cycle", 30000,
                     "  <MechanicalState name=\"s@I@\" mesh=\"@/block\" rest=\"@s@J@\"/>", 1, "cycle"));
   c.push_back(chain("component_link_chain_to_nothing", 30000,
-                    "  <MechanicalState name=\"s@I@\" mesh=\"@/block\" rest=\"@s@J@\"/>", 1, "scene.xml:30003",
+                    "  <MechanicalState name=\"s@I@\" mesh=\"@/block\" rest=\"@s@J@\"/>", 1,
+                    "scene.xml:30003",
                     "  <MechanicalState name=\"s30000\" mesh=\"@/block\" rest=\"@nothing\"/>\n"));
   c.push_back(chain("field_link_chain_cycle", 30000,
                     "  <BoxGenerator name=\"b@I@\" size=\"@b@J@.size\" divisions=\"1 1 1\"/>", 1, "cycle"));
   c.push_back(Case{"crash", "nodes_nested_deeply",
                    [](Sandbox& s) {
-                     std::string text = "<Scene>\n" + repeat("<Node name=\"n\">", 5000) + repeat("</Node>", 5000) +
-                                        "\n</Scene>\n";
+                     std::string text = "<Scene>\n" + repeat("<Node name=\"n\">", 5000) +
+                                        repeat("</Node>", 5000) + "\n</Scene>\n";
                      s.write("scene.xml", text);
                      return std::vector<std::string>{"check", (s.in() / "scene.xml").string()};
                    },
@@ -485,10 +516,10 @@ std::vector<Case> crashCases() {
   c.push_back(Case{"crash", "nodes_nested_in_includes",
                    [](Sandbox& s) {
                      for (int i = 0; i < 30; ++i)
-                       s.write("p" + std::to_string(i) + ".xml", "<Scene>\n" + repeat("<Node name=\"n\">", 200) +
-                                                                     "<Include file=\"p" + std::to_string(i + 1) +
-                                                                     ".xml\"/>" + repeat("</Node>", 200) +
-                                                                     "\n</Scene>\n");
+                       s.write("p" + std::to_string(i) + ".xml",
+                               "<Scene>\n" + repeat("<Node name=\"n\">", 200) + "<Include file=\"p" +
+                                   std::to_string(i + 1) + ".xml\"/>" + repeat("</Node>", 200) +
+                                   "\n</Scene>\n");
                      s.write("p30.xml", "<Scene><Unknown/></Scene>\n");
                      return std::vector<std::string>{"check", (s.in() / "p0.xml").string()};
                    },
@@ -505,7 +536,8 @@ std::vector<Case> hangCases() {
                   std::string text = "<Scene>\n";
                   for (std::size_t i = 0; i < n; ++i) {
                     std::string e = element;
-                    for (std::size_t at; (at = e.find("@I@")) != std::string::npos;) e.replace(at, 3, std::to_string(i));
+                    for (std::size_t at; (at = e.find("@I@")) != std::string::npos;)
+                      e.replace(at, 3, std::to_string(i));
                     text += e + "\n";
                   }
                   text += "<Unknown/>\n</Scene>\n";
@@ -517,35 +549,43 @@ std::vector<Case> hangCases() {
   c.push_back(many("unnamed_components", 50000, "  <MechanicalState/>", 1, "scene.xml:50002"));
   c.push_back(many("named_components", 50000, "  <MechanicalState name=\"m@I@\"/>", 1, "scene.xml:50002"));
   c.push_back(many("named_nodes", 50000, "  <Node name=\"n@I@\"/>", 1, "scene.xml:50002"));
-  c.push_back(many("unnamed_in_nodes", 20000, "  <Node name=\"n@I@\"><MechanicalState/><MechanicalState/></Node>", 1,
+  c.push_back(many("unnamed_in_nodes", 20000,
+                   "  <Node name=\"n@I@\"><MechanicalState/><MechanicalState/></Node>", 1,
                    "scene.xml:20002"));
   c.push_back(many("names_like_generated_ones", 30000,
-                   "  <MechanicalState name=\"MechanicalState@I@\"/><MechanicalState/>", 1, "scene.xml:30002"));
+                   "  <MechanicalState name=\"MechanicalState@I@\"/><MechanicalState/>", 1,
+                   "scene.xml:30002"));
   c.push_back(many("too_many_elements", 120000, "  <Node name=\"n@I@\"/>", 1, "100000"));
-  c.push_back(Case{"hang", "field_link_chain", [](Sandbox& s) {
-                     std::string text = "<Scene>\n  <BoxGenerator name=\"b0\" size=\"1 1 1\" divisions=\"1 1 1\"/>\n";
-                     for (int i = 1; i < 40000; ++i)
-                       text += "  <Gravity name=\"g" + std::to_string(i) + "\" mesh=\"@/b0\" density=\"@g" +
-                               std::to_string(i + 1) + ".density\"/>\n";
-                     text += "  <Gravity name=\"g40000\" mesh=\"@/b0\" density=\"@nothing.density\"/>\n</Scene>\n";
-                     s.write("scene.xml", text);
-                     return std::vector<std::string>{"check", (s.in() / "scene.xml").string()};
-                   },
-                   1, "scene.xml:40002"});
-  c.push_back(Case{"hang", "include_fan_out", [](Sandbox& s) {
-                     s.write("part.xml", "<Scene>\n<!-- " + std::string(2u << 20, 'x') + " -->\n</Scene>\n");
-                     s.write("mid.xml", "<Scene>\n" + repeat("<Include file=\"part.xml\"/>\n", 100) + "</Scene>\n");
-                     s.write("scene.xml", "<Scene>\n" + repeat("<Include file=\"mid.xml\"/>\n", 100) + "</Scene>\n");
-                     return std::vector<std::string>{"check", (s.in() / "scene.xml").string()};
-                   },
-                   1, "mid.xml:"});
-  c.push_back(Case{"hang", "include_many_small", [](Sandbox& s) {
-                     s.write("part.xml", "<Scene/>\n");
-                     s.write("mid.xml", "<Scene>\n" + repeat("<Include file=\"part.xml\"/>\n", 1000) + "</Scene>\n");
-                     s.write("scene.xml", "<Scene>\n" + repeat("<Include file=\"mid.xml\"/>\n", 1000) + "</Scene>\n");
-                     return std::vector<std::string>{"check", (s.in() / "scene.xml").string()};
-                   },
-                   1, "files included"});
+  c.push_back(
+      Case{"hang", "field_link_chain",
+           [](Sandbox& s) {
+             std::string text = "<Scene>\n  <BoxGenerator name=\"b0\" size=\"1 1 1\" divisions=\"1 1 1\"/>\n";
+             for (int i = 1; i < 40000; ++i)
+               text += "  <Gravity name=\"g" + std::to_string(i) + "\" mesh=\"@/b0\" density=\"@g" +
+                       std::to_string(i + 1) + ".density\"/>\n";
+             text += "  <Gravity name=\"g40000\" mesh=\"@/b0\" density=\"@nothing.density\"/>\n</Scene>\n";
+             s.write("scene.xml", text);
+             return std::vector<std::string>{"check", (s.in() / "scene.xml").string()};
+           },
+           1, "scene.xml:40002"});
+  c.push_back(
+      Case{"hang", "include_fan_out",
+           [](Sandbox& s) {
+             s.write("part.xml", "<Scene>\n<!-- " + std::string(2u << 20, 'x') + " -->\n</Scene>\n");
+             s.write("mid.xml", "<Scene>\n" + repeat("<Include file=\"part.xml\"/>\n", 100) + "</Scene>\n");
+             s.write("scene.xml", "<Scene>\n" + repeat("<Include file=\"mid.xml\"/>\n", 100) + "</Scene>\n");
+             return std::vector<std::string>{"check", (s.in() / "scene.xml").string()};
+           },
+           1, "mid.xml:"});
+  c.push_back(
+      Case{"hang", "include_many_small",
+           [](Sandbox& s) {
+             s.write("part.xml", "<Scene/>\n");
+             s.write("mid.xml", "<Scene>\n" + repeat("<Include file=\"part.xml\"/>\n", 1000) + "</Scene>\n");
+             s.write("scene.xml", "<Scene>\n" + repeat("<Include file=\"mid.xml\"/>\n", 1000) + "</Scene>\n");
+             return std::vector<std::string>{"check", (s.in() / "scene.xml").string()};
+           },
+           1, "files included"});
   auto meshText = [](const std::string& name, const std::string& file, const std::string& text,
                      const std::string& needle) {
     return Case{"hang", name,
@@ -600,27 +640,27 @@ std::vector<Case> memoryCases() {
   c.push_back(sparse("sparse_msh_100g", "big.msh", 100ull << 30));
   c.push_back(sparse("sparse_vtk_300m", "big.vtk", 300ull << 20));
   c.push_back(sparse("limit_lowered", "small.vtk", 3ull << 20, {"--max-input-mib", "2"}));
-  c.push_back(Case{"memory", "padding_over_a_lowered_limit",
-                   [](Sandbox& s) {
-                     // 300 MiB of blanks after a good mesh: readable once the limit is raised,
-                     // within the address-space bound of the test.
-                     const fs::path p = s.write("padded.vtk", legacyTet());
-                     {
-                       std::ofstream out(p, std::ios::app);
-                       out << std::string(1 << 20, ' ');
-                     }
-                     s.write("scene.xml", vtkLoaderScene("padded.vtk"));
-                     return std::vector<std::string>{"check", (s.in() / "scene.xml").string(), "--max-input-mib",
-                                                     "1"};
-                   },
-                   1, "padded.vtk: mesh file is 1 MiB"});
-  c.push_back(Case{"memory", "max_input_mib_not_a_number",
-                   [](Sandbox& s) {
-                     s.write("scene.xml", "<Scene/>\n");
-                     return std::vector<std::string>{"check", (s.in() / "scene.xml").string(), "--max-input-mib",
-                                                     "-1"};
-                   },
-                   2, "--max-input-mib"});
+  c.push_back(Case{
+      "memory", "padding_over_a_lowered_limit",
+      [](Sandbox& s) {
+        // 300 MiB of blanks after a good mesh: readable once the limit is raised,
+        // within the address-space bound of the test.
+        const fs::path p = s.write("padded.vtk", legacyTet());
+        {
+          std::ofstream out(p, std::ios::app);
+          out << std::string(1 << 20, ' ');
+        }
+        s.write("scene.xml", vtkLoaderScene("padded.vtk"));
+        return std::vector<std::string>{"check", (s.in() / "scene.xml").string(), "--max-input-mib", "1"};
+      },
+      1, "padded.vtk: mesh file is 1 MiB"});
+  c.push_back(Case{
+      "memory", "max_input_mib_not_a_number",
+      [](Sandbox& s) {
+        s.write("scene.xml", "<Scene/>\n");
+        return std::vector<std::string>{"check", (s.in() / "scene.xml").string(), "--max-input-mib", "-1"};
+      },
+      2, "--max-input-mib"});
   auto generator = [](const std::string& name, const std::string& element, const std::string& needle) {
     return Case{"memory", name,
                 [element](Sandbox& s) {
@@ -636,13 +676,18 @@ std::vector<Case> memoryCases() {
                         "scene.xml:2"));
   c.push_back(generator("breast_resolution_120", "<BreastGeometry name=\"breast\" resolution=\"120\"/>",
                         "scene.xml:2"));
-  c.push_back(generator("box_int_max", "<BoxGenerator name=\"b\" size=\"1 1 1\" divisions=\"2147483647 2147483647 2147483647\"/>",
+  c.push_back(
+      generator("box_int_max",
+                "<BoxGenerator name=\"b\" size=\"1 1 1\" divisions=\"2147483647 2147483647 2147483647\"/>",
+                "scene.xml:2"));
+  c.push_back(generator("box_product_wraps",
+                        "<BoxGenerator name=\"b\" size=\"1 1 1\" divisions=\"2097152 2097152 4096\"/>",
                         "scene.xml:2"));
-  c.push_back(generator("box_product_wraps", "<BoxGenerator name=\"b\" size=\"1 1 1\" divisions=\"2097152 2097152 4096\"/>",
+  c.push_back(generator("box_under_cell_cap",
+                        "<BoxGenerator name=\"b\" size=\"1 1 1\" divisions=\"3000 3000 5\"/>",
                         "scene.xml:2"));
-  c.push_back(generator("box_under_cell_cap", "<BoxGenerator name=\"b\" size=\"1 1 1\" divisions=\"3000 3000 5\"/>",
-                        "scene.xml:2"));
-  c.push_back(generator("box_thin_and_long", "<BoxGenerator name=\"b\" size=\"1 1 1\" divisions=\"40000000 1 1\"/>",
+  c.push_back(generator("box_thin_and_long",
+                        "<BoxGenerator name=\"b\" size=\"1 1 1\" divisions=\"40000000 1 1\"/>",
                         "scene.xml:2"));
   c.push_back(Case{"memory", "reference_claims_2g_positions",
                    [](Sandbox& s) {
@@ -676,8 +721,8 @@ std::vector<Case> numberCases() {
   c.push_back(mesh("vtu_type_wraps_to_tetra", "m.vtu", vtuTet("0 1 2 3", "4", "4294967306"), "m.vtu:18"));
   c.push_back(mesh("vtu_type_negative", "m.vtu", vtuTet("0 1 2 3", "4", "-246"), "m.vtu:18"));
   c.push_back(mesh("vtu_index_wraps", "m.vtu", vtuTet("0 1 2 4294967296", "4", "10"), "m.vtu:12"));
-  c.push_back(mesh("vtu_index_beyond_64_bits", "m.vtu", vtuTet("0 1 2 18446744073709551616", "4", "10"),
-                   "m.vtu:12"));
+  c.push_back(
+      mesh("vtu_index_beyond_64_bits", "m.vtu", vtuTet("0 1 2 18446744073709551616", "4", "10"), "m.vtu:12"));
   c.push_back(mesh("vtu_offset_wraps", "m.vtu", vtuTet("0 1 2 3", "18446744073709551620", "10"), "m.vtu:15"));
   c.push_back(mesh("vtu_components_wrap", "m.vtu",
                    "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\">\n<UnstructuredGrid>\n<Piece "
@@ -689,15 +734,16 @@ std::vector<Case> numberCases() {
                    vtuTet("0 1 2 3", "4", "10", "NumberOfPoints=\"4611686018427387904\" NumberOfCells=\"1\""),
                    "m.vtu:"));
   // Legacy .vtk.
-  c.push_back(mesh("vtk_cell_type_wraps_to_tetra", "m.vtk", legacyTet("CELLS 1 5\n4 0 1 2 3\n", "CELL_TYPES 1\n4294967306\n"),
-                   "m.vtk:13"));
-  c.push_back(mesh("vtk_cell_type_negative", "m.vtk", legacyTet("CELLS 1 5\n4 0 1 2 3\n", "CELL_TYPES 1\n-1\n"),
-                   "m.vtk:13"));
+  c.push_back(mesh("vtk_cell_type_wraps_to_tetra", "m.vtk",
+                   legacyTet("CELLS 1 5\n4 0 1 2 3\n", "CELL_TYPES 1\n4294967306\n"), "m.vtk:13"));
+  c.push_back(mesh("vtk_cell_type_negative", "m.vtk",
+                   legacyTet("CELLS 1 5\n4 0 1 2 3\n", "CELL_TYPES 1\n-1\n"), "m.vtk:13"));
   c.push_back(mesh("vtk_fractional_index", "m.vtk", legacyTet("CELLS 1 5\n4 0 1 2 3.5\n"), "m.vtk:11"));
   c.push_back(mesh("vtk_index_wraps", "m.vtk", legacyTet("CELLS 1 5\n4 0 1 2 4294967296\n"), "m.vtk:11"));
-  c.push_back(mesh("vtk_index_beyond_64_bits", "m.vtk", legacyTet("CELLS 1 5\n4 0 1 2 99999999999999999999\n"),
-                   "m.vtk:11"));
-  c.push_back(mesh("vtk_node_count_wraps", "m.vtk", legacyTet("CELLS 1 5\n4294967300 0 1 2 3\n"), "m.vtk:11"));
+  c.push_back(mesh("vtk_index_beyond_64_bits", "m.vtk",
+                   legacyTet("CELLS 1 5\n4 0 1 2 99999999999999999999\n"), "m.vtk:11"));
+  c.push_back(
+      mesh("vtk_node_count_wraps", "m.vtk", legacyTet("CELLS 1 5\n4294967300 0 1 2 3\n"), "m.vtk:11"));
   c.push_back(mesh("vtk_scalars_components_wrap", "m.vtk",
                    legacyTet("CELLS 1 5\n4 0 1 2 3\n", "CELL_TYPES 1\n10\n",
                              "CELL_DATA 1\nSCALARS region int 4294967297\nLOOKUP_TABLE default\n1\n"),
@@ -721,10 +767,10 @@ std::vector<Case> numberCases() {
   // Gmsh.
   c.push_back(mesh("gmsh_physical_tag_wraps_to_1", "m.msh", msh22(kOneName, "1 4 2 4294967297 1 1 2 3 4"),
                    "m.msh:17"));
-  c.push_back(mesh("gmsh_physical_tag_int_min", "m.msh", msh22(kOneName, "1 4 2 -2147483648 1 1 2 3 4"),
-                   "m.msh:17"));
-  c.push_back(mesh("gmsh_physical_tag_long_min", "m.msh", msh22(kOneName, "1 4 2 -9223372036854775808 1 1 2 3 4"),
-                   "m.msh:17"));
+  c.push_back(
+      mesh("gmsh_physical_tag_int_min", "m.msh", msh22(kOneName, "1 4 2 -2147483648 1 1 2 3 4"), "m.msh:17"));
+  c.push_back(mesh("gmsh_physical_tag_long_min", "m.msh",
+                   msh22(kOneName, "1 4 2 -9223372036854775808 1 1 2 3 4"), "m.msh:17"));
   c.push_back(mesh("gmsh_physical_tag_beyond_64_bits", "m.msh",
                    msh22(kOneName, "1 4 2 99999999999999999999 1 1 2 3 4"), "m.msh:17"));
   c.push_back(mesh("gmsh_named_tag_wraps", "m.msh", msh22("1\n3 4294967297 \"body\"\n", "1 4 2 1 1 1 2 3 4"),
@@ -732,8 +778,8 @@ std::vector<Case> numberCases() {
   c.push_back(mesh("gmsh_physical_names_repeated", "m.msh",
                    msh22("2\n3 1 \"body\"\n3 1 \"tissue\"\n", "1 4 2 1 1 1 2 3 4"), "m.msh:7"));
   c.push_back(mesh("gmsh_fractional_node_tag", "m.msh", msh22(kOneName, "1 4 2 1 1 1 2 3 4.5"), "m.msh:"));
-  c.push_back(mesh("gmsh_fractional_count", "m.msh",
-                   "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n4.5\n", "m.msh:5"));
+  c.push_back(mesh("gmsh_fractional_count", "m.msh", "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n4.5\n",
+                   "m.msh:5"));
   c.push_back(mesh("gmsh_tag_count_wraps", "m.msh", msh22(kOneName, "1 4 18446744073709551618 1 1 1 2 3 4"),
                    "m.msh:17"));
   c.push_back(mesh("gmsh41_entity_tag_wraps", "m.msh",
@@ -757,15 +803,18 @@ std::vector<Case> terminalCases() {
                 },
                 1, needle};
   };
-  c.push_back(scene("escape_in_node_name", "<Scene>\n<Node name=\"a&#27;[31mred\"/>\n</Scene>\n", "scene.xml:2"));
-  c.push_back(scene("escape_in_value", "<Scene>\n<BoxGenerator size=\"1 &#27;[2J 1\"/>\n</Scene>\n", "scene.xml:2"));
+  c.push_back(
+      scene("escape_in_node_name", "<Scene>\n<Node name=\"a&#27;[31mred\"/>\n</Scene>\n", "scene.xml:2"));
+  c.push_back(
+      scene("escape_in_value", "<Scene>\n<BoxGenerator size=\"1 &#27;[2J 1\"/>\n</Scene>\n", "scene.xml:2"));
   c.push_back(scene("escape_in_link", "<Scene>\n<MechanicalState mesh=\"@&#27;]0;owned&#7;\"/>\n</Scene>\n",
                     "scene.xml:2"));
-  c.push_back(scene("escape_in_mesh_path", "<Scene>\n<VtkLoader file=\"m&#27;[31m.vtk\"/>\n</Scene>\n",
-                    "\\x1b"));
-  c.push_back(scene("bell_and_backspace", "<Scene>\n<Node name=\"&#7;&#8;&#8;&#8;ok\"/>\n</Scene>\n", "scene.xml:2"));
-  c.push_back(scene("carriage_return_in_attribute_name", "<Scene>\n<BoxGenerator size=\"1&#13;all fine\"/>\n</Scene>\n",
-                    "scene.xml:2"));
+  c.push_back(
+      scene("escape_in_mesh_path", "<Scene>\n<VtkLoader file=\"m&#27;[31m.vtk\"/>\n</Scene>\n", "\\x1b"));
+  c.push_back(
+      scene("bell_and_backspace", "<Scene>\n<Node name=\"&#7;&#8;&#8;&#8;ok\"/>\n</Scene>\n", "scene.xml:2"));
+  c.push_back(scene("carriage_return_in_attribute_name",
+                    "<Scene>\n<BoxGenerator size=\"1&#13;all fine\"/>\n</Scene>\n", "scene.xml:2"));
   c.push_back(scene("escape_in_set", "<Scene/>\n", "--set"));
   c.back().setup = [](Sandbox& s) {
     s.write("scene.xml", "<Scene/>\n");
@@ -780,8 +829,8 @@ std::vector<Case> terminalCases() {
                    1, "scene.xml:2"});
   c.push_back(Case{"terminal", "huge_unknown_field_is_cut",
                    [](Sandbox& s) {
-                     s.write("scene.xml", "<Scene>\n<BoxGenerator " + std::string(4u << 20, 'b') +
-                                              "=\"1\"/>\n</Scene>\n");
+                     s.write("scene.xml",
+                             "<Scene>\n<BoxGenerator " + std::string(4u << 20, 'b') + "=\"1\"/>\n</Scene>\n");
                      return std::vector<std::string>{"check", (s.in() / "scene.xml").string()};
                    },
                    1, "scene.xml:2"});
@@ -803,8 +852,8 @@ std::vector<Case> terminalCases() {
                    "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n1\n1 0 0 0\n$EndNodes\n$Bogus\x1b[2J\n",
                    "m.msh:"));
   c.push_back(mesh("escape_in_gmsh_end_line", "m.msh", "$MeshFormat\n2.2 0 8\n\x1b[2J\x1b[H\n", "m.msh:3"));
-  c.push_back(mesh("escape_in_vtu_array_name", "m.vtu",
-                   vtuTet("0 1 2 3", "4", "10").replace(0, 0, "") + "", "m.vtu"));
+  c.push_back(mesh("escape_in_vtu_array_name", "m.vtu", vtuTet("0 1 2 3", "4", "10").replace(0, 0, "") + "",
+                   "m.vtu"));
   c.back().setup = [](Sandbox& s) {
     std::string text = vtuTet("0 1 2 3", "4", "10");
     text.replace(text.find("Name=\"offsets\""), 14, "Name=\"offsets\x1b[31m\"");
@@ -813,7 +862,8 @@ std::vector<Case> terminalCases() {
     return std::vector<std::string>{"check", (s.in() / "scene.xml").string()};
   };
   c.push_back(mesh("huge_vtk_token_is_cut", "m.vtk",
-                   "# vtk DataFile Version 3.0\nx\nASCII\nDATASET " + std::string(8u << 20, 'z') + "\n", "m.vtk:4"));
+                   "# vtk DataFile Version 3.0\nx\nASCII\nDATASET " + std::string(8u << 20, 'z') + "\n",
+                   "m.vtk:4"));
   return c;
 }
 
@@ -861,10 +911,16 @@ std::vector<Case> committedCases() {
   for (const auto& e : fs::directory_iterator(dataDir() + "/scenes/bad")) {
     const std::string file = e.path().string(), stem = e.path().stem().string();
     c.push_back(Case{"scenes_bad", stem,
-                     [file](Sandbox&) { return std::vector<std::string>{"check", file}; }, 1,
-                     e.path().filename().string() + ":"});
-    c.push_back(Case{"scenes_bad", stem + "_run",
-                     [file](Sandbox&) { return std::vector<std::string>{"run", file, "--out", "results"}; }, 1,
+                     [file](Sandbox&) {
+                       return std::vector<std::string>{"check", file};
+                     },
+                     1, e.path().filename().string() + ":"});
+    c.push_back(Case{"scenes_bad",
+                     stem + "_run",
+                     [file](Sandbox&) {
+                       return std::vector<std::string>{"run", file, "--out", "results"};
+                     },
+                     1,
                      e.path().filename().string() + ":",
                      {},
                      [](const Sandbox& s, const Outcome&) { EXPECT_FALSE(fs::exists(s.results())); }});
@@ -910,7 +966,7 @@ TEST_P(Hostile, IsHandled) {
   EXPECT_TRUE(o.exitCode >= 0 && o.exitCode <= 3) << "exit code " << o.exitCode << "\n" << shown;
   EXPECT_EQ(o.exitCode, c.exit) << shown;
   EXPECT_NE(o.output.find(c.needle), std::string::npos) << "the output does not name '" << c.needle << "':\n"
-                                                         << shown;
+                                                        << shown;
   EXPECT_LT(o.output.size(), 64u << 10) << "the output is " << o.output.size() << " bytes";
   EXPECT_EQ(o.output.find('\x1b'), std::string::npos) << "a raw escape character reached the output";
   EXPECT_EQ(o.output.find('\x07'), std::string::npos) << "a raw bell character reached the output";

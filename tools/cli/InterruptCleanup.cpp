@@ -45,7 +45,8 @@ void installInterruptCleanup() {
     for (int signal : {SIGINT, SIGTERM, SIGHUP}) {
       struct sigaction old {};
       if (sigaction(signal, nullptr, &old) != 0) continue;
-      if (old.sa_handler == SIG_IGN) continue;  // ignored by who started us (nohup, a background job): stays so
+      if (old.sa_handler == SIG_IGN)
+        continue;  // ignored by who started us (nohup, a background job): stays so
       struct sigaction action {};
       action.sa_handler = onInterrupt;
       sigemptyset(&action.sa_mask);

@@ -4,7 +4,6 @@
 #include "tools/fuzzers/FuzzReader.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  return sutura::fuzz::fuzzReader(data, size, [](std::string text) {
-    (void)sutura::mesh::parseGmsh(std::move(text), "fuzz.msh");
-  });
+  return sutura::fuzz::fuzzReader(
+      data, size, [](std::string text) { (void)sutura::mesh::parseGmsh(std::move(text), "fuzz.msh"); });
 }

@@ -33,8 +33,8 @@ TEST(PrintableText, EscapesControlCharactersAndCuts) {
 TEST(OutputName, OnlyPlainNames) {
   EXPECT_EQ(outputNameProblem("metrics.json"), "");
   EXPECT_EQ(outputNameProblem("gravity_front.svg"), "");
-  for (const char* bad : {"../x.json", "/tmp/x.json", "sub/x", "..", ".", ".hidden", "run.json", ".sutura-results",
-                          "a\\b", "", "a\nb"})
+  for (const char* bad : {"../x.json", "/tmp/x.json", "sub/x", "..", ".", ".hidden", "run.json",
+                          ".sutura-results", "a\\b", "", "a\nb"})
     EXPECT_NE(outputNameProblem(bad), "") << bad;
   RunContext context("/results", Messages::fallback());
   EXPECT_CONTAINS(inputErrorOf([&] { context.outputFile("../escaped.json"); }), "plain file name");
@@ -65,7 +65,9 @@ TEST(InputFile, IsBoundedBeforeItIsRead) {
 TEST(MemoryBudget, RefusesEstimatesBeyondTheMachine) {
   EXPECT_GT(memoryBudgetBytes(), 0u);
   checkMemoryEstimate(1e6, "a small thing");
-  EXPECT_CONTAINS(inputErrorOf([] { checkMemoryEstimate(1e30, "a huge mesh", {"s.xml", 3}, "Box 'b'", "n"); }),
+  EXPECT_CONTAINS(inputErrorOf([] {
+                    checkMemoryEstimate(1e30, "a huge mesh", {"s.xml", 3}, "Box 'b'", "n");
+                  }),
                   "s.xml:3: Box 'b' field 'n': a huge mesh would need about");
   EXPECT_CONTAINS(inputErrorOf([] { checkMemoryEstimate(std::nan(""), "nothing"); }), "would need");
 }
@@ -137,7 +139,8 @@ TEST(ElfSymbols, ReadsTheEntryPointWithoutLoading) {
   EXPECT_TRUE(elfDefinesSymbol(std::string(SUTURA_BINARY_DIR) + "/lib/libsutura_example.so",
                                "sutura_component_library_name", why))
       << why;
-  EXPECT_FALSE(elfDefinesSymbol(std::string(SUTURA_BINARY_DIR) + "/lib/libsutura_example.so", "no_such_symbol", why));
+  EXPECT_FALSE(
+      elfDefinesSymbol(std::string(SUTURA_BINARY_DIR) + "/lib/libsutura_example.so", "no_such_symbol", why));
   EXPECT_CONTAINS(why, "does not define no_such_symbol");
   EXPECT_FALSE(elfDefinesSymbol("/etc/hostname", "x", why));
   EXPECT_CONTAINS(why, "not a 64-bit ELF");
