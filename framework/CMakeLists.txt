@@ -3,7 +3,7 @@
 # the layers it may use (docs/architecture.md, "Layers"); tools/check-layers, a ctest test,
 # refuses an #include that crosses a layer the wrong way.
 #
-#   base        Types.h, Error.h (header only)
+#   base        Types.h, Error.h, printable text, input-file limits, memory budget
 #   core        object model: Component, Data, Link, Node, Factory, Messages, scene loader
 #   mechanics   meshes, energy terms, constraint algebra, reduced system, stage solve
 #   io          file formats (VTU, SVG, JSON)
@@ -16,9 +16,10 @@ function(sutura_framework_layer name)
   target_link_libraries(sutura_${name} PUBLIC ${arg_DEPENDS} PRIVATE sutura_warnings)
 endfunction()
 
-add_library(sutura_base INTERFACE)
-target_include_directories(sutura_base INTERFACE ${CMAKE_SOURCE_DIR})
-target_link_libraries(sutura_base INTERFACE Eigen3::Eigen)
+file(GLOB_RECURSE SUTURA_BASE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/base/*.cpp)
+add_library(sutura_base STATIC ${SUTURA_BASE_SOURCES})
+target_include_directories(sutura_base PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(sutura_base PUBLIC Eigen3::Eigen PRIVATE sutura_warnings)
 
 sutura_framework_layer(core DEPENDS sutura_base tinyxml2::tinyxml2 ${CMAKE_DL_LIBS})
 sutura_framework_layer(mechanics DEPENDS sutura_base tinyxml2::tinyxml2 OpenMP::OpenMP_CXX)

@@ -1,6 +1,6 @@
 #include "framework/core/Data.h"
 
-#include "framework/core/PrintableText.h"
+#include "framework/base/PrintableText.h"
 
 #include <cxxabi.h>
 

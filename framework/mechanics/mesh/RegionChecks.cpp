@@ -7,7 +7,7 @@
 #include <set>
 #include <tuple>
 
-#include "framework/core/Error.h"
+#include "framework/base/Error.h"
 #include "framework/mechanics/mesh/CurveChains.h"
 #include "framework/mechanics/mesh/SurfaceExtraction.h"
 

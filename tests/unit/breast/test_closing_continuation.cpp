@@ -6,7 +6,7 @@
 #include <unistd.h>
 #include <filesystem>
 
-#include "framework/core/Error.h"
+#include "framework/base/Error.h"
 #include "framework/core/RunContext.h"
 #include "framework/core/SceneLoader.h"
 #include "framework/mechanics/MechanicalState.h"

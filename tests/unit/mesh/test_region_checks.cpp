@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <string>
 
-#include "framework/core/Error.h"
+#include "framework/base/Error.h"
 #include "framework/core/Scene.h"
 #include "framework/mechanics/mesh/GmshReader.h"
 #include "framework/mechanics/mesh/RegionChecks.h"
