@@ -11,13 +11,14 @@ namespace sutura {
 class KinsolSolver : public Component, public SolverComponent {
  public:
   Data<Choice> strategy{
-      this, "strategy", Choice("linesearch", {"linesearch", "none", "energy", "picard", "fixedpoint"}),
-      "Globalisation: linesearch (Newton with backtracking on |grad E|^2/2), none (full Newton "
-      "steps, shortened only to stay feasible), energy (Newton steps shortened by a "
-      "backtracking line search until the energy decreases enough, the Hessian shifted where it is "
-      "not positive definite: the robust choice for hyperelastic minimisation, used by every scene "
-      "of sutura; the default linesearch works on |grad E|^2 and stalls or crawls there), picard (X - L^-1 grad E with the Hessian L, Anderson-accelerated), "
-      "fixedpoint (X - D^-1 grad E with a Gershgorin diagonal D, Anderson-accelerated)"};
+      this, "strategy", Choice("energy", {"linesearch", "none", "energy", "picard", "fixedpoint"}),
+      "Globalisation: energy (the default: Newton steps shortened by a backtracking line search "
+      "until the energy decreases enough, the Hessian shifted where it is not positive definite; "
+      "the robust choice for hyperelastic minimisation), linesearch (KINSOL's own backtracking on "
+      "|grad E|^2/2: for problems that are not minimisations; it stalls or crawls on hyperelastic "
+      "ones), none (full Newton steps, shortened only to stay feasible: for comparisons), picard "
+      "(X - L^-1 grad E with the Hessian L, Anderson-accelerated), fixedpoint (X - D^-1 grad E with "
+      "a Gershgorin diagonal D, Anderson-accelerated; no Hessian factorisation)"};
   Data<Choice> linearSolver{
       this, "linearSolver", Choice("cholmod", {"cholmod", "klu", "ldlt"}),
       "Sparse direct solver of the Newton systems: cholmod (SuiteSparse Cholesky), klu "

@@ -62,11 +62,11 @@ TEST(SolverComponents, KinsolSolverPassesItsFieldsOn) {
   EXPECT_EQ(k->options().loadSteps, 5);
 }
 
-TEST(SolverComponents, DefaultsAreFullNewtonWithLineSearchAndCholmod) {
+TEST(SolverComponents, DefaultsAreFullNewtonWithEnergyLineSearchAndCholmod) {
   auto m = minimizerFrom("<KinsolSolver/>");
   auto* k = dynamic_cast<KinsolNewtonMinimizer*>(m.get());
   ASSERT_NE(k, nullptr);
-  EXPECT_EQ(k->options().strategy, KinsolStrategy::LineSearch);
+  EXPECT_EQ(k->options().strategy, KinsolStrategy::Energy);
   EXPECT_EQ(k->options().linearSolver, LinearSolverKind::Cholmod);
   EXPECT_EQ(k->options().maxSetupCalls, 1);
   EXPECT_EQ(k->options().stop.maxIterations, 200);
