@@ -444,10 +444,22 @@ void applyOverride(Scene& scene, const FieldOverride& o) {
   if (!c) {
     std::vector<std::string> names;
     for (Component* k : node->components()) names.push_back(k->name());
-    std::string what =
-        node->child(last)
-            ? "'" + last + "' is a node; name a component in it, e.g. " + o.path + "/Component." + o.field
-            : "no component '" + last + "' in " + nodeLabel(*node) + didYouMean(last, siblingNames(*node));
+    // A type name where a component name belongs: name the components of that type.
+    std::vector<std::string> ofType;
+    for (Component* k : node->components())
+      if (k->className() == last) ofType.push_back(k->name());
+    const std::string prefix = o.path.substr(0, o.path.size() - last.size());
+    std::string what;
+    if (node->child(last))
+      what = "'" + last + "' is a node; name a component in it, e.g. " + o.path + "/Component." + o.field;
+    else if (!ofType.empty()) {
+      what = "no component named '" + last + "' in " + nodeLabel(*node) + "; '" + last +
+             "' is a type, and the " + last +
+             (ofType.size() > 1 ? " components there are named " : " there is named ");
+      for (std::size_t i = 0; i < ofType.size(); ++i) what += (i ? ", '" : "'") + ofType[i] + "'";
+      what += ": --set " + prefix + ofType.front() + "." + o.field + "=" + shown(o.value, 40);
+    } else
+      what = "no component '" + last + "' in " + nodeLabel(*node) + didYouMean(last, siblingNames(*node));
     throw fail(what);
   }
   BaseData* f = c->findField(o.field);
