@@ -41,6 +41,7 @@ add_compile_definitions(SUTURA_VERSION="${PROJECT_VERSION}"
 add_subdirectory(framework)
 add_subdirectory(components)
 add_subdirectory(tools)
+add_subdirectory(python)
 
 if(SUTURA_BUILD_TESTS)
   enable_testing()

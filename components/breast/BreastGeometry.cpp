@@ -5,6 +5,8 @@
 #include <string>
 #include <utility>
 
+#include "framework/core/Progress.h"
+
 namespace sutura {
 
 void BreastGeometry::init() {
@@ -21,6 +23,7 @@ void BreastGeometry::init() {
   shape_.seed = static_cast<unsigned>(seed());
   if (auto problems = breast::shapeProblems(shape_); !problems.empty())
     fail(problems.front().first, problems.front().second);
+  Progress::event(name(), "generating the mesh (resolution " + std::to_string(resolution()) + ")");
   try {
     mesh_ = breast::generateBreastMesh(shape_, &info_);
   } catch (const std::invalid_argument& e) {

@@ -287,6 +287,7 @@ void MetricsExporter::run(RunContext& context) {
   std::vector<std::string> geometryLines;
   metrics.set("geometry", geometryReports(geometryLines));
   writeTextFile(context.outputFile(file()), toJson(JsonValue(std::move(metrics))) + "\n");
+  context.recordOutput({"", "metrics", file()});
 
   if (!summary()) return;
   std::cout

@@ -8,6 +8,8 @@
 #include "framework/io/SvgViewRenderer.h"
 #include "framework/mechanics/mesh/CurveChains.h"
 
+#include "framework/core/Progress.h"
+
 namespace sutura {
 namespace {
 
@@ -80,9 +82,13 @@ void SvgViewExporter::run(RunContext& context) {
   options.widthPx = width();
   options.heightPx = height();
   options.pixelsPerMetre = pixelsPerMetre();
+  const std::string upstream = upstreamWarning(s);
   if (!s.converged())
     options.warning = "NOT CONVERGED" +
-                      (s.results().solve.message.empty() ? std::string() : ": " + s.results().solve.message);
+                      (s.results().solve.message.empty() ? std::string() : ": " + s.results().solve.message) +
+                      (upstream.empty() ? std::string() : "; it " + upstream);
+  else if (!upstream.empty())
+    options.warning = "UNCONVERGED START: this stage " + upstream;
   if (colourBy().is("stretch")) {
     options.triangleValues = triangleMaxStretches(rest, x, surface);
     options.colourLabel = "skin stretch";
@@ -95,7 +101,9 @@ void SvgViewExporter::run(RunContext& context) {
     std::string name = expandStagePattern(file(), stem);
     for (std::size_t at = name.find("{view}"); at != std::string::npos; at = name.find("{view}"))
       name.replace(at, 6, v);
+    Progress::event(stageName(s), "writing " + name);
     writeTextFile(context.outputFile(name), svg);
+    context.recordOutput({stageName(s), "picture", name});
   }
 }
 

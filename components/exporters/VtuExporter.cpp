@@ -4,6 +4,7 @@
 
 #include "components/exporters/ExporterSupport.h"
 #include "components/exporters/GeometricProbes.h"
+#include "framework/core/Progress.h"
 #include "framework/io/StageNaming.h"
 #include "framework/io/VtuWriter.h"
 
@@ -23,26 +24,35 @@ void addNodeData(VtuWriter& vtu, const TetMesh& rest, const Vector& x) {
   }
 }
 
-void addRunData(VtuWriter& vtu, const MechanicalState& state) {
-  const SolveReport& solve = state.results().solve;
-  vtu.addFieldInt("converged", state.converged() ? 1 : 0);
-  if (!state.converged())
-    vtu.addFieldString("NotConverged", solve.message.empty() ? "not converged" : solve.message);
-  vtu.addFieldString("stage", stageName(state));
-  vtu.addFieldString("solver", solve.solver);
-  vtu.addFieldInt("iterations", solve.iterations);
+// Field data: numbers only (meshio reads no VTK String arrays). The stage and solver names
+// and the solver's message are in metrics.json and results.pvd.
+void addRunData(VtuWriter& vtu, bool converged, int iterations, bool upstreamUnconverged) {
+  vtu.addFieldInt("converged", converged ? 1 : 0);
+  vtu.addFieldInt("iterations", iterations);
+  vtu.addFieldInt("startsFromUnconverged", upstreamUnconverged ? 1 : 0);
 }
 
 }  // namespace
 
-void VtuExporter::run(RunContext& context) {
-  const MechanicalState& s = solvedState(*this, state);
-  const TetMesh& rest = s.mesh();
-  const Vector& x = s.positions();
-  const StageResults& results = s.results();
-  const VtuEncoding how = encoding().is("ascii") ? VtuEncoding::Ascii : VtuEncoding::Base64;
-  const std::string stem = stageFileStem(s);
+// What one file pair shows: a rest mesh, its solved positions and the per-tet values.
+struct VtuExporter::StageFields {
+  const TetMesh* rest = nullptr;
+  const Vector* x = nullptr;
+  const std::vector<double>* jacobian = nullptr;  // may be shorter than the tets (then: infeasible)
+  const std::vector<double>* density = nullptr;
+  bool converged = true;
+  int iterations = 0;
+  bool upstreamUnconverged = false;
+};
 
+// Writes the volume file `volumeName` and, unless `surfaceName` is empty, the skin file.
+// Returns whether the surface file was written.
+bool VtuExporter::writeFiles(const StageFields& f, const std::string& volumeName,
+                             const std::string& surfaceName, const std::string& stage,
+                             const std::string& restKind, RunContext& context) const {
+  const TetMesh& rest = *f.rest;
+  const Vector& x = *f.x;
+  const VtuEncoding how = encoding().is("ascii") ? VtuEncoding::Ascii : VtuEncoding::Base64;
   VtuWriter volume(rest.points);
   volume.setTetrahedra(rest.tets);
   addNodeData(volume, rest, x);
@@ -51,9 +61,8 @@ void VtuExporter::run(RunContext& context) {
   std::vector<double> detF(rest.tetCount(), 0.0), density(rest.tetCount(), 0.0);
   std::vector<int> infeasible(rest.tetCount(), 0);
   for (int t = 0; t < rest.tetCount(); ++t) {
-    const double j = t < static_cast<int>(results.tetJacobian.size()) ? results.tetJacobian[t] : NAN;
-    const double w =
-        t < static_cast<int>(results.tetEnergyDensity.size()) ? results.tetEnergyDensity[t] : 0.0;
+    const double j = t < static_cast<int>(f.jacobian->size()) ? (*f.jacobian)[t] : NAN;
+    const double w = t < static_cast<int>(f.density->size()) ? (*f.density)[t] : 0.0;
     const bool bad = !(j > 0) || !std::isfinite(j) || !std::isfinite(w);
     infeasible[t] = bad ? 1 : 0;
     detF[t] = std::isfinite(j) ? j : 0.0;
@@ -68,15 +77,14 @@ void VtuExporter::run(RunContext& context) {
     for (int t : region.tets) tag[t] = 1;
     volume.addCellInts("region:" + name, tag);
   }
-  addRunData(volume, s);
-  volume.write(context.outputFile(expandStagePattern(file(), stem)).string(), how);
+  addRunData(volume, f.converged, f.iterations, f.upstreamUnconverged);
+  Progress::event(stage, "writing " + volumeName);
+  volume.write(context.outputFile(volumeName).string(), how);
+  context.recordOutput({stage, restKind.empty() ? "volume" : restKind, volumeName});
 
-  if (surfaceFile().empty()) return;
+  if (surfaceName.empty()) return false;
   const SkinSurface skin = skinSurface(*this, rest, skinRegion);
-  if (skin.triangles.empty()) {
-    warn("no skin triangles to write; " + surfaceFile() + " skipped");
-    return;
-  }
+  if (skin.triangles.empty()) return false;
   VtuWriter surface(rest.points);
   surface.setTriangles(skin.triangles);
   addNodeData(surface, rest, x);
@@ -84,9 +92,51 @@ void VtuExporter::run(RunContext& context) {
   for (double& v : stretch)
     if (!std::isfinite(v)) v = 0.0;
   surface.addCellScalars("skinStretch", stretch);
-  addRunData(surface, s);
-  surface.addFieldString("surface", skin.isRegion ? skinRegion() : std::string("boundary"));
-  surface.write(context.outputFile(expandStagePattern(surfaceFile(), stem)).string(), how);
+  addRunData(surface, f.converged, f.iterations, f.upstreamUnconverged);
+  surface.write(context.outputFile(surfaceName).string(), how);
+  context.recordOutput({stage, restKind.empty() ? "surface" : restKind + "Surface", surfaceName});
+  return true;
+}
+
+void VtuExporter::run(RunContext& context) {
+  const MechanicalState& s = solvedState(*this, state);
+  const TetMesh& rest = s.mesh();
+  const StageResults& results = s.results();
+  const std::string stem = stageFileStem(s);
+  const std::string warning = upstreamWarning(s);
+  if (!warning.empty()) warn(stageName(s) + " " + warning + ": its start is not an equilibrium");
+
+  // The mesh the first stage rests on, once per run (results.pvd's first entry): zero
+  // displacement, det F 1, no energy, under the same array names as the stages.
+  if (!restFile().empty() && !s.restFrom && s.topology.get()) {
+    const auto* meshComponent = dynamic_cast<const Component*>(s.topology.get());
+    const std::string meshName = meshComponent ? meshComponent->name() : "mesh";
+    const std::string restName = expandStagePattern(restFile(), meshName);
+    if (!context.hasOutput(restName)) {
+      const TetMesh& mesh = s.topology->mesh();
+      Vector x = Eigen::Map<const Vector>(mesh.points.data(), 3 * mesh.nodeCount());
+      const std::vector<double> ones(mesh.tetCount(), 1.0), zeros(mesh.tetCount(), 0.0);
+      StageFields f{&mesh, &x, &ones, &zeros, true, 0, false};
+      std::string restSurface;
+      if (!surfaceFile().empty()) {
+        restSurface = restName;
+        const std::string suffix = ".vtu";
+        if (restSurface.size() > suffix.size() &&
+            restSurface.compare(restSurface.size() - suffix.size(), suffix.size(), suffix) == 0)
+          restSurface.resize(restSurface.size() - suffix.size());
+        restSurface += "_skin.vtu";
+      }
+      writeFiles(f, restName, restSurface, meshName, "rest", context);
+    }
+  }
+
+  StageFields f{&rest,         &s.positions(),           &results.tetJacobian, &results.tetEnergyDensity,
+                s.converged(), results.solve.iterations, !warning.empty()};
+  const std::string surfaceName =
+      surfaceFile().empty() ? std::string() : expandStagePattern(surfaceFile(), stem);
+  if (!writeFiles(f, expandStagePattern(file(), stem), surfaceName, stageName(s), "", context) &&
+      !surfaceName.empty())
+    warn("no skin triangles to write; " + surfaceFile() + " skipped");
 }
 
 SUTURA_REGISTER_COMPONENT(

@@ -10,11 +10,16 @@
 //   cell data:  detF, energyDensity (J/m^3 of rest volume), infeasible (1 where det F <= 0
 //               or the energy is not finite: those values are written as 0), one 0/1 array
 //               "region:NAME" per volume region;
-//   field data: converged (0/1), stage, solver, iterations; when not converged also
-//               NotConverged (the solver's reason), whatever the file name.
+//   field data: converged (0/1), iterations, startsFromUnconverged (1 when an earlier stage
+//               this one rests on or starts from did not converge). Numbers only, so that
+//               VTK, ParaView and meshio all read every file; the stage and solver names and
+//               the solver's message are in metrics.json, the names also in results.pvd.
 // The surface file holds the skin (the `skinRegion` surface, or the whole boundary when the
 // mesh has no such region) with the same point data and the cell data skinStretch (largest
 // principal stretch of each triangle).
+// The first stage whose rest shape is its mesh also writes that mesh (restFile, e.g.
+// breast.vtu and breast_skin.vtu: zero displacement, det F 1), once per run, so that the
+// run's results.pvd starts from the shape before any stage.
 #include "framework/core/Component.h"
 #include "framework/mechanics/MechanicalState.h"
 
@@ -33,11 +38,21 @@ class VtuExporter : public Component {
       this, "skinRegion", "skin",
       "Surface region written as the skin (default 'skin'; when the mesh has no region "
       "of that name and the field was not set, the boundary surface)"};
+  Data<std::string> restFile{
+      this, "restFile", "{stage}.vtu",
+      "File for the mesh the stage rests on, when its rest shape is the mesh itself (no `rest` "
+      "link); {stage} is replaced by the mesh component's name (breast.vtu, with breast_skin.vtu "
+      "when surfaceFile is set); written once per run; empty: none"};
   Data<Choice> encoding{
       this, "encoding", Choice("base64", {"base64", "ascii"}),
       "base64: compact binary inline data; ascii: readable text, every double at full precision"};
 
   void run(RunContext& context) override;
+
+ private:
+  struct StageFields;
+  bool writeFiles(const StageFields& fields, const std::string& volumeName, const std::string& surfaceName,
+                  const std::string& stage, const std::string& restKind, RunContext& context) const;
 };
 
 }  // namespace sutura

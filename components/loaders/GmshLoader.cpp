@@ -2,6 +2,8 @@
 
 #include "framework/mechanics/mesh/GmshReader.h"
 
+#include "framework/core/Progress.h"
+
 namespace sutura {
 
 SUTURA_REGISTER_COMPONENT(
@@ -10,6 +12,7 @@ SUTURA_REGISTER_COMPONENT(
 
 void GmshLoader::init() {
   const std::string path = file().resolved();
+  Progress::event(name(), "reading " + path);
   requireReadableFile(file, path);
   TetMesh mesh = guardedRead("file", [&] { return mesh::readGmsh(path); });
   MeshSource::scale(mesh, scale());

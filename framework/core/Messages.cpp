@@ -2,6 +2,8 @@
 
 #include <iostream>
 
+#include "framework/core/Progress.h"
+
 namespace sutura {
 
 const char* severityName(Severity severity) {
@@ -25,7 +27,10 @@ std::string Message::format() const {
 
 void Messages::add(Message message) {
   std::ostream* out = message.severity == Severity::Info ? infoStream_ : problemStream_;
-  if (out) *out << message.format() << std::endl;
+  if (out) {
+    Progress::clear();  // a redrawn progress line gives way to the message
+    *out << message.format() << std::endl;
+  }
   messages_.push_back(std::move(message));
 }
 

@@ -9,6 +9,13 @@ namespace sutura {
 
 class Messages;
 
+// One file an exporter wrote, so that the run's index (results.pvd, report.html) lists it.
+struct OutputRecord {
+  std::string stage;  // stage name ("suture"); empty for whole-run files
+  std::string kind;   // "volume", "surface", "rest", "restSurface", "picture", "metrics"
+  std::string file;   // relative to outputDir()
+};
+
 class RunContext {
  public:
   RunContext(std::filesystem::path outputDir, Messages& messages, bool stderrIsTerminal = false)
@@ -29,11 +36,21 @@ class RunContext {
   bool converged() const { return notConverged_.empty(); }
   const std::vector<std::string>& notConvergedReasons() const { return notConverged_; }
 
+  // Files written so far, in the order they were written.
+  void recordOutput(OutputRecord record) { outputs_.push_back(std::move(record)); }
+  const std::vector<OutputRecord>& outputs() const { return outputs_; }
+  bool hasOutput(const std::string& file) const {
+    for (const auto& o : outputs_)
+      if (o.file == file) return true;
+    return false;
+  }
+
  private:
   std::filesystem::path outputDir_;
   Messages* messages_;
   bool stderrIsTerminal_;
   std::vector<std::string> notConverged_;
+  std::vector<OutputRecord> outputs_;
 };
 
 }  // namespace sutura

@@ -18,4 +18,12 @@ std::string stageFileStem(const MechanicalState& state) {
   return stem;
 }
 
+std::string upstreamWarning(const MechanicalState& state) {
+  const auto up = state.unconvergedUpstream();
+  if (up.empty()) return {};
+  std::string names;
+  for (const MechanicalState* s : up) names += (names.empty() ? "'" : ", '") + stageName(*s) + "'";
+  return "starts from stage" + std::string(up.size() > 1 ? "s " : " ") + names + ", which did not converge";
+}
+
 }  // namespace sutura

@@ -12,5 +12,9 @@ class MechanicalState;
 std::string stageName(const MechanicalState& state);
 // The stage name made safe for a file name: '/' becomes '_'.
 std::string stageFileStem(const MechanicalState& state);
+// "starts from stage 'suture', which did not converge" when an earlier stage this one starts
+// from (MechanicalState::unconvergedUpstream) did not converge; "" otherwise. Pictures,
+// VTU files, metrics and the summary all carry it.
+std::string upstreamWarning(const MechanicalState& state);
 
 }  // namespace sutura

@@ -118,6 +118,34 @@ std::vector<int> paintersOrder(const Eigen::Matrix3Xd& points,
   return order;
 }
 
+std::vector<std::string> wrapSvgText(const std::string& text, std::size_t maxChars, std::size_t maxLines) {
+  std::vector<std::string> lines;
+  std::string current;
+  std::size_t at = 0;
+  while (at < text.size()) {
+    const std::size_t space = text.find(' ', at);
+    std::string word = text.substr(at, space == std::string::npos ? std::string::npos : space - at);
+    at = space == std::string::npos ? text.size() : space + 1;
+    if (word.empty()) continue;
+    while (word.size() > maxChars) {  // a word longer than a line: cut it
+      if (!current.empty()) lines.push_back(std::move(current)), current.clear();
+      lines.push_back(word.substr(0, maxChars));
+      word.erase(0, maxChars);
+    }
+    if (!current.empty() && current.size() + 1 + word.size() > maxChars)
+      lines.push_back(std::move(current)), current.clear();
+    current += (current.empty() ? "" : " ") + word;
+  }
+  if (!current.empty()) lines.push_back(std::move(current));
+  if (maxLines > 0 && lines.size() > maxLines) {
+    lines.resize(maxLines);
+    std::string& last = lines.back();
+    while (last.size() + 4 > maxChars && last.size() > 0) last.pop_back();
+    last += " ...";
+  }
+  return lines;
+}
+
 std::string renderSvgView(const Eigen::Matrix3Xd& points, const std::vector<std::array<int, 3>>& triangles,
                           const SvgView& view, const std::vector<SvgPolyline>& polylines,
                           const SvgRenderOptions& options) {
@@ -140,7 +168,23 @@ std::string renderSvgView(const Eigen::Matrix3Xd& points, const std::vector<std:
 
   // Picture layout: title band on top, scale bar band at the bottom, legend on the right.
   const double W = options.widthPx, H = options.heightPx;
-  const double top = options.warning.empty() ? 44 : 64, bottom = 48, left = 24;
+  // The warning, wrapped to the picture's width: "NOT CONVERGED" alone on its first line
+  // (bold, 15 px: about 9 px a character), the reason below it (13 px: about 7 px).
+  std::vector<std::string> warningLines;
+  if (!options.warning.empty()) {
+    std::string head = options.warning, reason;
+    if (const auto colon = head.find(": "); colon != std::string::npos && colon < 40) {
+      reason = head.substr(colon + 2);
+      head.resize(colon);
+    }
+    warningLines =
+        wrapSvgText(head, static_cast<std::size_t>(std::max(8.0, (options.widthPx - 24) / 9.0)), 2);
+    for (const auto& l :
+         wrapSvgText(reason, static_cast<std::size_t>(std::max(8.0, (options.widthPx - 24) / 7.0)), 4))
+      warningLines.push_back(l);
+  }
+  const std::size_t headLines = warningLines.empty() ? 0 : std::min<std::size_t>(warningLines.size(), 1);
+  const double top = 44 + 18.0 * static_cast<double>(warningLines.size()), bottom = 48, left = 24;
   // The legend band fits its longest label (12 px sans-serif: about 7 px a character).
   std::size_t longestLabel = 0;
   for (const auto& line : polylines) longestLabel = std::max(longestLabel, line.label.size());
@@ -190,11 +234,14 @@ std::string renderSvgView(const Eigen::Matrix3Xd& points, const std::vector<std:
     out += "  <text x=\"" + px(W / 2) +
            "\" y=\"26\" font-family=\"sans-serif\" font-size=\"17\" text-anchor=\"middle\">" +
            xmlText(options.title) + "</text>\n";
-  if (!options.warning.empty())
-    out += "  <text id=\"warning\" x=\"" + px(W / 2) +
-           "\" y=\"48\" font-family=\"sans-serif\" font-size=\"15\" "
-           "font-weight=\"bold\" fill=\"#d00000\" text-anchor=\"middle\">" +
-           xmlText(options.warning) + "</text>\n";
+  if (!warningLines.empty()) {
+    for (std::size_t i = 0; i < warningLines.size(); ++i)
+      out += "  <text id=\"warning" + (i ? std::to_string(i) : std::string()) + "\" x=\"" + px(W / 2) +
+             "\" y=\"" + px(48 + 18.0 * double(i)) +
+             "\" font-family=\"sans-serif\" fill=\"#d00000\" text-anchor=\"middle\"" +
+             (i < headLines ? " font-size=\"15\" font-weight=\"bold\"" : " font-size=\"13\"") + ">" +
+             xmlText(warningLines[i]) + "</text>\n";
+  }
 
   out += "  <g id=\"surface\" stroke-linejoin=\"round\">\n";
   for (int t : paintersOrder(points, triangles, view)) {

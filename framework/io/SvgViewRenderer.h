@@ -33,7 +33,8 @@ struct SvgPolyline {
 struct SvgRenderOptions {
   int widthPx = 640, heightPx = 640;
   std::string title;
-  std::string warning;                 // drawn in red under the title (e.g. "NOT CONVERGED: ...")
+  std::string warning;  // drawn in red under the title, wrapped to the width ("NOT CONVERGED: reason":
+                        // the words before ": " bold on the first line, the reason below)
   std::string baseColour = "#e9b99a";  // surface colour without a colour map
   // Light direction in picture coordinates (right, up, toward the viewer): upper left, in front.
   Vec3 light = Vec3(-0.35, 0.45, 0.82);
@@ -52,6 +53,11 @@ struct SvgRenderOptions {
 
 // Throws InputError for an index out of range, a non-finite coordinate, a colour map of
 // the wrong size or a zero viewing direction.
+// `text` cut at spaces into lines of at most `maxChars` characters (longer words cut), at
+// most `maxLines` lines (0: any; the last one then ends in "..."). For SVG text, which does
+// not wrap by itself.
+std::vector<std::string> wrapSvgText(const std::string& text, std::size_t maxChars, std::size_t maxLines = 0);
+
 std::string renderSvgView(const Eigen::Matrix3Xd& points, const std::vector<std::array<int, 3>>& triangles,
                           const SvgView& view, const std::vector<SvgPolyline>& polylines,
                           const SvgRenderOptions& options = {});

@@ -33,6 +33,7 @@ class VtuWriter {
   // Field data: values attached to the whole data set (shown in ParaView's Information panel).
   void addFieldScalar(const std::string& name, double value);
   void addFieldInt(const std::string& name, int value);
+  // A VTK String array: VTK and ParaView read it, meshio does not (the exporters use none).
   void addFieldString(const std::string& name, const std::string& value);
 
   int pointCount() const { return static_cast<int>(points_.cols()); }

@@ -1,5 +1,7 @@
 #include "framework/mechanics/MechanicalState.h"
 
+#include <set>
+
 #include "framework/mechanics/SolverComponent.h"
 #include "framework/mechanics/StageSolve.h"
 
@@ -30,6 +32,24 @@ Vector MechanicalState::initialPositions(const TetMesh& rest) const {
     fail("state " + path() + " has " + std::to_string(positions_.size() / 3) +
          " nodes, the stage starting from it has " + std::to_string(rest.nodeCount()));
   return positions_;
+}
+
+std::vector<const MechanicalState*> MechanicalState::unconvergedUpstream() const {
+  std::vector<const MechanicalState*> found;
+  std::set<const MechanicalState*> seen{this};
+  std::vector<const MechanicalState*> todo{this};
+  while (!todo.empty()) {
+    const MechanicalState* s = todo.front();
+    todo.erase(todo.begin());
+    const MechanicalState* rest = s->restFrom.get();
+    const MechanicalState* guess = dynamic_cast<const MechanicalState*>(s->initialGuess.get());
+    for (const MechanicalState* up : {rest, guess}) {
+      if (!up || !seen.insert(up).second) continue;
+      if (up->solved() && !up->converged()) found.push_back(up);
+      todo.push_back(up);
+    }
+  }
+  return found;
 }
 
 void MechanicalState::setSolution(Vector positions, StageResults results) {

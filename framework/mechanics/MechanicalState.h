@@ -36,6 +36,10 @@ class MechanicalState : public Component, public MeshProvider, public InitialGue
   bool solved() const { return solved_; }
   bool converged() const { return solved_ && results_.solve.converged; }
   const StageResults& results() const { return results_; }
+  // The earlier stages this one starts from (its rest shape or its initial guess, and
+  // theirs) that did not converge, nearest first: their shape is not an equilibrium, so
+  // neither is this stage's start. Empty when every one converged.
+  std::vector<const MechanicalState*> unconvergedUpstream() const;
 
   // Another stage may start from this one's solution.
   Vector initialPositions(const TetMesh& rest) const override;

@@ -2,12 +2,13 @@
 
 #include <cmath>
 #include <cstdio>
-#include <ostream>
+
+#include "framework/core/Progress.h"
 
 namespace sutura {
 
-SolveProgress::SolveProgress(std::string stage, std::ostream& out, bool terminal)
-    : stage_(std::move(stage)), out_(out), terminal_(terminal), start_(std::chrono::steady_clock::now()) {}
+SolveProgress::SolveProgress(std::string stage)
+    : stage_(std::move(stage)), start_(std::chrono::steady_clock::now()) {}
 
 std::string SolveProgress::bar(double residual) const {
   // Progress measured in decades of residual reduction, ten decades for a full bar.
@@ -25,17 +26,15 @@ void SolveProgress::iteration(const IterationRecord& r) {
   std::snprintf(line, sizeof line, "%4d  E %+.9e J  |g| %.3e N  |dX| %.3e m  min detF %.4f  %7.2f s",
                 r.iteration, r.energy, r.residualNorm, r.stepNorm, r.minJacobian,
                 r.elapsedSeconds > 0 ? r.elapsedSeconds : seconds);
-  out_ << "[" << stage_ << "] " << (terminal_ && seconds > 1.0 ? bar(r.residualNorm) : std::string()) << line
-       << '\n';
-  out_.flush();
+  const bool redraw = Progress::mode() == Progress::Mode::Redraw;
+  Progress::event(stage_, (redraw ? bar(r.residualNorm) : std::string()) + line);
 }
 
 void SolveProgress::summary(const SolveReport& report, int unknowns) {
   if (!report.converged && report.iterations == 0 && report.history.empty()) {
     // Refused before the first iteration: there is no energy or residual to show.
-    out_ << "[" << stage_ << "] " << (report.solver.empty() ? "solver" : report.solver) << ": NOT STARTED, "
-         << unknowns << " unknowns: " << report.message << '\n';
-    out_.flush();
+    Progress::line(stage_, (report.solver.empty() ? "solver" : report.solver) + ": NOT STARTED, " +
+                               std::to_string(unknowns) + " unknowns: " + report.message);
     return;
   }
   char line[320];
@@ -45,10 +44,9 @@ void SolveProgress::summary(const SolveReport& report, int unknowns) {
       report.solver.empty() ? "solver" : report.solver.c_str(),
       report.converged ? "converged" : "NOT CONVERGED", report.iterations, report.residualNorm, report.energy,
       unknowns, report.seconds, report.assemblySeconds, report.linearSolveSeconds);
-  out_ << "[" << stage_ << "] " << line;
-  if (!report.converged && !report.message.empty()) out_ << ": " << report.message;
-  out_ << '\n';
-  out_.flush();
+  std::string text = line;
+  if (!report.converged && !report.message.empty()) text += ": " + report.message;
+  Progress::line(stage_, text);
 }
 
 }  // namespace sutura

@@ -1,9 +1,9 @@
 #pragma once
-// Progress of a solve on stderr: one line per iteration (iteration, energy, residual,
-// step, min det F, elapsed time) and, on a terminal once a solve lasts over a second, a
-// bar of the residual's progress toward the tolerance; then one summary line.
+// Progress of a solve on stderr (Progress.h): one event per iteration (iteration, energy,
+// residual, step, min det F over every energy term's quadrature points, elapsed time), on a
+// terminal one line redrawn with a bar of the residual's progress toward the tolerance;
+// then one summary line that stays.
 #include <chrono>
-#include <iosfwd>
 #include <string>
 
 #include "framework/mechanics/Minimizer.h"
@@ -12,15 +12,13 @@ namespace sutura {
 
 class SolveProgress {
  public:
-  SolveProgress(std::string stage, std::ostream& out, bool terminal);
+  explicit SolveProgress(std::string stage);
   void iteration(const IterationRecord& record);
   void summary(const SolveReport& report, int unknowns);
 
  private:
   std::string bar(double residual) const;
   std::string stage_;
-  std::ostream& out_;
-  bool terminal_;
   double firstResidual_ = -1;
   std::chrono::steady_clock::time_point start_;
 };

@@ -9,6 +9,7 @@
 #include <map>
 #include <memory>
 
+#include "framework/core/Progress.h"
 #include "framework/mechanics/ConstraintComponent.h"
 #include "framework/mechanics/EnergyComponent.h"
 #include "framework/mechanics/ReducedSystem.h"
@@ -84,6 +85,7 @@ void solveStage(MechanicalState& state, RunContext& context) {
   const std::string stage =
       node ? (node->path() == "/" ? state.name() : node->path().substr(1)) : state.name();
 
+  Progress::event(stage, "setting up: energy terms, constraint map");
   state.setRest(restConfiguration(state));
   const TetMesh& rest = state.mesh();
 
@@ -128,7 +130,7 @@ void solveStage(MechanicalState& state, RunContext& context) {
   results.initialGuessResidual = (map.apply(X) - guess).lpNorm<Eigen::Infinity>();
   results.setupSeconds = secondsSince(start);
 
-  SolveProgress progress(stage, std::cerr, context.stderrIsTerminal());
+  SolveProgress progress(stage);
   const double startJacobian = system.minJacobian(X);
   if (!(startJacobian > 0)) {
     results.solve.converged = false;

@@ -9,6 +9,7 @@
 
 #include "framework/core/Error.h"
 #include "framework/core/Factory.h"
+#include "framework/core/Progress.h"
 #include "framework/regression/RegressionCompare.h"
 #include "framework/regression/RegressionList.h"
 #include "framework/regression/RegressionRun.h"
@@ -89,19 +90,24 @@ std::vector<const RegressionEntry*> selectEntries(const RegressionList& list, co
   return chosen;
 }
 
-// Keeps the scenes' own stdout (exporter summaries) out of the table while they run.
+// Keeps the scenes' own stdout (exporter summaries) and their solver progress out of the
+// table while they run: the table says what passed, `sutura run` shows a scene's solve.
 class SilencedStdout {
  public:
-  SilencedStdout() : saved_(std::cout.rdbuf(nullptr)) {}
+  SilencedStdout() : saved_(std::cout.rdbuf(nullptr)), mode_(Progress::mode()) {
+    Progress::setMode(Progress::Mode::Quiet);
+  }
   ~SilencedStdout() {
     std::cout.rdbuf(saved_);
     std::cout.clear();  // writes into no buffer set badbit
+    Progress::setMode(mode_);
   }
   SilencedStdout(const SilencedStdout&) = delete;
   SilencedStdout& operator=(const SilencedStdout&) = delete;
 
  private:
   std::streambuf* saved_;
+  Progress::Mode mode_;
 };
 
 std::string sci(double v) {
@@ -128,7 +134,7 @@ int runRegressCommand(const std::vector<std::string>& args) {
   std::vector<std::string> notes;
   for (const RegressionEntry* entry : entries) {
     const std::string refPath = list.referencePath(*entry);
-    std::cerr << "regress: running " << entry->name << " (" << entry->scenePath << ")\n";
+    Progress::event("regress", "running " + entry->name + " (" + entry->scenePath + ")");
     SceneSnapshot run;
     try {
       SilencedStdout quiet;

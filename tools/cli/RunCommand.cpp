@@ -6,6 +6,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "components/exporters/RunIndex.h"
 #include "framework/core/SceneLoader.h"
 #include "framework/io/Json.h"
 #include "tools/cli/CommandLine.h"
@@ -62,6 +63,7 @@ int runRunCommand(const std::vector<std::string>& args) {
   OutputFolder folder(outDir);  // removed again unless committed
   RunContext context(folder.temporary(), scene->messages(), ::isatty(STDERR_FILENO) != 0);
   scene->run(context);
+  writeRunIndex(*scene, context, a.sets);  // results.pvd, report.html
   writeRunRecord(folder.temporary() / OutputFolder::kMarkerFile, scenePath, a.sets, *scene, context);
   folder.commit();
 

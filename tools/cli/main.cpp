@@ -1,10 +1,13 @@
 // The `sutura` program: dispatches to one command per file and maps errors to exit codes.
+#include <unistd.h>
+
 #include <iostream>
 #include <new>
 #include <string>
 #include <vector>
 
 #include "framework/core/Error.h"
+#include "framework/core/Progress.h"
 #include "tools/cli/CheckCommand.h"
 #include "tools/cli/CommandLine.h"
 #include "tools/cli/ComponentsCommand.h"
@@ -48,6 +51,9 @@ int dispatch(const std::vector<std::string>& args) {
 
 int main(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
+  // Progress of long phases: a redrawn line on a terminal, one line per event in logs.
+  sutura::Progress::setMode(::isatty(STDERR_FILENO) ? sutura::Progress::Mode::Redraw
+                                                    : sutura::Progress::Mode::Lines);
   try {
     return dispatch(args);
   } catch (const UsageError& e) {

@@ -120,7 +120,10 @@ TEST(Exporters, WriteFilesAndMetricsOfTheSolvedState) {
 TEST(Exporters, NotConvergedIsMarkedInEveryOutput) {
   auto r = runScene(blockScene("1"), "nc");
   ASSERT_FALSE(r->converged);
-  EXPECT_NE(slurp(r->dir / "gravity.vtu").find("NotConverged"), std::string::npos);
+  // The VTU's flag is a number (0 here; read back in tests/python/test_output_readers.py):
+  // no VTK String array, which meshio cannot read.
+  EXPECT_NE(slurp(r->dir / "gravity.vtu").find("\"converged\""), std::string::npos);
+  EXPECT_EQ(slurp(r->dir / "gravity.vtu").find("type=\"String\""), std::string::npos);
   EXPECT_NE(slurp(r->dir / "gravity_frontal.svg").find("NOT CONVERGED"), std::string::npos);
   const JsonValue metrics = parseJson(slurp(r->dir / "metrics.json"));
   EXPECT_FALSE(metrics.asObject().at("converged").asBool());

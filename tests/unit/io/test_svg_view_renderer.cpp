@@ -309,3 +309,32 @@ TEST(SvgViewRenderer, SampleSphereAndBoxPicturesRasterise) {
 
 }  // namespace
 }  // namespace sutura
+
+TEST(SvgViewRenderer, LongWarningIsWrappedToThePicture) {
+  Surface s = twoSquares();
+  SvgRenderOptions o;
+  o.widthPx = 400;
+  o.warning =
+      "NOT CONVERGED: " + std::string(
+                              "stopped after 200 iterations: residual 1.234e-03 N (tolerance 1.000e-08 N), "
+                              "strategy energy, linear solver cholmod, 17 factorisations, 183 steps by CG");
+  Drawn d = parse(renderSvgView(s.points, s.triangles, SvgView::frontal(), {}, o));
+  ASSERT_FALSE(d.texts.empty());
+  bool head = false;
+  for (const auto& t : d.texts) {
+    head = head || t == "NOT CONVERGED";
+    // 13 px sans-serif is about 7 px a character: every line fits in 400 px
+    EXPECT_LE(t.size() * 7.0, 400.0) << t;
+  }
+  EXPECT_TRUE(head) << "NOT CONVERGED on a line of its own";
+  EXPECT_TRUE(hasText(d, "stopped after 200"));
+  EXPECT_TRUE(hasText(d, "cholmod"));
+}
+
+TEST(SvgViewRenderer, WrapCutsAtSpacesAndLimitsLines) {
+  EXPECT_EQ(wrapSvgText("a bb ccc dddd", 6), (std::vector<std::string>{"a bb", "ccc", "dddd"}));
+  EXPECT_EQ(wrapSvgText("abcdefghij", 4), (std::vector<std::string>{"abcd", "efgh", "ij"}));
+  const auto two = wrapSvgText("one two three four five six", 9, 2);
+  ASSERT_EQ(two.size(), 2u);
+  EXPECT_EQ(two.back().substr(two.back().size() - 3), "...");
+}
