@@ -20,7 +20,7 @@ const Region& ConstraintMapping::findRegion(const TetMesh& m, const std::string&
     return s.empty() ? std::string("the mesh has no regions") : "known regions: " + s;
   };
   auto it = m.regions.find(name);
-  if (it == m.regions.end()) fail(field, "no region '" + name + "' in the mesh; " + known());
+  if (it == m.regions.end()) fail(field, unknownRegionText(m, name));
   if (!kinds.empty()) {
     bool ok = false;
     std::string wanted;

@@ -123,6 +123,9 @@ JsonObject MetricsExporter::stageMetrics(const MechanicalState& state,
   JsonObject m;
   m.set("state", state.path());
   m.set("converged", state.converged());
+  const std::string upstream = upstreamWarning(state);
+  m.set("startsFromUnconverged", !upstream.empty());
+  if (!upstream.empty()) m.set("warning", upstream);
   m.set("solver", r.solve.solver);
   m.set("message", r.solve.message);
   m.set("iterations", r.solve.iterations);
@@ -150,9 +153,9 @@ JsonObject MetricsExporter::stageMetrics(const MechanicalState& state,
   m.set("initialGuessResidual", number(r.initialGuessResidual));
 
   char line[256];
-  std::snprintf(line, sizeof line, "%-16s %-4s %5d %8.2f  %11.4e  %11.4e  %+8.3f%%  %8.4f  %9.2e",
+  std::snprintf(line, sizeof line, "%-16s %-4s %5d %8.2f  %11.4e  %10.2f  %+8.3f%%  %8.4f  %9.2e",
                 stage.c_str(), state.converged() ? "yes" : "NO", r.solve.iterations,
-                r.setupSeconds + r.solve.seconds, r.totalEnergy, after,
+                r.setupSeconds + r.solve.seconds, r.totalEnergy, after * 1e6,
                 before > 0 ? 100 * (after - before) / before : 0.0, r.minJacobian, r.constraints.maxResidual);
   lines.push_back(line);
 
@@ -162,6 +165,7 @@ JsonObject MetricsExporter::stageMetrics(const MechanicalState& state,
   curveProbes(rest, x, probes, lines);
   skinProbe(rest, x, probes, lines);
   if (!state.converged()) lines.push_back("    NOT CONVERGED: " + r.solve.message);
+  if (!upstream.empty()) lines.push_back("    WARNING: " + upstream + ": its start is not an equilibrium");
   return m;
 }
 
@@ -177,7 +181,8 @@ void MetricsExporter::apexProbe(const TetMesh& rest, const Vector& x, JsonObject
     a.set("displacement", vec3(p - p0));
     a.set("displacementNorm", number((p - p0).norm()));
     probes.set("apex", std::move(a));
-    lines.push_back("    apex '" + apexRegion() + "' at " + mm3(p) + ", moved " + mm((p - p0).norm()));
+    lines.push_back("    apex '" + apexRegion() + "' at " + mm3(p) + ", moved " + mm((p - p0).norm()) +
+                    " from the stage's rest shape");
   }
 }
 
@@ -293,7 +298,7 @@ void MetricsExporter::run(RunContext& context) {
   std::cout
       << "\n"
       << (scene && !scene->file().empty() ? scene->file() : std::string("scene")) << ": " << file() << "\n"
-      << "stage            conv  iter  time[s]  energy[J]    volume[m^3]  vol.chg   min detF  constr[m]\n";
+      << "stage            conv  iter  time[s]  energy[J]    volume[mL]  vol.chg  detF(tet)  constr[m]\n";
   for (const std::string& l : lines) std::cout << l << '\n';
   for (const std::string& l : geometryLines) std::cout << l << '\n';
   std::cout.flush();

@@ -1,12 +1,16 @@
 #pragma once
 // <MetricsExporter>: metrics.json with the numbers of every solved stage, and a one-screen
-// summary on stdout.
+// summary on stdout (volumes in mL; "moved" is from the stage's own rest shape, which for a
+// stage resting on an earlier one is that stage's solution). metrics.json is in SI units.
 //
 //   <MetricsExporter/>                                   every stage of the scene
 //   <MetricsExporter stages="gravity" apexRegion="A"/>   one stage, another apex point
 //
 // Per stage: volume before (rest) and after (solved), energies per term, constraint
-// residuals per component, iterations, times, min det F, converged; and geometric probes
+// residuals per component, iterations, times, min det F (minDetF: over the tetrahedra;
+// the solver log's "min detF(all terms)" also counts other terms' elements, e.g. skin
+// triangles), converged, startsFromUnconverged (and a warning) when an earlier stage this
+// one starts from did not converge; and geometric probes
 // on regions the scene names (the fields below; their defaults are common region names,
 // skipped when the mesh does not have them, an error when given explicitly and missing):
 // the apex point's position and displacement, the projection (largest coordinate along

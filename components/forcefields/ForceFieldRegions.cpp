@@ -35,8 +35,7 @@ std::string number(double v) {
 const Region& requireRegion(const TetMesh& mesh, const std::string& name, RegionKind kind,
                             const std::string& component, const std::string& field) {
   auto it = mesh.regions.find(name);
-  if (it == mesh.regions.end())
-    throw InputError("no region '" + name + "' in the mesh; " + knownRegions(mesh), {}, component, field);
+  if (it == mesh.regions.end()) throw InputError(unknownRegionText(mesh, name), {}, component, field);
   if (it->second.kind != kind)
     throw InputError("region '" + name + "' is a " + kindWord(it->second.kind) + " region, a " +
                          kindWord(kind) + " region is needed; " + knownRegions(mesh),

@@ -23,8 +23,9 @@ void SolveProgress::iteration(const IterationRecord& r) {
   if (firstResidual_ < 0) firstResidual_ = r.residualNorm;
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   char line[256];
-  std::snprintf(line, sizeof line, "%4d  E %+.9e J  |g| %.3e N  |dX| %.3e m  min detF %.4f  %7.2f s",
-                r.iteration, r.energy, r.residualNorm, r.stepNorm, r.minJacobian,
+  std::snprintf(line, sizeof line,
+                "%4d  E %+.9e J  |g| %.3e N  |dX| %.3e m  min detF(all terms) %.4f  %7.2f s", r.iteration,
+                r.energy, r.residualNorm, r.stepNorm, r.minJacobian,
                 r.elapsedSeconds > 0 ? r.elapsedSeconds : seconds);
   const bool redraw = Progress::mode() == Progress::Mode::Redraw;
   Progress::event(stage_, (redraw ? bar(r.residualNorm) : std::string()) + line);

@@ -1,6 +1,7 @@
 #pragma once
 // Progress of a solve on stderr (Progress.h): one event per iteration (iteration, energy,
-// residual, step, min det F over every energy term's quadrature points, elapsed time), on a
+// residual, step, min det F over the elements of every
+// energy term, "min detF(all terms)": skin triangles' area ratio included, elapsed time), on a
 // terminal one line redrawn with a bar of the residual's progress toward the tolerance;
 // then one summary line that stays.
 #include <chrono>

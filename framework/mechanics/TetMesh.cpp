@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "framework/core/Error.h"
+#include "framework/core/Factory.h"
 #include "framework/mechanics/mesh/MeshValidation.h"
 #include "framework/mechanics/mesh/SurfaceExtraction.h"
 
@@ -182,16 +183,47 @@ void TetMesh::validate() const {
   }
 }
 
+std::string unknownRegionText(const TetMesh& mesh, const std::string& name) {
+  std::vector<std::string> names;
+  for (const auto& [n, r] : mesh.regions) names.push_back(n);
+  if (names.empty()) return "no region '" + name + "': the mesh has no named regions";
+  const std::string close = didYouMean(name, names);
+  if (!close.empty()) return "no region '" + name + "' in the mesh" + close;
+  std::string all;
+  for (const auto& n : names) all += (all.empty() ? "" : ", ") + n;
+  return "no region '" + name + "' in the mesh; its regions: " + all;
+}
+
 std::string describeMesh(const TetMesh& mesh, const MeshQuality& q) {
   std::ostringstream s;
   s.precision(4);
+  // The file is named once, not in every element's description.
+  auto tet = [&](int t) {
+    std::string d = mesh.describeTet(t);
+    const std::string of = " of " + mesh.source;
+    if (!mesh.source.empty())
+      for (auto at = d.find(of); at != std::string::npos; at = d.find(of)) d.erase(at, of.size());
+    return d;
+  };
   s << "mesh" << (mesh.source.empty() ? std::string() : " " + mesh.source) << ": " << mesh.nodeCount()
-    << " nodes, " << mesh.tetCount() << " tetrahedra, volume " << mesh.totalVolume() << " m^3";
+    << " nodes, " << mesh.tetCount() << " tetrahedra, volume " << mesh.totalVolume() * 1e6 << " mL";
   if (q.tetCount > 0)
     s << "; quality: dihedral angles " << q.minDihedralDegrees << " to " << q.maxDihedralDegrees << " deg ("
-      << mesh.describeTet(q.minDihedralTet) << ", " << mesh.describeTet(q.maxDihedralTet) << "), min volume "
-      << q.minVolume << " m^3 (" << mesh.describeTet(q.minVolumeTet) << "), worst aspect ratio "
-      << q.maxAspectRatio << " (" << mesh.describeTet(q.worstAspectTet) << ")";
+      << tet(q.minDihedralTet) << ", " << tet(q.maxDihedralTet) << "), min volume " << q.minVolume * 1e9
+      << " mm^3 (" << tet(q.minVolumeTet) << "), worst aspect ratio " << q.maxAspectRatio << " ("
+      << tet(q.worstAspectTet) << ")";
+  // A few regions in full; many by name only (`sutura check SCENE` prints them all).
+  constexpr std::size_t kDetailedRegions = 6;
+  if (mesh.regions.size() > kDetailedRegions) {
+    s << "; " << mesh.regions.size() << " regions:";
+    bool firstName = true;
+    for (const auto& [name, r] : mesh.regions) {
+      s << (firstName ? " " : ", ") << name;
+      firstName = false;
+    }
+    s << " (sutura check lists their sizes)";
+    return s.str();
+  }
   s << "; regions:";
   if (mesh.regions.empty()) s << " none";
   bool first = true;

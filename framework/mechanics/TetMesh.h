@@ -75,5 +75,8 @@ class TetMesh {
 // One paragraph for reports (`sutura check`): counts, volume, the quality figures with the
 // tetrahedra where they occur, and the regions with their kinds and sizes.
 std::string describeMesh(const TetMesh& mesh, const MeshQuality& quality);
+// "no region 'bak' in the mesh (did you mean back?)": the closest names; every name only
+// when none is close.
+std::string unknownRegionText(const TetMesh& mesh, const std::string& name);
 
 }  // namespace sutura

@@ -163,3 +163,8 @@ def test_unconverged_stage_and_its_successor_are_flagged(tmp_path, source):
         assert gravity["startsFromUnconverged"][0] == 1
     assert "UNCONVERGED START" in (out / "gravity_frontal.svg").read_text()
     assert "starts from stage 'suture', which did not converge" in done.stderr
+    metrics = json.loads((out / "metrics.json").read_text())
+    assert metrics["stages"]["gravity"]["startsFromUnconverged"] is True
+    assert metrics["stages"]["suture"]["startsFromUnconverged"] is False
+    assert "WARNING: starts from stage 'suture'" in done.stdout  # the summary
+    assert "volume[mL]" in done.stdout

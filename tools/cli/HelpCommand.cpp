@@ -7,6 +7,28 @@
 #include "tools/cli/ExitCodes.h"
 
 namespace sutura::cli {
+namespace {
+
+// The scene elements that are not components (`sutura components` mentions them).
+const char* builtinElementHelp(const std::string& name) {
+  if (name == "Node")
+    return "Node: a group of components, and a stage when it holds a MechanicalState and a solver\n\n"
+           "fields:\n"
+           "  name  (text, required)\n"
+           "      The node's name: unique among the nodes and components of its parent; paths use it\n"
+           "      (@/suture/state, --set suture/tissue.youngModulus=...)\n\n"
+           "A node's children are components and nodes, in document order; run() runs them in that order.\n";
+  if (name == "Include")
+    return "Include: puts the content of another scene's <Scene> where it stands\n\n"
+           "fields:\n"
+           "  file  (file path, required)\n"
+           "      The scene file to include, relative to the including file; include cycles are errors\n";
+  if (name == "Scene")
+    return "Scene: the root element of a scene file: the root node (path \"/\"); it has no fields\n";
+  return nullptr;
+}
+
+}  // namespace
 
 int runHelpCommand(const std::vector<std::string>& args) {
   AllowedOptions allowed;
@@ -16,6 +38,10 @@ int runHelpCommand(const std::vector<std::string>& args) {
   if (a.scene.empty())
     throw UsageError("help: which component? sutura help COMPONENT (sutura components lists them)");
   loadPlugins(a.plugins);
+  if (const char* text = builtinElementHelp(a.scene)) {
+    std::cout << text;
+    return kSuccess;
+  }
   const ComponentInfo* info = Factory::instance().find(a.scene);
   if (!info) {
     std::vector<std::string> names;

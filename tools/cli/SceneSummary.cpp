@@ -19,7 +19,7 @@ std::string number(double v) {
 
 void printMesh(const TetMesh& mesh, const std::string& indent, std::ostream& out) {
   out << indent << "mesh: " << mesh.nodeCount() << " nodes, " << mesh.tetCount() << " tetrahedra";
-  if (mesh.tetCount() > 0) out << ", volume " << number(mesh.totalVolume()) << " m^3";
+  if (mesh.tetCount() > 0) out << ", volume " << number(mesh.totalVolume() * 1e6) << " mL";
   out << '\n';
   if (!mesh.regions.empty()) {
     out << indent << "regions:";

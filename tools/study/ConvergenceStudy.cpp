@@ -159,12 +159,12 @@ std::string firstSmallChanges(const std::vector<Level>& levels, const std::strin
 int runConvergenceStudy(const StudyOptions& options, const std::string& command) {
   std::vector<std::string> scenes = options.scenes;
   if (scenes.empty())
-    scenes = {"scenes/reduction_symmetric.xml", "scenes/reduction_asymmetric.xml",
-              "scenes/reduction_front_rear.xml"};
+    scenes = {sourcePath("scenes/reduction_symmetric.xml"), sourcePath("scenes/reduction_asymmetric.xml"),
+              sourcePath("scenes/reduction_front_rear.xml")};
   std::vector<int> resolutions =
       options.resolutions.empty() ? std::vector<int>{4, 6, 8, 10} : options.resolutions;
   std::sort(resolutions.begin(), resolutions.end());
-  const std::string out = options.out.empty() ? sourcePath("docs/studies/convergence.md") : options.out;
+  const std::string out = options.out.empty() ? defaultReport("convergence") : options.out;
 
   std::string md =
       "# Mesh convergence\n\nProduced by\n\n```\n" + command +

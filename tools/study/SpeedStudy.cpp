@@ -14,12 +14,12 @@ namespace sutura::study {
 int runSpeedStudy(const StudyOptions& options, const std::string& command) {
   std::vector<std::string> scenes = options.scenes;
   if (scenes.empty())
-    scenes = {"scenes/reduction_symmetric.xml", "scenes/reduction_asymmetric.xml",
-              "scenes/reduction_front_rear.xml"};
+    scenes = {sourcePath("scenes/reduction_symmetric.xml"), sourcePath("scenes/reduction_asymmetric.xml"),
+              sourcePath("scenes/reduction_front_rear.xml")};
   // 0 stands for "the scene's own resolution"; 27 gives 99,328 tetrahedra.
   const std::vector<int> resolutions =
       options.resolutions.empty() ? std::vector<int>{0, 27} : options.resolutions;
-  const std::string out = options.out.empty() ? sourcePath("docs/studies/speed.md") : options.out;
+  const std::string out = options.out.empty() ? defaultReport("speed") : options.out;
 
   std::vector<std::vector<std::string>> rows;
   bool allConverged = true;

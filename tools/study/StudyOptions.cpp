@@ -1,8 +1,10 @@
 #include "tools/study/StudyOptions.h"
 
+#include <filesystem>
 #include <sstream>
 #include <stdexcept>
 
+#include "framework/core/Error.h"
 #include "tools/study/StudyRun.h"
 
 namespace sutura::study {
@@ -10,6 +12,8 @@ namespace sutura::study {
 std::string sourcePath(const std::string& relative) {
   return std::string(SUTURA_SOURCE_DIR) + "/" + relative;
 }
+
+std::string defaultReport(const std::string& study) { return "out/studies/" + study + ".md"; }
 
 StudyOptions parseStudyOptions(const std::vector<std::string>& args) {
   StudyOptions o;
@@ -19,7 +23,9 @@ StudyOptions parseStudyOptions(const std::vector<std::string>& args) {
       if (i + 1 >= args.size()) throw std::invalid_argument(a + " needs a value");
       return args[++i];
     };
-    if (a == "--solver") {
+    if (a == "--help" || a == "-h") {
+      o.help = true;
+    } else if (a == "--solver") {
       o.solverElement = solverElementFor(value());
     } else if (a == "--set") {
       o.overrides.push_back(value());
@@ -42,6 +48,10 @@ StudyOptions parseStudyOptions(const std::vector<std::string>& args) {
       o.scenes.push_back(a);
     }
   }
+  // A scene that is not there fails now, before any run and without a report.
+  for (const std::string& scene : o.scenes)
+    if (!o.help && !std::filesystem::is_regular_file(scene))
+      throw InputError("scene not found: " + scene + " (scene paths are relative to the working directory)");
   return o;
 }
 

@@ -11,13 +11,17 @@ struct StudyOptions {
   std::vector<std::string> scenes;
   std::string solverElement;           // "" = the scene's own
   std::vector<std::string> overrides;  // applied to every run
-  std::string out;                     // "" = the subcommand's default under docs/studies
+  std::string out;                     // "" = defaultReport(study): out/studies/<study>.md
   std::vector<int> resolutions;        // convergence only
+  bool help = false;                   // --help after the subcommand
 };
 
 // Throws std::invalid_argument with a message on a bad argument.
 StudyOptions parseStudyOptions(const std::vector<std::string>& args);
-// SUTURA_SOURCE_DIR/relative
+// SUTURA_SOURCE_DIR/relative: the default scenes are found from any working directory.
 std::string sourcePath(const std::string& relative);
+// out/studies/<study>.md under the working directory, like `sutura run`'s out/: never into
+// the tracked docs/studies/ unless asked with --out.
+std::string defaultReport(const std::string& study);
 
 }  // namespace sutura::study

@@ -112,8 +112,8 @@ std::string plot(const std::vector<SweepPoint>& points, const std::string& title
 
 int runSweepStudy(const StudyOptions& options, const std::string& command) {
   const std::string scene =
-      options.scenes.empty() ? "scenes/reduction_symmetric.xml" : options.scenes.front();
-  const std::string out = options.out.empty() ? sourcePath("docs/studies/sweep.md") : options.out;
+      options.scenes.empty() ? sourcePath("scenes/reduction_symmetric.xml") : options.scenes.front();
+  const std::string out = options.out.empty() ? defaultReport("sweep") : options.out;
   const std::filesystem::path folder = std::filesystem::path(out).parent_path();
 
   const std::vector<SweepPoint> alphaR =

@@ -48,8 +48,8 @@ std::vector<int> mirrorPartners(const TetMesh& mesh) {
 
 int runSymmetryStudy(const StudyOptions& options, const std::string& command) {
   const std::string scene =
-      options.scenes.empty() ? "scenes/reduction_symmetric.xml" : options.scenes.front();
-  const std::string out = options.out.empty() ? sourcePath("docs/studies/symmetry.md") : options.out;
+      options.scenes.empty() ? sourcePath("scenes/reduction_symmetric.xml") : options.scenes.front();
+  const std::string out = options.out.empty() ? defaultReport("symmetry") : options.out;
   RunRequest request{scene, options.overrides, options.solverElement};
   request.overrides.insert(request.overrides.begin(), "breast.perturbation=0");
   const RunResult run = runStudyScene(request, "symmetry " + scene);

@@ -3,12 +3,14 @@
 //   FILE] sutura-study symmetry    [SCENE] [--solver ...] [--set ...] [--out FILE] sutura-study sweep [SCENE]
 //   [--solver ...] [--set ...] [--out FILE] sutura-study speed       [SCENE...] [--resolutions 6,27]
 //   [--solver ...] [--set ...] [--out FILE]
-// Outputs default to docs/studies/ of the source tree; one progress line per run on stderr.
+// Reports default to out/studies/<study>.md under the working directory (the published ones
+// in docs/studies/ are written with --out); one progress line per run on stderr.
 #include <cstdio>
 #include <exception>
 #include <string>
 #include <vector>
 
+#include "framework/core/Error.h"
 #include "tools/study/Studies.h"
 #include "tools/study/StudyTables.h"
 
@@ -25,8 +27,10 @@ const char* kUsage =
     "  --resolutions 4,6,8,10   BreastGeometry resolutions (convergence, speed)\n"
     "  --solver kinsol|dr|cg    replace every stage's solver element\n"
     "  --set node/comp.field=v  override applied to every run (repeatable)\n"
-    "  --out FILE               report file (default docs/studies/<study>.md)\n"
-    "Scene paths are relative to the working directory.\n";
+    "  --out FILE               report file (default out/studies/<study>.md; docs/studies/ holds the published ones)\n"
+    "  --help                   this text\n"
+    "Default scenes are those of the source tree; scene paths given are relative to the working directory.\n"
+    "Exit codes: 0 every run converged, 1 a run did not converge or a scene is missing (no report then), 2 usage.\n";
 
 }  // namespace
 
@@ -39,6 +43,10 @@ int main(int argc, char** argv) {
   const std::string study = argv[1];
   try {
     const StudyOptions options = parseStudyOptions(std::vector<std::string>(argv + 2, argv + argc));
+    if (options.help) {
+      std::fputs(kUsage, stdout);
+      return 0;
+    }
     const std::string command = commandLine(argc, argv);
     if (study == "convergence") return runConvergenceStudy(options, command);
     if (study == "symmetry") return runSymmetryStudy(options, command);
@@ -46,6 +54,9 @@ int main(int argc, char** argv) {
     if (study == "speed") return runSpeedStudy(options, command);
     std::fprintf(stderr, "sutura-study: unknown study '%s'\n%s", study.c_str(), kUsage);
     return 2;
+  } catch (const sutura::InputError& e) {
+    std::fprintf(stderr, "sutura-study: %s\n", e.what());
+    return 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "sutura-study: %s\n", e.what());
     return 2;

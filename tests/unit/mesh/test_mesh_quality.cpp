@@ -114,6 +114,23 @@ TEST(MeshQuality, DescriptionListsFiguresAndRegions) {
   EXPECT_NE(text.find("4 nodes, 1 tetrahedra"), std::string::npos) << text;
   EXPECT_NE(text.find("54.74 to 90 deg"), std::string::npos) << text;
   EXPECT_NE(text.find("base (surface, 1 triangles, 3 nodes)"), std::string::npos) << text;
+  EXPECT_NE(text.find("volume 1.667e+05 mL"), std::string::npos) << text;
+}
+
+TEST(MeshQuality, DescriptionNamesTheFileOnceAndManyRegionsByNameOnly) {
+  TetMesh m = single(Vec3::Zero(), Vec3::UnitX(), Vec3::UnitY(), Vec3::UnitZ());
+  m.source = "some/folder/mesh.msh";
+  for (int i = 0; i < 10; ++i) {
+    Region r;
+    r.name = "region" + std::to_string(i);
+    r.kind = RegionKind::Points;
+    r.nodes = {0};
+    m.addRegion(r);
+  }
+  const std::string text = describeMesh(m, m.quality());
+  EXPECT_EQ(text.find("mesh.msh"), text.rfind("mesh.msh")) << text;
+  EXPECT_NE(text.find("10 regions: region0, region1"), std::string::npos) << text;
+  EXPECT_EQ(text.find("(points"), std::string::npos) << text;
 }
 
 }  // namespace
