@@ -138,7 +138,7 @@ print(times, counts, sorted(r.PointData.keys()))
 """
 
 
-@pytest.mark.skipif(not os.environ.get("SUTURA_PVPYTHON"), reason="pvpython (Debian paraview) not installed")
+@pytest.mark.skipif(not os.environ.get("SUTURA_PVPYTHON"), reason="pvpython/pvbatch (Debian paraview) not installed")
 @pytest.mark.parametrize("pvd", ["results.pvd", "results_skin.pvd"])
 def test_paraview_pvd_reader_opens_the_collections(symmetric_run, pvd, tmp_path):
     script = tmp_path / "open.py"
