@@ -78,7 +78,8 @@ TEST(ForceFieldComponents, RegionErrorsNameComponentFieldAndKnownRegions) {
   EXPECT_EQ(e.component(), "NeoHookean 'NeoHookean'");
   const std::string what = e.what();
   EXPECT_NE(what.find("'breast'"), std::string::npos) << what;
-  EXPECT_NE(what.find("'xmin' (surface)"), std::string::npos) << what;
+  EXPECT_NE(what.find("its regions: all, boundary, xmax"), std::string::npos)
+      << what;                                                               // none is close to 'breast'
   EXPECT_EQ(errorOf("NeoHookean", {{"region", "xmin"}}).field(), "region");  // a surface, not a volume
   EXPECT_EQ(errorOf("SkinMembrane", {{"region", "all"}}).field(), "region");
   EXPECT_EQ(errorOf("SkinMembrane", {}).field(), "region");  // required

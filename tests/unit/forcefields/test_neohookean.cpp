@@ -81,8 +81,7 @@ TEST(NeoHookean, RejectsBadParametersAndRegions) {
     EXPECT_EQ(e.field(), "region");
     const std::string what = e.what();
     EXPECT_NE(what.find("'breast'"), std::string::npos) << what;
-    EXPECT_NE(what.find("'all' (volume)"), std::string::npos) << what;
-    EXPECT_NE(what.find("'boundary' (surface)"), std::string::npos) << what;
+    EXPECT_NE(what.find("its regions: all, boundary"), std::string::npos) << what;
   }
   EXPECT_THROW(NeoHookeanTerm(mesh, 1.0, 1.0, "boundary"), InputError);  // a surface, not a volume
   try {

@@ -307,9 +307,6 @@ TEST(SvgViewRenderer, SampleSphereAndBoxPicturesRasterise) {
   }
 }
 
-}  // namespace
-}  // namespace sutura
-
 TEST(SvgViewRenderer, LongWarningIsWrappedToThePicture) {
   Surface s = twoSquares();
   SvgRenderOptions o;
@@ -338,3 +335,6 @@ TEST(SvgViewRenderer, WrapCutsAtSpacesAndLimitsLines) {
   ASSERT_EQ(two.size(), 2u);
   EXPECT_EQ(two.back().substr(two.back().size() - 3), "...");
 }
+
+}  // namespace
+}  // namespace sutura
