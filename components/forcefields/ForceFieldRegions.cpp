@@ -33,8 +33,7 @@ std::string knownRegions(const TetMesh& mesh) {
 const Region& requireRegion(const Component& owner, const TetMesh& mesh, const Data<std::string>& region,
                             RegionKind kind) {
   auto it = mesh.regions.find(region());
-  if (it == mesh.regions.end())
-    owner.fail(region, "no region '" + region() + "' in the mesh; " + knownRegions(mesh));
+  if (it == mesh.regions.end()) owner.fail(region, unknownRegionText(mesh, region()));
   if (it->second.kind != kind)
     owner.fail(region, "region '" + region() + "' is a " + regionKindName(it->second.kind) + " region, a " +
                            regionKindName(kind) + " region is needed; " + knownRegions(mesh));

@@ -15,6 +15,8 @@
 #include <string_view>
 #include <vector>
 
+#include "framework/base/ClosestWords.h"
+
 namespace sutura {
 
 class Component;
@@ -74,13 +76,6 @@ struct ComponentRegistrar {
 struct LibraryRegistrar {
   explicit LibraryRegistrar(const char* name) { Factory::instance().addLibrary(name); }
 };
-
-// Edit distance (Levenshtein, case-insensitive) and the closest candidates to a word.
-std::size_t editDistance(std::string_view a, std::string_view b);
-std::vector<std::string> closestWords(std::string_view word, const std::vector<std::string>& candidates,
-                                      std::size_t max = 3);
-// " (did you mean a, b?)" or "" when nothing is close.
-std::string didYouMean(std::string_view word, const std::vector<std::string>& candidates);
 
 }  // namespace sutura
 

@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "framework/base/PrintableText.h"
+#include "framework/base/Progress.h"
 
 namespace sutura {
 
@@ -28,7 +29,10 @@ std::string Message::format() const {
 
 void Messages::add(Message message) {
   std::ostream* out = message.severity == Severity::Info ? infoStream_ : problemStream_;
-  if (out) *out << message.format() << std::endl;
+  if (out) {
+    Progress::clear();  // a redrawn progress line gives way to the message
+    *out << message.format() << std::endl;
+  }
   messages_.push_back(std::move(message));
 }
 

@@ -4,7 +4,9 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <set>
 
+#include "framework/base/Progress.h"
 #include "framework/core/Messages.h"
 #include "framework/core/Node.h"
 #include "framework/mechanics/ConstraintComponent.h"
@@ -58,6 +60,7 @@ void MechanicalState::run(RunContext& context) {
   Node* node = this->node();
   const std::string stage = node ? stageName(*this) : name();
 
+  Progress::event(stage, "setting up: energy terms, constraint map");
   setRest(restConfiguration(*this));
   const TetMesh& rest = mesh();
   problem.rest = &rest;
@@ -102,7 +105,7 @@ void MechanicalState::run(RunContext& context) {
     fail(initialGuess, "the initial guess has " + std::to_string(problem.guess.size() / 3) +
                            " nodes, the mesh " + std::to_string(rest.nodeCount()));
 
-  SolveProgress progress(stage, std::cerr, context.stderrIsTerminal());
+  SolveProgress progress(stage);
   StageReporting reporting;
   reporting.info = [this](const std::string& note) { info(note); };
   reporting.iteration = [&](const IterationRecord& r) { progress.iteration(r); };
@@ -129,6 +132,24 @@ Vector MechanicalState::initialPositions(const TetMesh& rest) const {
     fail("state " + path() + " has " + std::to_string(positions_.size() / 3) +
          " nodes, the stage starting from it has " + std::to_string(rest.nodeCount()));
   return positions_;
+}
+
+std::vector<const MechanicalState*> MechanicalState::unconvergedUpstream() const {
+  std::vector<const MechanicalState*> found;
+  std::set<const MechanicalState*> seen{this};
+  std::vector<const MechanicalState*> todo{this};
+  while (!todo.empty()) {
+    const MechanicalState* s = todo.front();
+    todo.erase(todo.begin());
+    const MechanicalState* rest = s->restFrom.get();
+    const MechanicalState* guess = dynamic_cast<const MechanicalState*>(s->initialGuess.get());
+    for (const MechanicalState* up : {rest, guess}) {
+      if (!up || !seen.insert(up).second) continue;
+      if (up->solved() && !up->converged()) found.push_back(up);
+      todo.push_back(up);
+    }
+  }
+  return found;
 }
 
 void MechanicalState::setSolution(Vector positions, StageResults results) {

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "components/exporters/RunIndex.h"
 #include "framework/core/OutputName.h"
 #include "framework/core/SceneLoader.h"
 #include "framework/io/Json.h"
@@ -63,6 +64,7 @@ int runRunCommand(const std::vector<std::string>& args) {
   OutputFolder folder(outDir);  // removed again unless committed
   RunContext context(folder.temporary(), scene->messages(), ::isatty(STDERR_FILENO) != 0);
   scene->run(context);
+  writeRunIndex(*scene, context, a.sets);  // results.pvd, report.html
   writeRunRecord(folder.temporary() / kRunRecordFile, scenePath, a.sets, *scene, context);
   folder.commit();
 

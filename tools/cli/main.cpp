@@ -1,4 +1,6 @@
 // The `sutura` program: dispatches to one command per file and maps errors to exit codes.
+#include <unistd.h>
+
 #include <iostream>
 #include <new>
 #include <string>
@@ -6,6 +8,7 @@
 
 #include "framework/base/Error.h"
 #include "framework/base/PrintableText.h"
+#include "framework/base/Progress.h"
 #include "tools/cli/CheckCommand.h"
 #include "tools/cli/CommandLine.h"
 #include "tools/cli/ComponentsCommand.h"
@@ -51,6 +54,9 @@ int dispatch(const std::vector<std::string>& args) {
 int main(int argc, char** argv) {
   installInterruptCleanup();  // first: before any thread exists
   std::vector<std::string> args(argv + 1, argv + argc);
+  // Progress of long phases: a redrawn line on a terminal, one line per event in logs.
+  sutura::Progress::setMode(::isatty(STDERR_FILENO) ? sutura::Progress::Mode::Redraw
+                                                    : sutura::Progress::Mode::Lines);
   try {
     return dispatch(args);
   } catch (const UsageError& e) {
