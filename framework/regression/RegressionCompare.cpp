@@ -25,6 +25,7 @@ double bodySize(const Vector& x) {
 RegressionRow compareStage(const std::string& scene, const StageSnapshot* ref, const StageSnapshot* run,
                            const std::string& name, const RegressionTolerance& tol) {
   RegressionRow row{scene, name, 0, 0, RegressionStatus::Pass, {}};
+  std::string iterationFailure;
   auto fail = [&](std::string why) {
     row.status = RegressionStatus::Fail;
     row.detail = std::move(why);
@@ -40,6 +41,19 @@ RegressionRow compareStage(const std::string& scene, const StageSnapshot* ref, c
     return fail("the mesh changed: " + std::to_string(run->nodes) + " nodes, the reference has " +
                 std::to_string(ref->nodes));
   if (!run->positions.allFinite()) return fail("a position is not finite");
+  row.iterations = run->iterations;
+  row.referenceIterations = ref->iterations;
+  if (ref->iterations < 0)
+    return fail("the reference has no iteration count (run sutura regress --update " + scene + ")");
+  if (run->iterations < 0) return fail("the run reports no iteration count");
+  if (run->iterations > tol.allowedIterations(ref->iterations)) {
+    char buffer[160];
+    std::snprintf(buffer, sizeof buffer, "%d solver iterations, the reference took %d (allowed: %s = %g)",
+                  run->iterations, ref->iterations, formatIterationTolerance(tol).c_str(),
+                  tol.allowedIterations(ref->iterations));
+    // Positions are still compared below for the table's numbers; the row fails either way.
+    iterationFailure = buffer;
+  }
 
   const double size = bodySize(ref->positions);
   bool ok = true;
@@ -79,6 +93,7 @@ RegressionRow compareStage(const std::string& scene, const StageSnapshot* ref, c
       worst = key + " " + sci(value) + " (reference " + sci(refValue) + ")";
     }
   }
+  if (!iterationFailure.empty()) return fail(iterationFailure + (ok ? "" : "; " + worst));
   if (!ok) return fail(worst);
   row.detail = worst.empty() ? "identical" : "worst: " + worst;
   return row;
@@ -129,12 +144,18 @@ std::string formatRegressionTable(const std::vector<RegressionRow>& rows) {
     return s + std::string(w > s.size() ? w - s.size() : 0, ' ');
   };
   std::string out = pad("scene", sceneWidth) + "  " + pad("stage", stageWidth) +
-                    "  max abs [m]  max rel      status   detail\n";
+                    "  max abs [m]  max rel      iterations  status   detail\n";
   for (const auto& r : rows) {
     const bool numbers = r.status == RegressionStatus::Pass ||
                          (r.status == RegressionStatus::Fail && r.maxAbsDiff + r.maxRelDiff > 0);
     out += pad(r.scene, sceneWidth) + "  " + pad(r.stage, stageWidth) + "  " +
            pad(numbers ? sci(r.maxAbsDiff) : "-", 11) + "  " + pad(numbers ? sci(r.maxRelDiff) : "-", 11) +
+           "  " +
+           pad(r.iterations >= 0
+                   ? std::to_string(r.iterations) + " (ref " +
+                         (r.referenceIterations >= 0 ? std::to_string(r.referenceIterations) : "?") + ")"
+                   : "-",
+               10) +
            "  " + pad(regressionStatusName(r.status), 7) + "  " + r.detail + "\n";
   }
   return out;

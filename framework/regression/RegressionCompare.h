@@ -16,12 +16,15 @@ struct RegressionRow {
   double maxAbsDiff = 0;  // m: largest node position difference
   double maxRelDiff = 0;  // largest of position difference / body size and scalar relative differences
   RegressionStatus status = RegressionStatus::Pass;
-  std::string detail;  // why it failed, or what was worst
+  std::string detail;            // why it failed, or what was worst
+  int iterations = -1;           // of the run's stage (-1: not compared)
+  int referenceIterations = -1;  // of the reference's stage
 };
 
 // One row per stage of `stages` (empty: every stage of the reference and of the run).
 // A stage fails when it did not converge in the run, is missing on either side, has another
-// node count, or a position or scalar is outside `tolerance` (RegressionList.h for the rule).
+// node count, a position or scalar is outside `tolerance`, or its solver took more
+// iterations than tolerance.allowedIterations of the reference's (RegressionList.h for the rules).
 std::vector<RegressionRow> compareSnapshots(const SceneSnapshot& reference, const SceneSnapshot& actual,
                                             const RegressionTolerance& tolerance,
                                             const std::vector<std::string>& stages = {});

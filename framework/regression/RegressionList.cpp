@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -42,6 +43,27 @@ std::string resolveDir(const std::string& baseDir, const std::string& dir) {
 
 }  // namespace
 
+std::string formatIterationTolerance(const RegressionTolerance& t) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.17gx+%.17g", t.iterationFactor, t.iterationSlack);
+  return buffer;
+}
+
+bool parseIterationTolerance(const std::string& text, RegressionTolerance& t) {
+  const auto x = text.find("x+");
+  if (x == std::string::npos) return false;
+  double factor = 0, slack = 0;
+  const char* a = text.data();
+  const auto [endFactor, ecFactor] = std::from_chars(a, a + x, factor);
+  const auto [endSlack, ecSlack] = std::from_chars(a + x + 2, a + text.size(), slack);
+  if (ecFactor != std::errc() || endFactor != a + x || ecSlack != std::errc() || endSlack != a + text.size())
+    return false;
+  if (!(factor >= 1) || !(slack >= 0) || !std::isfinite(factor) || !std::isfinite(slack)) return false;
+  t.iterationFactor = factor;
+  t.iterationSlack = slack;
+  return true;
+}
+
 const char* regressionSuiteName(RegressionSuite suite) {
   return suite == RegressionSuite::Quick ? "quick" : "full";
 }
@@ -78,10 +100,16 @@ RegressionList parseRegressionList(const std::string& text, const std::string& f
     return InputError(message, SourceLocation{fileName, lineNumber});
   };
   auto readTolerance = [&](const std::vector<std::string>& w, RegressionTolerance& t) {
-    if (w.size() < 2) throw error("tolerance needs abs=VALUE and/or rel=VALUE");
+    if (w.size() < 2) throw error("tolerance needs abs=VALUE, rel=VALUE and/or iterations=FACTORx+SLACK");
     for (std::size_t i = 1; i < w.size(); ++i) {
       const auto eq = w[i].find('=');
       const std::string key = w[i].substr(0, eq), value = eq == std::string::npos ? "" : w[i].substr(eq + 1);
+      if (key == "iterations") {
+        if (!parseIterationTolerance(value, t))
+          throw error("'" + w[i] +
+                      "': expected iterations=FACTORx+SLACK, e.g. iterations=1.5x+2 (FACTOR >= 1)");
+        continue;
+      }
       double v = 0;
       const auto [end, ec] = std::from_chars(value.data(), value.data() + value.size(), v);
       if (eq == std::string::npos || ec != std::errc() || end != value.data() + value.size() || !(v >= 0) ||
@@ -92,7 +120,7 @@ RegressionList parseRegressionList(const std::string& text, const std::string& f
       else if (key == "rel")
         t.relative = v;
       else
-        throw error("'" + key + "': a tolerance is abs=... or rel=...");
+        throw error("'" + key + "': a tolerance is abs=..., rel=... or iterations=...");
     }
   };
   while (std::getline(in, raw)) {

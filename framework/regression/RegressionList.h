@@ -7,6 +7,7 @@
 //   scenes ../scenes            folder of the scene files, relative to this file (default: its folder)
 //   references references      folder of the .ref files, relative to this file (default: references)
 //   tolerance abs=1e-9 rel=1e-7   defaults for the scenes below (abs in the quantity's unit: m for positions)
+//   tolerance iterations=1.5x+2   solver iterations allowed per stage: 1.5 × the reference's + 2
 //
 //   scene block_gravity         a test named block_gravity; its file is <scenes>/block_gravity.xml
 //     file block_gravity.xml    another file name (several tests may run one file with other sets)
@@ -24,10 +25,23 @@ namespace sutura {
 
 // Position tolerances: node by node |x - x_ref| <= abs + rel * L, L the reference body's
 // bounding-box diagonal. Scalar results: |a - a_ref| <= abs + rel * |a_ref|.
+// Solver iterations of a stage: n <= iterationFactor * n_ref + iterationSlack. The default,
+// 1.5x + 2, lets a Newton solve of 6 iterations take up to 11 (a changed thread count or
+// round-off can cost an iteration or two near the tolerance), while a broken Hessian that
+// leaves the result in place but slows Newton down to linear convergence fails. Fewer
+// iterations than the reference never fail.
 struct RegressionTolerance {
   double absolute = 1e-9;
   double relative = 1e-7;
+  double iterationFactor = 1.5;
+  double iterationSlack = 2;
+  // Largest iteration count a stage may take when its reference took `reference`.
+  double allowedIterations(int reference) const { return iterationFactor * reference + iterationSlack; }
 };
+// "1.5x+2" (as written in lists and references) and back; false when `text` is not of
+// the form FACTORx+SLACK with FACTOR >= 1 and SLACK >= 0.
+std::string formatIterationTolerance(const RegressionTolerance& tolerance);
+bool parseIterationTolerance(const std::string& text, RegressionTolerance& tolerance);
 
 enum class RegressionSuite { Quick, Full };
 const char* regressionSuiteName(RegressionSuite suite);  // "quick", "full"

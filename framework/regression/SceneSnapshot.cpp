@@ -19,7 +19,8 @@ namespace fs = std::filesystem;
 namespace sutura {
 namespace {
 
-constexpr const char* kMagic = "sutura-reference 1";
+constexpr const char* kMagic = "sutura-reference 2";
+constexpr const char* kMagicVersion1 = "sutura-reference 1";  // iterations as `info iterations`
 
 std::string full(double v) {
   char buffer[40];
@@ -72,7 +73,7 @@ StageSnapshot snapshotStage(const MechanicalState& state) {
   for (const TermEnergy& e : r.energies) s.scalars.emplace_back(word("energy." + e.component), e.energy);
   s.scalars.emplace_back("volume", deformedVolume(rest, s.positions));
   s.scalars.emplace_back("minDetF", r.minJacobian);
-  s.info.emplace_back("iterations", r.solve.iterations);
+  s.iterations = r.solve.iterations;
   s.info.emplace_back("residualNorm", r.solve.residualNorm);
   s.info.emplace_back("constraintResidual", r.constraints.maxResidual);
   s.info.emplace_back("unknowns", r.unknowns);
@@ -138,7 +139,8 @@ std::string formatReference(const SceneSnapshot& s) {
       << "scene " << word(s.scene) << "\n"
       << "file " << word(s.file) << "\n"
       << "version " << word(s.version) << "\n"
-      << "tolerance abs=" << full(s.tolerance.absolute) << " rel=" << full(s.tolerance.relative) << "\n";
+      << "tolerance abs=" << full(s.tolerance.absolute) << " rel=" << full(s.tolerance.relative)
+      << " iterations=" << formatIterationTolerance(s.tolerance) << "\n";
   for (const auto& o : s.overrides) out << "set " << oneLine(o) << "\n";
   for (const StageSnapshot& st : s.stages) {
     out << "\nstage " << word(st.name) << "\n"
@@ -147,6 +149,7 @@ std::string formatReference(const SceneSnapshot& s) {
     out << "solver " << oneLine(st.solver) << "\n"
         << "nodes " << st.nodes << "\n"
         << "tetrahedra " << st.tetrahedra << "\n";
+    if (st.iterations >= 0) out << "iterations " << st.iterations << "\n";
     for (const auto& [k, v] : st.scalars) out << "scalar " << word(k) << " " << full(v) << "\n";
     for (const auto& [k, v] : st.info) out << "info " << word(k) << " " << full(v) << "\n";
     out << "positions " << st.positions.size() / 3 << "\n";
@@ -189,8 +192,9 @@ SceneSnapshot parseReference(const std::string& text, const std::string& fileNam
     if (ec != std::errc() || p != t.data() + t.size() || v < 0) throw error("'" + t + "' is not a count");
     return v;
   };
-  if (!next(line) || line != kMagic)
+  if (!next(line) || (line != kMagic && line != kMagicVersion1))
     throw error("not a sutura reference file (expected '" + std::string(kMagic) + "')");
+  const bool version1 = line == kMagicVersion1;
   StageSnapshot* stage = nullptr;
   bool ended = true;
   while (next(line)) {
@@ -217,7 +221,9 @@ SceneSnapshot parseReference(const std::string& text, const std::string& fileNam
             s.tolerance.absolute = number(t.substr(4));
           else if (t.rfind("rel=", 0) == 0)
             s.tolerance.relative = number(t.substr(4));
-          else
+          else if (t.rfind("iterations=", 0) == 0) {
+            if (!parseIterationTolerance(t.substr(11), s.tolerance)) throw error("bad tolerance '" + t + "'");
+          } else
             throw error("bad tolerance '" + t + "'");
         }
       } else
@@ -234,10 +240,15 @@ SceneSnapshot parseReference(const std::string& text, const std::string& fileNam
       stage->nodes = integer(value);
     else if (key == "tetrahedra")
       stage->tetrahedra = integer(value);
+    else if (key == "iterations")
+      stage->iterations = integer(value);
     else if (key == "scalar" || key == "info") {
       auto [name, v] = split(value);
       if (v.empty()) throw error("expected '" + key + " NAME VALUE'");
-      (key == "scalar" ? stage->scalars : stage->info).emplace_back(name, number(v));
+      if (version1 && key == "info" && name == "iterations")
+        stage->iterations = integer(v);
+      else
+        (key == "scalar" ? stage->scalars : stage->info).emplace_back(name, number(v));
     } else if (key == "positions") {
       const int count = integer(value);
       stage->positions.resize(3 * static_cast<Eigen::Index>(count));

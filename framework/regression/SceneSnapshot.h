@@ -20,11 +20,14 @@ struct StageSnapshot {
   std::string message;  // the solver's words on why it stopped
   std::string solver;   // "KinsolSolver forceTolerance=1e-08 ..." : class and every setting
   int nodes = 0, tetrahedra = 0;
+  // Solver iterations (-1: unknown, e.g. a stage that was not solved). Compared: a stage
+  // that needs more than RegressionTolerance::allowedIterations of the reference's fails.
+  int iterations = -1;
   Vector positions;  // 3 * nodes, node-major
   // Compared against the reference: energies, volume, min det F.
   std::vector<std::pair<std::string, double>> scalars;
   // Kept for the record, never compared (they may change with no change of the result):
-  // iterations, final residual, constraint residual.
+  // final residual, constraint residual, unknowns.
   std::vector<std::pair<std::string, double>> info;
 };
 
@@ -44,7 +47,9 @@ struct SceneSnapshot {
 // stage that did not converge.
 SceneSnapshot snapshotScene(const Scene& scene, const std::vector<std::string>& stages = {});
 
-// Reference file text and back. Reading throws InputError naming fileName:line.
+// Reference file text and back. Reading throws InputError naming fileName:line. The
+// format is "sutura-reference 2" (a stage line `iterations N`); files of format 1, which
+// kept the count as `info iterations N`, are still read.
 std::string formatReference(const SceneSnapshot& snapshot);
 SceneSnapshot parseReference(const std::string& text, const std::string& fileName);
 SceneSnapshot readReferenceFile(const std::string& path);

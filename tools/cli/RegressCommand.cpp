@@ -5,7 +5,9 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <iterator>
 
 #include "framework/base/Error.h"
 #include "framework/core/Factory.h"
@@ -158,8 +160,12 @@ int runRegressCommand(const std::vector<std::string>& args) {
         try {
           const SceneSnapshot old = readReferenceFile(refPath);
           diff = compareSnapshots(old, run, RegressionTolerance{0, 0}, entry->stages);
-          if (formatReference(old) == formatReference(run))
+          std::ifstream file(refPath, std::ios::binary);
+          const std::string oldText((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+          if (oldText == formatReference(run))
             change = "unchanged";
+          else if (formatReference(old) == formatReference(run))
+            change = "rewritten in the current format, every value unchanged";
           else {
             double maxAbs = 0, maxRel = 0;
             for (const auto& r : diff) {

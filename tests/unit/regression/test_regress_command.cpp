@@ -128,4 +128,36 @@ TEST_F(RegressCommand, MissingUpdatePassPerturbTolerance) {
   EXPECT_EQ(regress(dir_, "nosuch").code, 1);
 }
 
+// The same equilibrium reached in more solver iterations than the reference's allows
+// (default 1.5x + 2) fails `regress`; the list can state another factor. The slow run is
+// made by a reference that claims fewer iterations than the solver needs.
+TEST_F(RegressCommand, IterationGrowthFails) {
+  ASSERT_EQ(regress(dir_, "--update block").code, 0);
+  const std::string ref = read(dir_ / "refs" / "block.ref");
+  const auto at = ref.find("\niterations ");
+  ASSERT_NE(at, std::string::npos) << ref;
+  const auto end = ref.find('\n', at + 1);
+  const int taken = std::stoi(ref.substr(at + 12, end - at - 12));
+  ASSERT_GE(taken, 3) << "the block needs a few Newton iterations";
+  // Claim a count n with 1.5 n + 2 < taken: taken = 3 or more needs n = 0.
+  std::string claimed = ref;
+  claimed.replace(at + 12, end - at - 12, "0");
+  write(dir_ / "refs" / "block.ref", claimed);
+  Result r = regress(dir_, "block");
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_NE(r.output.find(std::to_string(taken) + " solver iterations, the reference took 0"),
+            std::string::npos)
+      << r.output;
+  // A list that allows 1x + (taken) accepts it; 1x + (taken - 1) does not.
+  auto list = [&](int slack) {
+    write(dir_ / "regression.list",
+          "scenes scenes\nreferences refs\ntolerance abs=1e-9 rel=0 iterations=1x+" + std::to_string(slack) +
+              "\nscene block\n");
+  };
+  list(taken);
+  EXPECT_EQ(regress(dir_, "block").code, 0);
+  list(taken - 1);
+  EXPECT_EQ(regress(dir_, "block").code, 1);
+}
+
 }  // namespace

@@ -33,7 +33,8 @@ SceneSnapshot smallSnapshot() {
   st.positions << 0.1, 1.0 / 3.0, -2.0 / 7.0, 1e-300, 0.04, std::nextafter(0.04, 1.0), 5e-324, -0.0,
       0.07000000000000001;
   st.scalars = {{"energy.total", -1.2345678901234567e-5}, {"volume", 6.4e-5}, {"minDetF", 0.87654321}};
-  st.info = {{"iterations", 7}};
+  st.iterations = 7;
+  st.info = {{"residualNorm", 1e-10}};
   s.stages.push_back(st);
   return s;
 }
@@ -57,6 +58,8 @@ TEST(RegressionReference, RoundTripIsBitExact) {
   }
   ASSERT_EQ(b.scalars.size(), a.scalars.size());
   for (std::size_t i = 0; i < a.scalars.size(); ++i) EXPECT_EQ(b.scalars[i], a.scalars[i]);
+  EXPECT_EQ(b.iterations, 7);
+  EXPECT_EQ(b.info, a.info);
   // Written again, the text is the same: --update can tell "unchanged".
   EXPECT_EQ(formatReference(back), formatReference(s));
   const auto rows = compareSnapshots(s, back, RegressionTolerance{0, 0});
@@ -154,6 +157,65 @@ TEST(RegressionCompare, MissingStageOrChangedMeshFails) {
   EXPECT_NE(table.find("tiny"), std::string::npos);
 }
 
+TEST(RegressionCompare, IterationGrowthPastTheFactorFails) {
+  // Default 1.5x + 2: the reference took 7, so 12 pass (12.5 allowed) and 13 fail, with
+  // identical positions (a slowed-down Newton that still lands on the same equilibrium).
+  const SceneSnapshot reference = smallSnapshot();
+  SceneSnapshot run = reference;
+  const RegressionTolerance tolerance{1e-9, 1e-9};
+  EXPECT_EQ(tolerance.allowedIterations(7), 12.5);
+  for (int n : {1, 7, 12}) {
+    run.stages[0].iterations = n;
+    EXPECT_EQ(compareSnapshots(reference, run, tolerance)[0].status, RegressionStatus::Pass) << n;
+  }
+  run.stages[0].iterations = 13;
+  const auto rows = compareSnapshots(reference, run, tolerance);
+  EXPECT_EQ(rows[0].status, RegressionStatus::Fail);
+  EXPECT_NE(rows[0].detail.find("13 solver iterations, the reference took 7"), std::string::npos)
+      << rows[0].detail;
+  EXPECT_NE(rows[0].detail.find("1.5x+2"), std::string::npos) << rows[0].detail;
+  EXPECT_EQ(rows[0].iterations, 13);
+  EXPECT_EQ(rows[0].referenceIterations, 7);
+  const std::string table = formatRegressionTable(rows);
+  EXPECT_NE(table.find("13 (ref 7)"), std::string::npos) << table;
+  // A stricter factor from the list: 1x + 0 allows no growth at all.
+  RegressionTolerance strict{1, 1};
+  ASSERT_TRUE(parseIterationTolerance("1x+0", strict));
+  run.stages[0].iterations = 8;
+  EXPECT_EQ(compareSnapshots(reference, run, strict)[0].status, RegressionStatus::Fail);
+  run.stages[0].iterations = 7;
+  EXPECT_EQ(compareSnapshots(reference, run, strict)[0].status, RegressionStatus::Pass);
+  // A reference without an iteration count, or a run without one, fails.
+  SceneSnapshot noCount = reference;
+  noCount.stages[0].iterations = -1;
+  EXPECT_EQ(compareSnapshots(noCount, reference, tolerance)[0].status, RegressionStatus::Fail);
+  EXPECT_EQ(compareSnapshots(reference, noCount, tolerance)[0].status, RegressionStatus::Fail);
+}
+
+TEST(RegressionReference, IterationToleranceAndFormatOneAreRead) {
+  RegressionTolerance t;
+  EXPECT_EQ(formatIterationTolerance(t), "1.5x+2");
+  for (const std::string bad : {"1.5", "x+2", "1.5x+", "0.5x+2", "1.5x+-1", "1.5x2", "ax+2", "1.5x+2z"})
+    EXPECT_FALSE(parseIterationTolerance(bad, t)) << bad;
+  ASSERT_TRUE(parseIterationTolerance("2x+0.5", t));
+  EXPECT_EQ(t.iterationFactor, 2.0);
+  EXPECT_EQ(t.iterationSlack, 0.5);
+  // The reference header keeps the tolerance it was written with.
+  SceneSnapshot s = smallSnapshot();
+  s.tolerance = t;
+  const std::string text = formatReference(s);
+  EXPECT_NE(text.find("iterations=2x+0.5"), std::string::npos) << text;
+  EXPECT_NE(text.find("\niterations 7\n"), std::string::npos) << text;
+  EXPECT_EQ(parseReference(text, "t.ref").tolerance.iterationFactor, 2.0);
+  // Format 1 kept the count as an info line: read as the stage's iterations.
+  std::string v1 = formatReference(smallSnapshot());
+  v1.replace(v1.find("sutura-reference 2"), 18, "sutura-reference 1");
+  v1.replace(v1.find("iterations 7\n"), 13, "info iterations 7\n");
+  const SceneSnapshot old = parseReference(v1, "v1.ref");
+  EXPECT_EQ(old.stages.at(0).iterations, 7);
+  for (const auto& [k, v] : old.stages[0].info) EXPECT_NE(k, "iterations");
+}
+
 TEST(RegressionList, ParsesBlocksDefaultsAndExclusions) {
   const std::string text =
       "# a comment\n"
@@ -164,7 +226,7 @@ TEST(RegressionList, ParsesBlocksDefaultsAndExclusions) {
       "scene a   # trailing comment\n"
       "  suite full\n"
       "  stages suture gravity\n"
-      "  tolerance rel=1e-3\n"
+      "  tolerance rel=1e-3 iterations=2x+1\n"
       "  set suture/tissue.mu=1000\n"
       "  set gravity/weight.density=1100\n"
       "scene b\n"
@@ -181,12 +243,16 @@ TEST(RegressionList, ParsesBlocksDefaultsAndExclusions) {
   EXPECT_EQ(a.stages, (std::vector<std::string>{"suture", "gravity"}));
   EXPECT_EQ(a.tolerance.absolute, 1e-6);
   EXPECT_EQ(a.tolerance.relative, 1e-3);
+  EXPECT_EQ(a.tolerance.iterationFactor, 2.0);
+  EXPECT_EQ(a.tolerance.iterationSlack, 1.0);
   EXPECT_EQ(a.overrides.size(), 2u);
   const RegressionEntry& b = list.entries[1];
   EXPECT_EQ(b.scenePath, "/base/scenes/a.xml");
   EXPECT_EQ(b.suite, RegressionSuite::Quick);
   EXPECT_TRUE(b.stages.empty());
   EXPECT_EQ(b.tolerance.relative, 1e-5);
+  EXPECT_EQ(b.tolerance.iterationFactor, 1.5);  // the default, 1.5x + 2
+  EXPECT_EQ(b.tolerance.iterationSlack, 2.0);
   ASSERT_EQ(list.exclusions.size(), 1u);
   EXPECT_EQ(list.exclusions[0].reason, "takes an hour to run");
   EXPECT_EQ(list.referencePath(b), "/base/tests/refs/b.ref");
@@ -195,15 +261,17 @@ TEST(RegressionList, ParsesBlocksDefaultsAndExclusions) {
 
 TEST(RegressionList, BadListsNameTheLine) {
   const std::vector<std::pair<std::string, int>> bad = {
-      {"suite quick\n", 1},                  // outside a scene block
-      {"scene a\nscene a\n", 2},             // duplicate
-      {"scene a\n  tolerance abs=x\n", 2},   // bad number
-      {"scene a\n  tolerance abs=-1\n", 2},  // negative
-      {"scene a\n  suite fast\n", 2},        // unknown suite
-      {"exclude a\n", 1},                    // no reason
-      {"scene a\n  colour red\n", 2},        // unknown keyword
-      {"scene a\nscenes x\n", 2},            // folders after scenes
-      {"scene a\n  set nothing\n", 2},       // not path.field=value
+      {"suite quick\n", 1},                             // outside a scene block
+      {"scene a\nscene a\n", 2},                        // duplicate
+      {"scene a\n  tolerance abs=x\n", 2},              // bad number
+      {"scene a\n  tolerance abs=-1\n", 2},             // negative
+      {"scene a\n  tolerance iterations=1.5\n", 2},     // not FACTORx+SLACK
+      {"scene a\n  tolerance iterations=0.9x+2\n", 2},  // a factor below 1
+      {"scene a\n  suite fast\n", 2},                   // unknown suite
+      {"exclude a\n", 1},                               // no reason
+      {"scene a\n  colour red\n", 2},                   // unknown keyword
+      {"scene a\nscenes x\n", 2},                       // folders after scenes
+      {"scene a\n  set nothing\n", 2},                  // not path.field=value
   };
   for (const auto& [text, line] : bad) {
     try {

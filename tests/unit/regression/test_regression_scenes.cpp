@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 
 #include "framework/core/SceneLoader.h"
 #include "framework/regression/RegressionCompare.h"
@@ -88,6 +90,23 @@ TEST(RegressionScenes, EverySceneIsListedOrExcluded) {
       << "scenes not in tests/regression.list (add them, or exclude them with a reason):" << names;
   for (const auto& e : list.entries)
     EXPECT_TRUE(std::filesystem::exists(e.scenePath)) << e.name << ": no scene file " << e.scenePath;
+}
+
+// Every reference of the list exists and is written exactly as formatReference writes what
+// it holds: the current format, no hand edit, and an iteration count for every stage.
+TEST(RegressionScenes, ReferencesAreInTheCurrentFormat) {
+  const RegressionList list = readRegressionList(test::sourcePath("tests/regression.list"));
+  for (const auto& e : list.entries) {
+    const std::string path = list.referencePath(e);
+    ASSERT_TRUE(std::filesystem::exists(path)) << path;
+    std::ifstream in(path, std::ios::binary);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const SceneSnapshot s = parseReference(text, path);
+    EXPECT_EQ(formatReference(s), text)
+        << path << " is not in the current format (sutura regress --update " << e.name << ")";
+    for (const auto& stage : s.stages)
+      EXPECT_GT(stage.iterations, 0) << path << " stage " << stage.name << ": no iteration count";
+  }
 }
 
 }  // namespace
