@@ -3,9 +3,11 @@
 // made with rsvg-convert). The test checks what the pictures must show.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 
 #include "components/breast/BreastMeshGenerator.h"
 #include "components/breast/WedgeClosingMap.h"
@@ -114,9 +116,34 @@ TEST(BreastFigures, DrawTheIncisedBreastAndItsClosingGuess) {
   closing.blendHeight = automaticBlendHeight(a, closing, nodes);
   const Vector x = closeWedge(a, closing, nodes);
   const Eigen::Matrix3Xd closed = Eigen::Map<const Eigen::Matrix3Xd>(x.data(), 3, a.nodeCount());
-  save("asymmetric_incised_frontal.svg", draw(a, a.points, SvgView::frontal(), "asymmetric 15/45: incised"));
-  save("asymmetric_guess_frontal.svg",
-       draw(a, closed, SvgView::frontal(), "asymmetric 15/45: closing guess, theta = 15"));
+  // What the asymmetric pictures must show: the incised faces at φ = −αL = −15° and
+  // φ = αR = 45° (off the axis), the closing guess with both faces on Πθ: x = tan θ z at
+  // θ = 15°, and no tetrahedron inverted by it.
+  const double deg = std::numbers::pi / 180;
+  for (const auto& [region, phi] : {std::pair<std::string, double>{"cutLeft", -15}, {"cutRight", 45}}) {
+    int offAxis = 0;
+    for (int n : a.region(region).nodes) {
+      const Vec3 p = a.points.col(n);
+      if (std::hypot(p.x(), p.z()) < 1e-6) continue;
+      ++offAxis;
+      EXPECT_NEAR(angleAroundAxis(p) / deg, phi, 1e-9) << region << " node " << n;
+      EXPECT_NEAR((closed(0, n) - std::tan(15 * deg) * closed(2, n)) * std::cos(15 * deg), 0.0, 1e-12)
+          << region << " node " << n << " is not on the suture plane";
+    }
+    EXPECT_GT(offAxis, 10) << region;
+  }
+  EXPECT_GT(minJacobian(a, x), 0.0) << "the closing guess inverts a tetrahedron";
+  const std::string incised = draw(a, a.points, SvgView::frontal(), "asymmetric 15/45: incised");
+  const std::string guess =
+      draw(a, closed, SvgView::frontal(), "asymmetric 15/45: closing guess, theta = 15");
+  for (const std::string* svg : {&incised, &guess}) {
+    EXPECT_NE(svg->find("<polygon"), std::string::npos);
+    EXPECT_NE(svg->find("gamma_R"), std::string::npos);
+    EXPECT_NE(svg->find("gamma_L"), std::string::npos);
+  }
+  EXPECT_NE(incised, guess);
+  save("asymmetric_incised_frontal.svg", incised);
+  save("asymmetric_guess_frontal.svg", guess);
 }
 
 // The paper's scenes (and the symmetric one on the Gmsh mesh), both stages: they converge,
@@ -140,8 +167,10 @@ TEST(BreastFigures, PaperScenesRunAndArePictured) {
       EXPECT_GT(state.results().minJacobian, 0.0);
       const Eigen::Matrix3Xd x =
           Eigen::Map<const Eigen::Matrix3Xd>(state.positions().data(), 3, mesh.nodeCount());
-      if (name.rfind("symmetric", 0) == 0) {
-        EXPECT_NEAR(x(0, apex), 0.0, 1e-3) << stage << ": the symmetric case keeps A in x = 0";
+      if (name == "symmetric") {  // a mirror-symmetric mesh: A stays in x = 0 to round-off
+        EXPECT_NEAR(x(0, apex), 0.0, 1e-12) << stage << ": the symmetric case keeps A in x = 0";
+      } else if (name == "symmetric_gmsh") {  // an unstructured mesh: symmetric to discretisation error
+        EXPECT_NEAR(x(0, apex), 0.0, 1e-3) << stage << ": the symmetric case keeps A near x = 0";
       }
       if (stage == "gravity") {
         EXPECT_LT(x(2, apex), 0.0) << name << ": the nipple sinks when standing";

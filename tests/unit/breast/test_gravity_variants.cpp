@@ -75,7 +75,7 @@ TEST(GravityDirections, SupineAndProneConvergeAndMoveTheApexAlongY) {
     const Vec3 lying = supine->apex("gravity");
     EXPECT_LT(lying.y(), still.y() - 1e-4) << scene << ": supine pushes A towards the chest";
     EXPECT_NEAR(lying.z(), still.z(), 1e-3) << scene << ": no vertical load";
-    EXPECT_NEAR(lying.x(), 0.0, 1e-4) << scene << ": symmetric case";
+    EXPECT_NEAR(lying.x(), 0.0, 1e-12) << scene << ": symmetric case (a mirror-symmetric mesh and load)";
 
     auto prone = runScene(scene, "0 9.81 0");
     ASSERT_TRUE(prone->converged) << scene;
