@@ -7,9 +7,10 @@ set(SUTURA_SCENES ${CMAKE_CURRENT_SOURCE_DIR}/data/scenes)
 set(SUTURA_CLI_OUT ${CMAKE_CURRENT_BINARY_DIR}/cli-out)
 set(SUTURA_SOURCE_SCENES ${CMAKE_SOURCE_DIR}/scenes)
 
-# sutura_cli_test(NAME EXIT CODE ARGS a|b|c [TEXT t] [REGEX r] [FROM scene] [EXISTS f] [MISSING d] [CLEAN d])
+# sutura_cli_test(NAME EXIT CODE ARGS a|b|c [TEXT t] [REGEX r] [FROM scene] [EXISTS f] [MISSING d] [CLEAN d]
+#                 [FILE f [FILE_TEXT t1|t2] [FILE_REGEX r] [FILE_LACKS r]])   (tests/cli/run_and_check.cmake)
 function(sutura_cli_test name)
-  cmake_parse_arguments(T "" "EXIT;ARGS;TEXT;REGEX;FROM;EXISTS;MISSING;CLEAN" "" ${ARGN})
+  cmake_parse_arguments(T "" "EXIT;ARGS;TEXT;REGEX;FROM;EXISTS;MISSING;CLEAN;FILE;FILE_TEXT;FILE_REGEX;FILE_LACKS" "" ${ARGN})
   set(defs -DPROGRAM=$<TARGET_FILE:sutura> "-DARGS=${T_ARGS}" -DEXPECT_EXIT=${T_EXIT} -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR})
   foreach(key TEXT REGEX)
     if(DEFINED T_${key})
@@ -28,6 +29,14 @@ function(sutura_cli_test name)
   if(T_CLEAN)
     list(APPEND defs "-DCLEAN=${T_CLEAN}")
   endif()
+  if(T_FILE)
+    list(APPEND defs "-DEXPECT_FILE=${T_FILE}")
+  endif()
+  foreach(key FILE_TEXT FILE_REGEX FILE_LACKS)
+    if(DEFINED T_${key})
+      list(APPEND defs "-D${key}=${T_${key}}")
+    endif()
+  endforeach()
   add_test(NAME cli.${name} COMMAND ${CMAKE_COMMAND} ${defs} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_and_check.cmake)
   set_tests_properties(cli.${name} PROPERTIES LABELS "cli" TIMEOUT 150)
 endfunction()
@@ -76,18 +85,41 @@ sutura_cli_test(help.plugin_component EXIT 0 ARGS "help|ExampleOutput|--plugin|s
 # Good scenes.
 sutura_cli_test(check.plugin EXIT 0 ARGS "check|${SUTURA_SCENES}/plugin_example.xml" TEXT "parsed, linked and initialised")
 sutura_cli_test(check.include EXIT 0 ARGS "check|${SUTURA_SCENES}/include_main.xml" TEXT "ExampleOutput 'part'")
-sutura_cli_test(run.plugin EXIT 0 ARGS "run|${SUTURA_SCENES}/plugin_example.xml|--out|${SUTURA_CLI_OUT}/plugin|--set|out.value=3"
-  CLEAN ${SUTURA_CLI_OUT}/plugin EXISTS ${SUTURA_CLI_OUT}/plugin/copy.txt)
+# The plugin's outputs: `copy` reads out.value through its link (3.25, set on the command
+# line), `out` writes it twice (repeat="2"); quadratic mode squares it.
+sutura_cli_test(run.plugin EXIT 0 ARGS "run|${SUTURA_SCENES}/plugin_example.xml|--out|${SUTURA_CLI_OUT}/plugin|--set|out.value=3.25"
+  CLEAN ${SUTURA_CLI_OUT}/plugin FILE ${SUTURA_CLI_OUT}/plugin/copy.txt FILE_REGEX "^3.25[\r\n]+other /out[\r\n]*$")
+sutura_cli_test(run.plugin_repeat EXIT 0 ARGS "run|${SUTURA_SCENES}/plugin_example.xml|--out|${SUTURA_CLI_OUT}/plugin_repeat|--set|out.value=3.25"
+  CLEAN ${SUTURA_CLI_OUT}/plugin_repeat FILE ${SUTURA_CLI_OUT}/plugin_repeat/out.txt FILE_REGEX "^3.25[\r\n]+3.25[\r\n]*$")
+sutura_cli_test(run.plugin_quadratic EXIT 0
+  ARGS "run|${SUTURA_SCENES}/plugin_example.xml|--out|${SUTURA_CLI_OUT}/plugin_quadratic|--set|out.value=3.25|--set|stage/copy.mode=quadratic"
+  CLEAN ${SUTURA_CLI_OUT}/plugin_quadratic FILE ${SUTURA_CLI_OUT}/plugin_quadratic/copy.txt FILE_REGEX "^10.5625[\r\n]+other /out")
 sutura_cli_test(run.default_out EXIT 0 ARGS "run|${SUTURA_SCENES}/include_main.xml"
   CLEAN ${CMAKE_CURRENT_BINARY_DIR}/out/include_main EXISTS ${CMAKE_CURRENT_BINARY_DIR}/out/include_main/run.json)
 sutura_cli_test(run.not_converged EXIT 3 ARGS "run|${SUTURA_SCENES}/not_converged.xml|--out|${SUTURA_CLI_OUT}/not_converged"
-  TEXT "not converged" CLEAN ${SUTURA_CLI_OUT}/not_converged EXISTS ${SUTURA_CLI_OUT}/not_converged/out.txt)
+  TEXT "not converged" CLEAN ${SUTURA_CLI_OUT}/not_converged EXISTS ${SUTURA_CLI_OUT}/not_converged/out.txt
+  FILE ${SUTURA_CLI_OUT}/not_converged/run.json FILE_TEXT "\"converged\": false|/out: ExampleOutput was told not to converge")
 sutura_cli_test(run.refuses_foreign_folder EXIT 1 ARGS "run|${SUTURA_SCENES}/plugin_example.xml|--out|${SUTURA_SCENES}/bad"
   TEXT "was not written by sutura")
 
 # Real solvers that cannot finish: exit 3, the last state written and marked.
+# The VTU (ascii, so that numbers can be read) says converged 0 and why, and holds no NaN
+# or inf token; the pictures carry the NOT CONVERGED banner, run.json "converged": false.
+set(sutura_no_nan "[ \t\r\n>]-?([Nn][Aa][Nn]|[Ii][Nn][Ff])")
+set(sutura_vtu_not_converged "Name=\"converged\"[^>]*>[ \t\r\n]*0[ \t\r\n]*<.*Name=\"NotConverged\"")
 sutura_cli_test(run.solver_hits_max_iterations EXIT 3
-  ARGS "run|${SUTURA_SOURCE_SCENES}/block_gravity.xml|--set|gravity/solver.maxIterations=1|--out|${SUTURA_CLI_OUT}/max_iterations"
-  TEXT "NOT CONVERGED" CLEAN ${SUTURA_CLI_OUT}/max_iterations EXISTS ${SUTURA_CLI_OUT}/max_iterations/gravity.vtu)
-sutura_cli_test(run.inverted_start EXIT 3 ARGS "run|${SUTURA_SCENES}/inverted_start.xml|--out|${SUTURA_CLI_OUT}/inverted_start"
-  TEXT "inverts elements" CLEAN ${SUTURA_CLI_OUT}/inverted_start EXISTS ${SUTURA_CLI_OUT}/inverted_start/squash.vtu)
+  ARGS "run|${SUTURA_SOURCE_SCENES}/block_gravity.xml|--set|gravity/solver.maxIterations=1|--set|vtu.encoding=ascii|--out|${SUTURA_CLI_OUT}/max_iterations"
+  TEXT "NOT CONVERGED" CLEAN ${SUTURA_CLI_OUT}/max_iterations
+  FILE ${SUTURA_CLI_OUT}/max_iterations/gravity.vtu FILE_REGEX "${sutura_vtu_not_converged}" FILE_LACKS "${sutura_no_nan}")
+sutura_cli_test(run.solver_hits_max_iterations.picture EXIT 3
+  ARGS "run|${SUTURA_SOURCE_SCENES}/block_gravity.xml|--set|gravity/solver.maxIterations=1|--out|${SUTURA_CLI_OUT}/max_iterations_svg"
+  CLEAN ${SUTURA_CLI_OUT}/max_iterations_svg FILE ${SUTURA_CLI_OUT}/max_iterations_svg/gravity_frontal.svg
+  FILE_TEXT "NOT CONVERGED: not converged (KIN_MAXITER_REACHED)")
+sutura_cli_test(run.solver_hits_max_iterations.run_json EXIT 3
+  ARGS "run|${SUTURA_SOURCE_SCENES}/block_gravity.xml|--set|gravity/solver.maxIterations=1|--out|${SUTURA_CLI_OUT}/max_iterations_json"
+  CLEAN ${SUTURA_CLI_OUT}/max_iterations_json FILE ${SUTURA_CLI_OUT}/max_iterations_json/run.json
+  FILE_TEXT "\"converged\": false|/gravity/state: not converged (KIN_MAXITER_REACHED)")
+sutura_cli_test(run.inverted_start EXIT 3
+  ARGS "run|${SUTURA_SCENES}/inverted_start.xml|--set|VtuExporter.encoding=ascii|--out|${SUTURA_CLI_OUT}/inverted_start"
+  TEXT "inverts elements" CLEAN ${SUTURA_CLI_OUT}/inverted_start
+  FILE ${SUTURA_CLI_OUT}/inverted_start/squash.vtu FILE_REGEX "${sutura_vtu_not_converged}" FILE_LACKS "${sutura_no_nan}")
