@@ -14,6 +14,7 @@ if(SUTURA_STUDY_SOURCES)
   add_library(sutura_study STATIC ${SUTURA_STUDY_SOURCES})
   target_link_libraries(sutura_study PUBLIC sutura_components PRIVATE sutura_warnings)
   target_include_directories(sutura_study PUBLIC ${CMAKE_SOURCE_DIR})
+  target_compile_definitions(sutura_study PRIVATE SUTURA_BINARY_DIR="${CMAKE_BINARY_DIR}")  # study-meshes/
   add_executable(sutura-study ${CMAKE_CURRENT_SOURCE_DIR}/study/main.cpp)
   target_link_libraries(sutura-study PRIVATE sutura_study sutura_warnings)
 endif()

@@ -11,5 +11,6 @@ int runConvergenceStudy(const StudyOptions& options, const std::string& command)
 int runSymmetryStudy(const StudyOptions& options, const std::string& command);
 int runSweepStudy(const StudyOptions& options, const std::string& command);
 int runSpeedStudy(const StudyOptions& options, const std::string& command);
+int runFamiliesStudy(const StudyOptions& options, const std::string& command);
 
 }  // namespace sutura::study

@@ -36,6 +36,30 @@ StudyOptions parseStudyOptions(const std::vector<std::string>& args) {
         }
       }
       if (o.resolutions.size() < 2) throw std::invalid_argument("--resolutions needs at least two values");
+    } else if (a == "--layers-per-resolution") {
+      const std::string v = value();
+      size_t used = 0;
+      try {
+        o.layersPerResolution = std::stod(v, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used != v.size() || !(o.layersPerResolution > 0))
+        throw std::invalid_argument("--layers-per-resolution: '" + v + "' is not a number > 0");
+    } else if (a == "--sizes") {
+      std::stringstream s(value());
+      std::string item;
+      while (std::getline(s, item, ',')) {
+        try {
+          size_t used = 0;
+          const double h = std::stod(item, &used);
+          if (used != item.size() || !(h > 0)) throw std::invalid_argument(item);
+          o.sizes.push_back(h);
+        } catch (const std::exception&) {
+          throw std::invalid_argument("--sizes: '" + item + "' is not a size > 0 in mm");
+        }
+      }
+      if (o.sizes.size() < 2) throw std::invalid_argument("--sizes needs at least two values");
     } else if (!a.empty() && a[0] == '-') {
       throw std::invalid_argument("unknown option " + a);
     } else {

@@ -1,7 +1,7 @@
 #pragma once
 // The command line every study subcommand shares:
 //   [SCENE...] [--solver kinsol|dr|cg] [--set node/component.field=value]... [--out FILE]
-//   [--resolutions 4,6,8,10]
+//   [--resolutions 4,6,8,10] [--sizes 12,8,5.6,4] [--layers-per-resolution X]
 #include <string>
 #include <vector>
 
@@ -12,7 +12,9 @@ struct StudyOptions {
   std::string solverElement;           // "" = the scene's own
   std::vector<std::string> overrides;  // applied to every run
   std::string out;                     // "" = the subcommand's default under docs/studies
-  std::vector<int> resolutions;        // convergence only
+  std::vector<int> resolutions;        // convergence, speed, families (generated family)
+  std::vector<double> sizes;           // families: Gmsh mesh sizes h in mm
+  double layersPerResolution = 0;  // families: generated angularLayers = 8 round(x r / 8); 0 = the scene's
 };
 
 // Throws std::invalid_argument with a message on a bad argument.

@@ -15,14 +15,19 @@
 namespace {
 
 const char* kUsage =
-    "usage: sutura-study convergence|symmetry|sweep|speed [SCENE...] [options]\n"
+    "usage: sutura-study convergence|symmetry|sweep|speed|families [SCENE...] [options]\n"
     "  convergence  each scene (default: the three paper scenes) at several resolutions, differences to the finest\n"
     "  symmetry     the symmetric scene mirrored x -> -x onto itself, max error per stage\n"
     "  sweep        alphaR sweep (alphaL = 30, theta = signed mean) and theta sweep (alphaL = alphaR = 30)\n"
     "  speed        each scene (default: the three paper scenes) at its own resolution and at ~100k tetrahedra\n"
     "               (resolutions 0,27; 0 = the scene's own): time per stage split into setup, assembly, linear solves\n"
+    "  families     each scene (default: the three paper scenes) on the generated mesh family and on a Gmsh\n"
+    "               family (tools/study/geometries/SCENE.geo, gmsh run at study time): successive and\n"
+    "               cross-family differences, orders, Richardson values\n"
     "options:\n"
-    "  --resolutions 4,6,8,10   BreastGeometry resolutions (convergence, speed)\n"
+    "  --resolutions 4,6,8,10   BreastGeometry resolutions (convergence, speed, families)\n"
+    "  --sizes 12,8,5.6,4       Gmsh mesh sizes h in mm (families)\n"
+    "  --layers-per-resolution X  families: generated angularLayers = 8 round(X resolution / 8)\n"
     "  --solver kinsol|dr|cg    replace every stage's solver element\n"
     "  --set node/comp.field=v  override applied to every run (repeatable)\n"
     "  --out FILE               report file (default docs/studies/<study>.md)\n"
@@ -44,6 +49,7 @@ int main(int argc, char** argv) {
     if (study == "symmetry") return runSymmetryStudy(options, command);
     if (study == "sweep") return runSweepStudy(options, command);
     if (study == "speed") return runSpeedStudy(options, command);
+    if (study == "families") return runFamiliesStudy(options, command);
     std::fprintf(stderr, "sutura-study: unknown study '%s'\n%s", study.c_str(), kUsage);
     return 2;
   } catch (const std::exception& e) {
