@@ -51,6 +51,9 @@ SceneSnapshot snapshotScene(const Scene& scene, const std::vector<std::string>& 
 // format is "sutura-reference 2" (a stage line `iterations N`); files of format 1, which
 // kept the count as `info iterations N`, are still read.
 std::string formatReference(const SceneSnapshot& snapshot);
+// A key as the file holds it (one word: blanks become '_'), a value on one line.
+std::string referenceWord(std::string s);
+std::string referenceLine(std::string s);
 SceneSnapshot parseReference(const std::string& text, const std::string& fileName);
 SceneSnapshot readReferenceFile(const std::string& path);
 // Writes to a temporary name beside `path`, then renames (never a half-written reference).
