@@ -22,13 +22,13 @@
 #include <vector>
 
 #include "components/exporters/RunIndex.h"
+#include "framework/base/Error.h"
 #include "framework/base/Progress.h"
-#include "framework/core/Error.h"
 #include "framework/core/Factory.h"
 #include "framework/core/SceneLoader.h"
 #include "framework/io/Json.h"
-#include "framework/io/StageNaming.h"
-#include "framework/mechanics/MechanicalState.h"
+#include "framework/stage/MechanicalState.h"
+#include "framework/stage/StageNaming.h"
 
 namespace py = pybind11;
 using namespace sutura;

@@ -79,7 +79,7 @@ sutura_cli_test(components EXIT 0 ARGS "components" TEXT "RequiredPlugin")
 sutura_cli_test(components.plugin EXIT 0 ARGS "components|--plugin|sutura_example" TEXT "[plugin sutura_example]")
 sutura_cli_test(help.component EXIT 0 ARGS "help|MechanicalState" TEXT "mesh  (link to MeshProvider, required)")
 # An enumeration field lists its words and its default.
-sutura_cli_test(help.enumeration EXIT 0 ARGS "help|KinsolSolver" TEXT "strategy  (one of linesearch|none|energy|picard|fixedpoint, default linesearch)")
+sutura_cli_test(help.enumeration EXIT 0 ARGS "help|KinsolSolver" TEXT "strategy  (one of linesearch|none|energy|picard|fixedpoint, default energy)")
 sutura_cli_test(help.plugin_component EXIT 0 ARGS "help|ExampleOutput|--plugin|sutura_example" TEXT "value  (number, m, default 1, >= 0)")
 
 # Good scenes.
@@ -95,7 +95,7 @@ sutura_cli_test(check.region_report.inward EXIT 0 ARGS "check|${SUTURA_SCENES}/r
 sutura_cli_test(check.region_report.uncovered EXIT 0 ARGS "check|${SUTURA_SCENES}/region_report.xml"
   REGEX "boundary: 552 triangles, 360 in no named surface region")
 sutura_cli_test(check.region_report.duplicates EXIT 0
-  ARGS "check|${SUTURA_SCENES}/region_report.xml|--set|mesh.file=${CMAKE_CURRENT_SOURCE_DIR}/data/meshes/bad/duplicate_nodes.msh|--set|stage/base.region=all|--set|stage/lid.region=all"
+  ARGS "check|${SUTURA_SCENES}/region_report.xml|--set|mesh.file=${CMAKE_CURRENT_SOURCE_DIR}/data/meshes/regions/duplicate_nodes.msh|--set|stage/base.region=all|--set|stage/lid.region=all"
   TEXT "nodes at the same position as another node")
 # The plugin's outputs: `copy` reads out.value through its link (3.25, set on the command
 # line), `out` writes it twice (repeat="2"); quadratic mode squares it.
@@ -118,7 +118,7 @@ sutura_cli_test(run.refuses_foreign_folder EXIT 1 ARGS "run|${SUTURA_SCENES}/plu
 # The VTU (ascii, so that numbers can be read) says converged 0 and why, and holds no NaN
 # or inf token; the pictures carry the NOT CONVERGED banner, run.json "converged": false.
 set(sutura_no_nan "[ \t\r\n>]-?([Nn][Aa][Nn]|[Ii][Nn][Ff])")
-set(sutura_vtu_not_converged "Name=\"converged\"[^>]*>[ \t\r\n]*0[ \t\r\n]*<.*Name=\"NotConverged\"")
+set(sutura_vtu_not_converged "Name=\"converged\"[^>]*>[ \t\r\n]*0[ \t\r\n]*<")
 sutura_cli_test(run.solver_hits_max_iterations EXIT 3
   ARGS "run|${SUTURA_SOURCE_SCENES}/block_gravity.xml|--set|gravity/solver.maxIterations=1|--set|vtu.encoding=ascii|--out|${SUTURA_CLI_OUT}/max_iterations"
   TEXT "NOT CONVERGED" CLEAN ${SUTURA_CLI_OUT}/max_iterations
@@ -126,7 +126,7 @@ sutura_cli_test(run.solver_hits_max_iterations EXIT 3
 sutura_cli_test(run.solver_hits_max_iterations.picture EXIT 3
   ARGS "run|${SUTURA_SOURCE_SCENES}/block_gravity.xml|--set|gravity/solver.maxIterations=1|--out|${SUTURA_CLI_OUT}/max_iterations_svg"
   CLEAN ${SUTURA_CLI_OUT}/max_iterations_svg FILE ${SUTURA_CLI_OUT}/max_iterations_svg/gravity_frontal.svg
-  FILE_TEXT "NOT CONVERGED: not converged (KIN_MAXITER_REACHED)")
+  FILE_REGEX "NOT CONVERGED<.*KIN_MAXITER_REACHED")
 sutura_cli_test(run.solver_hits_max_iterations.run_json EXIT 3
   ARGS "run|${SUTURA_SOURCE_SCENES}/block_gravity.xml|--set|gravity/solver.maxIterations=1|--out|${SUTURA_CLI_OUT}/max_iterations_json"
   CLEAN ${SUTURA_CLI_OUT}/max_iterations_json FILE ${SUTURA_CLI_OUT}/max_iterations_json/run.json

@@ -6,7 +6,7 @@ if(NOT TARGET sutura)
 endif()
 add_executable(test_hostile ${CMAKE_CURRENT_SOURCE_DIR}/hostile/test_hostile.cpp
                             ${CMAKE_CURRENT_SOURCE_DIR}/hostile/HostileRunner.cpp)
-target_link_libraries(test_hostile PRIVATE GTest::gtest GTest::gtest_main)
+target_link_libraries(test_hostile PRIVATE GTest::gtest GTest::gtest_main sutura_warnings)
 target_compile_definitions(test_hostile PRIVATE SUTURA_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   SUTURA_BINARY_DIR="${CMAKE_BINARY_DIR}"
   # A shared library that is no sutura plugin (for the entry-point check before dlopen).

@@ -9,8 +9,8 @@
 
 #include "components/exporters/ExporterSupport.h"
 #include "framework/io/Json.h"
-#include "framework/io/StageNaming.h"
-#include "framework/mechanics/MechanicalState.h"
+#include "framework/stage/MechanicalState.h"
+#include "framework/stage/StageNaming.h"
 
 namespace sutura {
 namespace {

@@ -1,13 +1,13 @@
 // The text format of regression references (formatReference, parseReference and the
 // files), apart from taking a snapshot of a solved scene (SceneSnapshot.cpp), so that the
 // reader stands alone (tools/fuzzers/ReferenceReaderFuzzer.cpp links only this file).
+#include <unistd.h>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <unistd.h>
 
 #include "framework/base/InputFile.h"
 #include "framework/base/PrintableText.h"

@@ -46,7 +46,7 @@ def module_result():
 
 
 def test_every_file_is_read(symmetric_run):
-    files = sorted(p.name for p in symmetric_run.iterdir())
+    files = sorted(p.name for p in symmetric_run.iterdir() if not p.name.startswith("."))  # not the results marker
     kinds = {pathlib.Path(f).suffix for f in files}
     assert kinds == {".vtu", ".pvd", ".svg", ".json", ".html"}, files
     for f in files:

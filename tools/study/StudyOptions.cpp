@@ -4,7 +4,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "framework/core/Error.h"
+#include "framework/base/Error.h"
 #include "tools/study/StudyRun.h"
 
 namespace sutura::study {

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "framework/core/Error.h"
+#include "framework/base/Error.h"
 #include "tools/study/Studies.h"
 #include "tools/study/StudyTables.h"
 

@@ -1,7 +1,7 @@
 <!-- `sutura check` on a box whose regions go wrong on purpose (tests/data/meshes/bad/
      region_shapes.geo): the report names each problem (tests/cli.cmake). -->
 <Scene>
-  <GmshLoader name="mesh" file="../meshes/bad/region_shapes.msh"/>
+  <GmshLoader name="mesh" file="../meshes/regions/region_shapes.msh"/>
   <Node name="stage">
     <NeoHookean name="tissue" mesh="@/mesh" youngModulus="3000" poissonRatio="0.45"/>
     <FixedConstraint name="base" mesh="@/mesh" region="bottom"/>

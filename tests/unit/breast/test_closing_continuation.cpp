@@ -9,7 +9,7 @@
 #include "framework/base/Error.h"
 #include "framework/core/RunContext.h"
 #include "framework/core/SceneLoader.h"
-#include "framework/mechanics/MechanicalState.h"
+#include "framework/stage/MechanicalState.h"
 
 namespace sutura {
 namespace {

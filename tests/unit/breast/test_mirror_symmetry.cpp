@@ -15,7 +15,7 @@
 
 #include "framework/core/RunContext.h"
 #include "framework/core/SceneLoader.h"
-#include "framework/mechanics/MechanicalState.h"
+#include "framework/stage/MechanicalState.h"
 
 namespace sutura {
 namespace {

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <random>
 
-#include "framework/core/Error.h"
+#include "framework/base/Error.h"
 #include "framework/mechanics/constraints/CurveParametrisation.h"
 #include "framework/mechanics/constraints/KnittingMap.h"
 

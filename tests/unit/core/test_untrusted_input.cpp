@@ -26,7 +26,10 @@ TEST(PrintableText, EscapesControlCharactersAndCuts) {
   EXPECT_EQ(cut.substr(0, 100), std::string(100, 'y'));
   EXPECT_CONTAINS(cut, "9900 more characters not shown");
   // Messages go through it: a raw escape never reaches the terminal.
-  Message m{Severity::Warning, "bad \x1b]0;title\x07", {"f.xml", 2}, ""};
+  Message m;
+  m.severity = Severity::Warning;
+  m.text = "bad \x1b]0;title\x07";
+  m.where = SourceLocation{"f.xml", 2};
   EXPECT_EQ(m.format(), "warning: f.xml:2: bad \\x1b]0;title\\x07");
 }
 

@@ -79,7 +79,7 @@ TEST(Chassaignac, OneNodeDisplacedClosedForm) {
       mesh.points(2, n) += jitter(rng);
     }
   const double c = 400.0, eps = 1e-4;
-  const ChassaignacTerm term(mesh, "back", c, eps);
+  const ChassaignacTerm term(mesh, mesh.regions.at("back").triangles, c, eps);
   const auto areas = nodeAreas(mesh, "back");
   ASSERT_GE(areas.size(), 9u);
   double totalArea = 0;

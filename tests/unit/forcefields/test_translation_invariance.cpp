@@ -14,7 +14,7 @@
 #include "components/forcefields/SkinMembrane.h"
 #include "framework/core/RunContext.h"
 #include "framework/core/SceneLoader.h"
-#include "framework/mechanics/MechanicalState.h"
+#include "framework/stage/MechanicalState.h"
 #include "tests/unit/forcefields/ForceFieldTestSupport.h"
 
 namespace sutura {
@@ -47,11 +47,15 @@ TEST(TranslationInvariance, EveryEnergyTermIgnoresTheOrigin) {
       "NeoHookean");
   expectTranslationInvariant(
       rest, x, shift,
-      [](const TetMesh& m) { return std::make_unique<SkinMembraneTerm>(m, "boundary", 28.9, 57.9); },
+      [](const TetMesh& m) {
+        return std::make_unique<SkinMembraneTerm>(m, m.regions.at("boundary").triangles, 28.9, 57.9);
+      },
       "SkinMembrane");
   expectTranslationInvariant(
       rest, x, shift,
-      [](const TetMesh& m) { return std::make_unique<ChassaignacTerm>(m, "boundary", 500.0, 1e-4); },
+      [](const TetMesh& m) {
+        return std::make_unique<ChassaignacTerm>(m, m.regions.at("boundary").triangles, 500.0, 1e-4);
+      },
       "ChassaignacLayer");
   expectTranslationInvariant(
       rest, x, shift,

@@ -94,12 +94,15 @@ TEST(BadMesh, EveryFileOfTheFolderIsAMeshErrorWithFileAndLine) {
       const std::string what = e.what();
       EXPECT_NE(e.where().file.find(std::filesystem::path(file).filename().string()), std::string::npos)
           << what;
-      if (known && known->line > 0)
+      if (known && known->line > 0) {
         EXPECT_EQ(e.where().line, known->line) << what;
-      else
+      } else {
         EXPECT_GE(e.where().line, 1) << what;
+      }
       EXPECT_EQ(e.component(), loader + " 'mesh'") << what;
-      if (known) EXPECT_NE(what.find(known->words), std::string::npos) << what;
+      if (known) {
+        EXPECT_NE(what.find(known->words), std::string::npos) << what;
+      }
     } catch (const std::exception& e) {
       ADD_FAILURE() << file << ": not a MeshError: " << e.what();
     }
