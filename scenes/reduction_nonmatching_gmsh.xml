@@ -9,7 +9,7 @@
   inverts elements, so the suture stage closes by continuation (WedgeClosingGuess closingSteps,
   automatic: docs/model.md, "First guess").
 
-  Coordinates (DESIGN.md §1): x lateral, y anterior (out of the chest), z up; trunk plane y = 0.
+  Coordinates (docs/notation.md §1): x lateral, y anterior (out of the chest), z up; trunk plane y = 0.
   Angles phi around the y axis are measured from -z, positive towards -x (the right of the
   frontal picture); the right cut face lies at phi = +alphaR, the left one at phi = -alphaL.
 -->
@@ -20,7 +20,7 @@
   <GmshLoader name="breast" file="../tests/data/meshes/breast_nonmatching.msh"/>
 
   <Node name="suture">
-    <!-- Breast fat + gland: E = 3.0 kPa (in vivo aspiration, 7 volunteers, Payan group; DESIGN.md §5);
+    <!-- Breast fat + gland: E = 3.0 kPa (in vivo aspiration, 7 volunteers, Payan group; docs/materials.md);
          nu = 0.45 is an assumption (nearly incompressible soft tissue), giving mu = 1034 Pa, lambda = 9310 Pa. -->
     <NeoHookean name="tissue" mesh="@/breast" youngModulus="3000" poissonRatio="0.45"/>
     <!-- Skin: E = 56 kPa (in vivo aspiration), thickness 1.55 mm (in vivo suction study), nu = 0.5
@@ -46,7 +46,7 @@
          relative arc length from the apex A. -->
     <KnittingConstraint name="knitting" mesh="@/breast" slave="sutureRight" master="sutureLeft" startRegion="apex"/>
 
-    <!-- First guess: the wedge closed by a smooth turn around the y axis (DESIGN.md §4), fading
+    <!-- First guess: the wedge closed by a smooth turn around the y axis (docs/model.md, "First guess"), fading
          in above the chest so the back stays in place; it follows the suture plane's angle. -->
     <WedgeClosingGuess name="closing" alphaL="30" alphaR="30" theta="@suturePlane.angle"/>
     <MechanicalState name="state" mesh="@/breast" initialGuess="@closing"/>
@@ -60,11 +60,11 @@
   <Node name="gravity">
     <NeoHookean name="tissue" mesh="@/breast" youngModulus="3000" poissonRatio="0.45"/>
     <SkinMembrane name="skin" mesh="@/breast" region="skin" youngModulus="56e3" thickness="1.55e-3" poissonRatio="0.5"/>
-    <!-- Density 1000 kg/m^3: upper end of 940-1000 kg/m^3 (mammaplasty specimens; DESIGN.md §5).
+    <!-- Density 1000 kg/m^3: upper end of 940-1000 kg/m^3 (mammaplasty specimens; docs/materials.md).
          Standing patient; supine: acceleration="0 -9.81 0", prone: "0 9.81 0". -->
     <Gravity name="gravity" mesh="@/breast" density="1000" acceleration="0 0 -9.81"/>
     <!-- Chassaignac (retro-mammary) layer J4 on Gamma_C. No published coefficient exists
-         (DESIGN.md §5); 500 Pa is the weight per area of a 5 cm column of tissue (1000 * 9.81 * 0.05). -->
+         (docs/materials.md); 500 Pa is the weight per area of a 5 cm column of tissue (1000 * 9.81 * 0.05). -->
     <ChassaignacLayer name="chassaignac" mesh="@/breast" region="chassaignac" coefficient="500"/>
 
     <!-- The fold gamma_D (the whole rim where skin meets chest) is fixed: highest priority. -->
