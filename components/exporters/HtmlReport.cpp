@@ -9,34 +9,12 @@
 
 #include "components/exporters/ExporterSupport.h"
 #include "framework/io/Json.h"
+#include "framework/io/XmlText.h"
 #include "framework/stage/MechanicalState.h"
 #include "framework/stage/StageNaming.h"
 
 namespace sutura {
 namespace {
-
-std::string escape(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
 
 std::string num(double v, const char* format = "%.6g") {
   char text[64];
@@ -64,7 +42,7 @@ std::string valueHtml(const JsonValue& v);
 std::string objectTable(const JsonObject& o) {
   std::string out = "<table>";
   for (const auto& [key, value] : o.items())
-    out += "<tr><th>" + escape(key) + "</th><td>" + valueHtml(value) + "</td></tr>";
+    out += "<tr><th>" + xmlEscape(key) + "</th><td>" + valueHtml(value) + "</td></tr>";
   return out + "</table>";
 }
 
@@ -79,7 +57,7 @@ std::string valueHtml(const JsonValue& v) {
     case JsonValue::Type::Number:
       return num(v.asDouble());
     case JsonValue::Type::String:
-      return escape(v.asString());
+      return xmlEscape(v.asString());
     case JsonValue::Type::Object:
       return objectTable(v.asObject());
     case JsonValue::Type::Array: {
@@ -98,7 +76,7 @@ std::string valueHtml(const JsonValue& v) {
         for (const auto& [key, value] : e.asObject().items())
           if (std::find(columns.begin(), columns.end(), key) == columns.end()) columns.push_back(key);
       std::string out = "<table><tr>";
-      for (const auto& c : columns) out += "<th>" + escape(c) + "</th>";
+      for (const auto& c : columns) out += "<th>" + xmlEscape(c) + "</th>";
       out += "</tr>";
       for (const JsonValue& e : a) {
         out += "<tr>";
@@ -142,7 +120,7 @@ std::string axesAndLine(const Panel& p, const std::vector<double>& xs, const std
   out += "<rect x=\"" + num(p.x0) + "\" y=\"" + num(p.y0) + "\" width=\"" + num(p.w) + "\" height=\"" +
          num(p.h) + "\" fill=\"#fbfbfb\" stroke=\"#888\"/>";
   out += "<text x=\"" + num(p.x0 + p.w / 2) + "\" y=\"" + num(p.y0 - 8) +
-         "\" text-anchor=\"middle\" font-size=\"13\">" + escape(label) + "</text>";
+         "\" text-anchor=\"middle\" font-size=\"13\">" + xmlEscape(label) + "</text>";
   // y ticks: decades on a log scale, five steps otherwise
   std::vector<double> ticks;
   if (logScale) {
@@ -220,7 +198,7 @@ void writeHtmlReport(const Scene& scene, RunContext& context, const std::vector<
 
   std::string h;
   h += "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>sutura report: " +
-       escape(std::filesystem::path(scene.file()).filename().string()) + "</title>\n<style>\n";
+       xmlEscape(std::filesystem::path(scene.file()).filename().string()) + "</title>\n<style>\n";
   h +=
       "body{font-family:sans-serif;margin:24px;max-width:1400px;color:#222}"
       "h1{font-size:22px}h2{font-size:19px;border-bottom:1px solid #ccc;margin-top:32px}h3{font-size:15px}"
@@ -231,21 +209,21 @@ void writeHtmlReport(const Scene& scene, RunContext& context, const std::vector<
       ".pictures svg{max-width:48%;height:auto;border:1px solid #ddd;margin:0 8px 8px 0}"
       ".plot svg{max-width:100%;height:auto}code{background:#f3f3f3;padding:0 3px}\n";
   h += "</style></head><body>\n";
-  h += "<h1>sutura " + std::string(SUTURA_VERSION) + " &mdash; " + escape(scene.file()) + "</h1>\n";
+  h += "<h1>sutura " + std::string(SUTURA_VERSION) + " &mdash; " + xmlEscape(scene.file()) + "</h1>\n";
   h += "<p>" +
        std::string(context.converged() ? "<span class=\"ok\">converged</span>"
                                        : "<span class=\"bad\">NOT CONVERGED</span>") +
        "</p>\n";
-  for (const auto& r : context.notConvergedReasons()) h += "<div class=\"warn\">" + escape(r) + "</div>\n";
+  for (const auto& r : context.notConvergedReasons()) h += "<div class=\"warn\">" + xmlEscape(r) + "</div>\n";
   if (!overrides.empty()) {
     h += "<p>overrides: ";
-    for (const auto& o : overrides) h += "<code>--set " + escape(o) + "</code> ";
+    for (const auto& o : overrides) h += "<code>--set " + xmlEscape(o) + "</code> ";
     h += "</p>\n";
   }
 
   std::string warnings;
   for (const Message& m : scene.messageList())
-    if (m.severity != Severity::Info) warnings += "<div class=\"warn\">" + escape(m.format()) + "</div>\n";
+    if (m.severity != Severity::Info) warnings += "<div class=\"warn\">" + xmlEscape(m.format()) + "</div>\n";
   h += "<h2>Warnings</h2>\n" + (warnings.empty() ? std::string("<p>none</p>\n") : warnings);
 
   for (Component* c : scene.components()) {
@@ -253,14 +231,14 @@ void writeHtmlReport(const Scene& scene, RunContext& context, const std::vector<
     if (!s || !s->solved()) continue;
     const std::string stage = stageName(*s);
     const SolveReport& solve = s->results().solve;
-    h += "<h2 id=\"stage-" + escape(stage) + "\">Stage " + escape(stage) + "</h2>\n<p>" +
+    h += "<h2 id=\"stage-" + xmlEscape(stage) + "\">Stage " + xmlEscape(stage) + "</h2>\n<p>" +
          (s->converged() ? "<span class=\"ok\">converged</span>"
                          : "<span class=\"bad\">NOT CONVERGED</span>") +
-         " &mdash; " + escape(solve.solver) + ", " + std::to_string(solve.iterations) + " iterations, " +
-         num(solve.seconds, "%.3f") + " s: " + escape(solve.message) + "</p>\n";
+         " &mdash; " + xmlEscape(solve.solver) + ", " + std::to_string(solve.iterations) + " iterations, " +
+         num(solve.seconds, "%.3f") + " s: " + xmlEscape(solve.message) + "</p>\n";
     const std::string upstream = upstreamWarning(*s);
     if (!upstream.empty())
-      h += "<div class=\"warn\">stage " + escape(stage) + " " + escape(upstream) +
+      h += "<div class=\"warn\">stage " + xmlEscape(stage) + " " + xmlEscape(upstream) +
            ": its start is not an equilibrium, so neither are its results</div>\n";
     std::string pictures;
     for (const OutputRecord& o : context.outputs())
@@ -279,8 +257,8 @@ void writeHtmlReport(const Scene& scene, RunContext& context, const std::vector<
   }
   h += "<h2>Files</h2>\n<ul>\n";
   for (const OutputRecord& o : context.outputs())
-    h += "<li><a href=\"" + escape(o.file) + "\">" + escape(o.file) + "</a> (" + escape(o.kind) +
-         (o.stage.empty() ? "" : ", " + escape(o.stage)) + ")</li>\n";
+    h += "<li><a href=\"" + xmlEscape(o.file) + "\">" + xmlEscape(o.file) + "</a> (" + xmlEscape(o.kind) +
+         (o.stage.empty() ? "" : ", " + xmlEscape(o.stage)) + ")</li>\n";
   h += "</ul>\n<p>ParaView: open <code>results.pvd</code> (stages as time steps) and apply "
        "<i>Warp By Vector</i> on <code>displacement</code>.</p>\n</body></html>\n";
   writeTextFile(context.outputFile(kHtmlReport), h);

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "framework/base/Error.h"
+#include "framework/io/XmlText.h"
 
 namespace sutura {
 
@@ -42,23 +43,6 @@ Rgb viridis(double t) {
   double f = t - i;
   return Rgb{table[i].r + f * (table[i + 1].r - table[i].r), table[i].g + f * (table[i + 1].g - table[i].g),
              table[i].b + f * (table[i + 1].b - table[i].b)};
-}
-
-std::string xmlText(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    if (c == '&')
-      out += "&amp;";
-    else if (c == '<')
-      out += "&lt;";
-    else if (c == '>')
-      out += "&gt;";
-    else if (c == '"')
-      out += "&quot;";
-    else
-      out += c;
-  }
-  return out;
 }
 
 std::string px(double v) {
@@ -233,14 +217,14 @@ std::string renderSvgView(const Eigen::Matrix3Xd& points, const std::vector<std:
   if (!options.title.empty())
     out += "  <text x=\"" + px(W / 2) +
            "\" y=\"26\" font-family=\"sans-serif\" font-size=\"17\" text-anchor=\"middle\">" +
-           xmlText(options.title) + "</text>\n";
+           xmlEscape(options.title) + "</text>\n";
   if (!warningLines.empty()) {
     for (std::size_t i = 0; i < warningLines.size(); ++i)
       out += "  <text id=\"warning" + (i ? std::to_string(i) : std::string()) + "\" x=\"" + px(W / 2) +
              "\" y=\"" + px(48 + 18.0 * double(i)) +
              "\" font-family=\"sans-serif\" fill=\"#d00000\" text-anchor=\"middle\"" +
              (i < headLines ? " font-size=\"15\" font-weight=\"bold\"" : " font-size=\"13\"") + ">" +
-             xmlText(warningLines[i]) + "</text>\n";
+             xmlEscape(warningLines[i]) + "</text>\n";
   }
 
   out += "  <g id=\"surface\" stroke-linejoin=\"round\">\n";
@@ -290,7 +274,7 @@ std::string renderSvgView(const Eigen::Matrix3Xd& points, const std::vector<std:
            "\" y2=\"" + px(legendY + 6) + "\" stroke=\"" + line.colour + "\" stroke-width=\"" +
            px(line.widthPx) + "\"/>\n";
     out += "  <text x=\"" + px(legendX + 24) + "\" y=\"" + px(legendY + 10) +
-           "\" font-family=\"sans-serif\" font-size=\"12\">" + xmlText(line.label) + "</text>\n";
+           "\" font-family=\"sans-serif\" font-size=\"12\">" + xmlEscape(line.label) + "</text>\n";
     legendY += 20;
   }
   if (coloured) {
@@ -312,7 +296,7 @@ std::string renderSvgView(const Eigen::Matrix3Xd& points, const std::vector<std:
     for (std::size_t k = 0; k < labelLines.size(); ++k)
       out += "  <text x=\"" + px(legendX) + "\" y=\"" +
              px(barTop - 8 - 15.0 * double(labelLines.size() - 1 - k)) +
-             "\" font-family=\"sans-serif\" font-size=\"12\">" + xmlText(labelLines[k]) + "</text>\n";
+             "\" font-family=\"sans-serif\" font-size=\"12\">" + xmlEscape(labelLines[k]) + "</text>\n";
     out += "  <rect id=\"colourbar\" x=\"" + px(legendX) + "\" y=\"" + px(barTop) +
            "\" width=\"16\" height=\"" + px(barHeight) +
            "\" fill=\"url(#colourmap)\" stroke=\"#000000\" stroke-width=\"0.5\"/>\n";
@@ -340,7 +324,7 @@ std::string renderSvgView(const Eigen::Matrix3Xd& points, const std::vector<std:
   out += "  <text x=\"" + px(W - 8) + "\" y=\"" + px(H - 8) +
          "\" font-family=\"sans-serif\" font-size=\"10\" "
          "fill=\"#666666\" text-anchor=\"end\">" +
-         xmlText(view.name) + " view</text>\n";
+         xmlEscape(view.name) + " view</text>\n";
   out += "</svg>\n";
   return out;
 }

@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "framework/base/Error.h"
+#include "framework/io/XmlText.h"
 
 namespace sutura {
 
@@ -14,29 +15,6 @@ namespace {
 
 constexpr int kVtkTriangle = 5;
 constexpr int kVtkTetra = 10;
-
-std::string xmlEscape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
 
 // Shortest round-trip decimal form (ASCII files are compared and read back exactly).
 std::string number(double d) {

@@ -1,4 +1,5 @@
 #include "tools/study/SvgLinePlot.h"
+#include "framework/io/XmlText.h"
 
 #include <algorithm>
 #include <cmath>
@@ -12,21 +13,6 @@ std::string num(double v) {
   char b[32];
   std::snprintf(b, sizeof b, "%.1f", v);
   return b;
-}
-
-std::string escape(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (c == '<')
-      o += "&lt;";
-    else if (c == '>')
-      o += "&gt;";
-    else if (c == '&')
-      o += "&amp;";
-    else
-      o += c;
-  }
-  return o;
 }
 
 // Round tick spacing (1, 2, 5 x 10^k) giving about `target` intervals over [lo, hi].
@@ -59,7 +45,7 @@ std::string svgLinePlot(const std::string& title, const std::vector<PlotPanel>& 
                   "\" font-family=\"sans-serif\">\n";
   s += "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
   s += "<text x=\"" + num(width / 2) +
-       "\" y=\"24\" text-anchor=\"middle\" font-size=\"17\" font-weight=\"bold\">" + escape(title) +
+       "\" y=\"24\" text-anchor=\"middle\" font-size=\"17\" font-weight=\"bold\">" + xmlEscape(title) +
        "</text>\n";
   for (size_t k = 0; k < panels.size(); ++k) {
     const PlotPanel& p = panels[k];
@@ -87,7 +73,7 @@ std::string svgLinePlot(const std::string& title, const std::vector<PlotPanel>& 
     auto Y = [&](double v) { return y1 - (v - ymin) / (ymax - ymin) * panelHeight; };
 
     s += "<text x=\"" + num((x0 + x1) / 2) + "\" y=\"" + num(y0 - 12) +
-         "\" text-anchor=\"middle\" font-size=\"14\">" + escape(p.title) + "</text>\n";
+         "\" text-anchor=\"middle\" font-size=\"14\">" + xmlEscape(p.title) + "</text>\n";
     // grid and ticks
     for (double v = std::ceil(xmin / xs) * xs; v <= xmax + 1e-9 * xs; v += xs) {
       s += "<line x1=\"" + num(X(v)) + "\" y1=\"" + num(y0) + "\" x2=\"" + num(X(v)) + "\" y2=\"" + num(y1) +
@@ -111,9 +97,9 @@ std::string svgLinePlot(const std::string& title, const std::vector<PlotPanel>& 
     s += "<rect x=\"" + num(x0) + "\" y=\"" + num(y0) + "\" width=\"" + num(panelWidth) + "\" height=\"" +
          num(panelHeight) + "\" fill=\"none\" stroke=\"black\"/>\n";
     s += "<text x=\"" + num((x0 + x1) / 2) + "\" y=\"" + num(y1 + 40) +
-         "\" text-anchor=\"middle\" font-size=\"13\">" + escape(p.xLabel) + "</text>\n";
+         "\" text-anchor=\"middle\" font-size=\"13\">" + xmlEscape(p.xLabel) + "</text>\n";
     s += "<text transform=\"translate(" + num(x0 - 48) + "," + num((y0 + y1) / 2) +
-         ") rotate(-90)\" text-anchor=\"middle\" font-size=\"13\">" + escape(p.yLabel) + "</text>\n";
+         ") rotate(-90)\" text-anchor=\"middle\" font-size=\"13\">" + xmlEscape(p.yLabel) + "</text>\n";
     // series
     for (size_t j = 0; j < p.series.size(); ++j) {
       const PlotSeries& ser = p.series[j];
@@ -134,7 +120,7 @@ std::string svgLinePlot(const std::string& title, const std::vector<PlotPanel>& 
       s += "<circle cx=\"" + num(lx + 14) + "\" cy=\"" + num(ly) + "\" r=\"3.5\" fill=\"" + ser.colour +
            "\"/>\n";
       s += "<text x=\"" + num(lx + 34) + "\" y=\"" + num(ly + 4) + "\" font-size=\"12\">" +
-           escape(ser.label) + "</text>\n";
+           xmlEscape(ser.label) + "</text>\n";
     }
   }
   s += "</svg>\n";
