@@ -48,9 +48,9 @@
          in above the chest so the back stays in place; it follows the suture plane's angle. -->
     <WedgeClosingGuess name="closing" alphaL="30" alphaR="30" theta="@suturePlane.angle"/>
     <MechanicalState name="state" mesh="@/breast" initialGuess="@closing"/>
-    <!-- Newton (KINSOL) with an energy line search and a diagonal shift where the Hessian is
+    <!-- Newton (KINSOL), its default strategy "energy": an energy line search and a diagonal shift where the Hessian is
          indefinite, as in the generated-mesh scenes. -->
-    <KinsolSolver name="solver" strategy="energy"/>
+    <KinsolSolver name="solver"/>
   </Node>
 
   <!-- Gravity (paper §4-5). The sutured shape is the new stress-free reference (the paper drops
@@ -75,9 +75,9 @@
     <StickConstraint name="stickFaces" mesh="@/breast" slave="cutRight" master="cutLeft" priority="1"/>
 
     <MechanicalState name="state" mesh="@/breast" rest="@/suture/state"/>
-    <!-- Newton (KINSOL) with an energy line search and a diagonal shift where the Hessian is
+    <!-- Newton (KINSOL), its default strategy "energy": an energy line search and a diagonal shift where the Hessian is
          indefinite, as in the generated-mesh scenes. -->
-    <KinsolSolver name="solver" strategy="energy"/>
+    <KinsolSolver name="solver"/>
   </Node>
 
   <!-- Results in the output folder: ParaView files (displacement, region tags, det F, energy

@@ -57,10 +57,10 @@
          in above the chest so the back stays in place; it follows the suture plane's angle. -->
     <WedgeClosingGuess name="closing" alphaL="@/breast.alphaL" alphaR="@/breast.alphaR" theta="@suturePlane.angle"/>
     <MechanicalState name="state" mesh="@/breast" initialGuess="@closing"/>
-    <!-- Newton (KINSOL) with steps shortened until the energy decreases, and a diagonal shift
+    <!-- Newton (KINSOL), its default strategy "energy": steps shortened until the energy decreases, and a diagonal shift
          where the Hessian is indefinite: KINSOL's own line search works on |grad E|^2 and
          stalls on the suture at finer meshes (docs/studies/convergence_default_solver.md). -->
-    <KinsolSolver name="solver" strategy="energy"/>
+    <KinsolSolver name="solver"/>
   </Node>
 
   <!-- Gravity with the suture's stresses kept. Rest shape: the incised mesh (no rest link), so
@@ -93,10 +93,10 @@
     <KnittingConstraint name="knitting" mesh="@/breast" slave="sutureRight" master="sutureLeft" startRegion="apex"/>
 
     <MechanicalState name="state" mesh="@/breast" initialGuess="@/suture/state"/>
-    <!-- Newton (KINSOL) with steps shortened until the energy decreases, and a diagonal shift
+    <!-- Newton (KINSOL), its default strategy "energy": steps shortened until the energy decreases, and a diagonal shift
          where the Hessian is indefinite: KINSOL's own line search works on |grad E|^2 and
          stalls on the suture at finer meshes (docs/studies/convergence_default_solver.md). -->
-    <KinsolSolver name="solver" strategy="energy"/>
+    <KinsolSolver name="solver"/>
   </Node>
 
   <!-- Results in the output folder: ParaView files (displacement, region tags, det F, energy
