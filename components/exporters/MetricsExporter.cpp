@@ -257,9 +257,13 @@ JsonObject MetricsExporter::geometryReports(std::vector<std::string>& lines) con
     const char* separator = " ";
     for (const ReportedQuantity& q : report->reportedQuantities()) {
       quantities.set(q.name, number(q.value));
+      // metrics.json keeps SI; the summary shows volumes in mL, the unit of the docs and the table above.
+      const bool volume = q.unit == "m^3";
+      const double shown = volume ? q.value * 1e6 : q.value;
+      const std::string unit = volume ? "mL" : q.unit;
       char value[160];
-      std::snprintf(value, sizeof value, "%s%s %.4g%s%s", separator, q.name.c_str(), q.value,
-                    q.unit.empty() ? "" : " ", q.unit.c_str());
+      std::snprintf(value, sizeof value, "%s%s %.4g%s%s", separator, q.name.c_str(), shown,
+                    unit.empty() ? "" : " ", unit.c_str());
       line += value;
       separator = ", ";
     }
