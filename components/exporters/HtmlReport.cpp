@@ -9,6 +9,7 @@
 
 #include "components/exporters/ExporterSupport.h"
 #include "framework/io/Json.h"
+#include "framework/io/PlotTicks.h"
 #include "framework/io/XmlText.h"
 #include "framework/stage/MechanicalState.h"
 #include "framework/stage/StageNaming.h"
@@ -39,10 +40,19 @@ std::string inlineSvg(const std::string& svg) {
 
 std::string valueHtml(const JsonValue& v);
 
+// The flags that mark a result as not to be trusted: an unconverged stage, or one that
+// starts from an unconverged stage. Other flags read plainly.
+bool badNews(const std::string& key, const JsonValue& v) {
+  if (v.type() != JsonValue::Type::Bool) return false;
+  return (key == "converged" && !v.asBool()) || (key == "startsFromUnconverged" && v.asBool());
+}
+
 std::string objectTable(const JsonObject& o) {
   std::string out = "<table>";
   for (const auto& [key, value] : o.items())
-    out += "<tr><th>" + xmlEscape(key) + "</th><td>" + valueHtml(value) + "</td></tr>";
+    out += "<tr><th>" + xmlEscape(key) + "</th><td>" +
+           (badNews(key, value) ? "<b class=\"bad\">" + valueHtml(value) + "</b>" : valueHtml(value)) +
+           "</td></tr>";
   return out + "</table>";
 }
 
@@ -51,7 +61,7 @@ std::string valueHtml(const JsonValue& v) {
     case JsonValue::Type::Null:
       return "&ndash;";
     case JsonValue::Type::Bool:
-      return v.asBool() ? "true" : "<b class=\"bad\">false</b>";
+      return v.asBool() ? "true" : "false";
     case JsonValue::Type::Integer:
       return std::to_string(v.asInteger());
     case JsonValue::Type::Number:
@@ -127,13 +137,18 @@ std::string axesAndLine(const Panel& p, const std::vector<double>& xs, const std
     const int step = std::max(1, static_cast<int>(std::ceil((hi - lo) / 6)));
     for (double t = lo; t <= hi + 1e-9; t += step) ticks.push_back(t);
   } else {
-    for (int i = 0; i <= 4; ++i) ticks.push_back(lo + (hi - lo) * i / 4);
+    // round values (1, 2, 5 x 10^k) with the axis widened to the ticks around the data
+    const double step = tickStep(lo, hi, 4);
+    lo = std::floor(lo / step) * step;
+    hi = std::ceil(hi / step) * step;
+    ticks = ticksWithin(lo, hi, step);
   }
   for (double t : ticks) {
     out += "<line x1=\"" + num(p.x0) + "\" x2=\"" + num(p.x0 + p.w) + "\" y1=\"" + num(Y(t)) + "\" y2=\"" +
            num(Y(t)) + "\" stroke=\"#e2e2e2\"/>";
     out += "<text x=\"" + num(p.x0 - 4) + "\" y=\"" + num(Y(t) + 4) +
-           "\" text-anchor=\"end\" font-size=\"10\">" + (logScale ? "1e" + num(t, "%.0f") : num(t, "%.7g")) +
+           "\" text-anchor=\"end\" font-size=\"10\">" +
+           (logScale ? "1e" + num(t, "%.0f") : tickLabel(t, ticks.size() > 1 ? ticks[1] - ticks[0] : 1.0)) +
            "</text>";
   }
   // x ticks: iterations

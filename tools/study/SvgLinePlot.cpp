@@ -1,4 +1,5 @@
 #include "tools/study/SvgLinePlot.h"
+#include "framework/io/PlotTicks.h"
 #include "framework/io/XmlText.h"
 
 #include <algorithm>
@@ -12,22 +13,6 @@ namespace {
 std::string num(double v) {
   char b[32];
   std::snprintf(b, sizeof b, "%.1f", v);
-  return b;
-}
-
-// Round tick spacing (1, 2, 5 x 10^k) giving about `target` intervals over [lo, hi].
-double tickStep(double lo, double hi, int target) {
-  const double raw = (hi - lo) / target;
-  const double p = std::pow(10.0, std::floor(std::log10(raw)));
-  for (double m : {1.0, 2.0, 5.0, 10.0})
-    if (m * p >= raw) return m * p;
-  return 10 * p;
-}
-
-std::string tickLabel(double v, double step) {
-  char b[32];
-  const int decimals = std::max(0, static_cast<int>(-std::floor(std::log10(step) + 1e-9)));
-  std::snprintf(b, sizeof b, "%.*f", decimals, std::abs(v) < step * 1e-6 ? 0.0 : v);
   return b;
 }
 
@@ -75,7 +60,7 @@ std::string svgLinePlot(const std::string& title, const std::vector<PlotPanel>& 
     s += "<text x=\"" + num((x0 + x1) / 2) + "\" y=\"" + num(y0 - 12) +
          "\" text-anchor=\"middle\" font-size=\"14\">" + xmlEscape(p.title) + "</text>\n";
     // grid and ticks
-    for (double v = std::ceil(xmin / xs) * xs; v <= xmax + 1e-9 * xs; v += xs) {
+    for (double v : ticksWithin(xmin, xmax, xs)) {
       s += "<line x1=\"" + num(X(v)) + "\" y1=\"" + num(y0) + "\" x2=\"" + num(X(v)) + "\" y2=\"" + num(y1) +
            "\" stroke=\"#e4e4e4\"/>\n";
       s += "<line x1=\"" + num(X(v)) + "\" y1=\"" + num(y1) + "\" x2=\"" + num(X(v)) + "\" y2=\"" +
@@ -83,7 +68,7 @@ std::string svgLinePlot(const std::string& title, const std::vector<PlotPanel>& 
       s += "<text x=\"" + num(X(v)) + "\" y=\"" + num(y1 + 19) +
            "\" text-anchor=\"middle\" font-size=\"12\">" + tickLabel(v, xs) + "</text>\n";
     }
-    for (double v = ymin; v <= ymax + 1e-9 * ys; v += ys) {
+    for (double v : ticksWithin(ymin, ymax, ys)) {
       s += "<line x1=\"" + num(x0) + "\" y1=\"" + num(Y(v)) + "\" x2=\"" + num(x1) + "\" y2=\"" + num(Y(v)) +
            "\" stroke=\"#e4e4e4\"/>\n";
       s += "<line x1=\"" + num(x0 - 5) + "\" y1=\"" + num(Y(v)) + "\" x2=\"" + num(x0) + "\" y2=\"" +
