@@ -68,6 +68,19 @@ std::string blockScene(const std::string& extra) {
          extra + "\n</Scene>\n";
 }
 
+// scene.xml requiring the plugin `name`, and the arguments that check it (then `extra`).
+std::vector<std::string> checkPluginScene(Sandbox& s, const std::string& name,
+                                          const std::vector<std::string>& extra = {}) {
+  s.write("scene.xml", "<Scene>\n<RequiredPlugin name=\"" + name + "\"/>\n</Scene>\n");
+  std::vector<std::string> args{"check", (s.in() / "scene.xml").string()};
+  args.insert(args.end(), extra.begin(), extra.end());
+  return args;
+}
+// The sandbox's plugins/ folder given on the command line.
+std::vector<std::string> pluginDirArgs(const Sandbox& s) {
+  return {"--plugin-dir", (s.in() / "plugins").string()};
+}
+
 std::string vtkLoaderScene(const std::string& file) {
   return "<Scene>\n  <VtkLoader name=\"mesh\" file=\"" + file + "\"/>\n</Scene>\n";
 }
@@ -135,8 +148,7 @@ std::vector<Case> pluginCases() {
                "scene_folder_not_searched",
                [planted](Sandbox& s) {
                  planted(s, ".");
-                 s.write("scene.xml", "<Scene>\n<RequiredPlugin name=\"planted\"/>\n</Scene>\n");
-                 return std::vector<std::string>{"check", (s.in() / "scene.xml").string()};
+                 return checkPluginScene(s, "planted");
                },
                1,
                "scene.xml:2",
@@ -156,26 +168,21 @@ std::vector<Case> pluginCases() {
   c.push_back({"plugin", "working_folder_not_searched",
                [](Sandbox& s) {
                  fs::copy_file(exampleLibrary(), s.work() / "libplanted.so");
-                 s.write("scene.xml", "<Scene>\n<RequiredPlugin name=\"planted\"/>\n</Scene>\n");
-                 return std::vector<std::string>{"check", (s.in() / "scene.xml").string()};
+                 return checkPluginScene(s, "planted");
                },
                1, "scene.xml:2"});
   c.push_back({"plugin",
                "relative_plugin_path_ignored",
                [](Sandbox& s) {
                  fs::copy_file(exampleLibrary(), s.work() / "libplanted.so");
-                 s.write("scene.xml", "<Scene>\n<RequiredPlugin name=\"planted\"/>\n</Scene>\n");
-                 return std::vector<std::string>{"check", (s.in() / "scene.xml").string()};
+                 return checkPluginScene(s, "planted");
                },
                1,
                "scene.xml:2",
                {"SUTURA_PLUGIN_PATH=.:plugins::"}});
   c.push_back({"plugin", "no_plugins_refuses_a_trusted_one",
-               [](Sandbox& s) {
-                 s.write("scene.xml", "<Scene>\n<RequiredPlugin name=\"sutura_example\"/>\n</Scene>\n");
-                 return std::vector<std::string>{"check", (s.in() / "scene.xml").string(), "--no-plugins"};
-               },
-               1, "scene.xml:2"});
+               [](Sandbox& s) { return checkPluginScene(s, "sutura_example", {"--no-plugins"}); }, 1,
+               "scene.xml:2"});
   c.push_back({"plugin", "no_plugins_in_an_include",
                [](Sandbox& s) {
                  s.write("part.xml", "<Scene>\n\n<RequiredPlugin name=\"sutura_example\"/>\n</Scene>\n");
@@ -189,9 +196,7 @@ std::vector<Case> pluginCases() {
                  planted(s, "plugins");
                  fs::permissions(s.in() / "plugins/libplanted.so", fs::perms::others_write,
                                  fs::perm_options::add);
-                 s.write("scene.xml", "<Scene>\n<RequiredPlugin name=\"planted\"/>\n</Scene>\n");
-                 return std::vector<std::string>{"check", (s.in() / "scene.xml").string(), "--plugin-dir",
-                                                 (s.in() / "plugins").string()};
+                 return checkPluginScene(s, "planted", pluginDirArgs(s));
                },
                1, "writable by other users"});
   c.push_back({"plugin", "group_writable_library_refused",
@@ -199,9 +204,7 @@ std::vector<Case> pluginCases() {
                  planted(s, "plugins");
                  fs::permissions(s.in() / "plugins/libplanted.so", fs::perms::group_write,
                                  fs::perm_options::add);
-                 s.write("scene.xml", "<Scene>\n<RequiredPlugin name=\"planted\"/>\n</Scene>\n");
-                 return std::vector<std::string>{"check", (s.in() / "scene.xml").string(), "--plugin-dir",
-                                                 (s.in() / "plugins").string()};
+                 return checkPluginScene(s, "planted", pluginDirArgs(s));
                },
                1, "scene.xml:2"});
   c.push_back({"plugin", "link_to_writable_library_refused",
@@ -211,49 +214,35 @@ std::vector<Case> pluginCases() {
                                  fs::perm_options::add);
                  fs::create_directories(s.in() / "plugins");
                  fs::create_symlink(s.in() / "elsewhere/libplanted.so", s.in() / "plugins/libplanted.so");
-                 s.write("scene.xml", "<Scene>\n<RequiredPlugin name=\"planted\"/>\n</Scene>\n");
-                 return std::vector<std::string>{"check", (s.in() / "scene.xml").string(), "--plugin-dir",
-                                                 (s.in() / "plugins").string()};
+                 return checkPluginScene(s, "planted", pluginDirArgs(s));
                },
                1, "elsewhere/libplanted.so"});
   c.push_back({"plugin", "library_without_entry_point_is_not_opened",
                [](Sandbox& s) {
                  fs::create_directories(s.in() / "plugins");
                  fs::copy_file(std::string(SUTURA_OTHER_LIBRARY), s.in() / "plugins/libother.so");
-                 s.write("scene.xml", "<Scene>\n<RequiredPlugin name=\"other\"/>\n</Scene>\n");
-                 return std::vector<std::string>{"check", (s.in() / "scene.xml").string(), "--plugin-dir",
-                                                 (s.in() / "plugins").string()};
+                 return checkPluginScene(s, "other", pluginDirArgs(s));
                },
                1, "it was not loaded"});
   c.push_back({"plugin", "text_file_named_like_a_library",
                [](Sandbox& s) {
                  s.write("plugins/libtext.so", "#!/bin/sh\necho owned\n");
-                 s.write("scene.xml", "<Scene>\n<RequiredPlugin name=\"text\"/>\n</Scene>\n");
-                 return std::vector<std::string>{"check", (s.in() / "scene.xml").string(), "--plugin-dir",
-                                                 (s.in() / "plugins").string()};
+                 return checkPluginScene(s, "text", pluginDirArgs(s));
                },
                1, "not a 64-bit ELF"});
   c.push_back({"plugin", "folder_named_like_a_library",
                [](Sandbox& s) {
                  fs::create_directories(s.in() / "plugins/libplanted.so");
-                 s.write("scene.xml", "<Scene>\n<RequiredPlugin name=\"planted\"/>\n</Scene>\n");
-                 return std::vector<std::string>{"check", (s.in() / "scene.xml").string(), "--plugin-dir",
-                                                 (s.in() / "plugins").string()};
+                 return checkPluginScene(s, "planted", pluginDirArgs(s));
                },
                1, "not a regular file"});
-  c.push_back({"plugin", "path_in_plugin_name",
-               [](Sandbox& s) {
-                 s.write("scene.xml", "<Scene>\n<RequiredPlugin name=\"../../tmp/x\"/>\n</Scene>\n");
-                 return std::vector<std::string>{"check", (s.in() / "scene.xml").string()};
-               },
+  c.push_back({"plugin", "path_in_plugin_name", [](Sandbox& s) { return checkPluginScene(s, "../../tmp/x"); },
                1, "scene.xml:2"});
   c.push_back({"plugin", "explicit_plugin_dir_loads_and_names_the_file",
                [planted](Sandbox& s) {
                  fs::create_directories(s.in() / "plugins");
                  fs::copy_file(exampleLibrary(), s.in() / "plugins/libsutura_example.so");
-                 s.write("scene.xml", "<Scene>\n<RequiredPlugin name=\"sutura_example\"/>\n</Scene>\n");
-                 return std::vector<std::string>{"check", (s.in() / "scene.xml").string(), "--plugin-dir",
-                                                 (s.in() / "plugins").string()};
+                 return checkPluginScene(s, "sutura_example", pluginDirArgs(s));
                },
                0, "loaded plugin sutura_example from /"});
   c.push_back({"plugin", "plugin_dir_must_exist",
