@@ -1,5 +1,6 @@
 #include "framework/mechanics/mesh/GmshReader.h"
 
+#include <cctype>
 #include <cstdlib>
 #include <map>
 
@@ -117,6 +118,17 @@ class GmshParser {
     if (line.tokens[0] != "$End" + name)
       s_.fail(line.number, "expected $End" + name + ", found '" + std::string(line.text) +
                                "' (section longer than its counts say?)");
+  }
+  // The end of a format-4 section whose header announced `total` entries in blocks holding `seen`.
+  void expectBlocksEnd(const std::string& name, int headLine, long long total, long long seen) {
+    if (seen != total)
+      s_.fail(headLine, "$" + name + " announces " + std::to_string(total) + " " + lowercase(name) +
+                            " but its blocks hold " + std::to_string(seen));
+    expectEnd(name);
+  }
+  static std::string lowercase(std::string s) {
+    for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return s;
   }
   void expectTokens(const Line& line, size_t n, const std::string& what) {
     if (line.tokens.size() != n)
@@ -242,10 +254,7 @@ class GmshParser {
       }
       seen += n;
     }
-    if (seen != total)
-      s_.fail(head.number, "$Nodes announces " + std::to_string(total) + " nodes but its blocks hold " +
-                               std::to_string(seen));
-    expectEnd("Nodes");
+    expectBlocksEnd("Nodes", head.number, total, seen);
   }
 
   void readNodes2() {
@@ -342,10 +351,7 @@ class GmshParser {
       }
       seen += n;
     }
-    if (seen != total)
-      s_.fail(head.number, "$Elements announces " + std::to_string(total) + " elements but its blocks hold " +
-                               std::to_string(seen));
-    expectEnd("Elements");
+    expectBlocksEnd("Elements", head.number, total, seen);
   }
 
   void readElements2() {
