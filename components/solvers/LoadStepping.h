@@ -22,32 +22,15 @@ SolveReport solveInLoadSteps(MinimizationProblem& problem, Vector& X, int steps,
     return r;
   }
   SolveReport merged;
-  int offset = 0;
-  double elapsed = 0;
   for (int k = 1; k <= steps; ++k) {
     scaling->setLoadScale(double(k) / steps);
     SolveReport r = solveOnce(problem, X, [&](const IterationRecord& record) {
       IterationRecord shifted = record;
-      shifted.iteration += offset;
-      shifted.elapsedSeconds += elapsed;
+      shifted.iteration += merged.iterations;  // the steps before this one
+      shifted.elapsedSeconds += merged.seconds;
       if (observe) observe(shifted);
     });
-    for (IterationRecord h : r.history) {
-      h.iteration += offset;
-      h.elapsedSeconds += elapsed;
-      merged.history.push_back(h);
-    }
-    offset += r.iterations;
-    elapsed += r.seconds;
-    merged.solver = r.solver;
-    merged.iterations = offset;
-    merged.seconds = elapsed;
-    merged.assemblySeconds += r.assemblySeconds;
-    merged.linearSolveSeconds += r.linearSolveSeconds;
-    merged.factorizations += r.factorizations;
-    merged.energy = r.energy;
-    merged.residualNorm = r.residualNorm;
-    merged.converged = r.converged;
+    merged.append(r);
     merged.message = "load step " + std::to_string(k) + "/" + std::to_string(steps) + ": " + r.message;
     if (!r.converged) break;
   }

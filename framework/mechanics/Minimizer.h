@@ -30,6 +30,26 @@ struct SolveReport {
   double assemblySeconds = 0, linearSolveSeconds = 0;
   // Numerical factorisations of a Hessian (solvers that factorise; 0 for the others).
   long factorizations = 0;
+
+  // Appends the report of a solve that continued from this one's end (a load or closing step):
+  // iterations, times and history continue; the last step decides the outcome. The message
+  // is the caller's to write.
+  void append(const SolveReport& step) {
+    for (IterationRecord h : step.history) {
+      h.iteration += iterations;
+      h.elapsedSeconds += seconds;
+      history.push_back(h);
+    }
+    iterations += step.iterations;
+    seconds += step.seconds;
+    assemblySeconds += step.assemblySeconds;
+    linearSolveSeconds += step.linearSolveSeconds;
+    factorizations += step.factorizations;
+    solver = step.solver;
+    energy = step.energy;
+    residualNorm = step.residualNorm;
+    converged = step.converged;
+  }
 };
 
 // Called after every iteration: for stderr progress lines and bars.

@@ -70,24 +70,6 @@ Vector project(const ConstraintSet& set, const TetMesh& rest, const Vector& posi
   return set.map().reduce(positions, ownRows);
 }
 
-// Appends one step's report to the merged one (iterations and times continue).
-void appendStep(SolveReport& merged, const SolveReport& r) {
-  for (IterationRecord h : r.history) {
-    h.iteration += merged.iterations;
-    h.elapsedSeconds += merged.seconds;
-    merged.history.push_back(h);
-  }
-  merged.iterations += r.iterations;
-  merged.seconds += r.seconds;
-  merged.assemblySeconds += r.assemblySeconds;
-  merged.linearSolveSeconds += r.linearSolveSeconds;
-  merged.factorizations += r.factorizations;
-  merged.solver = r.solver;
-  merged.energy = r.energy;
-  merged.residualNorm = r.residualNorm;
-  merged.converged = r.converged;
-}
-
 std::string fixed(double v, int digits) {
   char b[32];
   std::snprintf(b, sizeof b, "%.*f", digits, v);
@@ -151,7 +133,7 @@ StageSolution solveStage(const StageProblem& problem, const StageReporting& repo
           shifted.elapsedSeconds += elapsed;
           if (report.iteration) report.iteration(shifted);
         });
-        appendStep(merged, r);
+        merged.append(r);
         merged.message = r.message;
       }
       if (r.converged) {
