@@ -76,6 +76,92 @@ std::string fixed(double v, int digits) {
   return b;
 }
 
+// Continuation: from the rest shape (t = 0) to the stage's conditions (t = 1), each step
+// solved from the last. A fixed step count takes every step (unless a guess inverts);
+// automatic steps start at 1/2 and are halved while a guess is poor or a solve fails, and
+// doubled after a success. X ends at the last converged step (projected on the stage's
+// constraints when the continuation stops early).
+SolveReport solveByContinuation(const StageProblem& problem, const StageReporting& report, int steps,
+                                Vector& X) {
+  const TetMesh& rest = *problem.rest;
+  ConstraintSet& constraints = *problem.constraints;
+  const ContinuationSource* continuation = problem.continuation;
+  assert(problem.constraintsAt && problem.makeMinimizer);
+  SolveReport merged;
+  merged.solver = problem.solverName;
+  Vector x = rest.positions();
+  double t = 0, dt = steps > 1 ? 1.0 / steps : 0.5;
+  int taken = 0, halvings = 0;
+  std::string failure, path;
+  while (t < 1 && failure.empty()) {
+    const double next = (steps > 1 && taken + 1 == steps) || t + dt > 1 - 1e-12 ? 1.0 : t + dt;
+    std::unique_ptr<ConstraintSet> stepSet = next < 1 ? problem.constraintsAt(next) : nullptr;
+    if (stepSet) stepSet->build();
+    const ConstraintSet& set = stepSet ? *stepSet : constraints;
+    ReducedSystem stepSystem(problem.terms, set.map());
+    Vector Xs = project(set, rest, continuation->continuationGuess(rest, x, t, next));
+    const double j = stepSystem.minJacobian(Xs);
+    SolveReport r;
+    if (j >= kStepJacobian || (steps > 1 && j > 0)) {
+      std::unique_ptr<Minimizer> stepMinimizer = problem.makeMinimizer();
+      const int offset = merged.iterations;
+      const double elapsed = merged.seconds;
+      r = stepMinimizer->minimize(stepSystem, Xs, [&](const IterationRecord& record) {
+        IterationRecord shifted = record;
+        shifted.iteration += offset;
+        shifted.elapsedSeconds += elapsed;
+        if (report.iteration) report.iteration(shifted);
+      });
+      merged.append(r);
+      merged.message = r.message;
+    }
+    if (r.converged) {
+      x = set.map().apply(Xs);
+      path += (path.empty() ? "" : ", ") + fixed(next, 3);
+      t = next;
+      ++taken;
+      if (t >= 1) X = Xs;
+      if (steps <= 1) dt = std::min(2 * dt, 0.5);
+      continue;
+    }
+    const std::string why = j >= kStepJacobian || (steps > 1 && j > 0)
+                                ? "the solve did not converge (" + r.message + ")"
+                                : "its guess has min det F " + fixed(j, 3);
+    if (steps > 1 || dt / 2 < kSmallestStep) {
+      failure = "closing by continuation stopped at t = " + fixed(next, 4) + " (after t = " + fixed(t, 4) +
+                "): " + why;
+      X = project(constraints, rest, x);
+    } else {
+      dt /= 2;
+      ++halvings;
+    }
+  }
+  merged.converged = failure.empty();
+  merged.message = merged.converged
+                       ? "closing by continuation in " + std::to_string(taken) + " steps (t = " + path +
+                             "; " + std::to_string(halvings) + " steps halved), last step: " + merged.message
+                       : failure;
+  return merged;
+}
+
+// What the stage reports of its solution x: constraint residuals, energies per term, det F
+// and energy density per tetrahedron.
+void measureSolution(const StageProblem& problem, const ReducedSystem& system,
+                     const ConstraintSet& constraints, const Vector& x, StageResults& results) {
+  const TetMesh& rest = *problem.rest;
+  results.constraints = constraints.residuals(x);
+  const std::vector<double> energies = system.termEnergies(x);
+  for (std::size_t i = 0; i < problem.terms.size(); ++i) {
+    results.energies.push_back({problem.terms[i]->label(), problem.termComponents[i], energies[i]});
+    results.totalEnergy += energies[i];
+  }
+  results.tetJacobian = tetJacobians(rest, x);
+  results.minJacobian = results.tetJacobian.empty()
+                            ? std::numeric_limits<double>::infinity()
+                            : *std::min_element(results.tetJacobian.begin(), results.tetJacobian.end());
+  results.tetEnergyDensity = tetEnergyDensities(rest, system, x);
+}
+
 }  // namespace
 
 StageSolution solveStage(const StageProblem& problem, const StageReporting& report) {
@@ -103,66 +189,7 @@ StageSolution solveStage(const StageProblem& problem, const StageReporting& repo
   const int steps = continuation ? continuation->continuationSteps() : 1;
   const bool continued = continuation && (steps > 1 || (steps == 0 && !(startJacobian >= kStepJacobian)));
   if (continued) {
-    // Continuation: from the rest shape (t = 0) to the stage's conditions (t = 1), each
-    // step solved from the last. A fixed step count takes every step (unless a guess
-    // inverts); automatic steps start at 1/2 and are halved while a guess is poor or a
-    // solve fails, and doubled after a success.
-    assert(problem.constraintsAt && problem.makeMinimizer);
-    SolveReport merged;
-    merged.solver = problem.solverName;
-    Vector x = rest.positions();
-    double t = 0, dt = steps > 1 ? 1.0 / steps : 0.5;
-    int taken = 0, halvings = 0;
-    std::string failure, path;
-    while (t < 1 && failure.empty()) {
-      const double next = (steps > 1 && taken + 1 == steps) || t + dt > 1 - 1e-12 ? 1.0 : t + dt;
-      std::unique_ptr<ConstraintSet> stepSet = next < 1 ? problem.constraintsAt(next) : nullptr;
-      if (stepSet) stepSet->build();
-      const ConstraintSet& set = stepSet ? *stepSet : constraints;
-      ReducedSystem stepSystem(problem.terms, set.map());
-      Vector Xs = project(set, rest, continuation->continuationGuess(rest, x, t, next));
-      const double j = stepSystem.minJacobian(Xs);
-      SolveReport r;
-      if (j >= kStepJacobian || (steps > 1 && j > 0)) {
-        std::unique_ptr<Minimizer> stepMinimizer = problem.makeMinimizer();
-        const int offset = merged.iterations;
-        const double elapsed = merged.seconds;
-        r = stepMinimizer->minimize(stepSystem, Xs, [&](const IterationRecord& record) {
-          IterationRecord shifted = record;
-          shifted.iteration += offset;
-          shifted.elapsedSeconds += elapsed;
-          if (report.iteration) report.iteration(shifted);
-        });
-        merged.append(r);
-        merged.message = r.message;
-      }
-      if (r.converged) {
-        x = set.map().apply(Xs);
-        path += (path.empty() ? "" : ", ") + fixed(next, 3);
-        t = next;
-        ++taken;
-        if (t >= 1) X = Xs;
-        if (steps <= 1) dt = std::min(2 * dt, 0.5);
-        continue;
-      }
-      const std::string why = j >= kStepJacobian || (steps > 1 && j > 0)
-                                  ? "the solve did not converge (" + r.message + ")"
-                                  : "its guess has min det F " + fixed(j, 3);
-      if (steps > 1 || dt / 2 < kSmallestStep) {
-        failure = "closing by continuation stopped at t = " + fixed(next, 4) + " (after t = " + fixed(t, 4) +
-                  "): " + why;
-        X = project(constraints, rest, x);
-      } else {
-        dt /= 2;
-        ++halvings;
-      }
-    }
-    merged.converged = failure.empty();
-    merged.message = merged.converged ? "closing by continuation in " + std::to_string(taken) +
-                                            " steps (t = " + path + "; " + std::to_string(halvings) +
-                                            " steps halved), last step: " + merged.message
-                                      : failure;
-    results.solve = merged;
+    results.solve = solveByContinuation(problem, report, steps, X);
   } else if (!(startJacobian > 0)) {
     results.solve.converged = false;
     results.solve.solver = problem.solverName;
@@ -176,17 +203,7 @@ StageSolution solveStage(const StageProblem& problem, const StageReporting& repo
   }
 
   Vector x = map.apply(X);
-  results.constraints = constraints.residuals(x);
-  const std::vector<double> energies = system.termEnergies(x);
-  for (std::size_t i = 0; i < problem.terms.size(); ++i) {
-    results.energies.push_back({problem.terms[i]->label(), problem.termComponents[i], energies[i]});
-    results.totalEnergy += energies[i];
-  }
-  results.tetJacobian = tetJacobians(rest, x);
-  results.minJacobian = results.tetJacobian.empty()
-                            ? std::numeric_limits<double>::infinity()
-                            : *std::min_element(results.tetJacobian.begin(), results.tetJacobian.end());
-  results.tetEnergyDensity = tetEnergyDensities(rest, system, x);
+  measureSolution(problem, system, constraints, x, results);
   return {std::move(x), std::move(results)};
 }
 
