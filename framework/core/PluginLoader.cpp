@@ -119,27 +119,17 @@ bool isPluginLoaded(const std::string& name) {
   return loadedPlugins().count(name) != 0;
 }
 
-std::string loadPlugin(const std::string& name, const SourceLocation& where) {
-  std::lock_guard<std::mutex> lock(pluginMutex());
-  if (!policy().allowed)
-    throw InputError("plugin '" + printableText(name) +
-                         "' refused: plugins are switched off (--no-plugins); a plugin is code, and "
-                         "loading one means trusting whoever wrote it",
-                     where);
-  if (!validPluginName(name))
-    throw InputError("plugin name '" + printableText(name) +
-                         "' is not valid: letters, digits, '_' and '-' only (the library is libNAME.so)",
-                     where);
-  if (auto it = loadedPlugins().find(name); it != loadedPlugins().end()) return it->second;
+namespace {
 
-  std::vector<std::string> dirs = pluginSearchPath();
-  std::string fileName = "lib" + name + ".so";
-  std::string file;
+// The plugin's library file: the first libNAME.so on the search path, symbolic links
+// resolved, vetted (owner, permissions, entry point) before dlopen runs any of its code.
+std::string findPluginFile(const std::string& name, const SourceLocation& where) {
+  const std::vector<std::string> dirs = pluginSearchPath();
+  const std::string fileName = "lib" + name + ".so";
   for (const auto& d : dirs) {
     std::error_code ec;
     fs::path candidate = fs::path(d) / fileName;
     if (!fs::exists(candidate, ec)) continue;
-    // The real file (symbolic links resolved), checked before dlopen runs any of its code.
     fs::path real = fs::canonical(candidate, ec);
     if (ec) throw InputError("plugin '" + name + "': cannot resolve " + candidate.string(), where);
     if (std::string why = pluginFileProblem(real.string()); !why.empty())
@@ -152,18 +142,19 @@ std::string loadPlugin(const std::string& name, const SourceLocation& where) {
                            ") is not a sutura component library: it " + why +
                            " (SUTURA_COMPONENT_LIBRARY(\"" + name + "\")); it was not loaded",
                        where);
-    file = real.string();
-    break;
+    return real.string();
   }
-  if (file.empty()) {
-    std::string searched;
-    for (const auto& d : dirs) searched += "\n  " + d;
-    throw InputError("plugin '" + name + "' not found: no " + fileName + " in" + searched +
-                         "\nbuild the plugin, or add its folder to SUTURA_PLUGIN_PATH (absolute) or give "
-                         "--plugin-dir DIR; a scene's own folder is never searched",
-                     where);
-  }
+  std::string searched;
+  for (const auto& d : dirs) searched += "\n  " + d;
+  throw InputError("plugin '" + name + "' not found: no " + fileName + " in" + searched +
+                       "\nbuild the plugin, or add its folder to SUTURA_PLUGIN_PATH (absolute) or give "
+                       "--plugin-dir DIR; a scene's own folder is never searched",
+                   where);
+}
 
+// Opens the vetted library, whose static registrations then add its components, and checks
+// that it declares the name it was loaded by and registers no name twice.
+void openPluginFile(const std::string& name, const std::string& file, const SourceLocation& where) {
   Factory& factory = Factory::instance();
   std::size_t conflictsBefore = factory.conflicts().size();
   void* handle = nullptr;
@@ -196,6 +187,24 @@ std::string loadPlugin(const std::string& name, const SourceLocation& where) {
     throw InputError("plugin '" + name + "' (" + file + ") registers names that already exist: " + text,
                      where);
   }
+}
+
+}  // namespace
+
+std::string loadPlugin(const std::string& name, const SourceLocation& where) {
+  std::lock_guard<std::mutex> lock(pluginMutex());
+  if (!policy().allowed)
+    throw InputError("plugin '" + printableText(name) +
+                         "' refused: plugins are switched off (--no-plugins); a plugin is code, and "
+                         "loading one means trusting whoever wrote it",
+                     where);
+  if (!validPluginName(name))
+    throw InputError("plugin name '" + printableText(name) +
+                         "' is not valid: letters, digits, '_' and '-' only (the library is libNAME.so)",
+                     where);
+  if (auto it = loadedPlugins().find(name); it != loadedPlugins().end()) return it->second;
+  const std::string file = findPluginFile(name, where);
+  openPluginFile(name, file, where);
   loadedPlugins().emplace(name, file);
   std::cerr << "sutura: loaded plugin " << name << " from " << file << '\n';
   return file;
