@@ -89,120 +89,162 @@ std::string formatReference(const SceneSnapshot& s) {
   return out.str();
 }
 
-SceneSnapshot parseReference(const std::string& text, const std::string& fileName) {
-  SceneSnapshot s;
-  std::istringstream in(text);
-  std::string line;
-  int lineNumber = 0;
-  auto error = [&](const std::string& m) { return InputError(m, SourceLocation{fileName, lineNumber}); };
-  auto next = [&](std::string& l) {
-    while (std::getline(in, l)) {
-      ++lineNumber;
+namespace {
+
+// Reads a reference text line by line: header lines, then stages (each closed by `end`).
+class ReferenceReader {
+ public:
+  ReferenceReader(const std::string& text, const std::string& fileName)
+      : text_(text), in_(text), fileName_(fileName) {}
+
+  SceneSnapshot read() {
+    std::string line;
+    if (!next(line) || (line != kMagic && line != kMagicVersion1))
+      throw error("not a sutura reference file (expected '" + std::string(kMagic) + "')");
+    version1_ = line == kMagicVersion1;
+    while (next(line)) {
+      auto [key, value] = split(line);
+      if (key == "stage") {
+        if (!ended_) throw error("stage '" + stage_->name + "' has no 'end'");
+        snapshot_.stages.emplace_back();
+        stage_ = &snapshot_.stages.back();
+        stage_->name = value;
+        ended_ = false;
+      } else if (!stage_) {
+        headerLine(key, value);
+      } else if (ended_) {
+        throw error("'" + printableText(key) + "' after the end of stage '" + printableText(stage_->name) +
+                    "'");
+      } else {
+        stageLine(key, value);
+      }
+    }
+    if (!ended_) throw error("stage '" + stage_->name + "' has no 'end' (truncated file?)");
+    return std::move(snapshot_);
+  }
+
+ private:
+  InputError error(const std::string& m) const {
+    return InputError(m, SourceLocation{fileName_, lineNumber_});
+  }
+
+  // The next line that is neither empty nor a comment.
+  bool next(std::string& l) {
+    while (std::getline(in_, l)) {
+      ++lineNumber_;
       if (!l.empty() && l.back() == '\r') l.pop_back();
       if (l.empty() || l[0] == '#') continue;
       return true;
     }
     return false;
-  };
-  auto split = [](const std::string& l) {
+  }
+  static std::pair<std::string, std::string> split(const std::string& l) {
     const auto sp = l.find(' ');
-    return std::pair<std::string, std::string>(l.substr(0, sp),
-                                               sp == std::string::npos ? "" : l.substr(sp + 1));
-  };
-  auto number = [&](const std::string& t) {
+    return {l.substr(0, sp), sp == std::string::npos ? "" : l.substr(sp + 1)};
+  }
+  double number(const std::string& t) const {
     double v = 0;
     if (!readDouble(t, v)) throw error("'" + printableText(t) + "' is not a number");
     return v;
-  };
-  auto integer = [&](const std::string& t) {
+  }
+  int integer(const std::string& t) const {
     int v = 0;
     auto [p, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
     if (ec != std::errc() || p != t.data() + t.size() || v < 0)
       throw error("'" + printableText(t) + "' is not a count");
     return v;
-  };
-  if (!next(line) || (line != kMagic && line != kMagicVersion1))
-    throw error("not a sutura reference file (expected '" + std::string(kMagic) + "')");
-  const bool version1 = line == kMagicVersion1;
-  StageSnapshot* stage = nullptr;
-  bool ended = true;
-  while (next(line)) {
-    auto [key, value] = split(line);
-    if (key == "stage") {
-      if (!ended) throw error("stage '" + stage->name + "' has no 'end'");
-      s.stages.emplace_back();
-      stage = &s.stages.back();
-      stage->name = value;
-      ended = false;
-    } else if (!stage) {
-      if (key == "scene")
-        s.scene = value;
-      else if (key == "file")
-        s.file = value;
-      else if (key == "version")
-        s.version = value;
-      else if (key == "set")
-        s.overrides.push_back(value);
-      else if (key == "tolerance") {
-        std::istringstream w(value);
-        for (std::string t; w >> t;) {
-          if (t.rfind("abs=", 0) == 0)
-            s.tolerance.absolute = number(t.substr(4));
-          else if (t.rfind("rel=", 0) == 0)
-            s.tolerance.relative = number(t.substr(4));
-          else if (t.rfind("iterations=", 0) == 0) {
-            if (!parseIterationTolerance(t.substr(11), s.tolerance))
-              throw error("bad tolerance '" + printableText(t) + "'");
-          } else
-            throw error("bad tolerance '" + printableText(t) + "'");
-        }
-      } else
-        throw error("unknown header line '" + printableText(key) + "'");
-    } else if (ended) {
-      throw error("'" + printableText(key) + "' after the end of stage '" + printableText(stage->name) + "'");
-    } else if (key == "converged")
-      stage->converged = value == "1";
+  }
+
+  void headerLine(const std::string& key, const std::string& value) {
+    if (key == "scene")
+      snapshot_.scene = value;
+    else if (key == "file")
+      snapshot_.file = value;
+    else if (key == "version")
+      snapshot_.version = value;
+    else if (key == "set")
+      snapshot_.overrides.push_back(value);
+    else if (key == "tolerance")
+      toleranceLine(value);
+    else
+      throw error("unknown header line '" + printableText(key) + "'");
+  }
+
+  void toleranceLine(const std::string& value) {
+    std::istringstream w(value);
+    for (std::string t; w >> t;) {
+      if (t.rfind("abs=", 0) == 0)
+        snapshot_.tolerance.absolute = number(t.substr(4));
+      else if (t.rfind("rel=", 0) == 0)
+        snapshot_.tolerance.relative = number(t.substr(4));
+      else if (t.rfind("iterations=", 0) != 0 || !parseIterationTolerance(t.substr(11), snapshot_.tolerance))
+        throw error("bad tolerance '" + printableText(t) + "'");
+    }
+  }
+
+  void stageLine(const std::string& key, const std::string& value) {
+    StageSnapshot& stage = *stage_;
+    if (key == "converged")
+      stage.converged = value == "1";
     else if (key == "message")
-      stage->message = value;
+      stage.message = value;
     else if (key == "solver")
-      stage->solver = value;
+      stage.solver = value;
     else if (key == "nodes")
-      stage->nodes = integer(value);
+      stage.nodes = integer(value);
     else if (key == "tetrahedra")
-      stage->tetrahedra = integer(value);
+      stage.tetrahedra = integer(value);
     else if (key == "iterations")
-      stage->iterations = integer(value);
+      stage.iterations = integer(value);
     else if (key == "scalar" || key == "info") {
       auto [name, v] = split(value);
       if (v.empty()) throw error("expected '" + key + " NAME VALUE'");
-      if (version1 && key == "info" && name == "iterations")
-        stage->iterations = integer(v);
+      if (version1_ && key == "info" && name == "iterations")
+        stage.iterations = integer(v);
       else
-        (key == "scalar" ? stage->scalars : stage->info).emplace_back(name, number(v));
-    } else if (key == "positions") {
-      const int count = integer(value);
-      // Each position is a line of at least 8 characters ("0 0 0 0\n"): a count the file
-      // cannot hold is refused before anything is allocated for it.
-      if (static_cast<std::size_t>(count) > text.size() / 8)
-        throw error("'positions " + std::to_string(count) + "' claims more positions than the file can hold");
-      stage->positions.resize(3 * static_cast<Eigen::Index>(count));
-      for (int n = 0; n < count; ++n) {
-        if (!next(line)) throw error("the file ends inside the positions of stage '" + stage->name + "'");
-        std::istringstream w(line);
-        std::string index, a, b, c, extra;
-        if (!(w >> index >> a >> b >> c) || (w >> extra) || index != std::to_string(n))
-          throw error("expected 'NODE x y z' for node " + std::to_string(n));
-        stage->positions[3 * n] = number(a);
-        stage->positions[3 * n + 1] = number(b);
-        stage->positions[3 * n + 2] = number(c);
-      }
-    } else if (key == "end") {
-      ended = true;
-    } else
+        (key == "scalar" ? stage.scalars : stage.info).emplace_back(name, number(v));
+    } else if (key == "positions")
+      positions(integer(value));
+    else if (key == "end")
+      ended_ = true;
+    else
       throw error("unknown stage line '" + printableText(key) + "'");
   }
-  if (!ended) throw error("stage '" + stage->name + "' has no 'end' (truncated file?)");
-  return s;
+
+  void positions(int count) {
+    // Each position is a line of at least 8 characters ("0 0 0 0\n"): a count the file
+    // cannot hold is refused before anything is allocated for it.
+    if (static_cast<std::size_t>(count) > text_.size() / 8)
+      throw error("'positions " + std::to_string(count) + "' claims more positions than the file can hold");
+    Vector& x = stage_->positions;
+    x.resize(3 * static_cast<Eigen::Index>(count));
+    std::string line;
+    for (int n = 0; n < count; ++n) {
+      if (!next(line)) throw error("the file ends inside the positions of stage '" + stage_->name + "'");
+      std::istringstream w(line);
+      std::string index, a, b, c, extra;
+      if (!(w >> index >> a >> b >> c) || (w >> extra) || index != std::to_string(n))
+        throw error("expected 'NODE x y z' for node " + std::to_string(n));
+      x[3 * n] = number(a);
+      x[3 * n + 1] = number(b);
+      x[3 * n + 2] = number(c);
+    }
+  }
+
+  const std::string& text_;
+  std::istringstream in_;
+  std::string fileName_;
+  int lineNumber_ = 0;
+  bool version1_ = false;
+  SceneSnapshot snapshot_;
+  StageSnapshot* stage_ = nullptr;
+  bool ended_ = true;
+};
+
+}  // namespace
+
+SceneSnapshot parseReference(const std::string& text, const std::string& fileName) {
+  return ReferenceReader(text, fileName).read();
 }
 
 SceneSnapshot readReferenceFile(const std::string& path) {
