@@ -120,11 +120,21 @@ void VtuWriter::checkName(const std::string& name, const std::vector<Array>& exi
     if (a.name == name) throw InputError("VTU: two data arrays named \"" + name + "\"");
 }
 
+namespace {
+
+// The values of a point or cell array: one per point or cell.
+void requireCount(const char* kind, const std::string& name, std::size_t count, int expected,
+                  const char* what = "values") {
+  if (count != static_cast<std::size_t>(expected))
+    throw InputError(std::string("VTU ") + kind + " array \"" + name + "\": " + std::to_string(count) + " " +
+                     what + " for " + std::to_string(expected) + " " + kind + "s");
+}
+
+}  // namespace
+
 void VtuWriter::addPointVectors(const std::string& name, const Eigen::Matrix3Xd& values) {
   checkName(name, pointData_);
-  if (values.cols() != points_.cols())
-    throw InputError("VTU point array \"" + name + "\": " + std::to_string(values.cols()) + " vectors for " +
-                     std::to_string(pointCount()) + " points");
+  requireCount("point", name, static_cast<std::size_t>(values.cols()), pointCount(), "vectors");
   requireFinite(name, values.data(), static_cast<std::size_t>(values.size()));
   Array a{name, Kind::Float64, 3, std::vector<double>(values.data(), values.data() + values.size()), {}};
   pointData_.push_back(std::move(a));
@@ -140,27 +150,21 @@ void VtuWriter::addPointVectors(const std::string& name, const Vector& nodeMajor
 
 void VtuWriter::addPointScalars(const std::string& name, const std::vector<double>& values) {
   checkName(name, pointData_);
-  if (static_cast<int>(values.size()) != pointCount())
-    throw InputError("VTU point array \"" + name + "\": " + std::to_string(values.size()) + " values for " +
-                     std::to_string(pointCount()) + " points");
+  requireCount("point", name, values.size(), pointCount());
   requireFinite(name, values.data(), values.size());
   pointData_.push_back(Array{name, Kind::Float64, 1, values, {}});
 }
 
 void VtuWriter::addPointInts(const std::string& name, const std::vector<int>& values) {
   checkName(name, pointData_);
-  if (static_cast<int>(values.size()) != pointCount())
-    throw InputError("VTU point array \"" + name + "\": " + std::to_string(values.size()) + " values for " +
-                     std::to_string(pointCount()) + " points");
+  requireCount("point", name, values.size(), pointCount());
   pointData_.push_back(Array{name, Kind::Int32, 1, {}, values});
 }
 
 void VtuWriter::addCellScalars(const std::string& name, const std::vector<double>& values) {
   checkName(name, cellData_);
   if (cellNodes_.empty()) throw InputError("VTU cell array \"" + name + "\": set the cells first");
-  if (static_cast<int>(values.size()) != cellCount())
-    throw InputError("VTU cell array \"" + name + "\": " + std::to_string(values.size()) + " values for " +
-                     std::to_string(cellCount()) + " cells");
+  requireCount("cell", name, values.size(), cellCount());
   requireFinite(name, values.data(), values.size());
   cellData_.push_back(Array{name, Kind::Float64, 1, values, {}});
 }
@@ -168,9 +172,7 @@ void VtuWriter::addCellScalars(const std::string& name, const std::vector<double
 void VtuWriter::addCellInts(const std::string& name, const std::vector<int>& values) {
   checkName(name, cellData_);
   if (cellNodes_.empty()) throw InputError("VTU cell array \"" + name + "\": set the cells first");
-  if (static_cast<int>(values.size()) != cellCount())
-    throw InputError("VTU cell array \"" + name + "\": " + std::to_string(values.size()) + " values for " +
-                     std::to_string(cellCount()) + " cells");
+  requireCount("cell", name, values.size(), cellCount());
   cellData_.push_back(Array{name, Kind::Int32, 1, {}, values});
 }
 
@@ -185,53 +187,45 @@ void VtuWriter::addFieldString(const std::string& name, const std::string& value
   fieldData_.push_back(FieldValue{name, "String", 0, 0, value});
 }
 
-std::string VtuWriter::toString(VtuEncoding encoding) const {
-  if (cellNodes_.empty()) throw InputError("VTU: no cells to write (set tetrahedra or triangles)");
-  std::string out;
-  out += "<?xml version=\"1.0\"?>\n";
-  out +=
-      "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n";
-  out += "  <UnstructuredGrid>\n";
-  if (!fieldData_.empty()) {
-    // Field data stays ASCII whatever the encoding: a handful of values a user may read.
-    out += "    <FieldData>\n";
-    for (const auto& f : fieldData_) {
-      out += "      <DataArray type=\"" + f.type + "\" Name=\"" + xmlEscape(f.name) +
-             "\" NumberOfTuples=\"1\" format=\"ascii\">\n        ";
-      if (f.type == "Float64") {
-        out += number(f.real);
-      } else if (f.type == "Int32") {
-        out += std::to_string(f.integer);
-      } else {
-        // VTK's ASCII form of a string array: character codes, each string ended by 0.
-        for (unsigned char c : f.text) out += std::to_string(static_cast<int>(c)) + " ";
-        out += "0";
-      }
-      out += "\n      </DataArray>\n";
+// Field data stays ASCII whatever the encoding: a handful of values a user may read.
+void VtuWriter::appendFieldData(std::string& out) const {
+  if (fieldData_.empty()) return;
+  out += "    <FieldData>\n";
+  for (const auto& f : fieldData_) {
+    out += "      <DataArray type=\"" + f.type + "\" Name=\"" + xmlEscape(f.name) +
+           "\" NumberOfTuples=\"1\" format=\"ascii\">\n        ";
+    if (f.type == "Float64") {
+      out += number(f.real);
+    } else if (f.type == "Int32") {
+      out += std::to_string(f.integer);
+    } else {
+      // VTK's ASCII form of a string array: character codes, each string ended by 0.
+      for (unsigned char c : f.text) out += std::to_string(static_cast<int>(c)) + " ";
+      out += "0";
     }
-    out += "    </FieldData>\n";
+    out += "\n      </DataArray>\n";
   }
-  out += "    <Piece NumberOfPoints=\"" + std::to_string(pointCount()) + "\" NumberOfCells=\"" +
-         std::to_string(cellCount()) + "\">\n";
+  out += "    </FieldData>\n";
+}
 
-  auto writeGroup = [&](const char* tag, const std::vector<Array>& arrays) {
-    if (arrays.empty()) return;
-    out += std::string("      <") + tag + ">\n";
-    for (const auto& a : arrays) {
-      std::vector<std::int64_t> ints(a.ints.begin(), a.ints.end());
-      DataArrayText d{a.name,
-                      a.kind == Kind::Float64 ? "Float64" : "Int32",
-                      a.components,
-                      a.kind == Kind::Float64 ? a.reals.data() : nullptr,
-                      a.kind == Kind::Int32 ? ints.data() : nullptr,
-                      a.kind == Kind::Float64 ? a.reals.size() : a.ints.size()};
-      writeDataArray(out, d, encoding, "        ");
-    }
-    out += std::string("      </") + tag + ">\n";
-  };
-  writeGroup("PointData", pointData_);
-  writeGroup("CellData", cellData_);
+void VtuWriter::appendDataGroup(std::string& out, const char* tag, const std::vector<Array>& arrays,
+                                VtuEncoding encoding) {
+  if (arrays.empty()) return;
+  out += std::string("      <") + tag + ">\n";
+  for (const auto& a : arrays) {
+    std::vector<std::int64_t> ints(a.ints.begin(), a.ints.end());
+    DataArrayText d{a.name,
+                    a.kind == Kind::Float64 ? "Float64" : "Int32",
+                    a.components,
+                    a.kind == Kind::Float64 ? a.reals.data() : nullptr,
+                    a.kind == Kind::Int32 ? ints.data() : nullptr,
+                    a.kind == Kind::Float64 ? a.reals.size() : a.ints.size()};
+    writeDataArray(out, d, encoding, "        ");
+  }
+  out += std::string("      </") + tag + ">\n";
+}
 
+void VtuWriter::appendPointsAndCells(std::string& out, VtuEncoding encoding) const {
   out += "      <Points>\n";
   writeDataArray(out,
                  DataArrayText{"Points", "Float64", 3, points_.data(), nullptr,
@@ -254,6 +248,21 @@ std::string VtuWriter::toString(VtuEncoding encoding) const {
   writeDataArray(out, DataArrayText{"types", "UInt8", 1, nullptr, types.data(), types.size()}, encoding,
                  "        ");
   out += "      </Cells>\n";
+}
+
+std::string VtuWriter::toString(VtuEncoding encoding) const {
+  if (cellNodes_.empty()) throw InputError("VTU: no cells to write (set tetrahedra or triangles)");
+  std::string out;
+  out += "<?xml version=\"1.0\"?>\n";
+  out +=
+      "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n";
+  out += "  <UnstructuredGrid>\n";
+  appendFieldData(out);
+  out += "    <Piece NumberOfPoints=\"" + std::to_string(pointCount()) + "\" NumberOfCells=\"" +
+         std::to_string(cellCount()) + "\">\n";
+  appendDataGroup(out, "PointData", pointData_, encoding);
+  appendDataGroup(out, "CellData", cellData_, encoding);
+  appendPointsAndCells(out, encoding);
   out += "    </Piece>\n";
   out += "  </UnstructuredGrid>\n";
   out += "</VTKFile>\n";

@@ -65,6 +65,11 @@ class VtuWriter {
     std::string text;
   };
   void checkName(const std::string& name, const std::vector<Array>& existing) const;
+  // The parts of the file, appended to `out`.
+  void appendFieldData(std::string& out) const;
+  static void appendDataGroup(std::string& out, const char* tag, const std::vector<Array>& arrays,
+                              VtuEncoding encoding);
+  void appendPointsAndCells(std::string& out, VtuEncoding encoding) const;
 
   Eigen::Matrix3Xd points_;
   std::vector<std::vector<int>> cellNodes_;
