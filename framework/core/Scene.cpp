@@ -139,19 +139,141 @@ void checkUniqueNames(const Node& node) {
   }
 }
 
-}  // namespace
+// The component links of each component: (target, link).
+using ComponentLinks = std::map<const Component*, std::vector<std::pair<Component*, const BaseLink*>>>;
 
-void Scene::link() {
-  std::vector<Component*> all = components();
-  for (Node* n : nodes()) checkUniqueNames(*n);
-  // Required fields first: a missing one is the clearest message.
+// Required fields first: a missing one is the clearest message.
+void requireRequiredFields(const std::vector<Component*>& all) {
   for (Component* c : all)
     for (BaseData* f : c->fields())
       if (f->isRequired() && !f->isSet())
         throw InputError("missing required field '" + f->name() + "' (" + f->typeName() + "): " + f->help(),
                          c->location(), c->label(), f->name());
+}
+
+// Field-link cycles: a chain of sources that comes back. Each field has at most one source,
+// so one walk per field that stops at the first field already walked finds every cycle in
+// linear time (a long chain @a.f -> @b.f -> ... costs its length, not its square).
+void refuseFieldLinkCycles(const std::vector<Component*>& all) {
+  enum class Walk { OnPath, Done };
+  std::unordered_map<const BaseData*, Walk> walked;
+  for (Component* c : all)
+    for (BaseData* f : c->fields()) {
+      std::vector<const BaseData*> chain;
+      const BaseData* s = f;
+      for (; s; s = s->source()) {
+        auto it = walked.find(s);
+        if (it == walked.end()) {
+          walked.emplace(s, Walk::OnPath);
+          chain.push_back(s);
+          continue;
+        }
+        if (it->second == Walk::OnPath) {
+          std::string text;
+          std::size_t first = 0;
+          while (chain[first] != s) ++first;
+          for (std::size_t k = first; k < chain.size(); ++k) text += fieldPath(*chain[k]) + " -> ";
+          text += fieldPath(*s);
+          throw InputError("field links form a cycle: " + text, f->givenAt(), c->label(), f->name());
+        }
+        break;
+      }
+      for (const BaseData* g : chain) walked[g] = Walk::Done;
+    }
+}
+
+// Component-link cycles (A links B, B links A): no init order can serve both. An iterative
+// depth-first walk: a chain of thousands of links cannot overflow the stack.
+void refuseComponentLinkCycles(const std::vector<Component*>& all, ComponentLinks& linksTo) {
+  enum class Mark { None, Open, Done };
+  std::unordered_map<const Component*, Mark> mark;
+  struct Frame {
+    Component* component;
+    std::size_t next;
+  };
+  std::vector<Frame> stack;
+  std::vector<std::pair<Component*, const BaseLink*>> path;  // the link taken out of each open frame
+  for (Component* start : all) {
+    if (mark[start] != Mark::None) continue;
+    mark[start] = Mark::Open;
+    stack.push_back({start, 0});
+    while (!stack.empty()) {
+      Frame& top = stack.back();
+      const auto& out = linksTo[top.component];
+      if (top.next == out.size()) {
+        mark[top.component] = Mark::Done;
+        stack.pop_back();
+        if (!path.empty()) path.pop_back();
+        continue;
+      }
+      const auto [target, link] = out[top.next++];
+      Component* from = top.component;
+      Mark& m = mark[target];
+      if (m == Mark::Open) {
+        path.emplace_back(from, link);
+        std::size_t first = 0;
+        while (path[first].first != target) ++first;
+        std::string text;
+        for (std::size_t k = first; k < path.size(); ++k)
+          text += path[k].first->path() + "." + path[k].second->name() + " -> ";
+        text += target->path();
+        throw InputError("component links form a cycle: " + text, link->givenAt(), from->label(),
+                         link->name());
+      }
+      if (m == Mark::None) {
+        m = Mark::Open;
+        path.emplace_back(from, link);
+        stack.push_back({target, 0});
+      }
+    }
+  }
+}
+
+}  // namespace
+
+// "@a/b/comp.field" of field f of c: binds f to that field; returns its component.
+Component* Scene::bindFieldLink(Component* c, BaseData* f) const {
+  // "a/b/comp.field": the field is after the last '.' of the last segment.
+  const std::string& text = f->fieldLinkPath();
+  std::size_t slash = text.rfind('/');
+  std::size_t lastStart = slash == std::string::npos ? 0 : slash + 1;
+  std::size_t dot = text.rfind('.');
+  std::string lastSegment = text.substr(lastStart);
+  if (dot == std::string::npos || dot < lastStart || lastSegment == ".." || lastSegment == "." ||
+      dot + 1 == text.size() || dot == lastStart)
+    throw InputError(
+        "a field is linked to another field, e.g. @component.field or @/node/component.field; got @" + text,
+        f->givenAt(), c->label(), f->name());
+  std::string objectPath = text.substr(0, dot), fieldName = text.substr(dot + 1);
+  Target t = resolve(*c->node(), objectPath, f->givenAt(), c->label(), f->name());
+  if (!t.component)
+    throw InputError(
+        "link @" + text + ": '" + objectPath + "' is a node; a field link names a component's field",
+        f->givenAt(), c->label(), f->name());
+  BaseData* source = t.component->findField(fieldName);
+  if (!source) {
+    std::vector<std::string> names;
+    for (BaseData* g : t.component->fields()) names.push_back(g->name());
+    throw InputError("link @" + text + ": " + t.component->label() + " has no field '" + fieldName + "'" +
+                         didYouMean(fieldName, names),
+                     f->givenAt(), c->label(), f->name());
+  }
+  if (source == f)
+    throw InputError("link @" + text + ": a field cannot link to itself", f->givenAt(), c->label(),
+                     f->name());
+  if (source->isComponentLink() || !f->bindSource(*source))
+    throw InputError("link @" + text + ": type mismatch: this field is a " + f->typeName() + ", but " +
+                         t.component->label() + " field '" + fieldName + "' is a " + source->typeName(),
+                     f->givenAt(), c->label(), f->name());
+  return t.component;
+}
+
+void Scene::link() {
+  std::vector<Component*> all = components();
+  for (Node* n : nodes()) checkUniqueNames(*n);
+  requireRequiredFields(all);
   dependsOn_.clear();
-  std::map<const Component*, std::vector<std::pair<Component*, const BaseLink*>>> linksTo;
+  ComponentLinks linksTo;
   for (Component* c : all) {
     for (BaseData* f : c->fields()) {
       if (auto* link = dynamic_cast<BaseLink*>(f)) {
@@ -164,121 +286,13 @@ void Scene::link() {
           linksTo[c].emplace_back(t.component, link);
           if (t.component != c) dependsOn_[c].push_back(t.component);
         }
-        continue;
-      }
-      const std::string& text = f->fieldLinkPath();
-      if (text.empty()) continue;
-      // "a/b/comp.field": the field is after the last '.' of the last segment.
-      std::size_t slash = text.rfind('/');
-      std::size_t lastStart = slash == std::string::npos ? 0 : slash + 1;
-      std::size_t dot = text.rfind('.');
-      std::string lastSegment = text.substr(lastStart);
-      if (dot == std::string::npos || dot < lastStart || lastSegment == ".." || lastSegment == "." ||
-          dot + 1 == text.size() || dot == lastStart)
-        throw InputError(
-            "a field is linked to another field, e.g. @component.field or @/node/component.field; got @" +
-                text,
-            f->givenAt(), c->label(), f->name());
-      std::string objectPath = text.substr(0, dot), fieldName = text.substr(dot + 1);
-      Target t = resolve(*c->node(), objectPath, f->givenAt(), c->label(), f->name());
-      if (!t.component)
-        throw InputError(
-            "link @" + text + ": '" + objectPath + "' is a node; a field link names a component's field",
-            f->givenAt(), c->label(), f->name());
-      BaseData* source = t.component->findField(fieldName);
-      if (!source) {
-        std::vector<std::string> names;
-        for (BaseData* g : t.component->fields()) names.push_back(g->name());
-        throw InputError("link @" + text + ": " + t.component->label() + " has no field '" + fieldName + "'" +
-                             didYouMean(fieldName, names),
-                         f->givenAt(), c->label(), f->name());
-      }
-      if (source == f)
-        throw InputError("link @" + text + ": a field cannot link to itself", f->givenAt(), c->label(),
-                         f->name());
-      if (source->isComponentLink() || !f->bindSource(*source))
-        throw InputError("link @" + text + ": type mismatch: this field is a " + f->typeName() + ", but " +
-                             t.component->label() + " field '" + fieldName + "' is a " + source->typeName(),
-                         f->givenAt(), c->label(), f->name());
-      if (t.component != c) dependsOn_[c].push_back(t.component);
-    }
-  }
-  // Field-link cycles: a chain of sources that comes back. Each field has at most one source,
-  // so one walk per field that stops at the first field already walked finds every cycle in
-  // linear time (a long chain @a.f -> @b.f -> ... costs its length, not its square).
-  {
-    enum class Walk { OnPath, Done };
-    std::unordered_map<const BaseData*, Walk> walked;
-    for (Component* c : all)
-      for (BaseData* f : c->fields()) {
-        std::vector<const BaseData*> chain;
-        const BaseData* s = f;
-        for (; s; s = s->source()) {
-          auto it = walked.find(s);
-          if (it == walked.end()) {
-            walked.emplace(s, Walk::OnPath);
-            chain.push_back(s);
-            continue;
-          }
-          if (it->second == Walk::OnPath) {
-            std::string text;
-            std::size_t first = 0;
-            while (chain[first] != s) ++first;
-            for (std::size_t k = first; k < chain.size(); ++k) text += fieldPath(*chain[k]) + " -> ";
-            text += fieldPath(*s);
-            throw InputError("field links form a cycle: " + text, f->givenAt(), c->label(), f->name());
-          }
-          break;
-        }
-        for (const BaseData* g : chain) walked[g] = Walk::Done;
-      }
-  }
-  // Component-link cycles (A links B, B links A): no init order can serve both. An iterative
-  // depth-first walk: a chain of thousands of links cannot overflow the stack.
-  {
-    enum class Mark { None, Open, Done };
-    std::unordered_map<const Component*, Mark> mark;
-    struct Frame {
-      Component* component;
-      std::size_t next;
-    };
-    std::vector<Frame> stack;
-    std::vector<std::pair<Component*, const BaseLink*>> path;  // the link taken out of each open frame
-    for (Component* start : all) {
-      if (mark[start] != Mark::None) continue;
-      mark[start] = Mark::Open;
-      stack.push_back({start, 0});
-      while (!stack.empty()) {
-        Frame& top = stack.back();
-        const auto& out = linksTo[top.component];
-        if (top.next == out.size()) {
-          mark[top.component] = Mark::Done;
-          stack.pop_back();
-          if (!path.empty()) path.pop_back();
-          continue;
-        }
-        const auto [target, link] = out[top.next++];
-        Component* from = top.component;
-        Mark& m = mark[target];
-        if (m == Mark::Open) {
-          path.emplace_back(from, link);
-          std::size_t first = 0;
-          while (path[first].first != target) ++first;
-          std::string text;
-          for (std::size_t k = first; k < path.size(); ++k)
-            text += path[k].first->path() + "." + path[k].second->name() + " -> ";
-          text += target->path();
-          throw InputError("component links form a cycle: " + text, link->givenAt(), from->label(),
-                           link->name());
-        }
-        if (m == Mark::None) {
-          m = Mark::Open;
-          path.emplace_back(from, link);
-          stack.push_back({target, 0});
-        }
+      } else if (!f->fieldLinkPath().empty()) {
+        if (Component* source = bindFieldLink(c, f); source != c) dependsOn_[c].push_back(source);
       }
     }
   }
+  refuseFieldLinkCycles(all);
+  refuseComponentLinkCycles(all, linksTo);
   for (Component* c : all) c->setState(ComponentState::Linked);
   linked_ = true;
 }

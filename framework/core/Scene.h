@@ -66,6 +66,8 @@ class Scene {
                  const std::string& owner, const std::string& field) const;
 
  private:
+  Component* bindFieldLink(Component* c, BaseData* f) const;
+
   std::unique_ptr<Node> root_;
   Messages messages_;
   std::string file_;
