@@ -1,14 +1,16 @@
 // Assembly speed of the reduced system (docs/architecture.md, "Mechanics" and "Why blocks of elements are
 // coloured"): elements per second for the energy value, the reduced gradient Pᵀ∇E and the reduced Hessian
 // PᵀHP of the neo-Hookean term on structured boxes of about 10k, 100k and 1M tetrahedra (the face x = 0
-// fixed, the face x = L on a plane, the rest free), and the peak memory.
+// fixed, the face x = L on a plane, the rest free), the setup of the reduced system (the constraint map,
+// ConstraintSet::build, and the scatter plan and pattern, the ReducedSystem constructor) against one
+// Hessian assembly, and the peak memory.
 //
 //   build/bin/bench_assembly                 10k, 100k, 1M tetrahedra
 //   build/bin/bench_assembly 100000          one size
 //   OMP_NUM_THREADS=1 build/bin/bench_assembly   one core (the issue's 0.3 s target at 100k)
 //
-// Each figure is the best of several repetitions (after one warm-up call, which also
-// builds the Hessian pattern); the first Hessian call is reported on its own.
+// Each figure is the median of several repetitions (10 up to 100k tetrahedra, 3 at 1M; after one
+// warm-up call, which also copies the Hessian pattern); the first Hessian call is reported on its own.
 #include <omp.h>
 #include <sys/resource.h>
 
@@ -41,14 +43,15 @@ double peakMegabytes() {
 }
 
 template <class F>
-double best(int repetitions, F&& f) {
-  double t = INFINITY;
+double median(int repetitions, F&& f) {
+  std::vector<double> t;
   for (int r = 0; r < repetitions; ++r) {
     const auto a = Clock::now();
     f();
-    t = std::min(t, seconds(a, Clock::now()));
+    t.push_back(seconds(a, Clock::now()));
   }
-  return t;
+  std::sort(t.begin(), t.end());
+  return t.size() % 2 ? t[t.size() / 2] : 0.5 * (t[t.size() / 2 - 1] + t[t.size() / 2]);
 }
 
 void run(long long targetTets) {
@@ -58,13 +61,14 @@ void run(long long targetTets) {
   const TetMesh mesh = mesh::makeBoxMesh(Vec3::Zero(), Vec3(0.1, 0.1, 0.1), {n, n, n});
   const NeoHookeanTerm term(mesh, 1034.5, 9310.3);
   const auto t1 = Clock::now();
+  const int reps = targetTets >= 1'000'000 ? 3 : 10;
   ConstraintSet constraints(mesh);
   constraints.fixAt(mesh.region("xmin").nodes, mesh.positions(), "fixed");
   constraints.planeAll(mesh.region("xmax").nodes, Vec3::UnitX(), 0.1, "plane");
-  const AffineMap& map = constraints.build();
-  const auto t2 = Clock::now();
+  const double tConstraints = median(reps, [&] { constraints.build(); });
+  const AffineMap& map = constraints.map();
+  const double tPlan = median(reps, [&] { ReducedSystem probe({&term}, map); });
   ReducedSystem system({&term}, map);
-  const auto t3 = Clock::now();
 
   // A smooth deformation that keeps every element feasible.
   Vector x = mesh.positions();
@@ -84,17 +88,18 @@ void run(long long targetTets) {
   const auto h0 = Clock::now();
   system.hessian(X, H);
   const double firstHessian = seconds(h0, Clock::now());
-  const int reps = targetTets >= 1'000'000 ? 3 : 10;
   double value = 0;
-  const double tValue = best(reps, [&] { value = system.value(X); });
-  const double tGradient = best(reps, [&] { system.gradient(X, g); });
-  const double tHessian = best(reps, [&] { system.hessian(X, H); });
+  const double tValue = median(reps, [&] { value = system.value(X); });
+  const double tGradient = median(reps, [&] { system.gradient(X, g); });
+  const double tHessian = median(reps, [&] { system.hessian(X, H); });
   const double tets = mesh.tetCount();
   std::printf(
-      "%9d tets %8d nodes %8d unknowns %10lld Hessian nonzeros | setup: mesh + term %.3f s, constraints %.3f s, "
-      "reduced system %.3f s; first Hessian %.3f s\n",
+      "%9d tets %8d nodes %8d unknowns %10lld Hessian nonzeros | mesh + term %.3f s; first Hessian %.3f s\n",
       mesh.tetCount(), mesh.nodeCount(), system.size(), static_cast<long long>(H.nonZeros()), seconds(t0, t1),
-      seconds(t1, t2), seconds(t2, t3), firstHessian);
+      firstHessian);
+  std::printf(
+      "          setup    %.4f s  (constraint map %.4f s, scatter plan %.4f s) = %.2f Hessian assemblies\n",
+      tConstraints + tPlan, tConstraints, tPlan, (tConstraints + tPlan) / tHessian);
   std::printf("          value    %.4f s  %12.0f elements/s\n", tValue, tets / tValue);
   std::printf("          gradient %.4f s  %12.0f elements/s\n", tGradient, tets / tGradient);
   std::printf("          Hessian  %.4f s  %12.0f elements/s\n", tHessian, tets / tHessian);
