@@ -10,9 +10,12 @@
 //   OMP_NUM_THREADS=1 build/bin/bench_assembly   one core (the 0.3 s target at 100k)
 //
 // Each figure is the median of several repetitions (10 up to 100k tetrahedra, 3 at 1M; after one
-// warm-up call, which also copies the Hessian pattern); the first Hessian call is reported on its own.
+// warm-up call, which also copies the Hessian pattern), in process CPU seconds (on a machine shared
+// with other processes the wall time mostly measures them; it is printed too); elements/CPU s with
+// OMP_NUM_THREADS=1 is the per-core rate. The first Hessian call is reported on its own (wall).
 #include <omp.h>
 #include <sys/resource.h>
+#include <time.h>
 
 #include <algorithm>
 #include <chrono>
@@ -42,16 +45,34 @@ double peakMegabytes() {
   return usage.ru_maxrss / 1024.0;  // Linux: kilobytes
 }
 
-template <class F>
-double median(int repetitions, F&& f) {
-  std::vector<double> t;
-  for (int r = 0; r < repetitions; ++r) {
-    const auto a = Clock::now();
-    f();
-    t.push_back(seconds(a, Clock::now()));
-  }
+double cpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return t.tv_sec + 1e-9 * t.tv_nsec;
+}
+
+// Medians of the process CPU time (the figure to quote: on a loaded machine the wall time
+// mostly measures the other processes) and of the wall time.
+struct Timing {
+  double cpu = 0, wall = 0;
+};
+
+double middle(std::vector<double> t) {
   std::sort(t.begin(), t.end());
   return t.size() % 2 ? t[t.size() / 2] : 0.5 * (t[t.size() / 2 - 1] + t[t.size() / 2]);
+}
+
+template <class F>
+Timing median(int repetitions, F&& f) {
+  std::vector<double> cpu, wall;
+  for (int r = 0; r < repetitions; ++r) {
+    const auto a = Clock::now();
+    const double c = cpuSeconds();
+    f();
+    cpu.push_back(cpuSeconds() - c);
+    wall.push_back(seconds(a, Clock::now()));
+  }
+  return {middle(cpu), middle(wall)};
 }
 
 void run(long long targetTets) {
@@ -65,9 +86,9 @@ void run(long long targetTets) {
   ConstraintSet constraints(mesh);
   constraints.fixAt(mesh.region("xmin").nodes, mesh.positions(), "fixed");
   constraints.planeAll(mesh.region("xmax").nodes, Vec3::UnitX(), 0.1, "plane");
-  const double tConstraints = median(reps, [&] { constraints.build(); });
+  const Timing tConstraints = median(reps, [&] { constraints.build(); });
   const AffineMap& map = constraints.map();
-  const double tPlan = median(reps, [&] { ReducedSystem probe({&term}, map); });
+  const Timing tPlan = median(reps, [&] { ReducedSystem probe({&term}, map); });
   ReducedSystem system({&term}, map);
 
   // A smooth deformation that keeps every element feasible.
@@ -89,20 +110,25 @@ void run(long long targetTets) {
   system.hessian(X, H);
   const double firstHessian = seconds(h0, Clock::now());
   double value = 0;
-  const double tValue = median(reps, [&] { value = system.value(X); });
-  const double tGradient = median(reps, [&] { system.gradient(X, g); });
-  const double tHessian = median(reps, [&] { system.hessian(X, H); });
+  const Timing tValue = median(reps, [&] { value = system.value(X); });
+  const Timing tGradient = median(reps, [&] { system.gradient(X, g); });
+  const Timing tHessian = median(reps, [&] { system.hessian(X, H); });
   const double tets = mesh.tetCount();
   std::printf(
       "%9d tets %8d nodes %8d unknowns %10lld Hessian nonzeros | mesh + term %.3f s; first Hessian %.3f s\n",
       mesh.tetCount(), mesh.nodeCount(), system.size(), static_cast<long long>(H.nonZeros()), seconds(t0, t1),
       firstHessian);
+  const double setupCpu = tConstraints.cpu + tPlan.cpu;
   std::printf(
-      "          setup    %.4f s  (constraint map %.4f s, scatter plan %.4f s) = %.2f Hessian assemblies\n",
-      tConstraints + tPlan, tConstraints, tPlan, (tConstraints + tPlan) / tHessian);
-  std::printf("          value    %.4f s  %12.0f elements/s\n", tValue, tets / tValue);
-  std::printf("          gradient %.4f s  %12.0f elements/s\n", tGradient, tets / tGradient);
-  std::printf("          Hessian  %.4f s  %12.0f elements/s\n", tHessian, tets / tHessian);
+      "          setup    %.4f s CPU (%.4f s wall): constraint map %.4f s, scatter plan %.4f s CPU = %.2f Hessian "
+      "assemblies\n",
+      setupCpu, tConstraints.wall + tPlan.wall, tConstraints.cpu, tPlan.cpu, setupCpu / tHessian.cpu);
+  std::printf("          value    %.4f s CPU (%.4f s wall) %12.0f elements/CPU s\n", tValue.cpu, tValue.wall,
+              tets / tValue.cpu);
+  std::printf("          gradient %.4f s CPU (%.4f s wall) %12.0f elements/CPU s\n", tGradient.cpu,
+              tGradient.wall, tets / tGradient.cpu);
+  std::printf("          Hessian  %.4f s CPU (%.4f s wall) %12.0f elements/CPU s\n", tHessian.cpu,
+              tHessian.wall, tets / tHessian.cpu);
   std::printf("          energy %.6e J, |g| %.3e, peak memory so far %.0f MB\n", value, g.norm(),
               peakMegabytes());
   std::fflush(stdout);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <stdexcept>
 
@@ -15,25 +16,43 @@ namespace {
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 }
 
-// Per element of every term: the unknowns it touches (local numbering 0..u-1), for each of
-// its 3k coordinates the (local unknown, weight) pairs of its row of P, and the positions
-// in the CSC value array of every (row a, column b) pair of local unknowns.
+// Per element of every term: the unknowns it touches (local numbering 0..u-1, in order of
+// first appearance along the element's coordinates) and where its Hessian entries go in the
+// CSC value array. Only the upper triangle (row <= column) is scattered; the lower triangle
+// is copied from it after each assembly (`mirrorTo`/`mirrorFrom`), so H is exactly symmetric.
 struct ReducedSystem::Plan {
+  // How an element's coordinates map to its unknowns.
+  enum Kind : unsigned char {
+    // Node a's coordinates are unknowns j_a, j_a + 1, j_a + 2 (weight 1), and these three
+    // columns have the same rows (a free node): one position per pair of nodes, the 3x3 block
+    // at base + q * (column length) + p.
+    Blocks,
+    // Each coordinate has at most one unknown, weight 1, all distinct (e.g. fixed nodes): one
+    // position per pair a <= b of local unknowns (index b(b+1)/2 + a).
+    Selection,
+    // Anything else (plane and follow nodes: rows of P with several entries or other weights):
+    // hr = Tᵀ he T on the element's rows T of P, then one position per pair as for Selection.
+    General,
+  };
   struct TermPlan {
     const EnergyTerm* term = nullptr;
     int k = 0;                              // nodes per element
     std::vector<int> unknownStart;          // per element: range in `unknowns`
-    std::vector<int> unknowns;              // global unknown indices, sorted per element
-    std::vector<int> coordinateStart;       // per element coordinate (3k per element): range in `entries`
+    std::vector<int> unknowns;              // global unknown indices, local order
+    std::vector<unsigned char> coordOf;     // the coordinate of each local unknown (Selection)
+    std::vector<unsigned char> kind;        // per element
+    std::vector<int> general;               // per element: its index among General elements, or -1
+    std::vector<int> coordinateStart;       // per coordinate of General elements: range in `entries`
     std::vector<int> entryLocal;            // local unknown index of each entry
     std::vector<double> entryWeight;        // P value of each entry
-    std::vector<int> positionStart;         // per element: range in `positions` (u*u)
-    std::vector<int> positions;             // CSC value index of (a, b), column-major in (a, b)
+    std::vector<long long> positionStart;   // per element: range in `positions`
+    std::vector<int> positions;             // CSC value indices (see Kind)
     std::vector<std::vector<int>> colours;  // blocks (of kBlockSize consecutive elements) per colour
     int maxUnknowns = 0;
   };
   std::vector<TermPlan> terms;
-  std::vector<double> constantHessian;  // summed contributions of constant-Hessian terms
+  std::vector<int> mirrorTo, mirrorFrom;  // value[mirrorTo[q]] = value[mirrorFrom[q]]: lower from upper
+  std::vector<double> constantHessian;    // summed contributions of constant-Hessian terms
   bool constantHessianReady = false;
   int maxElementSize = 0;  // 3k over terms
   int maxUnknowns = 0;
@@ -51,19 +70,52 @@ constexpr int kBlockSize = 256;
 // than the work (and much more on a loaded machine).
 constexpr int kParallelElements = 8192;
 
+inline long long triangleIndex(int a, int b) { return static_cast<long long>(b) * (b + 1) / 2 + a; }
+
+// Greedy colouring of the blocks, first-fit in block order. The colours already used around
+// each unknown are a 64-bit mask (one linear pass); more than 64 colours, which needs a
+// pathological mesh order, falls back to lists.
 std::vector<std::vector<int>> colourBlocks(const ReducedSystem::Plan::TermPlan& t, int unknownCount) {
   const int elements = static_cast<int>(t.unknownStart.size()) - 1;
   const int blocks = (elements + kBlockSize - 1) / kBlockSize;
-  std::vector<std::vector<int>> coloursOfUnknown(unknownCount);
   std::vector<std::vector<int>> colours;
-  std::vector<int> mark;  // mark[c] == b: colour c is taken for block b
+  std::vector<int> stamp(unknownCount, -1);
   std::vector<int> touched;
-  for (int b = 0; b < blocks; ++b) {
+  auto touchedBy = [&](int b) {
+    touched.clear();
     const int first = t.unknownStart[b * kBlockSize];
     const int last = t.unknownStart[std::min(elements, (b + 1) * kBlockSize)];
-    touched.assign(t.unknowns.begin() + first, t.unknowns.begin() + last);
-    std::sort(touched.begin(), touched.end());
-    touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
+    for (int q = first; q < last; ++q) {
+      const int j = t.unknowns[q];
+      if (stamp[j] != b) {
+        stamp[j] = b;
+        touched.push_back(j);
+      }
+    }
+  };
+  std::vector<std::uint64_t> mask(unknownCount, 0);
+  bool overflow = false;
+  for (int b = 0; b < blocks && !overflow; ++b) {
+    touchedBy(b);
+    std::uint64_t taken = 0;
+    for (int j : touched) taken |= mask[j];
+    if (~taken == 0) {
+      overflow = true;
+      break;
+    }
+    const int colour = __builtin_ctzll(~taken);
+    if (colour == static_cast<int>(colours.size())) colours.emplace_back();
+    colours[colour].push_back(b);
+    for (int j : touched) mask[j] |= std::uint64_t(1) << colour;
+  }
+  if (!overflow) return colours;
+
+  colours.clear();
+  std::fill(stamp.begin(), stamp.end(), -1);
+  std::vector<std::vector<int>> coloursOfUnknown(unknownCount);
+  std::vector<int> mark;  // mark[c] == b: colour c is taken for block b
+  for (int b = 0; b < blocks; ++b) {
+    touchedBy(b);
     for (int j : touched)
       for (int c : coloursOfUnknown[j]) mark[c] = b;
     int colour = 0;
@@ -80,97 +132,240 @@ std::vector<std::vector<int>> colourBlocks(const ReducedSystem::Plan::TermPlan& 
 
 }  // namespace
 
+// The setup runs in time linear in the number of element entries (docs/architecture.md,
+// "Mechanics"): counting passes and stamp arrays, no per-entry search, little memory.
+//   1. per element: its unknowns (a stamp array gives each unknown's local index), its kind,
+//      and for General elements its coordinates' rows of P;
+//   2. incidence: per unknown j, the (element, local index) pairs that touch it (a counting
+//      sort); Blocks elements whose node columns turn out not to share their rows become
+//      Selection elements;
+//   3. per column j: the distinct rows of the elements touching j (stamp array), sorted (a few
+//      dozen per column), the positions of the element pairs' upper entries in it, and the
+//      list of lower entries with the upper entry each one copies (a cursor per column).
 ReducedSystem::ReducedSystem(std::vector<const EnergyTerm*> terms, const AffineMap& map)
     : terms_(std::move(terms)), map_(map), plan_(std::make_unique<Plan>()) {
   const int n = map_.reducedSize();
   const Eigen::SparseMatrix<double, Eigen::RowMajor, int> rows = map_.P;
   Plan& plan = *plan_;
 
-  // Column adjacency of the reduced Hessian, gathered per element.
-  std::vector<std::vector<int>> adjacency(n);
+  // 1. Per element: unknowns, kind, rows of P of General elements.
+  std::vector<int> localStamp(n, -1), localOf(n, 0);
+  int stamp = 0;  // element number over all terms
+  std::vector<int> coordinateStart, entryLocal;
+  std::vector<double> entryWeight;
   for (const EnergyTerm* term : terms_) {
     if (!term) throw std::logic_error("ReducedSystem: null energy term");
     Plan::TermPlan t;
     t.term = term;
     t.k = term->nodesPerElement();
+    const int m = 3 * t.k;
+    if (m > 255) throw std::logic_error("ReducedSystem: element too large");
     const int elements = term->elementCount();
     t.unknownStart.reserve(elements + 1);
     t.unknownStart.push_back(0);
-    t.coordinateStart.reserve(3 * t.k * elements + 1);
+    t.unknowns.reserve(static_cast<std::size_t>(m) * elements);
+    t.coordOf.reserve(static_cast<std::size_t>(m) * elements);
+    t.kind.reserve(elements);
+    t.general.reserve(elements);
     t.coordinateStart.push_back(0);
-    std::vector<int> local;
-    for (int e = 0; e < elements; ++e) {
+    for (int e = 0; e < elements; ++e, ++stamp) {
       const int* nodes = term->elementNodes(e);
-      local.clear();
-      for (int a = 0; a < t.k; ++a)
-        for (int d = 0; d < 3; ++d)
-          for (decltype(rows)::InnerIterator it(rows, 3 * nodes[a] + d); it; ++it) local.push_back(it.col());
-      std::sort(local.begin(), local.end());
-      local.erase(std::unique(local.begin(), local.end()), local.end());
-      t.unknowns.insert(t.unknowns.end(), local.begin(), local.end());
-      t.unknownStart.push_back(static_cast<int>(t.unknowns.size()));
-      t.maxUnknowns = std::max<int>(t.maxUnknowns, local.size());
+      const int u0 = static_cast<int>(t.unknowns.size());
+      bool selection = true;
+      coordinateStart.clear();
+      entryLocal.clear();
+      entryWeight.clear();
       for (int a = 0; a < t.k; ++a)
         for (int d = 0; d < 3; ++d) {
-          for (decltype(rows)::InnerIterator it(rows, 3 * nodes[a] + d); it; ++it) {
-            t.entryLocal.push_back(
-                static_cast<int>(std::lower_bound(local.begin(), local.end(), it.col()) - local.begin()));
-            t.entryWeight.push_back(it.value());
+          const int coordinate = 3 * a + d;
+          int count = 0;
+          for (decltype(rows)::InnerIterator it(rows, 3 * nodes[a] + d); it; ++it, ++count) {
+            const int j = it.col();
+            if (localStamp[j] != stamp) {
+              localStamp[j] = stamp;
+              localOf[j] = static_cast<int>(t.unknowns.size()) - u0;
+              t.unknowns.push_back(j);
+              t.coordOf.push_back(static_cast<unsigned char>(coordinate));
+            } else {
+              selection = false;  // an unknown shared by two coordinates
+            }
+            if (it.value() != 1.0) selection = false;
+            entryLocal.push_back(localOf[j]);
+            entryWeight.push_back(it.value());
           }
-          t.coordinateStart.push_back(static_cast<int>(t.entryLocal.size()));
+          if (count > 1) selection = false;
+          coordinateStart.push_back(static_cast<int>(entryLocal.size()));
         }
-      for (int b : local) adjacency[b].insert(adjacency[b].end(), local.begin(), local.end());
-      // Keep the temporary lists short on large meshes.
-      if ((e & 1023) == 1023)
-        for (int b : local) {
-          auto& column = adjacency[b];
-          if (column.size() > 256) {
-            std::sort(column.begin(), column.end());
-            column.erase(std::unique(column.begin(), column.end()), column.end());
-          }
-        }
+      const int u = static_cast<int>(t.unknowns.size()) - u0;
+      if (u > 255) throw std::logic_error("ReducedSystem: element with too many unknowns");
+      t.unknownStart.push_back(u0 + u);
+      t.maxUnknowns = std::max(t.maxUnknowns, u);
+      bool blocks = selection && u == m;
+      for (int a = 0; blocks && a < t.k; ++a)
+        blocks = t.unknowns[u0 + 3 * a + 1] == t.unknowns[u0 + 3 * a] + 1 &&
+                 t.unknowns[u0 + 3 * a + 2] == t.unknowns[u0 + 3 * a] + 2;
+      t.kind.push_back(!selection ? Plan::General : blocks ? Plan::Blocks : Plan::Selection);
+      if (selection) {
+        t.general.push_back(-1);
+        continue;
+      }
+      t.general.push_back(static_cast<int>(t.coordinateStart.size() - 1) / m);
+      const int base = static_cast<int>(t.entryLocal.size());
+      for (int c : coordinateStart) t.coordinateStart.push_back(base + c);
+      t.entryLocal.insert(t.entryLocal.end(), entryLocal.begin(), entryLocal.end());
+      t.entryWeight.insert(t.entryWeight.end(), entryWeight.begin(), entryWeight.end());
     }
-    plan.maxElementSize = std::max(plan.maxElementSize, 3 * t.k);
+    plan.maxElementSize = std::max(plan.maxElementSize, m);
     plan.maxUnknowns = std::max(plan.maxUnknowns, t.maxUnknowns);
     plan.terms.push_back(std::move(t));
   }
+  std::vector<int>().swap(localStamp);
+  std::vector<int>().swap(localOf);
 
-  // The pattern, both triangles, sorted rows per column.
-  std::vector<int> outer(n + 1, 0);
-  for (int j = 0; j < n; ++j) {
-    auto& column = adjacency[j];
-    std::sort(column.begin(), column.end());
-    column.erase(std::unique(column.begin(), column.end()), column.end());
-    outer[j + 1] = outer[j] + static_cast<int>(column.size());
+  // 2. Incidence (counting sort): for unknown j, entries incidenceStart[j] .. [j+1] hold the
+  //    element (numbered over all terms) and local index of every element unknown equal to j,
+  //    in element order.
+  const int termCount = static_cast<int>(plan.terms.size());
+  std::vector<int> termStart(termCount + 1, 0);
+  for (int ti = 0; ti < termCount; ++ti)
+    termStart[ti + 1] = termStart[ti] + static_cast<int>(plan.terms[ti].unknownStart.size()) - 1;
+  std::vector<long long> incidenceStart(static_cast<std::size_t>(n) + 1, 0);
+  for (const Plan::TermPlan& t : plan.terms)
+    for (int j : t.unknowns) ++incidenceStart[j + 1];
+  for (int j = 0; j < n; ++j) incidenceStart[j + 1] += incidenceStart[j];
+  std::vector<int> incidenceElement(incidenceStart[n]);
+  std::vector<unsigned char> incidenceLocal(incidenceStart[n]);
+  {
+    std::vector<long long> fill(incidenceStart.begin(), incidenceStart.end() - 1);
+    for (int ti = 0; ti < termCount; ++ti) {
+      const Plan::TermPlan& t = plan.terms[ti];
+      const int elements = static_cast<int>(t.unknownStart.size()) - 1;
+      for (int e = 0; e < elements; ++e)
+        for (int q = t.unknownStart[e]; q < t.unknownStart[e + 1]; ++q) {
+          const long long slot = fill[t.unknowns[q]]++;
+          incidenceElement[slot] = termStart[ti] + e;
+          incidenceLocal[slot] = static_cast<unsigned char>(q - t.unknownStart[e]);
+        }
+    }
   }
-  pattern_.resize(n, n);
-  pattern_.resizeNonZeros(outer[n]);
-  std::copy(outer.begin(), outer.end(), pattern_.outerIndexPtr());
-  for (int j = 0; j < n; ++j) {
-    std::copy(adjacency[j].begin(), adjacency[j].end(), pattern_.innerIndexPtr() + outer[j]);
-    std::vector<int>().swap(adjacency[j]);
+  // Unknowns j, j + 1, j + 2 touched by exactly the same elements have the same rows.
+  std::vector<unsigned char> sameRows(n, 0);
+  for (int j = 0; j + 2 < n; ++j) {
+    const long long c = incidenceStart[j + 1] - incidenceStart[j];
+    if (incidenceStart[j + 2] - incidenceStart[j + 1] != c ||
+        incidenceStart[j + 3] - incidenceStart[j + 2] != c)
+      continue;
+    const int* e0 = incidenceElement.data() + incidenceStart[j];
+    sameRows[j] = std::equal(e0, e0 + c, e0 + c) && std::equal(e0, e0 + c, e0 + 2 * c);
   }
-  std::fill(pattern_.valuePtr(), pattern_.valuePtr() + outer[n], 0.0);
-
-  // Value positions of every element's (a, b) pairs.
-  const int* inner = pattern_.innerIndexPtr();
   for (Plan::TermPlan& t : plan.terms) {
     const int elements = static_cast<int>(t.unknownStart.size()) - 1;
     t.positionStart.reserve(elements + 1);
     t.positionStart.push_back(0);
     for (int e = 0; e < elements; ++e) {
       const int u0 = t.unknownStart[e], u = t.unknownStart[e + 1] - u0;
-      for (int b = 0; b < u; ++b) {
-        const int column = t.unknowns[u0 + b];
-        const int* first = inner + outer[column];
-        const int* last = inner + outer[column + 1];
-        for (int a = 0; a < u; ++a)
-          t.positions.push_back(static_cast<int>(std::lower_bound(first, last, t.unknowns[u0 + a]) - inner));
-      }
-      t.positionStart.push_back(static_cast<int>(t.positions.size()));
+      if (t.kind[e] == Plan::Blocks)
+        for (int a = 0; a < t.k; ++a)
+          if (!sameRows[t.unknowns[u0 + 3 * a]]) t.kind[e] = Plan::Selection;
+      const long long count =
+          t.kind[e] == Plan::Blocks ? t.k * (t.k + 1) / 2 : static_cast<long long>(u) * (u + 1) / 2;
+      t.positionStart.push_back(t.positionStart.back() + count);
     }
-    t.colours = colourBlocks(t, n);
+    t.positions.assign(t.positionStart.back(), -1);
   }
+
+  // 3. The pattern column by column: column j holds every unknown that shares an element
+  //    with j. The element pairs get the positions of their upper entries (row <= column), and
+  //    each lower entry (j, i), i < j, is listed with its upper twin (i, j): column i's lower
+  //    entries are met in increasing row j, so a cursor per column gives their positions.
+  // The pattern's arrays are written in place: the inner array is allocated for an upper
+  // bound (pages that are never written cost nothing) and trimmed at the end.
+  long long bound = 0;
+  for (const Plan::TermPlan& t : plan.terms) {
+    const int elements = static_cast<int>(t.unknownStart.size()) - 1;
+    for (int e = 0; e < elements; ++e) {
+      const long long u = t.unknownStart[e + 1] - t.unknownStart[e];
+      bound += u * u;
+    }
+  }
+  bound = std::min(bound, static_cast<long long>(n) * n);
+  if (bound > std::numeric_limits<int>::max()) throw std::length_error("ReducedSystem: Hessian too large");
+  pattern_.resize(n, n);
+  pattern_.resizeNonZeros(static_cast<Eigen::Index>(bound));
+  int* outer = pattern_.outerIndexPtr();
+  int* inner = pattern_.innerIndexPtr();
+  outer[0] = 0;
+  plan.mirrorTo.reserve(incidenceStart[n] * 3);
+  plan.mirrorFrom.reserve(incidenceStart[n] * 3);
+  {
+    std::vector<int> rowStamp(n, -1), slotOf(n, 0), cursor(n, 0), column;
+    auto element = [&](long long q, int& ti) -> Plan::TermPlan& {
+      while (incidenceElement[q] >= termStart[ti + 1]) ++ti;  // entries are in term order
+      return plan.terms[ti];
+    };
+    int reuseUntil = -1;  // columns up to this one have the rows of the previous column
+    for (int j = 0; j < n; ++j) {
+      int ti = 0;
+      const bool reuse = j <= reuseUntil;
+      if (sameRows[j]) reuseUntil = std::max(reuseUntil, j + 2);
+      if (!reuse) column.clear();
+      for (long long q = incidenceStart[j]; !reuse && q < incidenceStart[j + 1]; ++q) {
+        const Plan::TermPlan& t = element(q, ti);
+        const int e = incidenceElement[q] - termStart[ti];
+        const int* unknowns = t.unknowns.data() + t.unknownStart[e];
+        const int u = t.unknownStart[e + 1] - t.unknownStart[e];
+        for (int a = 0; a < u; ++a) {
+          const int i = unknowns[a];
+          if (rowStamp[i] != j) {
+            rowStamp[i] = j;
+            column.push_back(i);
+          }
+        }
+      }
+      if (!reuse) std::sort(column.begin(), column.end());
+      const int first = outer[j];
+      int r = 0;
+      for (; r < static_cast<int>(column.size()) && column[r] < j; ++r) {
+        const int i = column[r];
+        slotOf[i] = first + r;
+        plan.mirrorTo.push_back(cursor[i]++);  // (j, i) in column i
+        plan.mirrorFrom.push_back(first + r);
+      }
+      slotOf[j] = first + r;      // the diagonal
+      cursor[j] = first + r + 1;  // column j's first lower entry
+      std::copy(column.begin(), column.end(), inner + first);
+      outer[j + 1] = first + static_cast<int>(column.size());
+      ti = 0;
+      for (long long q = incidenceStart[j]; q < incidenceStart[j + 1]; ++q) {
+        Plan::TermPlan& t = element(q, ti);
+        const int e = incidenceElement[q] - termStart[ti], b = incidenceLocal[q];
+        const int* unknowns = t.unknowns.data() + t.unknownStart[e];
+        const int u = t.unknownStart[e + 1] - t.unknownStart[e];
+        int* pos = t.positions.data() + t.positionStart[e];
+        if (t.kind[e] == Plan::Blocks) {
+          if (b % 3) continue;  // a block's position is that of its first row and column
+          for (int a = 0; a < u; a += 3) {
+            const int i = unknowns[a];
+            const int A = a / 3, B = b / 3;
+            if (i < j || a == b) pos[A <= B ? triangleIndex(A, B) : triangleIndex(B, A)] = slotOf[i];
+          }
+          continue;
+        }
+        for (int a = 0; a < u; ++a) {
+          const int i = unknowns[a];
+          if (i < j || a == b) pos[a <= b ? triangleIndex(a, b) : triangleIndex(b, a)] = slotOf[i];
+        }
+      }
+    }
+  }
+  std::vector<unsigned char>().swap(sameRows);
+  std::vector<long long>().swap(incidenceStart);
+  std::vector<int>().swap(incidenceElement);
+  std::vector<unsigned char>().swap(incidenceLocal);
+
+  pattern_.resizeNonZeros(outer[n]);
+  std::fill(pattern_.valuePtr(), pattern_.valuePtr() + outer[n], 0.0);
+  for (Plan::TermPlan& t : plan.terms) t.colours = colourBlocks(t, n);
 }
 
 ReducedSystem::~ReducedSystem() = default;
@@ -191,6 +386,7 @@ bool ReducedSystem::assemble(const Vector& X, double* value, Vector* g, double* 
   const Vector x = map_.apply(X);
   Plan& plan = *plan_;
   const int nnz = static_cast<int>(pattern_.nonZeros());
+  const int* outer = pattern_.outerIndexPtr();
   if (g) g->setZero(size());
   if (hessValues) std::fill(hessValues, hessValues + nnz, 0.0);
 
@@ -230,12 +426,61 @@ bool ReducedSystem::assemble(const Vector& X, double* value, Vector* g, double* 
             if (value) elementValue[e] = v;
             const int u0 = t.unknownStart[e], u = t.unknownStart[e + 1] - u0;
             if (u == 0) continue;
-            const int* cs = t.coordinateStart.data() + static_cast<std::size_t>(m) * e;
+            const int* unknowns = t.unknowns.data() + u0;
+            const int kind = t.kind[e];
+            if (kind == Plan::Blocks) {
+              // Node a's coordinates are unknowns j_a + p: the element arrays scatter by 3x3 blocks.
+              if (g)
+                for (int a = 0; a < m; ++a) (*g)[unknowns[a]] += ge[a];
+              if (wantHessian) {
+                const int* pos = t.positions.data() + t.positionStart[e];
+                for (int B = 0; B < k; ++B) {
+                  const int jB = unknowns[3 * B];
+                  for (int A = 0; A <= B; ++A) {
+                    const int jA = unknowns[3 * A];
+                    double* base = hessValues + *pos++;
+                    const double* block = he.data() + static_cast<std::size_t>(3 * B) * m + 3 * A;
+                    if (A == B) {  // the upper triangle of the diagonal block
+                      const int stride = outer[jB + 1] - outer[jB];
+                      base[0] += block[0];
+                      base[stride] += block[m];
+                      base[stride + 1] += block[m + 1];
+                      base[2 * stride] += block[2 * m];
+                      base[2 * stride + 1] += block[2 * m + 1];
+                      base[2 * stride + 2] += block[2 * m + 2];
+                    } else if (jA < jB) {  // rows of A in the columns of B: block(p, q) at q stride + p
+                      const int stride = outer[jB + 1] - outer[jB];
+                      for (int q = 0; q < 3; ++q)
+                        for (int p = 0; p < 3; ++p) base[q * stride + p] += block[q * m + p];
+                    } else {  // rows of B in the columns of A: block(p, q) at p stride + q
+                      const int stride = outer[jA + 1] - outer[jA];
+                      for (int q = 0; q < 3; ++q)
+                        for (int p = 0; p < 3; ++p) base[p * stride + q] += block[q * m + p];
+                    }
+                  }
+                }
+              }
+              continue;
+            }
+            if (kind == Plan::Selection) {
+              const unsigned char* coord = t.coordOf.data() + u0;
+              if (g)
+                for (int a = 0; a < u; ++a) (*g)[unknowns[a]] += ge[coord[a]];
+              if (wantHessian) {
+                const int* pos = t.positions.data() + t.positionStart[e];
+                for (int b = 0; b < u; ++b) {
+                  const double* column = he.data() + static_cast<std::size_t>(coord[b]) * m;
+                  for (int a = 0; a <= b; ++a) hessValues[*pos++] += column[coord[a]];
+                }
+              }
+              continue;
+            }
+            const int* cs = t.coordinateStart.data() + static_cast<std::size_t>(m) * t.general[e];
             if (g) {
               std::fill(gr.begin(), gr.begin() + u, 0.0);
               for (int i = 0; i < m; ++i)
                 for (int q = cs[i]; q < cs[i + 1]; ++q) gr[t.entryLocal[q]] += t.entryWeight[q] * ge[i];
-              for (int a = 0; a < u; ++a) (*g)[t.unknowns[u0 + a]] += gr[a];
+              for (int a = 0; a < u; ++a) (*g)[unknowns[a]] += gr[a];
             }
             if (wantHessian) {
               // hr = Tᵀ he T with T the element's rows of P (sparse: mostly one entry per row).
@@ -253,7 +498,8 @@ bool ReducedSystem::assemble(const Vector& X, double* value, Vector* g, double* 
                   }
                 }
               const int* pos = t.positions.data() + t.positionStart[e];
-              for (int q = 0; q < u * u; ++q) hessValues[pos[q]] += hr[q];
+              for (int b = 0; b < u; ++b)
+                for (int a = 0; a <= b; ++a) hessValues[*pos++] += hr[b * u + a];
             }
           }
         }
@@ -268,6 +514,9 @@ bool ReducedSystem::assemble(const Vector& X, double* value, Vector* g, double* 
       for (double v : elementValue) total += v;  // in element order: independent of threads
   }
 
+  if (hessValues)  // the lower triangle: copies of the upper one, so H is exactly symmetric
+    for (std::size_t q = 0; q < plan.mirrorTo.size(); ++q)
+      hessValues[plan.mirrorTo[q]] = hessValues[plan.mirrorFrom[q]];
   if (value) *value = feasible ? total : kInfinity;
   return feasible;
 }

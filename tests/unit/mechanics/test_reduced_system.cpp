@@ -106,6 +106,53 @@ TEST(ReducedSystem, EqualsTheDenseProductOfTheMap) {
             1e-12 * hExpected.lpNorm<Eigen::Infinity>());
 }
 
+// The scatter plan has three paths (free-node blocks, selections of fixed nodes, general rows of
+// P for plane and follow nodes) and one pattern shared by the terms: two overlapping terms on a
+// mesh with every kind of node give the dense product, an exactly symmetric H, and a pattern
+// that is exactly the pairs of unknowns sharing an element.
+TEST(ReducedSystem, SeveralTermsAndEveryKindOfNodeGiveTheDenseProductAndTheExactPattern) {
+  Fixture f;
+  std::vector<int> half;
+  for (int t = 0; t < f.mesh.tetCount(); t += 2) half.push_back(t);
+  const NeoHookeanTerm second(f.mesh, 300.0, 2000.0, half);
+  ReducedSystem system({&f.term, &second}, f.set.map());
+  const Vector X = f.randomUnknowns(system, 5);
+  const Vector x = f.set.map().apply(X);
+  const test::Assembled a = test::assemble(f.term, x), b = test::assemble(second, x);
+  const Eigen::MatrixXd P(f.set.map().P);
+  const Eigen::MatrixXd hExpected = P.transpose() * (a.hessian + b.hessian) * P;
+  const Vector gExpected = P.transpose() * (a.gradient + b.gradient);
+  Vector g;
+  SparseMatrix H;
+  ASSERT_TRUE(system.gradient(X, g));
+  ASSERT_TRUE(system.hessian(X, H));
+  EXPECT_LT((g - gExpected).lpNorm<Eigen::Infinity>(), 1e-10 * gExpected.lpNorm<Eigen::Infinity>());
+  const Eigen::MatrixXd dense(H);
+  EXPECT_LT((dense - hExpected).lpNorm<Eigen::Infinity>(), 1e-10 * hExpected.lpNorm<Eigen::Infinity>());
+  EXPECT_EQ((dense - dense.transpose()).lpNorm<Eigen::Infinity>(), 0.0);
+  // Structural pattern: (i, j) stored iff some element touches both unknowns.
+  const Eigen::SparseMatrix<double, Eigen::RowMajor, int> rows = f.set.map().P;
+  Eigen::MatrixXi expected = Eigen::MatrixXi::Zero(system.size(), system.size());
+  for (int t = 0; t < f.mesh.tetCount(); ++t) {
+    std::vector<int> touched;
+    for (int node : f.mesh.tets[t])
+      for (int d = 0; d < 3; ++d)
+        for (decltype(rows)::InnerIterator it(rows, 3 * node + d); it; ++it) touched.push_back(it.col());
+    for (int i : touched)
+      for (int j : touched) expected(i, j) = 1;
+  }
+  EXPECT_EQ(H.nonZeros(), expected.sum());
+  for (int j = 0; j < H.outerSize(); ++j) {
+    for (SparseMatrix::InnerIterator it(H, j); it; ++it) EXPECT_EQ(expected(it.row(), j), 1);
+    for (int q = H.outerIndexPtr()[j] + 1; q < H.outerIndexPtr()[j + 1]; ++q)
+      EXPECT_LT(H.innerIndexPtr()[q - 1], H.innerIndexPtr()[q]) << "rows sorted in column " << j;
+  }
+  // A second call overwrites the values (no accumulation).
+  SparseMatrix H2 = H;
+  ASSERT_TRUE(system.hessian(X, H2));
+  EXPECT_EQ((Eigen::MatrixXd(H2) - dense).lpNorm<Eigen::Infinity>(), 0.0);
+}
+
 TEST(ReducedSystem, InfeasibleConfigurationIsInfinityNotNaN) {
   Fixture f;
   ReducedSystem system({&f.term}, f.set.map());
