@@ -13,7 +13,6 @@ namespace {
 
 using Mat34 = Eigen::Matrix<double, 3, 4>;
 using Mat43 = Eigen::Matrix<double, 4, 3>;
-using Mat9 = Eigen::Matrix<double, 9, 9>;
 using Mat12 = Eigen::Matrix<double, 12, 12>;
 
 // Shape-function gradients in the rest frame: dF/dx_a = d(a, :) (F = Σ_a x_a d(a, :)).
@@ -103,40 +102,52 @@ bool NeoHookeanTerm::evaluateElement(int e, const double* xe, double& value, dou
   g.col(2) = F.col(0).cross(F.col(1));
   // ψ(J) = −μ ln J + λ/2 (J − 1)²: the volumetric part of W as a function of J.
   const double dpsi = lambda_ * (J - 1.0) - mu_ / J;
+  // Shape-function gradients d_a (rows of d: F = Σ_a x_a d_aᵀ) and, per node, F d_a and
+  // G_a = g d_a = ∂J/∂x_a.
   const Mat43 d = shapeGradients(dmInv);
+  Vec3 da[4], Fd[4], G[4];
+  for (int a = 0; a < 4; ++a) {
+    da[a] = d.row(a).transpose();
+    Fd[a] = F * da[a];
+    G[a] = g * da[a];
+  }
 
   if (grad) {
-    const Mat3 P = mu_ * F + dpsi * g;  // first Piola stress
-    Eigen::Map<Mat34> gradMap(grad);
-    gradMap.noalias() = V * P * d.transpose();
+    // ∂E/∂x_a = V (μ F d_a + ψ' G_a): the first Piola stress times d_a.
+    for (int a = 0; a < 4; ++a) Eigen::Map<Vec3>(grad + 3 * a) = V * (mu_ * Fd[a] + dpsi * G[a]);
   }
   if (hess) {
-    // A = ∂²W/∂F² on vec(F) (column-major): μ I + ψ'' vec(g) vec(g)ᵀ + ψ' ∂²J/∂F².
+    // Closed form of the 3x3 block (a, b) of V Σ_jl d_aj d_bl ∂²W/∂F_.j∂F_.l, with
+    // ∂²W/∂F² = μ I + ψ'' vec(g) vec(g)ᵀ + ψ' ∂²J/∂F² and ∂²J/∂F_ij∂F_kl = ε_ikm ε_jln F_mn:
+    //   H_ab = V [ μ (d_a·d_b) I + ψ'' G_a G_bᵀ − ψ' [F (d_a × d_b)]× ].
+    // The last block is antisymmetric and changes sign with (a, b), so H is symmetric: the
+    // blocks b < a are the transposes of the blocks a < b.
     const double ddpsi = lambda_ + mu_ / (J * J);
-    const Eigen::Map<const Eigen::Matrix<double, 9, 1>> vg(g.data());
-    Mat9 A = ddpsi * vg * vg.transpose();
-    A.diagonal().array() += mu_;
-    const Mat3 s0 = dpsi * skew(F.col(0)), s1 = dpsi * skew(F.col(1)), s2 = dpsi * skew(F.col(2));
-    // ∂g_p/∂f_q: block (p, q) of ∂²J/∂F²; skew blocks, so A stays exactly symmetric.
-    A.block<3, 3>(0, 3) -= s2;
-    A.block<3, 3>(0, 6) += s1;
-    A.block<3, 3>(3, 0) += s2;
-    A.block<3, 3>(3, 6) -= s0;
-    A.block<3, 3>(6, 0) -= s1;
-    A.block<3, 3>(6, 3) += s0;
-    // Pull back to nodes: H(3a+i, 3b+k) = V Σ_jl d(a,j) d(b,l) A(i+3j, k+3l).
-    Eigen::Matrix<double, 9, 12> T;
-    for (int b = 0; b < 4; ++b)
-      for (int k = 0; k < 3; ++k)
-        T.col(3 * b + k) = d(b, 0) * A.col(k) + d(b, 1) * A.col(k + 3) + d(b, 2) * A.col(k + 6);
+    const double Vmu = V * mu_, Vddpsi = V * ddpsi, Vdpsi = V * dpsi;
     Eigen::Map<Mat12> H(hess);
-    for (int a = 0; a < 4; ++a)
-      for (int i = 0; i < 3; ++i)
-        H.col(3 * a + i) =
-            V * (d(a, 0) * T.row(i) + d(a, 1) * T.row(i + 3) + d(a, 2) * T.row(i + 6)).transpose();
-    // Exact symmetry (the two triangles are rounded differently otherwise).
-    for (int c = 0; c < 12; ++c)
-      for (int r = c + 1; r < 12; ++r) H(r, c) = H(c, r);
+    for (int b = 0; b < 4; ++b)
+      for (int a = 0; a <= b; ++a) {
+        Mat3 block = Vddpsi * G[a] * G[b].transpose();
+        block.diagonal().array() += Vmu * da[a].dot(da[b]);
+        if (a != b) {
+          const Vec3 w = Vdpsi * (F * da[a].cross(da[b]));
+          // − [w]×
+          block(0, 1) += w.z();
+          block(1, 0) -= w.z();
+          block(0, 2) -= w.y();
+          block(2, 0) += w.y();
+          block(1, 2) += w.x();
+          block(2, 1) -= w.x();
+          H.block<3, 3>(3 * a, 3 * b) = block;
+          H.block<3, 3>(3 * b, 3 * a) = block.transpose();
+        } else {
+          // Exactly symmetric diagonal blocks ((c G_a) G_aᵀ is not rounded symmetrically).
+          block(1, 0) = block(0, 1);
+          block(2, 0) = block(0, 2);
+          block(2, 1) = block(1, 2);
+          H.block<3, 3>(3 * a, 3 * a) = block;
+        }
+      }
   }
   return true;
 }
