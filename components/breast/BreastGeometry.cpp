@@ -15,6 +15,7 @@ void BreastGeometry::init() {
   shape_.alphaLeftDeg = alphaL();
   shape_.alphaRightDeg = alphaR();
   shape_.meridianSubdivisions = resolution();
+  shape_.meridianSubdivisionsLeft = resolutionLeft();
   shape_.angularLayers = angularLayers();
   shape_.rearLeftDeg = rearAngleLeft();
   shape_.rearRightDeg = rearAngleRight();
@@ -32,6 +33,14 @@ void BreastGeometry::init() {
   }
 
   char line[400];
+  if (shape_.twoResolutions()) {
+    std::snprintf(line, sizeof line,
+                  "two resolutions: right half %d meridian x %d angular layers, left half %d x %d, and one "
+                  "transition layer between them",
+                  info_.meridianSubdivisions, info_.angularLayersRight, info_.meridianSubdivisionsLeft,
+                  info_.angularLayersLeft);
+    info(line);
+  }
   std::snprintf(
       line, sizeof line,
       "%d nodes, %d tetrahedra (%d meridian x %d angular layers, %d next to the axis); volume %.1f mL (exact "
@@ -57,7 +66,11 @@ void BreastGeometry::init() {
             " spans one angular layer: all its nodes lie on the cut face or on the fixed back, so it frees none; "
             "widen it or give more angularLayers (a sector needs at least 2 layers)");
   }
-  if (info_.quality.minDihedralDegrees < 10)
+  if (info_.quality.minDihedralDegrees < 10 && shape_.twoResolutions())
+    info(
+        "some tetrahedra are flat (min dihedral angle below 10 deg): the transition layer between the two "
+        "resolutions is one layer of the coarser half wide, thin next to the axis against the coarser triangles");
+  else if (info_.quality.minDihedralDegrees < 10)
     warn(
         "some tetrahedra are flat (min dihedral angle below 10 deg). The tetrahedra along the axis have the angle of "
         "one layer next to the axis, where layers are merged only as far as angularLayers is divisible by 2, 4, 8... "

@@ -5,6 +5,8 @@
 //
 //   <BreastGeometry name="breast" radius="0.09" truncation="0.02" alphaL="30" alphaR="30"
 //                   resolution="6"/>
+// resolutionLeft="12" (or "3") meshes the left half twice as fine (or coarse): non-matching
+// cut faces from the generator.
 #include "components/breast/BreastMeshGenerator.h"
 #include "components/exporters/GeometryReport.h"
 #include "framework/core/Component.h"
@@ -42,6 +44,16 @@ class BreastGeometry : public Component, public MeshProvider, public GeometryRep
       "Element layers along each side of the meridian section (axis, base, skin arc); ~n^2 * layers tetrahedra",
       "",
       InRange(2, 200)};
+  Data<int> resolutionLeft{
+      this,
+      "resolutionLeft",
+      0,
+      "Meridian layers of the left half (phi beyond the middle of the kept range, the left cut face's side): "
+      "resolution / 2 or 2 resolution mesh the two halves differently, so the cut faces and suture lines have "
+      "different node counts (each half gets its own automatic angularLayers; they meet in one transition layer "
+      "at the middle of the range). 0 = resolution",
+      "",
+      InRange(0, 200)};
   Data<int> angularLayers{
       this,
       "angularLayers",

@@ -4,7 +4,10 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <map>
+#include <optional>
 #include <random>
+#include <set>
 #include <stdexcept>
 
 #include "framework/base/MemoryBudget.h"
@@ -95,6 +98,25 @@ std::vector<std::pair<std::string, std::string>> shapeProblems(const BreastShape
     p.push_back({"rearInnerRadius", "must be in [0, base radius sqrt(radius² - truncation²)) m"});
   if (!finite(s.perturbation) || s.perturbation < 0 || s.perturbation > 0.25)
     p.push_back({"perturbation", "must be in [0, 0.25] (fraction of a meridian step)"});
+  if (s.meridianSubdivisionsLeft != 0) {
+    const int n = s.meridianSubdivisions, nL = s.meridianSubdivisionsLeft;
+    if (nL < 2 || nL > 200 || (nL != n && nL != 2 * n && 2 * nL != n))
+      p.push_back(
+          {"resolutionLeft",
+           "must be 0 (the same as resolution), resolution, twice it or half of it (the halves meet in a "
+           "layer where each triangle of the coarser one faces 4 of the finer one)"});
+    else if (s.twoResolutions()) {
+      if (s.angularLayers != 0)
+        p.push_back({"angularLayers",
+                     "must be 0 (automatic) when resolutionLeft differs from resolution: each half gets the "
+                     "layers of its own resolution"});
+      if (finite(s.rearLeftDeg) && finite(s.rearRightDeg) && finite(s.alphaLeftDeg) &&
+          finite(s.alphaRightDeg) && std::max(s.rearLeftDeg, s.rearRightDeg) > 0.4 * degrees(s.keptAngle()))
+        p.push_back({"rearAngleLeft",
+                     "with two resolutions each rear sector must lie in its own half: rearAngleLeft and "
+                     "rearAngleRight at most 40% of the kept angle 360 - alphaL - alphaR"});
+    }
+  }
   return p;
 }
 
@@ -168,6 +190,7 @@ struct LayerPlan {
   int n = 0;                // meridian subdivisions
   int layers = 0;           // fine φ layers
   int iInner = 0;           // first lattice column of the rear slit
+  int iInnerLeft = -1;      // the left one's where the halves differ (-1: iInner)
   int mR = 0, mL = 0;       // layers under the right / left rear face
   std::vector<int> level;   // coarsening level of column i
   std::vector<int> width;   // of column i's layers, in fine layers: 2^level
@@ -482,7 +505,8 @@ class TetBuilder {
 // The volume and the surface regions, from the outward boundary: a triangle is on the
 // base (back, or a rear face), the sphere (skin) or a cut face by where its nodes are.
 void addVolumeAndSurfaceRegions(const LayerPlan& plan, const NodeTags& tags, TetMesh& mesh) {
-  const int n = plan.n, layers = plan.layers, iInner = plan.iInner, mR = plan.mR, mL = plan.mL;
+  const int n = plan.n, layers = plan.layers, mR = plan.mR, mL = plan.mL;
+  const int iInnerR = plan.iInner, iInnerL = plan.iInnerLeft >= 0 ? plan.iInnerLeft : plan.iInner;
   Region all = makeRegion("all", RegionKind::Volume);
   for (int t = 0; t < mesh.tetCount(); ++t) all.tets.push_back(t);
   Region skin = makeRegion("skin", RegionKind::Surface), back = makeRegion("back", RegionKind::Surface),
@@ -493,21 +517,22 @@ void addVolumeAndSurfaceRegions(const LayerPlan& plan, const NodeTags& tags, Tet
          rearR = makeRegion("rearRight", RegionKind::Surface),
          chassaignac = makeRegion("chassaignac", RegionKind::Surface);
   for (const auto& tri : mesh::boundaryOfMesh(mesh)) {
-    bool base = true, sphere = true, right = true, left = true, inner = true;
+    bool base = true, sphere = true, right = true, left = true, innerR = true, innerL = true;
     int kMin = layers, kMax = 0;
     for (int g : tri) {
       base &= tags.j[g] == 0;
       sphere &= tags.i[g] + tags.j[g] == n;
       right &= tags.layer[g] <= 0;
       left &= tags.layer[g] == -1 || tags.layer[g] == layers;
-      inner &= tags.i[g] >= iInner;
+      innerR &= tags.i[g] >= iInnerR;
+      innerL &= tags.i[g] >= iInnerL;
       if (tags.layer[g] >= 0) kMin = std::min(kMin, tags.layer[g]), kMax = std::max(kMax, tags.layer[g]);
     }
     if (base) {
       chassaignac.triangles.push_back(tri);
-      if (mR > 0 && inner && kMax <= mR)
+      if (mR > 0 && innerR && kMax <= mR)
         rearR.triangles.push_back(tri);
-      else if (mL > 0 && inner && kMin >= layers - mL)
+      else if (mL > 0 && innerL && kMin >= layers - mL)
         rearL.triangles.push_back(tri);
       else
         back.triangles.push_back(tri);
@@ -525,44 +550,57 @@ void addVolumeAndSurfaceRegions(const LayerPlan& plan, const NodeTags& tags, Tet
   if (mR > 0) mesh.addRegion(std::move(rearR));
 }
 
-// The curves (edges in chain order) and the apex.
-void addCurveAndPointRegions(const LayerPlan& plan, const Lattice& lattice, TetMesh& mesh) {
+// The curves as node chains (the mesh's curve regions, edges in chain order) and the apex.
+struct Outline {
+  std::vector<int> axis;                     // from the apex A to the chest
+  std::vector<int> sutureRight, sutureLeft;  // from A to the rim
+  std::vector<int> baseRight, baseLeft;      // from the axis to the rim
+  std::vector<int> rearRight, rearLeft;      // inner end to the rim; empty without that rear cut
+  std::vector<int> fold;                     // the rim, right face round to the left face
+  int apex = 0;
+};
+
+Outline latticeOutline(const LayerPlan& plan, const Lattice& lattice) {
   const int n = plan.n, layers = plan.layers, iInner = plan.iInner;
+  Outline o;
+  for (int j = n; j >= 0; --j) o.axis.push_back(lattice.node(0, j, 0));
+  for (int i = 0; i <= n; ++i) {
+    o.sutureRight.push_back(lattice.node(i, n - i, 0));
+    o.sutureLeft.push_back(lattice.node(i, n - i, layers));
+    o.baseRight.push_back(lattice.node(i, 0, 0));
+    o.baseLeft.push_back(lattice.node(i, 0, layers));
+  }
+  if (plan.mR > 0) o.rearRight.assign(o.baseRight.begin() + iInner, o.baseRight.end());
+  if (plan.mL > 0) o.rearLeft.assign(o.baseLeft.begin() + iInner, o.baseLeft.end());
+  for (int k = 0; k <= layers; ++k) o.fold.push_back(lattice.node(n, 0, k));
+  o.apex = n;
+  return o;
+}
+
+void addCurveAndPointRegions(const Outline& o, TetMesh& mesh) {
   auto curve = [](std::string name, const std::vector<int>& nodes) {
     Region r = makeRegion(std::move(name), RegionKind::Curve);
     for (size_t q = 0; q + 1 < nodes.size(); ++q) r.edges.push_back({nodes[q], nodes[q + 1]});
     return r;
   };
-  std::vector<int> axisNodes, suR, suL, baseR, baseL, rimNodes;
-  for (int j = n; j >= 0; --j) axisNodes.push_back(lattice.node(0, j, 0));
-  for (int i = 0; i <= n; ++i) {
-    suR.push_back(lattice.node(i, n - i, 0));
-    suL.push_back(lattice.node(i, n - i, layers));
-    baseR.push_back(lattice.node(i, 0, 0));
-    baseL.push_back(lattice.node(i, 0, layers));
-  }
-  for (int k = 0; k <= layers; ++k) rimNodes.push_back(lattice.node(n, 0, k));
-
-  mesh.addRegion(curve("axis", axisNodes));
-  mesh.addRegion(curve("sutureRight", suR));
-  mesh.addRegion(curve("sutureLeft", suL));
-  mesh.addRegion(curve("baseLineRight", baseR));
-  mesh.addRegion(curve("baseLineLeft", baseL));
-  if (plan.mR > 0)
-    mesh.addRegion(curve("rearLineRight", std::vector<int>(baseR.begin() + iInner, baseR.end())));
-  if (plan.mL > 0)
-    mesh.addRegion(curve("rearLineLeft", std::vector<int>(baseL.begin() + iInner, baseL.end())));
-  mesh.addRegion(curve("fold", rimNodes));
+  mesh.addRegion(curve("axis", o.axis));
+  mesh.addRegion(curve("sutureRight", o.sutureRight));
+  mesh.addRegion(curve("sutureLeft", o.sutureLeft));
+  mesh.addRegion(curve("baseLineRight", o.baseRight));
+  mesh.addRegion(curve("baseLineLeft", o.baseLeft));
+  if (!o.rearRight.empty()) mesh.addRegion(curve("rearLineRight", o.rearRight));
+  if (!o.rearLeft.empty()) mesh.addRegion(curve("rearLineLeft", o.rearLeft));
+  mesh.addRegion(curve("fold", o.fold));
   Region apex = makeRegion("apex", RegionKind::Points);
-  apex.nodes = {n};
+  apex.nodes = {o.apex};
   mesh.addRegion(apex);
 }
 
 void describePlan(const BreastShape& s, const Meridian& mer, const LayerPlan& plan, const TetMesh& mesh,
                   BreastMeshInfo& info) {
   const int n = plan.n;
-  info.meridianSubdivisions = n;
-  info.angularLayers = plan.layers;
+  info.meridianSubdivisions = info.meridianSubdivisionsLeft = n;
+  info.angularLayers = info.angularLayersRight = info.angularLayersLeft = plan.layers;
   info.rearLayersLeft = plan.mL;
   info.rearLayersRight = plan.mR;
   info.rearLeftDeg = plan.mL > 0 ? s.rearLeftDeg : 0;
@@ -574,11 +612,258 @@ void describePlan(const BreastShape& s, const Meridian& mer, const LayerPlan& pl
   info.quality = mesh.quality();
 }
 
+// ---------------------------------------------------------------------------------------
+// Two resolutions (meridianSubdivisionsLeft != meridianSubdivisions). Each half of the kept
+// range is generated by the stages above as a shape of its own (its own automatic layers,
+// coarsening at the axis and rear sector), and the halves meet in one transition layer
+// centred on the middle of the range, between the coarser half's last section and the
+// finer half's first: each triangle of the coarser section faces the 4 triangles it splits
+// into in the finer one. That cell is split into tetrahedra from a node at its centroid;
+// every face of the cell is triangulated by a rule that depends on the face alone (a side
+// quadrilateral with its finer edge's midpoint: three triangles through that midpoint), so
+// neighbouring cells agree. The axis carries the finer half's nodes throughout: the coarser
+// half's tetrahedra on an axis edge are split at its midpoint.
+// ---------------------------------------------------------------------------------------
+
+struct Half {
+  BreastShape shape;
+  LayerPlan plan;
+  std::optional<Lattice> lattice;
+  TetMesh mesh;
+  NodeTags tags;
+  int scale = 1;        // lattice units of the finer half per unit of this one
+  int offset = 0;       // global number of this half's first off-axis node
+  int layerOffset = 0;  // global number of this half's layer boundary 0
+  int n() const { return plan.n; }
+  bool onAxis(int local) const { return local <= plan.n; }
+  int global(int local) const { return onAxis(local) ? local * scale : offset + local - (plan.n + 1); }
+  int node(int i, int j, int k) const { return global(lattice->node(i, j, k)); }
+};
+
+void buildHalf(Half& h) {
+  const Meridian mer(h.shape);
+  h.plan = planLayers(h.shape, mer);
+  h.lattice.emplace(h.plan);
+  const std::vector<Vec2> offsets = latticeOffsets(h.shape, *h.lattice);
+  h.tags = placeNodes(mer, h.plan, *h.lattice, offsets, h.mesh);
+  TetBuilder(h.plan, *h.lattice, h.tags, h.mesh).build();
+}
+
+double signedVolume(const TetMesh& m, int a, int b, int c, int d) {
+  Mat3 D;
+  D.col(0) = m.points.col(b) - m.points.col(a);
+  D.col(1) = m.points.col(c) - m.points.col(a);
+  D.col(2) = m.points.col(d) - m.points.col(a);
+  return D.determinant();
+}
+
+// The tetrahedra from centroid node g to the closed surface `tris` around it. Throws when
+// the cell is not star-shaped from g: the triangles oriented to face away from g must then
+// disagree along some edge.
+void addStar(int g, std::vector<std::array<int, 3>> tris, TetMesh& mesh) {
+  std::map<std::pair<int, int>, int> directed;
+  for (auto& t : tris) {
+    if (signedVolume(mesh, g, t[0], t[1], t[2]) < 0) std::swap(t[1], t[2]);
+    for (int e = 0; e < 3; ++e) ++directed[{t[e], t[(e + 1) % 3]}];
+  }
+  for (const auto& [edge, count] : directed)
+    if (count != 1 || directed.count({edge.second, edge.first}) == 0 ||
+        directed.at({edge.second, edge.first}) != 1)
+      throw std::logic_error("generateBreastMesh: a transition cell is not star-shaped from its centroid");
+  for (const auto& t : tris) mesh.tets.push_back({g, t[0], t[1], t[2]});
+}
+
+TetMesh generateTwoResolutions(const BreastShape& s, BreastMeshInfo* info) {
+  const double deg = BreastShape::degree, theta = s.keptAngle();
+  const double middle = s.alphaRightDeg * deg + theta / 2;
+  const int nR = s.meridianSubdivisions, nL = s.leftSubdivisions(), nF = std::max(nR, nL);
+  // The transition layer is as wide as a layer of the coarser half.
+  BreastShape coarse = s;
+  coarse.meridianSubdivisions = std::min(nR, nL);
+  coarse.meridianSubdivisionsLeft = 0;
+  const double width = theta / automaticAngularLayers(coarse);
+
+  // Each half: half the automatic layers of the whole range at its resolution (so that they
+  // keep its merging at the axis), over half the range less half the transition layer.
+  auto halfLayers = [&](int n) {
+    BreastShape whole = s;
+    whole.meridianSubdivisions = n;
+    whole.meridianSubdivisionsLeft = 0;
+    return std::max(2, automaticAngularLayers(whole) / 2);
+  };
+  Half right, left;
+  right.shape = left.shape = s;
+  for (Half* h : {&right, &left}) h->shape.meridianSubdivisionsLeft = 0;
+  right.shape.angularLayers = halfLayers(nR);
+  left.shape.angularLayers = halfLayers(nL);
+  right.shape.meridianSubdivisions = nR;
+  right.shape.alphaLeftDeg = 360 - (middle - width / 2) / deg;
+  right.shape.rearLeftDeg = 0;
+  left.shape.meridianSubdivisions = nL;
+  left.shape.alphaRightDeg = (middle + width / 2) / deg;
+  left.shape.rearRightDeg = 0;
+  buildHalf(right);
+  buildHalf(left);
+  right.scale = nF / nR;
+  left.scale = nF / nL;
+  const Half& c = nR < nL ? right : left;  // the coarser half
+  const Half& f = nR < nL ? left : right;
+  const int kC = &c == &right ? c.plan.layers : 0, kF = &f == &right ? f.plan.layers : 0;
+
+  // Nodes: the finer axis, the halves' off-axis nodes, one centroid per transition cell.
+  right.offset = nF + 1;
+  left.offset = right.offset + right.mesh.nodeCount() - (nR + 1);
+  left.layerOffset = right.plan.layers + 1;
+  const int layers = left.layerOffset + left.plan.layers, cells = c.n() * c.n();
+  const int halvesEnd = left.offset + left.mesh.nodeCount() - (nL + 1), nodeCount = halvesEnd + cells;
+  TetMesh mesh;
+  mesh.points.resize(3, nodeCount);
+  NodeTags tags;
+  tags.layer.assign(nodeCount, -1);
+  tags.i.assign(nodeCount, -1);
+  tags.j.assign(nodeCount, -1);
+  for (int j = 0; j <= nF; ++j) {
+    mesh.points.col(j) = f.mesh.points.col(j);
+    tags.i[j] = 0;
+    tags.j[j] = j;
+  }
+  for (const Half* h : {&right, &left})
+    for (int g = h->n() + 1; g < h->mesh.nodeCount(); ++g) {
+      const int q = h->global(g);
+      mesh.points.col(q) = h->mesh.points.col(g);
+      tags.layer[q] = h->tags.layer[g] + h->layerOffset;
+      tags.i[q] = h->tags.i[g] * h->scale;
+      tags.j[q] = h->tags.j[g] * h->scale;
+    }
+
+  // The halves' tetrahedra; the coarser half's on an axis edge split at its midpoint.
+  for (const Half* h : {&right, &left})
+    for (const auto& t : h->mesh.tets) {
+      std::array<int, 4> g;
+      int a = -1, b = -1;
+      for (int v = 0; v < 4; ++v) {
+        g[v] = h->global(t[v]);
+        if (h->scale > 1 && h->onAxis(t[v])) (a < 0 ? a : b) = v;
+      }
+      if (b < 0) {
+        mesh.tets.push_back(g);
+        continue;
+      }
+      const int m = (g[a] + g[b]) / 2;
+      std::array<int, 4> lower = g, upper = g;
+      lower[b] = m;
+      upper[a] = m;
+      mesh.tets.push_back(lower);
+      mesh.tets.push_back(upper);
+    }
+
+  // The transition cells.
+  using P = std::array<int, 2>;
+  auto cNode = [&](P p) { return c.node(p[0], p[1], kC); };
+  auto fNode = [&](P p) { return f.node(p[0], p[1], kF); };
+  auto twice = [](P p) { return P{2 * p[0], 2 * p[1]}; };
+  auto sum = [](P p, P q) { return P{p[0] + q[0], p[1] + q[1]}; };
+  int centroid = halvesEnd;
+  auto cell = [&](const std::array<P, 3>& corner) {
+    std::vector<std::array<int, 3>> tris;
+    // The coarser face, split at an axis edge's midpoint as the coarser half's tetrahedra are.
+    int axisEdge = -1;
+    for (int e = 0; e < 3; ++e)
+      if (corner[e][0] == 0 && corner[(e + 1) % 3][0] == 0) axisEdge = e;
+    if (axisEdge < 0)
+      tris.push_back({cNode(corner[0]), cNode(corner[1]), cNode(corner[2])});
+    else {
+      const P &x = corner[axisEdge], &y = corner[(axisEdge + 1) % 3], &z = corner[(axisEdge + 2) % 3];
+      const int m = fNode(sum(x, y));
+      tris.push_back({cNode(x), m, cNode(z)});
+      tris.push_back({m, cNode(y), cNode(z)});
+    }
+    // The finer face: the 4 triangles of the split.
+    const P A = twice(corner[0]), B = twice(corner[1]), C = twice(corner[2]);
+    const P AB = sum(corner[0], corner[1]), BC = sum(corner[1], corner[2]), CA = sum(corner[2], corner[0]);
+    for (const auto& t : {std::array<P, 3>{A, AB, CA}, {AB, B, BC}, {CA, BC, C}, {AB, BC, CA}})
+      tris.push_back({fNode(t[0]), fNode(t[1]), fNode(t[2])});
+    // The sides: through the finer edge's midpoint (an axis edge has no side).
+    for (int e = 0; e < 3; ++e) {
+      const P &x = corner[e], &y = corner[(e + 1) % 3];
+      if (x[0] == 0 && y[0] == 0) continue;
+      const int m = fNode(sum(x, y));
+      for (const auto& t : {std::array<int, 3>{cNode(x), cNode(y), m},
+                            {cNode(x), m, fNode(twice(x))},
+                            {cNode(y), fNode(twice(y)), m}})
+        if (t[0] != t[1] && t[1] != t[2] && t[0] != t[2]) tris.push_back(t);
+    }
+    std::set<int> nodes;
+    for (const auto& t : tris) nodes.insert(t.begin(), t.end());
+    Vec3 centre = Vec3::Zero();
+    for (int q : nodes) centre += mesh.points.col(q);
+    mesh.points.col(centroid) = centre / double(nodes.size());
+    tags.layer[centroid] = right.plan.layers;
+    addStar(centroid++, std::move(tris), mesh);
+  };
+  const int n = c.n();
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; i + j < n; ++j) {
+      cell({P{i, j}, P{i + 1, j}, P{i, j + 1}});
+      if (i + j + 2 <= n) cell({P{i + 1, j}, P{i + 1, j + 1}, P{i, j + 1}});
+    }
+
+  LayerPlan whole;
+  whole.n = nF;
+  whole.layers = layers;
+  whole.mR = right.plan.mR;
+  whole.mL = left.plan.mL;
+  whole.iInner = right.plan.iInner * right.scale;
+  whole.iInnerLeft = left.plan.iInner * left.scale;
+  addVolumeAndSurfaceRegions(whole, tags, mesh);
+
+  Outline o;
+  for (int j = nF; j >= 0; --j) o.axis.push_back(j);
+  for (int i = 0; i <= nR; ++i) {
+    o.sutureRight.push_back(right.node(i, nR - i, 0));
+    o.baseRight.push_back(right.node(i, 0, 0));
+  }
+  for (int i = 0; i <= nL; ++i) {
+    o.sutureLeft.push_back(left.node(i, nL - i, left.plan.layers));
+    o.baseLeft.push_back(left.node(i, 0, left.plan.layers));
+  }
+  if (right.plan.mR > 0) o.rearRight.assign(o.baseRight.begin() + right.plan.iInner, o.baseRight.end());
+  if (left.plan.mL > 0) o.rearLeft.assign(o.baseLeft.begin() + left.plan.iInner, o.baseLeft.end());
+  for (int k = 0; k <= right.plan.layers; ++k) o.fold.push_back(right.node(nR, 0, k));
+  for (int k = 0; k <= left.plan.layers; ++k) o.fold.push_back(left.node(nL, 0, k));
+  o.apex = nF;
+  addCurveAndPointRegions(o, mesh);
+  mesh.validate();
+
+  if (info) {
+    const Meridian mer(s);
+    info->meridianSubdivisions = nR;
+    info->meridianSubdivisionsLeft = nL;
+    info->angularLayers = layers;
+    info->angularLayersRight = right.plan.layers;
+    info->angularLayersLeft = left.plan.layers;
+    info->axisLayers = right.plan.layers / right.plan.width[1] + 1 + left.plan.layers / left.plan.width[1];
+    info->coarseColumns = 0;
+    for (const Half* h : {&right, &left})
+      info->coarseColumns += static_cast<int>(
+          std::count_if(h->plan.level.begin() + 1, h->plan.level.end(), [](int m) { return m > 0; }));
+    info->rearLayersLeft = left.plan.mL;
+    info->rearLayersRight = right.plan.mR;
+    info->rearLeftDeg = left.plan.mL > 0 ? s.rearLeftDeg : 0;
+    info->rearRightDeg = right.plan.mR > 0 ? s.rearRightDeg : 0;
+    const Half& rear = right.plan.mR > 0 ? right : left;
+    info->rearInnerRadius = s.hasRearCut() ? rear.plan.iInner * mer.a / rear.n() : 0;
+    info->quality = mesh.quality();
+  }
+  return mesh;
+}
+
 }  // namespace
 
 TetMesh generateBreastMesh(const BreastShape& s, BreastMeshInfo* info) {
   if (auto problems = shapeProblems(s); !problems.empty())
     throw std::invalid_argument("breast shape: " + problems.front().first + " " + problems.front().second);
+  if (s.twoResolutions()) return generateTwoResolutions(s, info);
   const Meridian mer(s);
   const LayerPlan plan = planLayers(s, mer);
   const Lattice lattice(plan);
@@ -587,7 +872,7 @@ TetMesh generateBreastMesh(const BreastShape& s, BreastMeshInfo* info) {
   const NodeTags tags = placeNodes(mer, plan, lattice, offsets, mesh);
   TetBuilder(plan, lattice, tags, mesh).build();
   addVolumeAndSurfaceRegions(plan, tags, mesh);
-  addCurveAndPointRegions(plan, lattice, mesh);
+  addCurveAndPointRegions(latticeOutline(plan, lattice), mesh);
   mesh.validate();
   if (info) describePlan(s, mer, plan, mesh, *info);
   return mesh;

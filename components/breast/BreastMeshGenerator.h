@@ -19,6 +19,12 @@
 //   rim), rearLineLeft, rearLineRight (cut face ∩ rear face, inner end to rim; only with
 //   a rear cut), fold γD (the whole rim, from the right face round to the left face)
 //   (curves, edges in chain order); apex A (points).
+//
+// Two resolutions (BreastShape::meridianSubdivisionsLeft = n/2 or 2n): the right and left
+// halves of the kept range are each meshed as above at their own n (and their own automatic
+// layers), and meet in one transition layer at the middle of the range where each triangle
+// of the coarser section faces the 4 it splits into (cells split from their centroid); the
+// cut faces and suture lines then have different node counts.
 #include <string>
 #include <utility>
 #include <vector>
@@ -30,13 +36,15 @@ namespace sutura::breast {
 
 // What the generator chose (automatic values, rounding to whole layers).
 struct BreastMeshInfo {
-  int meridianSubdivisions = 0;
-  int angularLayers = 0;                        // φ layers of the outer (fine) columns
-  int axisLayers = 0;                           // φ layers of the column next to the axis
-  int coarseColumns = 0;                        // lattice columns with merged layers
-  int rearLayersLeft = 0, rearLayersRight = 0;  // φ layers under each rear face
-  double rearLeftDeg = 0, rearRightDeg = 0;     // rear sector angles as meshed
-  double rearInnerRadius = 0;                   // m, as meshed (a meridian node radius)
+  int meridianSubdivisions = 0;                       // n (of the right half where they differ)
+  int meridianSubdivisionsLeft = 0;                   // n of the left half
+  int angularLayers = 0;                              // φ layers of the outer (fine) columns
+  int angularLayersRight = 0, angularLayersLeft = 0;  // of each half (two resolutions: their sum + 1)
+  int axisLayers = 0;                                 // φ layers of the column next to the axis
+  int coarseColumns = 0;                              // lattice columns with merged layers
+  int rearLayersLeft = 0, rearLayersRight = 0;        // φ layers under each rear face
+  double rearLeftDeg = 0, rearRightDeg = 0;           // rear sector angles as meshed
+  double rearInnerRadius = 0;                         // m, as meshed (a meridian node radius)
   MeshQuality quality;
 };
 

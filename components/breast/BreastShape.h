@@ -23,12 +23,15 @@ struct BreastShape {
   double alphaLeftDeg = 30;      // αL, degrees: left cut face at φ = -αL
   double alphaRightDeg = 30;     // αR, degrees: right cut face at φ = +αR
   int meridianSubdivisions = 6;  // n: element layers along each side of the meridian section
-  int angularLayers = 0;         // layers in φ over the kept range; 0 = automatic
-  double rearLeftDeg = 0;        // βL, degrees (0: no rear cut on the left)
-  double rearRightDeg = 0;       // βR, degrees
-  double rearInnerRadius = 0;    // m: the rear slit runs from the rim inward to this radius
-  double perturbation = 0;       // fraction of a meridian step; left and right faces then differ
-  unsigned seed = 1;             // of the perturbation
+  // n on the left half (φ beyond the middle of the kept range, the left cut face's side);
+  // 0 = n. n/2 or 2n give halves with different resolutions (non-matching cut faces).
+  int meridianSubdivisionsLeft = 0;
+  int angularLayers = 0;       // layers in φ over the kept range; 0 = automatic
+  double rearLeftDeg = 0;      // βL, degrees (0: no rear cut on the left)
+  double rearRightDeg = 0;     // βR, degrees
+  double rearInnerRadius = 0;  // m: the rear slit runs from the rim inward to this radius
+  double perturbation = 0;     // fraction of a meridian step; left and right faces then differ
+  unsigned seed = 1;           // of the perturbation
 
   static constexpr double degree = std::numbers::pi / 180.0;
   double apexHeight() const { return radius - truncation; }                                   // h = R - d
@@ -37,10 +40,16 @@ struct BreastShape {
     return 2 * std::numbers::pi - (alphaLeftDeg + alphaRightDeg) * degree;
   }  // Θ, rad
   bool hasRearCut() const { return rearLeftDeg > 0 || rearRightDeg > 0; }
+  int leftSubdivisions() const {
+    return meridianSubdivisionsLeft > 0 ? meridianSubdivisionsLeft : meridianSubdivisions;
+  }
+  // The two halves meshed at different resolutions.
+  bool twoResolutions() const { return leftSubdivisions() != meridianSubdivisions; }
   // Mirror symmetric under x -> -x (the plane φ = π halves the kept range): equal wedge and
-  // rear angles, no perturbation.
+  // rear angles, one resolution, no perturbation.
   bool mirrorSymmetric() const {
-    return alphaLeftDeg == alphaRightDeg && rearLeftDeg == rearRightDeg && perturbation == 0;
+    return alphaLeftDeg == alphaRightDeg && rearLeftDeg == rearRightDeg && perturbation == 0 &&
+           !twoResolutions();
   }
   // Volume of the truncated sphere (a spherical cap of height h): π h² (3R - h) / 3.
   double capVolume() const {

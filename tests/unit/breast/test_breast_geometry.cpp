@@ -229,7 +229,7 @@ void expectConforming(const BreastShape& s, const std::string& what) {
     enclosed += mesh::areaVector(m, tri).dot(m.points.col(tri[0])) / 3;
   EXPECT_NEAR(m.totalVolume(), enclosed, 1e-12 * enclosed) << what;
   EXPECT_NEAR(m.totalVolume(), s.incisedVolume(),
-              2.0 / (s.meridianSubdivisions * s.meridianSubdivisions) * s.incisedVolume())
+              2.0 / std::pow(std::min(s.meridianSubdivisions, s.leftSubdivisions()), 2) * s.incisedVolume())
       << what;
   EXPECT_GT(m.quality().minVolume, 0.0) << what;
 }
@@ -457,6 +457,109 @@ TEST(BreastGeometry, WarnsWhenARearSectorSpansOneLayer) {
       warnings(
           R"(<Scene><BreastGeometry rearAngleLeft="30" rearAngleRight="30" rearInnerRadius="0"/></Scene>)"),
       0);
+}
+
+// Two resolutions: the halves meshed at n and 2n (or n/2) meet in a transition layer; the
+// cut faces and suture lines then have different node counts, the mesh stays conforming.
+std::vector<BreastShape> twoResolutionShapes() {
+  std::vector<BreastShape> shapes;
+  for (int left : {12, 3}) {
+    BreastShape s;
+    s.meridianSubdivisionsLeft = left;
+    shapes.push_back(s);
+    BreastShape rear = frontRear();
+    rear.meridianSubdivisionsLeft = left;
+    shapes.push_back(rear);
+    BreastShape asym = rear;
+    asym.alphaLeftDeg = 15;
+    asym.alphaRightDeg = 45;
+    asym.rearInnerRadius = 0.03;
+    asym.perturbation = 0.2;
+    shapes.push_back(asym);
+  }
+  return shapes;
+}
+
+TEST(BreastGeometry, TwoResolutionsMakeNonMatchingCutFaces) {
+  for (const BreastShape& s : twoResolutionShapes()) {
+    const std::string what = "left n = " + std::to_string(s.leftSubdivisions()) +
+                             (s.hasRearCut() ? " rear" : "") + (s.perturbation > 0 ? " asymmetric" : "");
+    expectConforming(s, what);
+    BreastMeshInfo info;
+    const TetMesh m = generateBreastMesh(s, &info);
+    const int n = s.meridianSubdivisions, nL = s.leftSubdivisions();
+    EXPECT_EQ(info.meridianSubdivisionsLeft, nL) << what;
+    EXPECT_EQ(info.angularLayers, info.angularLayersRight + 1 + info.angularLayersLeft) << what;
+    // The finer half has about twice the layers of the coarser one.
+    const double layerRatio = double(info.angularLayersLeft) / info.angularLayersRight;
+    EXPECT_NEAR(layerRatio, double(nL) / n, 0.35 * double(nL) / n) << what;
+    // Suture lines: one edge per meridian layer of their half.
+    EXPECT_EQ(m.region("sutureRight").edges.size(), size_t(n)) << what;
+    EXPECT_EQ(m.region("sutureLeft").edges.size(), size_t(nL)) << what;
+    // The left cut face is the finer (coarser) lattice: (nL+1)(nL+2)/2 nodes; the right one
+    // the other lattice plus the finer axis' midpoints (the axis carries the finer nodes).
+    const size_t latticeL = size_t(nL + 1) * (nL + 2) / 2, latticeR = size_t(n + 1) * (n + 2) / 2;
+    EXPECT_EQ(m.region("cutLeft").nodes.size(), latticeL + (nL < n ? n - nL : 0)) << what;
+    EXPECT_EQ(m.region("cutRight").nodes.size(), latticeR + (n < nL ? nL - n : 0)) << what;
+    EXPECT_NE(m.region("cutLeft").nodes.size(), m.region("cutRight").nodes.size()) << what;
+    EXPECT_NE(m.region("cutLeft").triangles.size(), m.region("cutRight").triangles.size()) << what;
+    // Every region of the one-resolution mesh is there, the rear ones with a rear cut.
+    for (const char* name : {"all", "skin", "back", "cutLeft", "cutRight", "cutFaces", "chassaignac", "axis",
+                             "sutureLeft", "sutureRight", "baseLineLeft", "baseLineRight", "fold", "apex"}) {
+      ASSERT_TRUE(m.hasRegion(name)) << what << " " << name;
+      EXPECT_FALSE(m.region(name).nodes.empty()) << what << " " << name;
+    }
+    for (const char* name : {"rearLeft", "rearRight", "rearLineLeft", "rearLineRight"})
+      EXPECT_EQ(m.hasRegion(name), s.hasRearCut()) << what << " " << name;
+    // Curves are chains: the axis from A to the chest, the fold round the rim.
+    for (const char* name : {"axis", "sutureLeft", "sutureRight", "fold", "baseLineLeft", "baseLineRight"})
+      EXPECT_FALSE(mesh::singleChain(m.region(name)).closed) << what << " " << name;
+    EXPECT_EQ(m.region("axis").edges.size(), size_t(std::max(n, nL))) << what;
+    // Faces on their half-planes, skin on the sphere.
+    for (int q : m.region("cutLeft").nodes)
+      if (rhoOf(m.points.col(q)) > 1e-12) {
+        EXPECT_NEAR(phiOf(m.points.col(q)), -s.alphaLeftDeg * kDeg, 1e-9) << what;
+      }
+    for (int q : m.region("cutRight").nodes)
+      if (rhoOf(m.points.col(q)) > 1e-12) {
+        EXPECT_NEAR(phiOf(m.points.col(q)), s.alphaRightDeg * kDeg, 1e-9) << what;
+      }
+    const Vec3 centre(0, -s.truncation, 0);
+    for (int q : m.region("skin").nodes)
+      EXPECT_NEAR((m.points.col(q) - centre).norm(), s.radius, 1e-12) << what;
+    for (int q : m.region("fold").nodes) EXPECT_NEAR(rhoOf(m.points.col(q)), s.baseRadius(), 1e-12) << what;
+    // Quality: the transition layer's cells are split from their centroid.
+    std::printf("%s: %d tetrahedra, dihedral angles %.1f-%.1f deg, cut faces %zu / %zu nodes\n", what.c_str(),
+                m.tetCount(), info.quality.minDihedralDegrees, info.quality.maxDihedralDegrees,
+                m.region("cutLeft").nodes.size(), m.region("cutRight").nodes.size());
+    EXPECT_GT(info.quality.minDihedralDegrees, 5.0) << what;
+    EXPECT_LT(info.quality.maxDihedralDegrees, s.perturbation > 0 ? 175.0 : 170.0) << what;
+    EXPECT_GT(info.quality.minVolume, 0.0) << what;
+  }
+}
+
+TEST(BreastGeometry, TwoResolutionsComponentReportsAndRejects) {
+  auto scene = loadSceneFromString(R"(<Scene><BreastGeometry name="breast" resolutionLeft="12"/></Scene>)");
+  scene->linkAndInit();
+  auto* geometry = dynamic_cast<BreastGeometry*>(scene->components().front());
+  ASSERT_NE(geometry, nullptr);
+  EXPECT_EQ(geometry->mesh().region("sutureLeft").edges.size(), 12u);
+  EXPECT_EQ(geometry->mesh().region("sutureRight").edges.size(), 6u);
+  bool reported = false;
+  for (const auto& message : scene->messageList())
+    reported |= message.text.find("two resolutions") != std::string::npos;
+  EXPECT_TRUE(reported);
+  for (const char* bad : {R"(<Scene><BreastGeometry resolution="6" resolutionLeft="9"/></Scene>)",
+                          R"(<Scene><BreastGeometry resolution="5" resolutionLeft="2"/></Scene>)",
+                          R"(<Scene><BreastGeometry resolutionLeft="12" angularLayers="16"/></Scene>)",
+                          R"(<Scene><BreastGeometry resolutionLeft="12" rearAngleLeft="150"/></Scene>)"}) {
+    EXPECT_THROW(loadSceneFromString(bad)->linkAndInit(), InputError) << bad;
+  }
+  // resolutionLeft = resolution is the one-resolution mesh.
+  BreastShape same;
+  same.meridianSubdivisionsLeft = same.meridianSubdivisions;
+  EXPECT_EQ(generateBreastMesh(same).tetCount(), generateBreastMesh(BreastShape{}).tetCount());
+  EXPECT_TRUE(same.mirrorSymmetric());
 }
 
 TEST(BreastGeometry, ComponentReportsAndRejectsBadInput) {

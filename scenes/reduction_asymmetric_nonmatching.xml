@@ -1,0 +1,104 @@
+<?xml version="1.0"?>
+<!--
+  Breast reduction, the paper's asymmetric case (§6.3) on a generated mesh whose two halves do not
+  match: the left half (phi beyond the middle of the kept range, the left cut face's side) is meshed
+  twice as fine as the right one (BreastGeometry resolutionLeft = 12, resolution = 6), so the cut
+  faces have 91 and 28 + 6 nodes and the suture lines 12 and 6 edges. Everything else is
+  reduction_asymmetric.xml (without its perturbation, which only moves nodes).
+  Frontal wedge alphaL = 15 deg,
+  alphaR = 45 deg, suture plane at the signed mean theta = (alphaR - alphaL) / 2 = 15 deg (the
+  paper's theta0 = (-15 + 45) / 2), no rear incision (the base next to each cut face released). Stage 1 sutures the cut faces, stage 2 lets the sutured
+  breast hang in gravity (standing patient). The model and every choice: docs/model.md.
+
+  Coordinates (docs/notation.md §1): x lateral, y anterior (out of the chest), z up; trunk plane y = 0.
+  Angles phi around the y axis are measured from -z, positive towards -x (the right of the
+  frontal picture); the right cut face lies at phi = +alphaR, the left one at phi = -alphaL.
+-->
+<Scene>
+  <!-- Pre-operative breast: sphere R = 9 cm centred 2 cm behind the trunk plane, 1026 mL before
+       incision (macromastia ~1000 mL, MRI n = 400; docs/materials.md). Right half at resolution 6,
+       left half at 12, each with its own automatic angular layers, joined by one transition layer
+       at the middle of the kept range (docs/model.md, "Truly non-matching halves"). -->
+  <!-- The base is RELEASED next to each cut face over 30 deg (BreastGeometry's rear sectors from
+       the rim to the axis: removed from the fixed back, they slide on the trunk plane, held by
+       the Chassaignac layer below). Our choice where the paper is silent: with the back fixed
+       right up to the cut faces (eq. 2 literally; rearAngleLeft = rearAngleRight = 0) the base
+       lines jump onto Pi_theta next to fixed nodes, and the suture energy grows without bound
+       under refinement (docs/studies/corner.md, docs/model.md). -->
+  <BreastGeometry name="breast" radius="0.09" truncation="0.02" alphaL="15" alphaR="45" resolution="6"
+                  resolutionLeft="12" rearAngleLeft="30" rearAngleRight="30" rearInnerRadius="0"/>
+
+  <Node name="suture">
+    <!-- Breast fat + gland: E = 3.0 kPa (in vivo aspiration, 7 volunteers, Payan group; docs/materials.md);
+         nu = 0.45 is an assumption (nearly incompressible soft tissue), giving mu = 1034 Pa, lambda = 9310 Pa. -->
+    <NeoHookean name="tissue" mesh="@/breast" youngModulus="3000" poissonRatio="0.45"/>
+    <!-- Skin: E = 56 kPa (in vivo aspiration), thickness 1.55 mm (in vivo suction study), nu = 0.5
+         (assumption); plane-stress membrane moduli mu_s = 28.9 N/m, lambda_s = 57.9 N/m. -->
+    <SkinMembrane name="skin" mesh="@/breast" region="skin" youngModulus="56e3" thickness="1.55e-3" poissonRatio="0.5"/>
+
+    <!-- Back Gamma_B fixed to the chest (paper eq. 2). -->
+    <FixedConstraint name="back" mesh="@/breast" region="back" priority="0"/>
+    <!-- Trunk plane y = 0 on the whole base Gamma_C (agrees with the fixed back; it is what keeps
+         the cut faces' base lines on the chest where the back loses, see below). -->
+    <PlaneConstraint name="trunk" mesh="@/breast" region="chassaignac" point="0 0 0" normal="0 1 0" priority="1"/>
+    <!-- The released base sectors slide against the retro-mammary (Chassaignac) layer, as in the
+         gravity stage (c = 500 Pa; on the fixed back it does nothing). -->
+    <ChassaignacLayer name="chassaignac" mesh="@/breast" region="chassaignac" coefficient="500"/>
+    <!-- Both cut faces pressed onto the suture plane Pi_theta: x = tan(theta) z (paper eq. 4).
+         AMBIGUOUS IN THE PAPER: where the back meets a cut face (the faces' base lines) the nodes
+         cannot be both fixed and on Pi_theta. Our choice: the cut-face plane wins (priority 1 >
+         back's 0), and with the trunk plane those nodes slide on the line Pi_theta ∩ {y = 0};
+         the base next to each cut face is released (BreastGeometry rearAngle*, see above), so
+         those nodes slide beside sliding neighbours. -->
+    <PlaneConstraint name="suturePlane" mesh="@/breast" region="cutFaces" angle="15" priority="1"/>
+    <!-- Knitting (paper eq. 5, §6.1): each node of gamma_R follows the point of gamma_L at the same
+         relative arc length from the apex A. -->
+    <KnittingConstraint name="knitting" mesh="@/breast" slave="sutureRight" master="sutureLeft" startRegion="apex"/>
+
+    <!-- First guess: the wedge closed by a smooth turn around the y axis (docs/model.md, "First guess"), fading
+         in above the chest so the back stays in place; it follows the suture plane's angle. -->
+    <WedgeClosingGuess name="closing" alphaL="@/breast.alphaL" alphaR="@/breast.alphaR" theta="@suturePlane.angle"/>
+    <MechanicalState name="state" mesh="@/breast" initialGuess="@closing"/>
+    <!-- Newton (KINSOL), its default strategy "energy": steps shortened until the energy decreases, and a diagonal shift
+         where the Hessian is indefinite: KINSOL's own line search works on |grad E|^2 and
+         stalls on the suture at finer meshes (docs/studies/convergence_default_solver.md). -->
+    <KinsolSolver name="solver"/>
+  </Node>
+
+  <!-- Gravity (paper §4-5). The sutured shape is the new stress-free reference (the paper drops
+       the suture stresses). -->
+  <Node name="gravity">
+    <NeoHookean name="tissue" mesh="@/breast" youngModulus="3000" poissonRatio="0.45"/>
+    <SkinMembrane name="skin" mesh="@/breast" region="skin" youngModulus="56e3" thickness="1.55e-3" poissonRatio="0.5"/>
+    <!-- Density 1000 kg/m^3: upper end of 940-1000 kg/m^3 (mammaplasty specimens; docs/materials.md).
+         Standing patient; supine: acceleration="0 -9.81 0", prone: "0 9.81 0". -->
+    <Gravity name="gravity" mesh="@/breast" density="1000" acceleration="0 0 -9.81"/>
+    <!-- Chassaignac (retro-mammary) layer J4 on Gamma_C. No published coefficient exists
+         (docs/materials.md); 500 Pa is the weight per area of a 5 cm column of tissue (1000 * 9.81 * 0.05). -->
+    <ChassaignacLayer name="chassaignac" mesh="@/breast" region="chassaignac" coefficient="500"/>
+
+    <!-- The fold gamma_D (the whole rim where skin meets chest) is fixed: highest priority. -->
+    <FixedConstraint name="fold" mesh="@/breast" region="fold" priority="3"/>
+    <!-- Gamma_C slides on the trunk plane. -->
+    <PlaneConstraint name="trunk" mesh="@/breast" region="chassaignac" point="0 0 0" normal="0 1 0" priority="0"/>
+    <!-- Stick: the sutured faces stay together. A node of gamma_R keeps its place on an edge of
+         gamma_L (priority 2), the other nodes of Gamma_R on a triangle of Gamma_L (priority 1). -->
+    <StickConstraint name="stickLines" mesh="@/breast" slave="sutureRight" master="sutureLeft" priority="2"/>
+    <StickConstraint name="stickFaces" mesh="@/breast" slave="cutRight" master="cutLeft" priority="1"/>
+
+    <MechanicalState name="state" mesh="@/breast" rest="@/suture/state"/>
+    <!-- Newton (KINSOL), its default strategy "energy": steps shortened until the energy decreases, and a diagonal shift
+         where the Hessian is indefinite: KINSOL's own line search works on |grad E|^2 and
+         stalls on the suture at finer meshes (docs/studies/convergence_default_solver.md). -->
+    <KinsolSolver name="solver"/>
+  </Node>
+
+  <!-- Results in the output folder: ParaView files (displacement, region tags, det F, energy
+       density, skin stretch), frontal and lateral pictures at one common scale, metrics.json
+       and the one-screen summary (apex = nipple A; suture lines' length and straightness). -->
+  <VtuExporter name="sutureVtu" state="@/suture/state"/>
+  <VtuExporter name="gravityVtu" state="@/gravity/state"/>
+  <SvgViewExporter name="suturePictures" state="@/suture/state" curves="sutureLeft sutureRight fold" pixelsPerMetre="2400"/>
+  <SvgViewExporter name="gravityPictures" state="@/gravity/state" curves="sutureLeft sutureRight fold" pixelsPerMetre="2400"/>
+  <MetricsExporter name="metrics" apexRegion="apex" curves="sutureLeft sutureRight"/>
+</Scene>
