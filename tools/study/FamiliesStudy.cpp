@@ -25,6 +25,7 @@
 #include "tools/study/Studies.h"
 #include "tools/study/StudyRun.h"
 #include "tools/study/StudyTables.h"
+#include "tools/study/SvgLinePlot.h"
 
 namespace sutura::study {
 namespace {
@@ -290,11 +291,139 @@ std::string whereTable(const Family& gen, const Family& gmsh, const std::string&
                     fmt("%.3f", mm(std::sqrt(sc.first / sc.second))),
                     fmt("%.3f", mm(std::sqrt(byAngleU[bin] / sc.second)))});
   std::string out = markdownTable({"azimuth φ", "Gmsh nodes", "RMS Δ mm", "RMS u mm"}, rows);
+  // By distance from the rim circle (ρ = base radius, y = 0: the fixed-to-sliding edge
+  // runs along it) and from the apex (the pole of the generated mesh).
+  double rim = 0, top = 0;
+  for (Eigen::Index n = 0; n < points.cols(); ++n) {
+    const Vec3 p = points.col(n);
+    if (std::abs(p.y()) < 1e-9) rim = std::max(rim, std::hypot(p.x(), p.z()));
+    top = std::max(top, p.y());
+  }
+  auto binned = [&](const char* title, const std::vector<double>& edgesMm, auto distance) {
+    std::vector<double> sum(edgesMm.size(), 0), sumU(edgesMm.size(), 0);
+    std::vector<int> count(edgesMm.size(), 0);
+    for (Eigen::Index n = 0; n < points.cols(); ++n) {
+      const double d = mm(distance(Vec3(points.col(n))));
+      size_t b = edgesMm.size() - 1;
+      while (b > 0 && d < edgesMm[b]) --b;
+      sum[b] += (ua.segment<3>(3 * n) - ub.segment<3>(3 * n)).squaredNorm();
+      sumU[b] += ua.segment<3>(3 * n).squaredNorm();
+      ++count[b];
+    }
+    std::vector<std::vector<std::string>> r;
+    for (size_t b = 0; b < edgesMm.size(); ++b) {
+      if (!count[b]) continue;
+      const std::string range = b + 1 < edgesMm.size()
+                                    ? fmt("%.0f", edgesMm[b]) + " to " + fmt("%.0f", edgesMm[b + 1]) + " mm"
+                                    : "≥ " + fmt("%.0f", edgesMm[b]) + " mm";
+      r.push_back({range, std::to_string(count[b]), fmt("%.3f", mm(std::sqrt(sum[b] / count[b]))),
+                   fmt("%.3f", mm(std::sqrt(sumU[b] / count[b])))});
+    }
+    return "\n" + markdownTable({title, "Gmsh nodes", "RMS Δ mm", "RMS u mm"}, r);
+  };
+  out += binned("distance from the rim", {0, 5, 10, 20, 40},
+                [&](const Vec3& p) { return std::hypot(std::hypot(p.x(), p.z()) - rim, p.y()); });
+  out += binned("distance from the apex", {0, 5, 10, 20, 40},
+                [&](const Vec3& p) { return std::hypot(std::hypot(p.x(), p.z()), p.y() - top); });
   out += "\nSkin nodes: RMS Δ " + fmt("%.3f", mm(std::sqrt(skinSum / std::max(1, skinCount)))) + " mm (" +
          std::to_string(skinCount) +
          " nodes); the others: " + fmt("%.3f", mm(std::sqrt(innerSum / std::max(1, innerCount)))) + " mm (" +
          std::to_string(innerCount) + " nodes).\n";
   return out;
+}
+
+// Each family's three finest fields interpolated at the finest Gmsh nodes and extrapolated
+// node by node, u∞ = u3 + (u3 - u2) h3^p / (h2^p - h3^p), with the order p that the RMS of
+// the successive differences there shows (‖u2 - u1‖ / ‖u3 - u2‖ = (h1^p - h2^p) / (h2^p - h3^p),
+// h = 1 / refinement). Says how far each finest field is from its own limit and whether the
+// two limits agree: a difference of the finest pair that is the sum of two discretisation
+// errors, or two families converging to different answers.
+struct Extrapolation {
+  bool valid = false;
+  double order = NAN;
+  Vector limit, finest;
+};
+
+double rmsOf(const Vector& v) { return rmsNorm(v); }
+
+Extrapolation extrapolate(const Family& f, const std::string& stage, const Eigen::Matrix3Xd& points) {
+  Extrapolation e;
+  if (f.levels.size() < 3) return e;
+  std::vector<Vector> u;
+  std::vector<double> h;
+  for (size_t i = f.levels.size() - 3; i < f.levels.size(); ++i) {
+    const StageNumbers* st = f.levels[i].run.stage(stage);
+    if (!st) return e;
+    u.push_back(interpolateField(f.levels[i].run.originalMesh, displacement(*st), points));
+    h.push_back(1 / f.levels[i].refinement);
+  }
+  const double d12 = rmsOf(u[1] - u[0]), d23 = rmsOf(u[2] - u[1]);
+  if (!(d23 > 0) || !(d12 > d23)) return e;
+  auto ratio = [&](double p) {
+    return (std::pow(h[0], p) - std::pow(h[1], p)) / (std::pow(h[1], p) - std::pow(h[2], p));
+  };
+  const double wanted = d12 / d23;
+  double lo = 0.05, hi = 8;
+  if (!(ratio(lo) < wanted && ratio(hi) > wanted)) return e;
+  for (int k = 0; k < 100; ++k) (ratio(0.5 * (lo + hi)) < wanted ? lo : hi) = 0.5 * (lo + hi);
+  e.order = 0.5 * (lo + hi);
+  const double c = std::pow(h[2], e.order) / (std::pow(h[1], e.order) - std::pow(h[2], e.order));
+  e.finest = u[2];
+  e.limit = u[2] + c * (u[2] - u[1]);
+  e.valid = true;
+  return e;
+}
+
+std::string extrapolatedTable(const Family& gen, const Family& gmsh, const std::string& stage) {
+  if (gmsh.levels.empty()) return "";
+  const StageNumbers* last = gmsh.levels.back().run.stage(stage);
+  if (!last) return "";
+  const Eigen::Matrix3Xd& points = gmsh.levels.back().run.originalMesh.points;
+  const Extrapolation a = extrapolate(gen, stage, points), b = extrapolate(gmsh, stage, points);
+  const double scale = rmsOf(displacement(*last));
+  auto rel = [&](const Vector& v) { return fmt("%.2f %%", 100 * rmsOf(v) / scale); };
+  std::vector<std::vector<std::string>> rows;
+  for (const auto& [name, e] : {std::pair<std::string, const Extrapolation&>{"generated", a}, {"Gmsh", b}})
+    rows.push_back({name, e.valid ? fmt("%.2f", e.order) : "n/a", e.valid ? rel(e.finest - e.limit) : "n/a"});
+  std::string out =
+      markdownTable({"family", "field order p", "finest field − its limit (RMS / RMS u)"}, rows);
+  if (a.valid && b.valid)
+    out += "\nLimits against each other: RMS " + rel(a.limit - b.limit) +
+           "; finest fields against each other " + rel(a.finest - b.finest) +
+           " (at the finest Gmsh nodes).\n";
+  else
+    out += "\nNo extrapolation (the successive differences do not fall).\n";
+  return out;
+}
+
+// Field RMS differences (% of RMS u) against thousands of tetrahedra: the cross-family
+// difference pair by pair (x: the generated mesh's tets) and each family's successive change
+// (x: the finer mesh's tets).
+void addPlotSeries(PlotPanel& panel, const std::string& stem, const std::string& colour, const Family& gen,
+                   const Family& gmsh, const std::string& stage) {
+  auto tets = [&](const Level& l) {
+    const StageNumbers* s = l.run.stage(stage);
+    return s ? s->tets / 1000.0 : NAN;
+  };
+  auto relative = [](const std::optional<FieldDifference>& d) {
+    return d && d->rmsMagnitude > 0 ? 100 * d->rmsDifference / d->rmsMagnitude : NAN;
+  };
+  PlotSeries cross{stem + ": generated vs Gmsh", colour, false, {}, {}};
+  for (size_t i = 0; i < std::min(gen.levels.size(), gmsh.levels.size()); ++i) {
+    const double y = relative(fieldDifference(gmsh.levels[i].run, gen.levels[i].run, stage));
+    if (std::isfinite(y)) cross.x.push_back(tets(gen.levels[i])), cross.y.push_back(y);
+  }
+  panel.series.push_back(cross);
+  for (const Family* f : {&gen, &gmsh}) {
+    PlotSeries own{stem + ": " + f->name + " successive", colour, true, {}, {}};
+    for (size_t i = 1; i < f->levels.size(); ++i) {
+      const double y = relative(fieldDifference(f->levels[i - 1].run, f->levels[i].run, stage));
+      if (std::isfinite(y)) own.x.push_back(tets(f->levels[i])), own.y.push_back(y);
+    }
+    if (f == &gmsh)
+      own.colour = colour == "#1f77b4" ? "#aec7e8" : colour == "#d62728" ? "#ff9896" : "#98df8a";
+    panel.series.push_back(own);
+  }
 }
 
 }  // namespace
@@ -305,9 +434,9 @@ int runFamiliesStudy(const StudyOptions& options, const std::string& command) {
     scenes = {"scenes/reduction_symmetric.xml", "scenes/reduction_asymmetric.xml",
               "scenes/reduction_front_rear.xml"};
   std::vector<int> resolutions =
-      options.resolutions.empty() ? std::vector<int>{8, 12, 17, 26} : options.resolutions;
+      options.resolutions.empty() ? std::vector<int>{10, 14, 19, 25} : options.resolutions;
   std::sort(resolutions.begin(), resolutions.end());
-  std::vector<double> sizes = options.sizes.empty() ? std::vector<double>{12, 8, 5.6, 4} : options.sizes;
+  std::vector<double> sizes = options.sizes.empty() ? std::vector<double>{9, 6.5, 4.8, 3.6} : options.sizes;
   std::sort(sizes.rbegin(), sizes.rend());
   const std::string out = options.out.empty() ? sourcePath("docs/studies/families.md") : options.out;
   const fs::path meshDir = fs::path(SUTURA_BINARY_DIR) / "study-meshes";
@@ -328,6 +457,11 @@ int runFamiliesStudy(const StudyOptions& options, const std::string& command) {
       "meshes of each family (q = q∞ + C h^p, h ∝ 1/resolution or h).\n\n";
   bool allConverged = true;
   std::string verdicts;
+  std::vector<PlotPanel> panels = {
+      {"suture", "thousand tetrahedra", "field RMS difference, % of RMS u", {}},
+      {"gravity", "thousand tetrahedra", "field RMS difference, % of RMS u", {}}};
+  const char* colours[] = {"#1f77b4", "#d62728", "#2ca02c"};
+  int sceneIndex = 0;
   for (const std::string& scene : scenes) {
     const std::string xml = readText(scene);
     const std::string stem = fs::path(scene).stem().string();
@@ -383,6 +517,9 @@ int runFamiliesStudy(const StudyOptions& options, const std::string& command) {
       gmsh.levels.push_back(std::move(level));
     }
     md += "## " + scene + "\n\n";
+    for (int k = 0; k < 2; ++k)
+      addPlotSeries(panels[k], stem, colours[sceneIndex % 3], gen, gmsh, k == 0 ? "suture" : "gravity");
+    ++sceneIndex;
     for (const std::string stage : {"suture", "gravity"}) {
       md += "### Stage " + stage + "\n\nGenerated family:\n\n" + levelsTable(gen, stage) +
             "\nGmsh family:\n\n" + levelsTable(gmsh, stage) +
@@ -393,7 +530,10 @@ int runFamiliesStudy(const StudyOptions& options, const std::string& command) {
             "\nGenerated against Gmsh, pair by pair (field at the Gmsh nodes, "
             "the generated field interpolated; then the RMS the other way round):\n\n" +
             crossTable(gen, gmsh, stage) + "\nObserved orders and Richardson values:\n\n" +
-            ordersTable(gen, gmsh, stage) + "\nWhere the finest pair differs (at the Gmsh nodes):\n\n" +
+            ordersTable(gen, gmsh, stage) +
+            "\nThe whole field extrapolated per family (three finest levels, node by node at the finest "
+            "Gmsh nodes):\n\n" +
+            extrapolatedTable(gen, gmsh, stage) + "\nWhere the finest pair differs (at the Gmsh nodes):\n\n" +
             whereTable(gen, gmsh, stage) + "\n";
       if (!gen.levels.empty() && !gmsh.levels.empty()) {
         const auto d = fieldDifference(gmsh.levels.back().run, gen.levels.back().run, stage);
@@ -411,6 +551,11 @@ int runFamiliesStudy(const StudyOptions& options, const std::string& command) {
       }
     }
   }
+  const std::string plot = fs::path(out).replace_extension(".svg").string();
+  writeFile(plot, svgLinePlot("Generated against Gmsh (solid) and successive refinements (dashed: generated "
+                              "dark, Gmsh light)",
+                              panels));
+  md += "Plot: `" + fs::path(plot).filename().string() + "`.\n\n";
   md += "## Verdict (computed)\n\n" + verdicts + "\n";
   if (!allConverged)
     md += "Some runs did **not** converge (marked **NO** above): their numbers are the last iterate.\n\n";

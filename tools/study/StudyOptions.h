@@ -1,7 +1,7 @@
 #pragma once
 // The command line every study subcommand shares:
 //   [SCENE...] [--solver kinsol|dr|cg] [--set node/component.field=value]... [--out FILE]
-//   [--resolutions 4,6,8,10] [--sizes 12,8,5.6,4] [--layers-per-resolution X]
+//   [--resolutions 4,6,8,10] [--sizes 9,6.5,4.8,3.6] [--layers-per-resolution X]
 #include <string>
 #include <vector>
 
