@@ -18,11 +18,11 @@
 -->
 <Scene>
   <!-- Pre-operative breast: sphere R = 9 cm centred 2 cm behind the trunk plane, 1026 mL before
-       incision (macromastia ~1000 mL, MRI n = 400; docs/materials.md). resolution 6 with 24
-       angular layers gives 1536 tetrahedra (the paper used 1539); the rear sectors' edges fall
+       incision (macromastia ~1000 mL, MRI n = 400; docs/materials.md). resolution 6 gives 1520
+       tetrahedra with the automatic 32 angular layers (the paper used 1539); the rear sectors' edges fall
        on layers, and an even layer count makes the mesh mirror-symmetric. Matching left/right meshes (perturbation 0): the case stays mirror-symmetric. -->
   <BreastGeometry name="breast" radius="0.09" truncation="0.02" alphaL="30" alphaR="30" resolution="6"
-                  angularLayers="24" rearAngleLeft="30" rearAngleRight="30" rearInnerRadius="0"/>
+                  rearAngleLeft="30" rearAngleRight="30" rearInnerRadius="0"/>
 
   <Node name="suture">
     <!-- Breast fat + gland: E = 3.0 kPa (in vivo aspiration, 7 volunteers, Payan group; docs/materials.md);

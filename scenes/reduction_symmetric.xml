@@ -11,7 +11,7 @@
 -->
 <Scene>
   <!-- Pre-operative breast: sphere R = 9 cm centred 2 cm behind the trunk plane, 1026 mL before
-       incision (macromastia ~1000 mL, MRI n = 400; docs/materials.md). resolution 6 gives 1216
+       incision (macromastia ~1000 mL, MRI n = 400; docs/materials.md). resolution 6 gives 1520
        tetrahedra (the paper used 1246). Matching left/right meshes here (perturbation 0), so
        the symmetric result can be checked for symmetry. -->
   <!-- The base is RELEASED next to each cut face over 30 deg (BreastGeometry's rear sectors from

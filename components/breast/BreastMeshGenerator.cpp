@@ -158,8 +158,11 @@ int symmetryTwos(const BreastShape& s) { return s.mirrorSymmetric() ? 1 : 0; }
 
 int automaticAngularLayers(const BreastShape& s) {
   const Meridian m(s);
-  const int wanted =
-      std::max(3, static_cast<int>(std::lround(s.keptAngle() * 0.5 * m.a / meridianSpacing(s))));
+  // The φ step at the rim (radius a) equals the meridian spacing, so that the azimuth is
+  // refined like the meridian where the released sectors and cut faces are (at half that
+  // density the families study measured 2 layers per released sector and twice the
+  // cross-family field difference: docs/studies/families.md).
+  const int wanted = std::max(3, static_cast<int>(std::lround(s.keptAngle() * m.a / meridianSpacing(s))));
   // A multiple of the widest merged layer near the axis (times 2 for a symmetric shape), if
   // that is within 1/8 of the wanted count; else merge fewer.
   const std::vector<int> level = wantedLevels(s, wanted);
@@ -198,17 +201,19 @@ struct LayerPlan {
 };
 
 // Rear layer counts multiples of 2^c for the largest c (at most the inner column's level)
-// that keeps the rear layers within [2/3, 3/2] of the nominal width; returns c.
+// that keeps the rear layers within [1/2, 1] of the nominal width (rounded up: a released
+// sector, next to a cut face, is never coarser in φ than the rest and gains layers as the
+// count grows; the back between the sectors takes the wider layers); returns c.
 int planRearLayers(const BreastShape& s, LayerPlan& plan, double nominal) {
   const double betaR = s.rearRightDeg * BreastShape::degree, betaL = s.rearLeftDeg * BreastShape::degree;
   const int layers = plan.layers;
   int& mR = plan.mR;
   int& mL = plan.mL;
   auto rearLayers = [&](double beta, int unit) {
-    return beta > 0 ? unit * std::max(1, static_cast<int>(std::lround(beta / (nominal * unit)))) : 0;
+    return beta > 0 ? unit * std::max(1, static_cast<int>(std::ceil(beta / (nominal * unit) - 1e-9))) : 0;
   };
   auto fits = [&](double beta, int count) {
-    return count == 0 || (beta / count >= nominal * 2 / 3 && beta / count <= nominal * 1.5);
+    return count == 0 || (beta / count >= nominal / 2 && beta / count <= nominal * (1 + 1e-9));
   };
   int c = plan.level[std::max(plan.iInner, 1)];
   for (; c > 0; --c) {

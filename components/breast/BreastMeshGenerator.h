@@ -52,8 +52,8 @@ struct BreastMeshInfo {
 // empty when the shape can be meshed.
 std::vector<std::pair<std::string, std::string>> shapeProblems(const BreastShape& shape);
 
-// Layers in φ chosen when shape.angularLayers == 0: the circumferential spacing at half
-// the base radius matches the meridian spacing, rounded to a multiple of the widest merged
+// Layers in φ chosen when shape.angularLayers == 0: the circumferential spacing at the
+// rim (the base radius) matches the meridian spacing, rounded to a multiple of the widest merged
 // layer near the axis (twice that for a mirror-symmetric shape, whose count is then even).
 int automaticAngularLayers(const BreastShape& shape);
 

@@ -88,7 +88,7 @@ void save(const std::string& name, const std::string& svg) {
 TEST(BreastFigures, DrawTheIncisedBreastAndItsClosingGuess) {
   BreastShape s;
   s.rearLeftDeg = s.rearRightDeg = 30;
-  s.angularLayers = 24;  // as scenes/reduction_front_rear.xml
+  // automatic angular layers, as scenes/reduction_front_rear.xml
   const TetMesh m = generateBreastMesh(s);
   const SvgView rear{"rear", Vec3(0, 1, 0), Vec3(0, 0, 1)};
   const std::string front = draw(m, m.points, SvgView::frontal(), "front + rear incision: frontal view");

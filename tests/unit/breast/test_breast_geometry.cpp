@@ -29,8 +29,8 @@ double phiOf(const Vec3& p) { return std::atan2(-p.x(), -p.z()); }
 double rhoOf(const Vec3& p) { return std::hypot(p.x(), p.z()); }
 
 TEST(BreastGeometry, DefaultTetCountIsNearThePapers) {
-  // The paper's meshes have 1246, 1376 and 1539 tetrahedra (§6.2-6.4); ours 1216 at n = 6
-  // (16 layers, 8 next to the axis).
+  // The paper's meshes have 1246, 1376 and 1539 tetrahedra (§6.2-6.4); ours 1520 at n = 6
+  // (32 layers, 8 next to the axis).
   BreastShape asym;
   asym.alphaLeftDeg = 15;
   asym.alphaRightDeg = 45;
@@ -280,13 +280,14 @@ TEST(BreastGeometry, CoreNearTheAxisIsCoarsenedAgainstSlivers) {
       EXPECT_LT(m.tetCount(), 130000);
     }
   }
-  // With a rear cut up to the axis the merged layers keep the rear sectors' edges (19° measured);
-  // the asymmetric perturbed shape (16.5° measured at n = 25).
+  // With a rear cut up to the axis the merged layers keep the rear sectors' edges (13.4°
+  // measured: the sectors' layers are up to twice as fine as the rest, never coarser); the
+  // asymmetric perturbed shape (16.5° measured at n = 25).
   BreastShape rear = frontRear();
   rear.meridianSubdivisions = 20;
   BreastMeshInfo info;
   generateBreastMesh(rear, &info);
-  EXPECT_GE(info.quality.minDihedralDegrees, 15.0);
+  EXPECT_GE(info.quality.minDihedralDegrees, 12.0);
   EXPECT_GT(info.coarseColumns, 0);
   BreastShape asym;
   asym.alphaLeftDeg = 15;
@@ -448,14 +449,17 @@ TEST(BreastGeometry, WarnsWhenARearSectorSpansOneLayer) {
            message.text.find("spans one angular layer") != std::string::npos;
     return n;
   };
-  // 16 layers of 18.75 deg: 10 deg rounds to one layer, 30 deg to two.
+  // 16 layers of 18.75 deg: 10 deg rounds up to one layer, 30 deg to two.
+  EXPECT_EQ(warnings(R"(<Scene><BreastGeometry angularLayers="16" rearAngleLeft="10" rearAngleRight="30" )"
+                     R"(rearInnerRadius="0"/></Scene>)"),
+            1);
+  EXPECT_EQ(warnings(R"(<Scene><BreastGeometry angularLayers="16" rearAngleLeft="30" rearAngleRight="30" )"
+                     R"(rearInnerRadius="0"/></Scene>)"),
+            0);
+  // The automatic layers (32 of 9.4 deg at resolution 6) give a 10 deg sector two layers.
   EXPECT_EQ(
       warnings(
           R"(<Scene><BreastGeometry rearAngleLeft="10" rearAngleRight="30" rearInnerRadius="0"/></Scene>)"),
-      1);
-  EXPECT_EQ(
-      warnings(
-          R"(<Scene><BreastGeometry rearAngleLeft="30" rearAngleRight="30" rearInnerRadius="0"/></Scene>)"),
       0);
 }
 
