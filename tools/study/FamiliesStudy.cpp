@@ -408,14 +408,15 @@ void addPlotSeries(PlotPanel& panel, const std::string& stem, const std::string&
   auto relative = [](const std::optional<FieldDifference>& d) {
     return d && d->rmsMagnitude > 0 ? 100 * d->rmsDifference / d->rmsMagnitude : NAN;
   };
-  PlotSeries cross{stem + ": generated vs Gmsh", colour, false, {}, {}};
+  const std::string name = stem.rfind("reduction_", 0) == 0 ? stem.substr(10) : stem;
+  PlotSeries cross{name + " gen/Gmsh", colour, false, {}, {}};
   for (size_t i = 0; i < std::min(gen.levels.size(), gmsh.levels.size()); ++i) {
     const double y = relative(fieldDifference(gmsh.levels[i].run, gen.levels[i].run, stage));
     if (std::isfinite(y)) cross.x.push_back(tets(gen.levels[i])), cross.y.push_back(y);
   }
   panel.series.push_back(cross);
   for (const Family* f : {&gen, &gmsh}) {
-    PlotSeries own{stem + ": " + f->name + " successive", colour, true, {}, {}};
+    PlotSeries own{name + (f == &gen ? " gen" : " Gmsh"), colour, true, {}, {}};
     for (size_t i = 1; i < f->levels.size(); ++i) {
       const double y = relative(fieldDifference(f->levels[i - 1].run, f->levels[i].run, stage));
       if (std::isfinite(y)) own.x.push_back(tets(f->levels[i])), own.y.push_back(y);
