@@ -69,7 +69,7 @@ void BreastGeometry::init() {
   if (info_.quality.minDihedralDegrees < 10 && shape_.twoResolutions())
     info(
         "some tetrahedra are flat (min dihedral angle below 10 deg): the transition layer between the two "
-        "resolutions is one layer of the coarser half wide, thin next to the axis against the coarser triangles");
+        "resolutions is two layers of the coarser half wide, thin next to the axis against the coarser triangles");
   else if (info_.quality.minDihedralDegrees < 10)
     warn(
         "some tetrahedra are flat (min dihedral angle below 10 deg). The tetrahedra along the axis have the angle of "

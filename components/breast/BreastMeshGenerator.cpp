@@ -682,11 +682,12 @@ TetMesh generateTwoResolutions(const BreastShape& s, BreastMeshInfo* info) {
   const double deg = BreastShape::degree, theta = s.keptAngle();
   const double middle = s.alphaRightDeg * deg + theta / 2;
   const int nR = s.meridianSubdivisions, nL = s.leftSubdivisions(), nF = std::max(nR, nL);
-  // The transition layer is as wide as a layer of the coarser half.
+  // The transition layer is as wide as two automatic layers of the coarser half (one gave
+  // cells next to the axis flatter than 3 degrees once the rim layers matched the meridian).
   BreastShape coarse = s;
   coarse.meridianSubdivisions = std::min(nR, nL);
   coarse.meridianSubdivisionsLeft = 0;
-  const double width = theta / automaticAngularLayers(coarse);
+  const double width = 2 * theta / automaticAngularLayers(coarse);
 
   // Each half: half the automatic layers of the whole range at its resolution (so that they
   // keep its merging at the axis), over half the range less half the transition layer.
