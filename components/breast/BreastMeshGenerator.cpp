@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <optional>
 #include <random>
@@ -19,26 +20,57 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 
 // The meridian half-section as a curvilinear triangle O (axis foot) - B (rim) - A (apex),
-// sides O-B on the trunk plane, O-A on the axis, B-A on the sphere. A lattice point with
+// sides O-B on the trunk plane, O-A on the axis, B-A on the skin. A lattice point with
 // barycentric weights (λB, λA) maps to the straight triangle plus the bulge of the arc,
-// blended linearly (exact on all three sides).
+// blended linearly (exact on all three sides). The arc is the skin seen from the centre
+// (0, -d, 0) at elevations ψ in [ψB, π/2], uniform in ψ: on the sphere its radius is R
+// (uniform in arc length); with a radial profile (BreastShape::skinRadius) it is the
+// profile's along each ray, and section(φ) gives the meridian's own ψB, a and h.
 struct Meridian {
   double R, d, a, h, psiB;
+  const std::function<double(const Vec3&)>* profile = nullptr;  // null: the sphere
+  double phi = 0;                                               // of this section (profile only)
+  double rimOffset = 0;  // y of the skin at ψB (profile only: a ragged scan edge), faded out along the arc
   explicit Meridian(const BreastShape& s)
       : R(s.radius),
         d(s.truncation),
         a(s.baseRadius()),
         h(s.apexHeight()),
-        psiB(std::asin(s.truncation / s.radius)) {}
+        psiB(std::asin(s.truncation / s.radius)),
+        profile(s.skinRadius ? &s.skinRadius : nullptr) {}
   double arcLength() const { return R * (kPi / 2 - psiB); }
+  // Skin radius at elevation ψ in this section.
+  double skin(double psi) const {
+    if (!profile) return R;
+    return (*profile)(Vec3(-std::cos(psi) * std::sin(phi), std::sin(psi), -std::cos(psi) * std::cos(phi)));
+  }
+  // The section at φ: for the sphere the same; with a profile the rim elevation ψB (the ray
+  // that meets the skin on y = 0: r(ψ) sin ψ = d, by bisection), base radius and height.
+  Meridian section(double phiOfSection) const {
+    Meridian m = *this;
+    if (!profile) return m;
+    m.phi = phiOfSection;
+    double lo = 0, hi = kPi / 2;
+    if (d > 0)
+      for (int it = 0; it < 60; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        (m.skin(mid) * std::sin(mid) < d ? lo : hi) = mid;
+      }
+    m.psiB = d > 0 ? hi : 0.0;  // the side that meets the skin in front of the chest
+    m.a = m.skin(m.psiB) * std::cos(m.psiB);
+    m.rimOffset = m.skin(m.psiB) * std::sin(m.psiB) - d;
+    m.h = m.skin(kPi / 2) - d;
+    return m;
+  }
   // (ρ, y) of the lattice point.
   Vec2 map(double lB, double lA) const {
     Vec2 p(lB * a, lA * h);
     const double s = lB + lA;
     if (s > 1e-14) {
-      const double t = lA / s;  // 0 at the rim B, 1 at the apex A, uniform in arc length
+      const double t = lA / s;  // 0 at the rim B, 1 at the apex A, uniform in ψ
       const double psi = psiB + t * (kPi / 2 - psiB);
-      const Vec2 arc(R * std::cos(psi), -d + R * std::sin(psi));
+      const double r = skin(psi);
+      const Vec2 arc(r * std::cos(psi), -d + r * std::sin(psi) - (1 - t) * rimOffset);
       const Vec2 chord((1 - t) * a, t * h);
       p += s * (arc - chord);
     }
@@ -337,6 +369,43 @@ struct NodeTags {
   std::vector<std::int64_t> order;  // the order that decides every diagonal
 };
 
+// The layer boundary of angle ph (placeNodes places axis nodes at 0, others at plan.phi[k]).
+int sectionOf(double ph, const LayerPlan& plan) {
+  const auto it = std::lower_bound(plan.phi.begin(), plan.phi.end(), ph - 1e-12);
+  return it == plan.phi.end() ? 0 : static_cast<int>(it - plan.phi.begin());
+}
+
+// With a radial profile, a section whose lattice triangles do not all keep their orientation
+// would fold the mesh: refused with the meridian and the point (model coordinates, m).
+void checkSections(const std::vector<Meridian>& section, const LayerPlan& plan,
+                   const std::vector<Vec2>& offset, const Lattice& lattice) {
+  const int n = plan.n;
+  for (size_t k = 0; k < section.size(); ++k) {
+    const double frac = double(k) / plan.layers;
+    auto at = [&](int i, int j) {
+      const Vec2 o = i > 0 ? Vec2(offset[lattice.lat(i, j)] * frac) : Vec2(Vec2::Zero());
+      return section[k].map(double(i) / n + o.x(), double(j) / n + o.y());
+    };
+    auto area = [](const Vec2& p, const Vec2& q, const Vec2& r) {
+      return (q - p).x() * (r - p).y() - (q - p).y() * (r - p).x();
+    };
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; i + j < n; ++j) {
+        const Vec2 p = at(i, j), q = at(i + 1, j), r = at(i, j + 1);
+        bool bad = !(area(p, q, r) > 0);
+        if (!bad && i + j + 2 <= n) bad = !(area(q, at(i + 1, j + 1), r) > 0);
+        if (bad) {
+          const double ph = section[k].phi;
+          const Vec3 point(-q.x() * std::sin(ph), q.y(), -q.x() * std::cos(ph));
+          throw std::domain_error("the meridian section at phi = " + std::to_string(degrees(ph)) +
+                                  " deg folds near the point (" + std::to_string(point.x()) + ", " +
+                                  std::to_string(point.y()) + ", " + std::to_string(point.z()) +
+                                  ") m: the skin is not star-shaped about the centre (0, -d, 0) there");
+        }
+      }
+  }
+}
+
 // Positions of every node, and their tags. The order (|2k - layers|, lattice node, k), axis
 // nodes first, is invariant under the mirror k -> layers - k up to the last key, which only
 // decides between a node and its mirror image: for a symmetric shape those never share an
@@ -352,8 +421,12 @@ NodeTags placeNodes(const Meridian& mer, const LayerPlan& plan, const Lattice& l
   tags.i.assign(nodeCount, 0);
   tags.j.assign(nodeCount, 0);
   tags.order.resize(nodeCount);
+  // One section per layer boundary (the sphere's are all alike; a profile's differ).
+  std::vector<Meridian> section;
+  for (int k = 0; k <= layers; ++k) section.push_back(mer.section(plan.phi[k]));
+  if (mer.profile) checkSections(section, plan, offset, lattice);
   auto place = [&](int g, int i, int j, double lB, double lA, double ph) {
-    const Vec2 m = mer.map(lB, lA);
+    const Vec2 m = mer.profile ? section[sectionOf(ph, plan)].map(lB, lA) : mer.map(lB, lA);
     mesh.points.col(g) = Vec3(-m.x() * std::sin(ph), m.y(), -m.x() * std::cos(ph));
     tags.i[g] = i;
     tags.j[g] = j;
@@ -376,7 +449,7 @@ NodeTags placeNodes(const Meridian& mer, const LayerPlan& plan, const Lattice& l
         }
   // Exact positions where they matter: the rim on y = 0, the skin on the sphere.
   for (int k = 0; k <= layers; ++k) mesh.points(1, lattice.node(n, 0, k)) = 0.0;
-  mesh.points.col(n) = Vec3(0, mer.h, 0);
+  mesh.points.col(n) = Vec3(0, section[0].h, 0);
   return tags;
 }
 

@@ -13,7 +13,10 @@
 // (rearLeft), from the rim inward to the radius ρ = rearInnerRadius. Those base parts are
 // then sutured onto the trunk (f_y = 0, sliding) instead of being fixed.
 #include <cmath>
+#include <functional>
 #include <numbers>
+
+#include "framework/base/Types.h"
 
 namespace sutura::breast {
 
@@ -32,6 +35,13 @@ struct BreastShape {
   double rearInnerRadius = 0;  // m: the rear slit runs from the rim inward to this radius
   double perturbation = 0;     // fraction of a meridian step; left and right faces then differ
   unsigned seed = 1;           // of the perturbation
+  // Optional radial profile (a scanned breast, components/scan/ScannedBreast.h): the skin's
+  // distance, m, from the centre (0, -d, 0) along the unit direction u (u.y > 0 above the
+  // trunk plane). Empty: the sphere of `radius`. With a profile, `radius` and `truncation`
+  // are nominal sizes (element spacing, layer counts) and every meridian section φ has its
+  // own rim (where the ray meets y = 0), base radius and skin arc; it may throw to refuse
+  // a direction (a scan that is not star-shaped about the centre).
+  std::function<double(const Vec3& u)> skinRadius;
 
   static constexpr double degree = std::numbers::pi / 180.0;
   double apexHeight() const { return radius - truncation; }                                   // h = R - d
@@ -46,10 +56,11 @@ struct BreastShape {
   // The two halves meshed at different resolutions.
   bool twoResolutions() const { return leftSubdivisions() != meridianSubdivisions; }
   // Mirror symmetric under x -> -x (the plane φ = π halves the kept range): equal wedge and
-  // rear angles, one resolution, no perturbation.
+  // rear angles, one resolution, no perturbation, no radial profile (a scan is never exactly
+  // symmetric).
   bool mirrorSymmetric() const {
     return alphaLeftDeg == alphaRightDeg && rearLeftDeg == rearRightDeg && perturbation == 0 &&
-           !twoResolutions();
+           !twoResolutions() && !skinRadius;
   }
   // Volume of the truncated sphere (a spherical cap of height h): π h² (3R - h) / 3.
   double capVolume() const {

@@ -1,0 +1,139 @@
+#pragma once
+// <ScannedBreast>: the pre-operative breast of a patient from a 3-D surface scan (STL, OBJ or
+// PLY, any unit), in the model frame of docs/model.md, meshed by the generator of
+// <BreastGeometry> with the same regions and fields, so that a scene runs on a scan by
+// replacing that one element:
+//
+//   <ScannedBreast name="breast" file="scan.stl" scale="0.001" nipple="88.6 35.8 879.8"
+//                  chestPoint="120 -40 900" chestNormal="-0.49 0.87 0.10" up="-0.25 -0.25 0.94"
+//                  alphaL="30" alphaR="30" resolution="6"/>
+//
+// The frame (ScanFrame.h): y along chestNormal (out of the chest), origin at the foot of the
+// nipple on the chest plane, z along `up` made normal to y, x = y × z. The shape must be
+// star-shaped about a centre (0, -d, 0) on the axis (d by a least-squares sphere fit of the
+// scan in front of the chest, or `centreDepth`): every ray from the centre above the chest
+// plane crosses the skin once. The skin radius along each ray is found by ray casting
+// against the scan (SurfaceRays.h); the generator's meridian sections follow it
+// (BreastShape::skinRadius). A scan that is crossed twice by a ray, that has a hole, that
+// does not reach the chest plane, whose nipple mark is off the skin or whose unit looks
+// wrong is an InputError saying where (the ray direction and the point, in the scan's own
+// coordinates), never a folded mesh.
+#include <memory>
+
+#include "components/breast/BreastMeshGenerator.h"
+#include "components/exporters/GeometryReport.h"
+#include "components/scan/ScanFrame.h"
+#include "components/scan/SurfaceRays.h"
+#include "framework/core/Component.h"
+#include "framework/mechanics/MeshProvider.h"
+
+namespace sutura {
+
+class ScannedBreast : public Component, public MeshProvider, public GeometryReport {
+ public:
+  RequiredData<FilePath> file{
+      this, "file", "Skin surface of the scan: binary or ASCII STL, OBJ or PLY (relative to the scene file)",
+      NonEmpty()};
+  Data<double> scale{this, "scale",
+                     1.0,  "Factor from the scan's length unit to metres (0.001 for a scan in mm)",
+                     "",   Positive()};
+  RequiredData<Vec3> nipple{
+      this, "nipple",
+      "The nipple (apex A) on the scan, in the scan's coordinates and unit: the model's axis runs "
+      "through it normal to the chest plane"};
+  RequiredData<Vec3> chestPoint{
+      this, "chestPoint",
+      "A point of the chest-wall plane (the model's trunk plane y = 0), scan coordinates"};
+  RequiredData<Vec3> chestNormal{
+      this, "chestNormal",
+      "Normal of the chest-wall plane pointing out of the chest (the model's y axis), scan "
+      "coordinates"};
+  RequiredData<Vec3> up{
+      this, "up",
+      "The patient's up direction in the scan's coordinates (the model's z axis is its part "
+      "within the chest plane)"};
+  Data<double> centreDepth{
+      this, "centreDepth", -1.0,
+      "Depth d behind the chest plane of the centre (0, -d, 0) the skin is seen from (rays); "
+      "-1 = automatic (least-squares sphere fit of the scan in front of the chest)",
+      "m"};
+  Data<double> nippleTolerance{
+      this,
+      "nippleTolerance",
+      0.005,
+      "How far the nipple mark may lie from the skin along the axis; within it the apex "
+      "is snapped onto the skin, beyond it the scan is refused",
+      "m",
+      Positive()};
+  Data<double> alphaL{
+      this,  "alphaL",
+      30.0,  "Left angle of the frontal wedge (as BreastGeometry: left cut face at phi = -alphaL)",
+      "deg", InRange(0, 120)};
+  Data<double> alphaR{this,  "alphaR",
+                      30.0,  "Right angle of the frontal wedge: the right cut face is at phi = +alphaR",
+                      "deg", InRange(0, 120)};
+  Data<int> resolution{this, "resolution",   6, "Element layers along each side of the meridian section",
+                       "",   InRange(2, 200)};
+  Data<int> angularLayers{
+      this, "angularLayers",
+      0,    "Element layers in phi over the kept range; 0 = automatic (as BreastGeometry)",
+      "",   InRange(0, 2000)};
+  Data<double> rearAngleLeft{this,
+                             "rearAngleLeft",
+                             0.0,
+                             "Rear incision, left (as BreastGeometry): base cut free over phi in [-alphaL - "
+                             "rearAngleLeft, -alphaL]",
+                             "deg",
+                             NonNegative()};
+  Data<double> rearAngleRight{
+      this,  "rearAngleRight",
+      0.0,   "Rear incision, right: base cut free over phi in [alphaR, alphaR + rearAngleRight]",
+      "deg", NonNegative()};
+  Data<double> rearInnerRadius{this, "rearInnerRadius",
+                               0.0,  "The rear slit runs from the rim inward to this distance from the axis",
+                               "m",  NonNegative()};
+  Data<double> perturbation{
+      this,
+      "perturbation",
+      0.0,
+      "Non-matching cut faces: meridian nodes moved by up to this fraction of a step (as "
+      "BreastGeometry)",
+      "",
+      InRange(0, 0.25)};
+  Data<int> seed{this, "seed", 1, "Seed of the perturbation", "", NonNegative()};
+
+  ScannedBreast();
+  ~ScannedBreast() override;
+  void init() override;
+  const TetMesh& mesh() const override { return mesh_; }
+  const breast::BreastShape& shape() const { return shape_; }
+  const breast::BreastMeshInfo& meshInfo() const { return info_; }
+  const scan::ScanFrame& frame() const { return frame_; }
+  // The skin's distance from the centre along the unit direction u (model frame, m): the
+  // radial profile the mesh follows. Throws (a message naming the direction and the points)
+  // when the ray crosses the skin more than once in front of the chest.
+  double skinRadius(const Vec3& u) const;
+  // Volumes between the scan and the chest plane by quadrature over the rays from the centre
+  // (before incision, and over the kept range of phi), for metrics.json's "geometry".
+  double preoperativeVolume() const { return preoperativeVolume_; }
+  double incisedVolume() const { return incisedVolume_; }
+  std::vector<ReportedQuantity> reportedQuantities() const override;
+
+ private:
+  void checkUnits(const std::vector<Vec3>& model);
+  void fitCentre(const std::vector<Vec3>& model);
+  double rimElevation(double phi) const;
+  void checkRays();
+  double raysVolume(double phiStart, double phiEnd) const;
+  std::string scanPoint(const Vec3& model) const;
+
+  scan::ScanFrame frame_;
+  std::unique_ptr<scan::SurfaceRays> rays_;
+  double depth_ = 0, nominalRadius_ = 0, mergeDistance_ = 0;
+  double preoperativeVolume_ = 0, incisedVolume_ = 0;
+  breast::BreastShape shape_;
+  breast::BreastMeshInfo info_;
+  TetMesh mesh_;
+};
+
+}  // namespace sutura

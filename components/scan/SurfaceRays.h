@@ -1,0 +1,45 @@
+#pragma once
+// Ray casting against a triangulated surface: a bounding-volume hierarchy (axis-aligned
+// boxes, split at the median centroid along the longest side, at most 4 triangles a leaf)
+// and the Möller-Trumbore ray-triangle test in double precision. A query returns every
+// crossing of the ray, not only the nearest, so that a caller can tell a surface that is
+// crossed once (star-shaped about the origin) from one crossed several times.
+#include <array>
+#include <vector>
+
+#include "framework/base/Types.h"
+
+namespace sutura::scan {
+
+class SurfaceRays {
+ public:
+  struct Hit {
+    double t = 0;       // distance along the unit direction
+    int triangle = -1;  // index into the triangles
+    double cosine = 0;  // direction · unit normal of the triangle (its orientation as stored)
+  };
+
+  SurfaceRays(std::vector<Vec3> vertices, std::vector<std::array<int, 3>> triangles);
+  // Crossings of origin + t u, t > 0 (u a unit vector), sorted by t; crossings within
+  // `merge` of each other (the ray through an edge or a vertex of two triangles) count once.
+  std::vector<Hit> hits(const Vec3& origin, const Vec3& u, double merge) const;
+  const std::vector<Vec3>& vertices() const { return vertices_; }
+  const std::vector<std::array<int, 3>>& triangles() const { return triangles_; }
+
+ private:
+  struct Box {
+    Vec3 lo, hi;
+  };
+  struct BvhNode {
+    Box box;
+    int left = -1, right = -1;  // children; -1 for a leaf
+    int first = 0, count = 0;   // a leaf's range in order_
+  };
+  int build(int first, int count, std::vector<Vec3>& centroids);
+  std::vector<Vec3> vertices_;
+  std::vector<std::array<int, 3>> triangles_;
+  std::vector<int> order_;
+  std::vector<BvhNode> nodes_;
+};
+
+}  // namespace sutura::scan

@@ -1,0 +1,214 @@
+// <ScannedBreast>: a sphere exported as STL gives BreastGeometry's mesh to the scan's
+// discretisation error, falling as the STL is refined; the model does not depend on the
+// scan's own coordinates; the built volume matches the scan's enclosed volume; bad scans
+// are InputErrors that say where.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <numbers>
+
+#include "components/breast/BreastMeshGenerator.h"
+#include "components/scan/ScannedBreast.h"
+#include "components/scan/SurfaceReader.h"
+#include "components/scan/SurfaceWriter.h"
+#include "framework/core/SceneLoader.h"
+#include "tests/support/TestPaths.h"
+
+namespace sutura {
+namespace {
+
+const char* kSphereMarks = R"(nipple="0 70 0" chestPoint="0 0 0" chestNormal="0 1 0" up="0 0 1")";
+// tests/data/scans/ptotic.txt
+const char* kPtoticMarks =
+    R"(nipple="88.5575 35.7867 879.7826" chestPoint="120.0000 -40.0000 900.0000" chestNormal="-0.4912 0.8653 0.1000" up="-0.2454 -0.2476 0.9373")";
+
+std::unique_ptr<Scene> scanScene(const std::string& file, const std::string& attributes) {
+  auto scene = loadSceneFromString("<Scene><ScannedBreast name=\"breast\" file=\"" + file +
+                                   "\" scale=\"0.001\" " + attributes + "/></Scene>");
+  scene->linkAndInit();
+  return scene;
+}
+
+const ScannedBreast& breastOf(const Scene& scene) {
+  return *dynamic_cast<const ScannedBreast*>(scene.components().front());
+}
+
+std::string tempPath(const std::string& name) {
+  return (std::filesystem::temp_directory_path() / ("sutura_scan_" + std::to_string(::getpid()) + "_" + name))
+      .string();
+}
+
+// The InputError message of a scene that must fail.
+std::string failure(const std::string& file, const std::string& attributes) {
+  try {
+    scanScene(file, attributes);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(ScannedBreast, SphereAsStlReproducesBreastGeometryWithFallingError) {
+  breast::BreastShape sphere;
+  sphere.angularLayers = 16;
+  const TetMesh exact = breast::generateBreastMesh(sphere);
+  double previous = INFINITY, previousVolume = INFINITY;
+  for (const char* file : {"scans/sphere_coarse.stl", "scans/sphere_fine.stl"}) {
+    auto scene = scanScene(test::dataPath(file), std::string(kSphereMarks) + R"( angularLayers="16")");
+    const ScannedBreast& b = breastOf(*scene);
+    EXPECT_NEAR(b.shape().radius, 0.09, 1e-5) << file;  // the fitted sphere
+    EXPECT_NEAR(b.shape().truncation, 0.02, 1e-5) << file;
+    const TetMesh& m = b.mesh();
+    ASSERT_EQ(m.nodeCount(), exact.nodeCount()) << file;
+    ASSERT_EQ(m.tetCount(), exact.tetCount()) << file;
+    double worst = 0;
+    for (int v = 0; v < m.nodeCount(); ++v)
+      worst = std::max(worst, (m.points.col(v) - exact.points.col(v)).norm());
+    const double volumeError = std::abs(m.totalVolume() - exact.totalVolume()) / exact.totalVolume();
+    const int apex = m.region("apex").nodes.front();
+    EXPECT_NEAR(m.points(1, apex), sphere.apexHeight(), worst + 1e-12) << file;
+    // The scan's chords lie inside the sphere by their sagitta: below 0.2 mm even coarse.
+    EXPECT_LT(worst, 2e-4) << file;
+    EXPECT_LT(worst, previous / 3) << file;  // second order in the STL's edge length: ~4x per halving
+    EXPECT_LT(volumeError, previousVolume / 3) << file;
+    // The scan's enclosed volumes (quadrature over rays) against the exact cap and wedge.
+    EXPECT_NEAR(b.preoperativeVolume() / sphere.capVolume(), 1.0, 3e-3) << file;
+    EXPECT_NEAR(b.incisedVolume() / sphere.incisedVolume(), 1.0, 3e-3) << file;
+    previous = worst;
+    previousVolume = volumeError;
+  }
+  EXPECT_LT(previous, 5e-5);
+}
+
+TEST(ScannedBreast, BuiltVolumeMatchesTheScansEnclosedVolume) {
+  // The mesh's chords cut the skin arc: its volume lies a little below the scan's and
+  // approaches it under refinement, as BreastGeometry's approaches the exact cap.
+  double previous = INFINITY;
+  for (int n : {4, 8}) {
+    auto scene = scanScene(test::dataPath("scans/ptotic.ply"),
+                           std::string(kPtoticMarks) + " resolution=\"" + std::to_string(n) + "\"");
+    const ScannedBreast& b = breastOf(*scene);
+    const double gap = (b.incisedVolume() - b.mesh().totalVolume()) / b.incisedVolume();
+    std::printf("resolution %d: mesh %.2f mL, scan %.2f mL, gap %.4f\n", n, b.mesh().totalVolume() * 1e6,
+                b.incisedVolume() * 1e6, gap);
+    EXPECT_GT(gap, -2e-3) << n;
+    EXPECT_LT(gap, n == 4 ? 0.12 : 0.035) << n;   // BreastGeometry's on its sphere: 7.6% at 4, 2.0% at 8
+    EXPECT_LT(std::abs(gap), previous / 3) << n;  // second order in the mesh size
+    previous = std::abs(gap);
+    // A ptotic breast: the nipple hangs low, so the fold reaches twice as far above it as below.
+    EXPECT_GT(b.mesh().points.row(2).maxCoeff(), 0.1);
+    EXPECT_GT(b.mesh().points.row(2).minCoeff(), -0.065);
+  }
+}
+
+TEST(ScannedBreast, ModelDoesNotDependOnTheScansCoordinates) {
+  // The same scan, turned and moved (and its marks with it), gives the same model.
+  const scan::TriangleSurface s = scan::readSurface(test::dataPath("scans/ptotic.obj"));
+  const Mat3 Q = Eigen::AngleAxisd(1.1, Vec3(0.6, 0.2, -0.77).normalized()).toRotationMatrix();
+  const Vec3 shift(-300, 25, 1200);
+  std::vector<Vec3> moved;
+  for (const Vec3& p : s.vertices) moved.push_back(Q * p + shift);
+  const std::string a = tempPath("a.stl"), b = tempPath("b.stl");
+  scan::writeBinaryStl(a, s.vertices, s.triangles);
+  scan::writeBinaryStl(b, moved, s.triangles);
+  auto vec = [](const Vec3& v) {
+    return std::to_string(v.x()) + " " + std::to_string(v.y()) + " " + std::to_string(v.z());
+  };
+  const Vec3 nipple(88.5575, 35.7867, 879.7826), chest(120, -40, 900), normal(-0.4912, 0.8653, 0.1),
+      up(-0.2454, -0.2476, 0.9373);
+  auto marks = [&](const Mat3& R, const Vec3& t) {
+    return "nipple=\"" + vec(R * nipple + t) + "\" chestPoint=\"" + vec(R * chest + t) + "\" chestNormal=\"" +
+           vec(R * normal) + "\" up=\"" + vec(R * up) + "\" alphaL=\"20\" alphaR=\"40\"";
+  };
+  auto sa = scanScene(a, marks(Mat3::Identity(), Vec3::Zero()));
+  auto sb = scanScene(b, marks(Q, shift));
+  std::filesystem::remove(a);
+  std::filesystem::remove(b);
+  const TetMesh &ma = breastOf(*sa).mesh(), &mb = breastOf(*sb).mesh();
+  ASSERT_EQ(ma.nodeCount(), mb.nodeCount());
+  ASSERT_EQ(ma.tetCount(), mb.tetCount());
+  double worst = 0;
+  for (int v = 0; v < ma.nodeCount(); ++v)
+    worst = std::max(worst, (ma.points.col(v) - mb.points.col(v)).norm());
+  EXPECT_LT(worst, 1e-5);  // m: float32 round-off of the STL coordinates (~1e-4 mm) and of the marks
+  // The frame maps a model point back into each scan's coordinates consistently.
+  const Vec3 p = ma.points.col(ma.region("apex").nodes.front());
+  EXPECT_LT((breastOf(*sb).frame().toScan(p) - (Q * breastOf(*sa).frame().toScan(p) + shift)).norm(), 1e-2);
+}
+
+TEST(ScannedBreast, BadScansSayWhere) {
+  const std::string sphere = test::dataPath("scans/sphere_coarse.stl");
+  // Bad files: the reader's error with the component and the file.
+  for (const char* bad : {"empty.stl", "truncated.stl", "nan.obj", "inf.ply"}) {
+    const std::string what = failure(test::dataPath(std::string("scans/bad/") + bad), kSphereMarks);
+    EXPECT_NE(what.find(bad), std::string::npos) << what;
+    EXPECT_NE(what.find("ScannedBreast"), std::string::npos) << what;
+  }
+  // The wrong unit: metres given for a scan in mm.
+  {
+    try {
+      auto scene = loadSceneFromString("<Scene><ScannedBreast file=\"" + sphere + "\" scale=\"1\" " +
+                                       kSphereMarks + "/></Scene>");
+      scene->linkAndInit();
+      ADD_FAILURE() << "scale 1 accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("probably scale=\"0.001\""), std::string::npos) << e.what();
+    }
+  }
+  // The chest plane 10 mm behind the scan's lower edge: it does not reach the chest.
+  {
+    const std::string what =
+        failure(sphere, R"(nipple="0 70 0" chestPoint="0 -10 0" chestNormal="0 1 0" up="0 0 1")");
+    EXPECT_NE(what.find("does not reach the chest plane"), std::string::npos) << what;
+    EXPECT_NE(what.find("meridian phi"), std::string::npos) << what;
+  }
+  // A nipple mark 20 mm in front of the skin.
+  {
+    const std::string what =
+        failure(sphere, R"(nipple="0 90 0" chestPoint="0 0 0" chestNormal="0 1 0" up="0 0 1")");
+    EXPECT_NE(what.find("field 'nipple'"), std::string::npos) << what;
+    EXPECT_NE(what.find("20.0"), std::string::npos) << what;
+  }
+  // chestNormal into the chest: nothing in front of it.
+  EXPECT_NE(failure(sphere, R"(nipple="0 70 0" chestPoint="0 0 0" chestNormal="0 -1 0" up="0 0 1")")
+                .find("field 'chestNormal'"),
+            std::string::npos);
+  EXPECT_NE(failure(sphere, R"(nipple="0 70 0" chestPoint="0 0 0" chestNormal="0 1 0" up="0 2 0")")
+                .find("field 'up'"),
+            std::string::npos);
+
+  const scan::TriangleSurface s = scan::readSurface(sphere);
+  // Not star-shaped: a second, smaller skin inside the first (every ray crosses twice).
+  {
+    std::vector<Vec3> v = s.vertices;
+    std::vector<std::array<int, 3>> t = s.triangles;
+    const int n = static_cast<int>(v.size());
+    for (int q = 0; q < n; ++q) v.push_back(Vec3(0, -20, 0) + 0.8 * (v[q] - Vec3(0, -20, 0)));
+    for (const auto& tri : s.triangles) t.push_back({tri[0] + n, tri[1] + n, tri[2] + n});
+    const std::string path = tempPath("double.stl");
+    scan::writeBinaryStl(path, v, t);
+    const std::string what = failure(path, kSphereMarks);
+    std::filesystem::remove(path);
+    EXPECT_NE(what.find("not star-shaped"), std::string::npos) << what;
+    EXPECT_NE(what.find("direction"), std::string::npos) << what;
+  }
+  // A hole: the triangles within 15 mm of a point on the skin's side removed.
+  {
+    const Vec3 spot = Vec3(0, -20, 0) + 90 * Vec3(-0.7, 0.7, 0).normalized();
+    std::vector<std::array<int, 3>> t;
+    for (const auto& tri : s.triangles)
+      if ((s.vertices[tri[0]] - spot).norm() > 15) t.push_back(tri);
+    const std::string path = tempPath("hole.stl");
+    scan::writeBinaryStl(path, s.vertices, t);
+    const std::string what = failure(path, kSphereMarks);
+    std::filesystem::remove(path);
+    EXPECT_NE(what.find("hole"), std::string::npos) << what;
+    EXPECT_NE(what.find("direction"), std::string::npos) << what;
+  }
+}
+
+}  // namespace
+}  // namespace sutura
