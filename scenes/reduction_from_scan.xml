@@ -94,4 +94,8 @@
   <SvgViewExporter name="suturePictures" state="@/suture/state" curves="sutureLeft sutureRight fold" pixelsPerMetre="2400"/>
   <SvgViewExporter name="gravityPictures" state="@/gravity/state" curves="sutureLeft sutureRight fold" pixelsPerMetre="2400"/>
   <MetricsExporter name="metrics" apexRegion="apex" curves="sutureLeft sutureRight"/>
+  <!-- The predicted skin after each stage in the scan's own frame and unit (mm), to open over
+       the scan: breast_skin_scan.stl (before surgery), suture_skin_scan.stl, gravity_skin_scan.stl. -->
+  <ScanSurfaceExporter name="sutureScan" state="@/suture/state" scan="@/breast"/>
+  <ScanSurfaceExporter name="gravityScan" state="@/gravity/state" scan="@/breast"/>
 </Scene>

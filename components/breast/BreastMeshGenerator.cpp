@@ -52,7 +52,7 @@ struct Meridian {
     m.phi = phiOfSection;
     double lo = 0, hi = kPi / 2;
     if (d > 0)
-      for (int it = 0; it < 60; ++it) {
+      for (int it = 0; it < 40; ++it) {  // to 1e-12 rad; rimOffset takes what is left
         const double mid = 0.5 * (lo + hi);
         (m.skin(mid) * std::sin(mid) < d ? lo : hi) = mid;
       }

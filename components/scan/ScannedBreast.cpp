@@ -119,7 +119,7 @@ double ScannedBreast::skinRadius(const Vec3& u) const {
 double ScannedBreast::rimElevation(double phi) const {
   if (depth_ <= 0) return 0;
   double lo = 0, hi = kPi / 2;
-  for (int it = 0; it < 60; ++it) {
+  for (int it = 0; it < 40; ++it) {  // to 1e-12 rad; the generator fades out what is left
     const double mid = 0.5 * (lo + hi);
     (skinRadius(direction(mid, phi)) * std::sin(mid) < depth_ ? lo : hi) = mid;
   }

@@ -37,7 +37,7 @@ void checkFinite(const std::string& file, int line, const Vec3& p, size_t vertex
 // Merges bit-identical vertices of per-triangle vertex lists (STL).
 class VertexMerger {
  public:
-  explicit VertexMerger(TriangleSurface& s) : s_(s) {}
+  VertexMerger(TriangleSurface& s, size_t expected) : s_(s) { index_.reserve(expected); }
   int add(const Vec3& p) {
     Key k;
     std::memcpy(k.bits.data(), p.data(), sizeof(double) * 3);
@@ -94,7 +94,7 @@ TriangleSurface parseBinaryStl(const std::string& b, const std::string& file) {
     failAt(file, 0,
            "binary STL of " + std::to_string(b.size()) + " bytes, not the " + std::to_string(84 + 50 * n) +
                " its header's " + std::to_string(n) + " triangles need (damaged file?)");
-  VertexMerger merge(s);
+  VertexMerger merge(s, n / 2 + 3);
   s.triangles.reserve(n);
   s.vertices.reserve(n / 2 + 3);
   for (std::uint64_t t = 0; t < n; ++t) {
@@ -117,7 +117,7 @@ TriangleSurface parseBinaryStl(const std::string& b, const std::string& file) {
 TriangleSurface parseAsciiStl(const std::string& b, const std::string& file) {
   TriangleSurface s;
   s.file = file;
-  VertexMerger merge(s);
+  VertexMerger merge(s, b.size() / 200);
   TextScanner in(b, file);
   Line line;
   std::vector<int> loop;

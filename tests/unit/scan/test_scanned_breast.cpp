@@ -8,13 +8,16 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <numbers>
+#include <sstream>
 
 #include "components/breast/BreastMeshGenerator.h"
 #include "components/scan/ScannedBreast.h"
 #include "components/scan/SurfaceReader.h"
 #include "components/scan/SurfaceWriter.h"
 #include "framework/core/SceneLoader.h"
+#include "framework/stage/MechanicalState.h"
 #include "tests/support/TestPaths.h"
 
 namespace sutura {
@@ -69,6 +72,8 @@ TEST(ScannedBreast, SphereAsStlReproducesBreastGeometryWithFallingError) {
       worst = std::max(worst, (m.points.col(v) - exact.points.col(v)).norm());
     const double volumeError = std::abs(m.totalVolume() - exact.totalVolume()) / exact.totalVolume();
     const int apex = m.region("apex").nodes.front();
+    std::printf("%s: max node distance %.4f mm, volume error %.2e, apex %.4f mm low\n", file, worst * 1e3,
+                volumeError, (sphere.apexHeight() - m.points(1, apex)) * 1e3);
     EXPECT_NEAR(m.points(1, apex), sphere.apexHeight(), worst + 1e-12) << file;
     // The scan's chords lie inside the sphere by their sagitta: below 0.2 mm even coarse.
     EXPECT_LT(worst, 2e-4) << file;
@@ -81,6 +86,64 @@ TEST(ScannedBreast, SphereAsStlReproducesBreastGeometryWithFallingError) {
     previousVolume = volumeError;
   }
   EXPECT_LT(previous, 5e-5);
+}
+
+// The symmetric paper scene on the sphere exported as STL against the scene itself: the
+// solved shapes after both stages agree to the scan's discretisation error, falling as the
+// STL is refined.
+TEST(ScannedBreast, SphereAsStlReproducesTheSymmetricScene) {
+  std::ifstream in(test::sourcePath("scenes/reduction_symmetric.xml"));
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string scene = text.str();
+  const std::string element = "<BreastGeometry ";
+  const size_t at = scene.find(element);
+  ASSERT_NE(at, std::string::npos);
+  auto solved = [&](const std::string& replacement) {
+    std::string xml = scene;
+    xml.replace(at, element.size(), replacement);
+    if (replacement.find("ScannedBreast") != std::string::npos)  // the sphere's own fields
+      for (const std::string field : {"radius=\"0.09\" ", "truncation=\"0.02\" "}) {
+        const size_t f = xml.find(field);
+        if (f == std::string::npos)
+          ADD_FAILURE() << field;
+        else
+          xml.erase(f, field.size());
+      }
+    auto s = loadSceneFromString(xml, test::sourcePath("scenes/reduction_symmetric.xml"));
+    s->linkAndInit();
+    const std::filesystem::path dir = tempPath("symmetric");
+    std::filesystem::create_directories(dir);
+    RunContext context(dir, s->messages());
+    s->run(context);
+    EXPECT_TRUE(context.converged());
+    std::filesystem::remove_all(dir);
+    std::vector<Vector> x;
+    for (Component* c : s->components())
+      if (auto* state = dynamic_cast<MechanicalState*>(c)) {
+        EXPECT_TRUE(state->converged());
+        x.push_back(state->positions());
+      }
+    return x;
+  };
+  const auto exact = solved("<BreastGeometry angularLayers=\"16\" ");
+  ASSERT_EQ(exact.size(), 2u);
+  double previous = INFINITY;
+  for (const char* file : {"scans/sphere_coarse.stl", "scans/sphere_fine.stl"}) {
+    const auto scanned = solved("<ScannedBreast file=\"" + test::dataPath(file) + "\" scale=\"0.001\" " +
+                                kSphereMarks + " angularLayers=\"16\" ");
+    ASSERT_EQ(scanned.size(), 2u);
+    double rms = 0;
+    for (int stage = 0; stage < 2; ++stage) {
+      ASSERT_EQ(scanned[stage].size(), exact[stage].size());
+      rms =
+          std::max(rms, std::sqrt((scanned[stage] - exact[stage]).squaredNorm() / (exact[stage].size() / 3)));
+    }
+    std::printf("%s: solved positions, RMS difference %.4f mm (worst stage)\n", file, rms * 1e3);
+    EXPECT_LT(rms, 3e-4) << file;
+    EXPECT_LT(rms, previous / 2) << file;
+    previous = rms;
+  }
 }
 
 TEST(ScannedBreast, BuiltVolumeMatchesTheScansEnclosedVolume) {
@@ -208,6 +271,45 @@ TEST(ScannedBreast, BadScansSayWhere) {
     EXPECT_NE(what.find("hole"), std::string::npos) << what;
     EXPECT_NE(what.find("direction"), std::string::npos) << what;
   }
+}
+
+TEST(ScannedBreast, PredictedSkinComesBackInTheScansFrameAndUnit) {
+  // The scene on the ptotic scan, run: the skin before surgery written in the scan's frame
+  // (mm) lies on the scan; after the stages it has moved, node for node.
+  const std::filesystem::path dir = tempPath("run");
+  std::filesystem::create_directories(dir);
+  auto scene = loadScene(test::sourcePath("scenes/reduction_from_scan.xml"));
+  scene->linkAndInit();
+  RunContext context(dir, scene->messages());
+  scene->run(context);
+  ASSERT_TRUE(context.converged());
+  const ScannedBreast* breast = nullptr;
+  for (Component* c : scene->components())
+    if (auto* b = dynamic_cast<ScannedBreast*>(c)) breast = b;
+  ASSERT_NE(breast, nullptr);
+  const scan::TriangleSurface before = scan::readSurface((dir / "breast_skin_scan.stl").string());
+  const scan::TriangleSurface after = scan::readSurface((dir / "gravity_skin_scan.stl").string());
+  ASSERT_TRUE(std::filesystem::exists(dir / "suture_skin_scan.stl"));
+  std::filesystem::remove_all(dir);
+  ASSERT_EQ(before.triangles.size(), after.triangles.size());
+  ASSERT_GT(before.triangles.size(), 100u);
+  const Vec3 centre(0, -breast->shape().truncation, 0);
+  double worst = 0, moved = 0;
+  for (size_t t = 0; t < before.triangles.size(); ++t)
+    for (int c = 0; c < 3; ++c) {
+      const Vec3 p = breast->frame().toModel(before.vertices[before.triangles[t][c]]) - centre;
+      // Where the scan's ragged edge ends above the chest plane (up to max(2 mm, 2% R) is
+      // accepted), each meridian's rim is pulled onto the plane, and its skin with it by a
+      // share that fades out towards the apex; away from the rim the skin lies on the scan.
+      if (p.y() + centre.y() > 0.01)
+        worst = std::max(worst, std::abs(breast->skinRadius(p.normalized()) - p.norm()));
+      moved = std::max(
+          moved, (after.vertices[after.triangles[t][c]] - before.vertices[before.triangles[t][c]]).norm());
+    }
+  std::printf("skin before surgery, 1 cm or more in front of the chest: up to %.2e m off the scan\n", worst);
+  EXPECT_LT(worst, 2e-4);  // m (float32 of coordinates near 900 mm alone: 1e-7 m)
+  EXPECT_GT(moved, 5.0);   // mm: the apex alone moves 13 mm in gravity
+  EXPECT_LT(moved, 100.0);
 }
 
 }  // namespace
