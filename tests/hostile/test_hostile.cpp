@@ -45,6 +45,9 @@ struct Case {
   double seconds = 20;
 };
 
+// How GoogleTest (and so ctest's test list) shows a case: its group and name, not its bytes.
+void PrintTo(const Case& c, std::ostream* os) { *os << c.group << "/" << c.name; }
+
 std::string repeat(const std::string& s, std::size_t n) {
   std::string out;
   out.reserve(s.size() * n);
