@@ -58,7 +58,7 @@ class BreastGeometry : public Component, public MeshProvider, public GeometryRep
       this,
       "angularLayers",
       0,
-      "Element layers in phi over the kept range; 0 = automatic (circumferential spacing at half the base radius "
+      "Element layers in phi over the kept range; 0 = automatic (circumferential spacing at the rim "
       "equal to the meridian spacing). Near the axis 2, 4, 8... layers are merged into one where the count allows "
       "(divisible by them, and by twice them for a mirror-symmetric shape), so the tetrahedra at the axis keep a "
       "wide angle",
