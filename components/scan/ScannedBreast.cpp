@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "components/scan/SurfaceReader.h"
+#include "components/scan/SurfaceTopology.h"
 #include "framework/base/Progress.h"
 
 namespace sutura {
@@ -215,6 +216,9 @@ void ScannedBreast::init() {
   try {
     Progress::event(name(), "reading the scan " + path);
     surface = scan::readSurface(path);
+    const scan::SurfaceRepairs repairs = scan::checkAndRepairSurface(surface);
+    if (const std::string repaired = repairs.summary(); !repaired.empty())
+      info("the scan was repaired: " + repaired);
   } catch (const InputError& e) {
     fail(file, e.what());
   }
