@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 
@@ -210,6 +211,37 @@ double ScannedBreast::raysVolume(double phiStart, double phiEnd) const {
   return volume;
 }
 
+std::pair<Vec3, Vec3> ScannedBreast::chestPlane(const scan::TriangleSurface& surface) const {
+  if (chestPoint.isSet() != chestNormal.isSet())
+    fail(chestPoint.isSet() ? "chestNormal" : "chestPoint",
+         "give chestPoint and chestNormal together, or neither (the chest plane is then fitted to the scan's "
+         "boundary)");
+  if (chestPoint.isSet()) return {chestPoint(), chestNormal()};
+  std::vector<Vec3> rim;
+  for (int v : scan::boundaryVertices(surface)) rim.push_back(surface.vertices[v]);
+  const std::optional<scan::FittedPlane> plane = scan::fitPlane(rim);
+  if (!plane)
+    fail(file,
+         "the scan has no boundary to fit the chest plane to (it is closed, or its rim lies on a line): give "
+         "chestPoint and chestNormal");
+  const Vec3 normal =
+      (nipple() - plane->point).dot(plane->normal) >= 0 ? plane->normal : Vec3(-plane->normal);
+  // The plane through the rim's most anterior point (the normal is the fit's): a ragged rim
+  // then reaches the plane all round, and the breast is cut where the scan covers it.
+  double front = -std::numeric_limits<double>::infinity();
+  for (const Vec3& p : rim) front = std::max(front, (p - plane->point).dot(normal));
+  const Vec3 point = plane->point + front * normal;
+  char line[480];
+  std::snprintf(line, sizeof line,
+                "chest plane fitted to the scan's boundary (%zu points): chestPoint=\"%.6g %.6g %.6g\" "
+                "chestNormal=\"%.4f %.4f %.4f\" (through the rim's most anterior point, %.3g in front of the "
+                "least-squares plane; the rim's RMS distance from that plane %.3g, scan units)",
+                rim.size(), point.x(), point.y(), point.z(), normal.x(), normal.y(), normal.z(), front,
+                plane->rmsDistance);
+  info(line);
+  return {point, normal};
+}
+
 void ScannedBreast::init() {
   const std::string path = file().resolved();
   scan::TriangleSurface surface;
@@ -222,9 +254,10 @@ void ScannedBreast::init() {
   } catch (const InputError& e) {
     fail(file, e.what());
   }
-  if (auto problem = scan::ScanFrame::problem(chestNormal(), up())) fail(problem->first, problem->second);
-  frame_ = scan::ScanFrame::fromMarks(nipple(), chestPoint(), chestNormal(), up(), scale());
-  if (!((nipple() - chestPoint()).dot(chestNormal()) > 0))
+  const auto [chestAt, chestOut] = chestPlane(surface);
+  if (auto problem = scan::ScanFrame::problem(chestOut, up())) fail(problem->first, problem->second);
+  frame_ = scan::ScanFrame::fromMarks(nipple(), chestAt, chestOut, up(), scale());
+  if (!((nipple() - chestAt).dot(chestOut) > 0))
     fail(
         chestNormal,
         "the nipple lies on or behind the chest plane: chestNormal must point out of the chest, and chestPoint lie "

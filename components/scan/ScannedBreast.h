@@ -19,11 +19,13 @@
 // wrong is an InputError saying where (the ray direction and the point, in the scan's own
 // coordinates), never a folded mesh.
 #include <memory>
+#include <utility>
 
 #include "components/breast/BreastMeshGenerator.h"
 #include "components/exporters/GeometryReport.h"
 #include "components/scan/ScanFrame.h"
 #include "components/scan/SurfaceRays.h"
+#include "components/scan/SurfaceReader.h"
 #include "framework/core/Component.h"
 #include "framework/mechanics/MeshProvider.h"
 
@@ -41,13 +43,17 @@ class ScannedBreast : public Component, public MeshProvider, public GeometryRepo
       this, "nipple",
       "The nipple (apex A) on the scan, in the scan's coordinates and unit: the model's axis runs "
       "through it normal to the chest plane"};
-  RequiredData<Vec3> chestPoint{
-      this, "chestPoint",
-      "A point of the chest-wall plane (the model's trunk plane y = 0), scan coordinates"};
-  RequiredData<Vec3> chestNormal{
-      this, "chestNormal",
+  Data<Vec3> chestPoint{
+      this, "chestPoint", Vec3::Zero(),
+      "A point of the chest-wall plane (the model's trunk plane y = 0), scan coordinates. Give it "
+      "with chestNormal, or neither: the plane is then fitted by least squares to the scan's "
+      "boundary (its rim, where it was cut off at the chest)",
+      ""};
+  Data<Vec3> chestNormal{
+      this, "chestNormal", Vec3::Zero(),
       "Normal of the chest-wall plane pointing out of the chest (the model's y axis), scan "
-      "coordinates"};
+      "coordinates; with chestPoint, or neither (fitted, turned towards the nipple)",
+      ""};
   RequiredData<Vec3> up{
       this, "up",
       "The patient's up direction in the scan's coordinates (the model's z axis is its part "
@@ -105,6 +111,9 @@ class ScannedBreast : public Component, public MeshProvider, public GeometryRepo
   ScannedBreast();
   ~ScannedBreast() override;
   void init() override;
+  // The chest plane of the scan (point, unit normal out of the chest), scan coordinates:
+  // given, or fitted to the boundary of `surface`.
+  std::pair<Vec3, Vec3> chestPlane(const scan::TriangleSurface& surface) const;
   const TetMesh& mesh() const override { return mesh_; }
   const breast::BreastShape& shape() const { return shape_; }
   const breast::BreastMeshInfo& meshInfo() const { return info_; }

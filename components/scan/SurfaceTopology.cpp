@@ -7,6 +7,8 @@
 #include <unordered_map>
 #include <vector>
 
+#include <Eigen/Eigenvalues>
+
 #include "framework/base/Error.h"
 
 namespace sutura::scan {
@@ -23,7 +25,9 @@ int mergeRepeatedVertices(TriangleSurface& s) {
   const int n = static_cast<int>(s.vertices.size());
   std::vector<int> order(n);
   std::iota(order.begin(), order.end(), 0);
-  auto key = [&](int i) { return std::array<double, 3>{s.vertices[i].x(), s.vertices[i].y(), s.vertices[i].z()}; };
+  auto key = [&](int i) {
+    return std::array<double, 3>{s.vertices[i].x(), s.vertices[i].y(), s.vertices[i].z()};
+  };
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return key(a) < key(b); });
   std::vector<int> target(n);
   std::iota(target.begin(), target.end(), 0);
@@ -49,7 +53,8 @@ int mergeRepeatedVertices(TriangleSurface& s) {
 
 int dropCollapsedTriangles(TriangleSurface& s) {
   const std::size_t before = s.triangles.size();
-  std::erase_if(s.triangles, [](const std::array<int, 3>& t) { return t[0] == t[1] || t[1] == t[2] || t[0] == t[2]; });
+  std::erase_if(s.triangles,
+                [](const std::array<int, 3>& t) { return t[0] == t[1] || t[1] == t[2] || t[0] == t[2]; });
   return static_cast<int>(before - s.triangles.size());
 }
 
@@ -84,7 +89,8 @@ SurfaceRepairs checkAndRepairSurface(TriangleSurface& s) {
   SurfaceRepairs r;
   r.mergedVertices = mergeRepeatedVertices(s);
   r.droppedTriangles = dropCollapsedTriangles(s);
-  if (s.triangles.empty()) throw MeshError("no triangle with three distinct corners", SourceLocation{s.file, 0});
+  if (s.triangles.empty())
+    throw MeshError("no triangle with three distinct corners", SourceLocation{s.file, 0});
 
   // The triangles of every edge; more than two is not a sheet.
   const int m = static_cast<int>(s.triangles.size());
@@ -95,8 +101,8 @@ SurfaceRepairs checkAndRepairSurface(TriangleSurface& s) {
   for (const auto& [key, tris] : edges)
     if (tris.size() > 2) {
       const int a = static_cast<int>(key >> 32), b = static_cast<int>(key & 0xffffffffu);
-      throw MeshError("non-manifold edge: " + std::to_string(tris.size()) + " triangles share the edge from " +
-                          at(s.vertices[a]) + " to " + at(s.vertices[b]) +
+      throw MeshError("non-manifold edge: " + std::to_string(tris.size()) +
+                          " triangles share the edge from " + at(s.vertices[a]) + " to " + at(s.vertices[b]) +
                           " (file coordinates); the skin must be one sheet: remove the extra triangles",
                       SourceLocation{s.file, 0});
     }
@@ -130,10 +136,11 @@ SurfaceRepairs checkAndRepairSurface(TriangleSurface& s) {
             sign[u] = wanted;
             queue.push_back(u);
           } else if (sign[u] != wanted) {
-            throw MeshError("the surface cannot be oriented consistently (a band that turns over itself) near the "
-                            "edge from " +
-                                at(s.vertices[a]) + " to " + at(s.vertices[b]) + " (file coordinates)",
-                            SourceLocation{s.file, 0});
+            throw MeshError(
+                "the surface cannot be oriented consistently (a band that turns over itself) near the "
+                "edge from " +
+                    at(s.vertices[a]) + " to " + at(s.vertices[b]) + " (file coordinates)",
+                SourceLocation{s.file, 0});
           }
         }
       }
@@ -146,6 +153,35 @@ SurfaceRepairs checkAndRepairSurface(TriangleSurface& s) {
       }
   }
   return r;
+}
+
+std::vector<int> boundaryVertices(const TriangleSurface& s) {
+  std::unordered_map<std::uint64_t, int> uses;
+  for (const auto& t : s.triangles)
+    for (int e = 0; e < 3; ++e) ++uses[edgeKey(t[e], t[(e + 1) % 3])];
+  std::vector<char> onBoundary(s.vertices.size(), 0);
+  for (const auto& [key, count] : uses)
+    if (count == 1) onBoundary[key >> 32] = onBoundary[key & 0xffffffffu] = 1;
+  std::vector<int> out;
+  for (std::size_t v = 0; v < onBoundary.size(); ++v)
+    if (onBoundary[v]) out.push_back(static_cast<int>(v));
+  return out;
+}
+
+std::optional<FittedPlane> fitPlane(const std::vector<Vec3>& points) {
+  if (points.size() < 3) return std::nullopt;
+  FittedPlane plane;
+  for (const Vec3& p : points) plane.point += p;
+  plane.point /= static_cast<double>(points.size());
+  Mat3 covariance = Mat3::Zero();
+  for (const Vec3& p : points) covariance += (p - plane.point) * (p - plane.point).transpose();
+  const Eigen::SelfAdjointEigenSolver<Mat3> eigen(covariance);
+  const Vec3 spread = eigen.eigenvalues();  // ascending
+  // On one line: the two smallest spreads both vanish against the largest.
+  if (!(spread(1) > 1e-12 * spread(2))) return std::nullopt;
+  plane.normal = eigen.eigenvectors().col(0).normalized();
+  plane.rmsDistance = std::sqrt(std::max(0.0, spread(0)) / static_cast<double>(points.size()));
+  return plane;
 }
 
 }  // namespace sutura::scan

@@ -314,3 +314,33 @@ TEST(ScannedBreast, PredictedSkinComesBackInTheScansFrameAndUnit) {
 
 }  // namespace
 }  // namespace sutura
+
+namespace sutura {
+namespace {
+
+// Without chestPoint and chestNormal the chest plane is fitted to the scan's ragged rim: the
+// normal within a degree of the plane the synthetic scan was made on, the plane through the
+// rim's most anterior point (so the scan reaches it all round), a few mm in front of the true one.
+TEST(ScannedBreast, ChestPlaneIsFittedToTheScansRim) {
+  const char* marks = R"(nipple="88.5575 35.7867 879.7826" up="-0.2454 -0.2476 0.9373")";
+  const auto scene = scanScene(test::dataPath("scans/ptotic.ply"), marks);
+  const scan::ScanFrame& frame = breastOf(*scene).frame();
+  const Vec3 trueNormal = Vec3(-0.4912, 0.8653, 0.1000).normalized(), truePoint(120, -40, 900);
+  const double angle = std::acos(std::min(1.0, frame.axes.col(1).dot(trueNormal))) * 180 / std::numbers::pi;
+  EXPECT_LT(angle, 1.0);
+  const double offset = (frame.origin - truePoint).dot(trueNormal);  // mm
+  EXPECT_GT(offset, 0.0);
+  EXPECT_LT(offset, 5.0);
+  EXPECT_GT(breastOf(*scene).mesh().tetCount(), 0);
+}
+
+TEST(ScannedBreast, ChestPointAndNormalComeTogether) {
+  const std::string m =
+      failure(test::dataPath("scans/ptotic.ply"),
+              R"(nipple="88.5575 35.7867 879.7826" chestPoint="120 -40 900" up="-0.2454 -0.2476 0.9373")");
+  EXPECT_NE(m.find("chestNormal"), std::string::npos) << m;
+  EXPECT_NE(m.find("together, or neither"), std::string::npos) << m;
+}
+
+}  // namespace
+}  // namespace sutura
