@@ -135,3 +135,12 @@ sutura_cli_test(run.inverted_start EXIT 3
   ARGS "run|${SUTURA_SCENES}/inverted_start.xml|--set|VtuExporter.encoding=ascii|--out|${SUTURA_CLI_OUT}/inverted_start"
   TEXT "inverts elements" CLEAN ${SUTURA_CLI_OUT}/inverted_start
   FILE ${SUTURA_CLI_OUT}/inverted_start/squash.vtu FILE_REGEX "${sutura_vtu_not_converged}" FILE_LACKS "${sutura_no_nan}")
+
+# A run on a scan writes each skin node's radial distance to the scan as a point array of the
+# skin file and its range over the skin in metrics.json (and the summary).
+sutura_cli_test(scan.radial_distance EXIT 0 ARGS "run|${SUTURA_SOURCE_SCENES}/reduction_from_scan.xml|--out|${SUTURA_CLI_OUT}/scan_distance"
+  REGEX "radialDistanceToScan on 'skin' from -[0-9.]+ mm to [0-9.]+ mm"
+  CLEAN ${SUTURA_CLI_OUT}/scan_distance FILE ${SUTURA_CLI_OUT}/scan_distance/gravity_skin.vtu FILE_TEXT "Name=\"radialDistanceToScan\"")
+sutura_cli_test(scan.radial_distance_range EXIT 0 ARGS "run|${SUTURA_SOURCE_SCENES}/reduction_from_scan.xml|--out|${SUTURA_CLI_OUT}/scan_distance_range"
+  CLEAN ${SUTURA_CLI_OUT}/scan_distance_range FILE ${SUTURA_CLI_OUT}/scan_distance_range/metrics.json
+  FILE_REGEX "\"skinFields\": {[^}]*\"radialDistanceToScan\": {[^}]*\"min\": -0\\.0[0-9]+")

@@ -9,6 +9,7 @@
 #include "components/exporters/ExporterSupport.h"
 #include "components/exporters/GeometricProbes.h"
 #include "components/exporters/GeometryReport.h"
+#include "components/exporters/SkinPointFields.h"
 #include "framework/core/Scene.h"
 #include "framework/io/Json.h"
 #include "framework/stage/StageNaming.h"
@@ -164,6 +165,8 @@ JsonObject MetricsExporter::stageMetrics(const MechanicalState& state,
   projectionProbe(rest, x, probes, lines);
   curveProbes(rest, x, probes, lines);
   skinProbe(rest, x, probes, lines);
+  if (const auto* fields = dynamic_cast<const SkinPointFields*>(state.topology.get()))
+    skinFieldRanges(*fields, rest, x, m, lines);
   if (!state.converged()) lines.push_back("    NOT CONVERGED: " + r.solve.message);
   if (!upstream.empty()) lines.push_back("    WARNING: " + upstream + ": its start is not an equilibrium");
   return m;
@@ -242,6 +245,31 @@ void MetricsExporter::skinProbe(const TetMesh& rest, const Vector& x, JsonObject
     probes.set("skin", std::move(e));
     lines.push_back("    max skin stretch " + format("%.4f", maxStretch) + " on '" + skinRegion() + "'");
   }
+}
+
+// The range over the skin's nodes of each per-node quantity the mesh provider knows.
+void MetricsExporter::skinFieldRanges(const SkinPointFields& fields, const TetMesh& rest, const Vector& x,
+                                      JsonObject& stage, std::vector<std::string>& lines) const {
+  const Region* skin = optionalRegion(*this, rest, skinRegion, skinRegion(), RegionKind::Surface);
+  if (!skin) return;
+  std::vector<char> onSkin(rest.nodeCount(), 0);
+  for (const auto& t : skin->triangles)
+    for (int v : t) onSkin[v] = 1;
+  JsonObject ranges;
+  for (const SkinPointField& f : fields.skinPointFields(x)) {
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (int v = 0; v < rest.nodeCount(); ++v)
+      if (onSkin[v]) lo = std::min(lo, f.values[v]), hi = std::max(hi, f.values[v]);
+    if (!(lo <= hi)) continue;
+    JsonObject range;
+    range.set("min", number(lo));
+    range.set("max", number(hi));
+    range.set("unit", f.unit);
+    ranges.set(f.name, std::move(range));
+    if (f.unit == "m")
+      lines.push_back("    " + f.name + " on '" + skinRegion() + "' from " + mm(lo) + " to " + mm(hi));
+  }
+  stage.set("skinFields", std::move(ranges));
 }
 
 JsonObject MetricsExporter::geometryReports(std::vector<std::string>& lines) const {

@@ -24,6 +24,8 @@
 
 namespace sutura {
 
+class SkinPointFields;
+
 class JsonObject;
 
 class MetricsExporter : public Component {
@@ -59,6 +61,8 @@ class MetricsExporter : public Component {
                        std::vector<std::string>& summaryLines) const;
   void curveProbes(const TetMesh& rest, const Vector& x, JsonObject& probes,
                    std::vector<std::string>& summaryLines) const;
+  void skinFieldRanges(const SkinPointFields& fields, const TetMesh& rest, const Vector& x, JsonObject& stage,
+                       std::vector<std::string>& lines) const;
   void skinProbe(const TetMesh& rest, const Vector& x, JsonObject& probes,
                  std::vector<std::string>& summaryLines) const;
   // "geometry": the named quantities of every component that implements GeometryReport.h.

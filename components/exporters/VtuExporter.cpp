@@ -4,6 +4,7 @@
 
 #include "components/exporters/ExporterSupport.h"
 #include "components/exporters/GeometricProbes.h"
+#include "components/exporters/SkinPointFields.h"
 #include "framework/base/Progress.h"
 #include "framework/io/VtuWriter.h"
 #include "framework/stage/StageNaming.h"
@@ -43,6 +44,7 @@ struct VtuExporter::StageFields {
   bool converged = true;
   int iterations = 0;
   bool upstreamUnconverged = false;
+  const SkinPointFields* pointFields = nullptr;  // the mesh provider's, when it has any
 };
 
 // Writes the volume file `volumeName` and, unless `surfaceName` is empty, the skin file.
@@ -92,6 +94,9 @@ bool VtuExporter::writeFiles(const StageFields& f, const std::string& volumeName
   for (double& v : stretch)
     if (!std::isfinite(v)) v = 0.0;
   surface.addCellScalars("skinStretch", stretch);
+  if (f.pointFields)
+    for (const SkinPointField& p : f.pointFields->skinPointFields(x))
+      surface.addPointScalars(p.name, p.values);
   addRunData(surface, f.converged, f.iterations, f.upstreamUnconverged);
   surface.write(context.outputFile(surfaceName).string(), how);
   context.recordOutput({stage, restKind.empty() ? "surface" : restKind + "Surface", surfaceName});
@@ -116,7 +121,8 @@ void VtuExporter::run(RunContext& context) {
       const TetMesh& mesh = s.topology->mesh();
       Vector x = Eigen::Map<const Vector>(mesh.points.data(), 3 * mesh.nodeCount());
       const std::vector<double> ones(mesh.tetCount(), 1.0), zeros(mesh.tetCount(), 0.0);
-      StageFields f{&mesh, &x, &ones, &zeros, true, 0, false};
+      StageFields f{&mesh, &x, &ones, &zeros,
+                    true,  0,  false, dynamic_cast<const SkinPointFields*>(s.topology.get())};
       std::string restSurface;
       if (!surfaceFile().empty()) {
         restSurface = restName;
@@ -130,8 +136,14 @@ void VtuExporter::run(RunContext& context) {
     }
   }
 
-  StageFields f{&rest,         &s.positions(),           &results.tetJacobian, &results.tetEnergyDensity,
-                s.converged(), results.solve.iterations, !warning.empty()};
+  StageFields f{&rest,
+                &s.positions(),
+                &results.tetJacobian,
+                &results.tetEnergyDensity,
+                s.converged(),
+                results.solve.iterations,
+                !warning.empty(),
+                dynamic_cast<const SkinPointFields*>(s.topology.get())};
   const std::string surfaceName =
       surfaceFile().empty() ? std::string() : expandStagePattern(surfaceFile(), stem);
   if (!writeFiles(f, expandStagePattern(file(), stem), surfaceName, stageName(s), "", context) &&

@@ -117,6 +117,23 @@ double ScannedBreast::skinRadius(const Vec3& u) const {
   return hits.empty() ? 0.0 : hits.front().t;
 }
 
+std::vector<SkinPointField> ScannedBreast::skinPointFields(const Vector& x) const {
+  const Vec3 centre(0, -depth_, 0);
+  SkinPointField f{"radialDistanceToScan", "m", std::vector<double>(x.size() / 3, 0.0)};
+  for (std::size_t v = 0; v < f.values.size(); ++v) {
+    const Vec3 p = nodeOf(x, static_cast<int>(v)) - centre;
+    const double r = p.norm();
+    if (!(r > 0)) continue;
+    try {
+      const double skin = skinRadius(p / r);
+      if (skin > 0 && std::isfinite(skin)) f.values[v] = r - skin;
+    } catch (const ScanRayError&) {
+      // crossed twice along this ray: no single skin to measure from
+    }
+  }
+  return {std::move(f)};
+}
+
 // The elevation at which the rays of meridian φ meet the skin on the chest plane.
 double ScannedBreast::rimElevation(double phi) const {
   if (depth_ <= 0) return 0;

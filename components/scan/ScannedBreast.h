@@ -23,6 +23,7 @@
 
 #include "components/breast/BreastMeshGenerator.h"
 #include "components/exporters/GeometryReport.h"
+#include "components/exporters/SkinPointFields.h"
 #include "components/scan/ScanFrame.h"
 #include "components/scan/SurfaceRays.h"
 #include "components/scan/SurfaceReader.h"
@@ -31,7 +32,7 @@
 
 namespace sutura {
 
-class ScannedBreast : public Component, public MeshProvider, public GeometryReport {
+class ScannedBreast : public Component, public MeshProvider, public GeometryReport, public SkinPointFields {
  public:
   RequiredData<FilePath> file{
       this, "file", "Skin surface of the scan: binary or ASCII STL, OBJ or PLY (relative to the scene file)",
@@ -111,6 +112,12 @@ class ScannedBreast : public Component, public MeshProvider, public GeometryRepo
   ScannedBreast();
   ~ScannedBreast() override;
   void init() override;
+  // "radialDistanceToScan", m: per node, its distance from the centre minus the scan's skin
+  // radius along the same ray (> 0 outside the pre-operative skin, < 0 inside). A distance
+  // along the ray, not to the nearest point of the scan: the two agree where the skin is
+  // normal to the ray (on a sphere, everywhere). 0 where the ray meets no skin in front of
+  // the chest, or meets it twice.
+  std::vector<SkinPointField> skinPointFields(const Vector& x) const override;
   // The chest plane of the scan (point, unit normal out of the chest), scan coordinates:
   // given, or fitted to the boundary of `surface`.
   std::pair<Vec3, Vec3> chestPlane(const scan::TriangleSurface& surface) const;

@@ -344,3 +344,48 @@ TEST(ScannedBreast, ChestPointAndNormalComeTogether) {
 
 }  // namespace
 }  // namespace sutura
+
+namespace sutura {
+namespace {
+
+// On a sphere the radial distance to the scan is the distance to the sphere, r - R: about 0
+// on the built skin, +5 mm once every node is moved 5 mm outward along its ray, and what a
+// run writes (point array of <stage>_skin.vtu, range in metrics.json) comes from it.
+TEST(ScannedBreast, RadialDistanceToTheScanIsTheDistanceToASphere) {
+  const auto scene = scanScene(test::dataPath("scans/sphere_fine.stl"),
+                               std::string(kSphereMarks) + R"( centreDepth="0.02" angularLayers="16")");
+  const ScannedBreast& breast = breastOf(*scene);
+  const TetMesh& mesh = breast.mesh();
+  const Vec3 centre(0, -0.02, 0);
+  const Region& skin = mesh.region("skin");
+  Vector x = Eigen::Map<const Vector>(mesh.points.data(), 3 * mesh.nodeCount());
+  Vector moved = x;
+  for (int v = 0; v < mesh.nodeCount(); ++v) {
+    const Vec3 p = mesh.points.col(v) - centre;
+    moved.segment<3>(3 * v) = centre + p * (1 + 0.005 / p.norm());
+  }
+  const std::vector<SkinPointField> atRest = breast.skinPointFields(x), out = breast.skinPointFields(moved);
+  ASSERT_EQ(atRest.size(), 1u);
+  EXPECT_EQ(atRest[0].name, "radialDistanceToScan");
+  EXPECT_EQ(atRest[0].unit, "m");
+  int checked = 0;
+  for (const auto& t : skin.triangles)
+    for (int v : t) {
+      if (mesh.points(1, v) < 0.005) continue;  // the rim, where the skin meets the chest
+      EXPECT_NEAR(atRest[0].values[v], 0.0, 1e-4) << "node " << v;
+      EXPECT_NEAR(out[0].values[v], 0.005, 1e-4) << "node " << v;
+      ++checked;
+    }
+  EXPECT_GT(checked, 50);
+  // An interior node: inside by R - r.
+  for (int v = 0; v < mesh.nodeCount(); ++v) {
+    const double r = (mesh.points.col(v) - centre).norm();
+    if (r < 0.06 && mesh.points(1, v) > 0.01) {
+      EXPECT_NEAR(atRest[0].values[v], r - 0.09, 2e-4);
+      break;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace sutura
