@@ -12,23 +12,14 @@ namespace sutura {
 void BreastGeometry::init() {
   shape_.radius = radius();
   shape_.truncation = truncation();
-  shape_.alphaLeftDeg = alphaL();
-  shape_.alphaRightDeg = alphaR();
-  shape_.meridianSubdivisions = resolution();
-  shape_.meridianSubdivisionsLeft = resolutionLeft();
-  shape_.angularLayers = angularLayers();
-  shape_.rearLeftDeg = rearAngleLeft();
-  shape_.rearRightDeg = rearAngleRight();
-  shape_.rearInnerRadius = rearInnerRadius();
-  shape_.perturbation = perturbation();
-  shape_.seed = static_cast<unsigned>(seed());
+  incision.applyTo(shape_);
   if (auto problems = breast::shapeProblems(shape_); !problems.empty())
     fail(problems.front().first, problems.front().second);
-  Progress::event(name(), "generating the mesh (resolution " + std::to_string(resolution()) + ")");
+  Progress::event(name(), "generating the mesh (resolution " + std::to_string(incision.resolution()) + ")");
   try {
     mesh_ = breast::generateBreastMesh(shape_, &info_);
   } catch (const std::invalid_argument& e) {
-    fail(angularLayers,
+    fail(incision.angularLayers,
          e.what());  // the only limit shapeProblems() cannot see: too few layers for the rear sectors
   }
 

@@ -303,22 +303,14 @@ void ScannedBreast::init() {
 
   shape_.radius = nominalRadius_;
   shape_.truncation = depth_;
-  shape_.alphaLeftDeg = alphaL();
-  shape_.alphaRightDeg = alphaR();
-  shape_.meridianSubdivisions = resolution();
-  shape_.angularLayers = angularLayers();
-  shape_.rearLeftDeg = rearAngleLeft();
-  shape_.rearRightDeg = rearAngleRight();
-  shape_.rearInnerRadius = rearInnerRadius();
-  shape_.perturbation = perturbation();
-  shape_.seed = static_cast<unsigned>(seed());
+  incision.applyTo(shape_);
   shape_.skinRadius = [this](const Vec3& u) { return skinRadius(u); };
   if (auto problems = breast::shapeProblems(shape_); !problems.empty())
     fail(problems.front().first, problems.front().second);
-  Progress::event(name(), "generating the mesh (resolution " + std::to_string(resolution()) + ")");
+  Progress::event(name(), "generating the mesh (resolution " + std::to_string(incision.resolution()) + ")");
   try {
     mesh_ = breast::generateBreastMesh(shape_, &info_);
-    const double phiStart = alphaR() * breast::BreastShape::degree;
+    const double phiStart = incision.alphaR() * breast::BreastShape::degree;
     preoperativeVolume_ = raysVolume(0, 2 * kPi);
     incisedVolume_ = raysVolume(phiStart, phiStart + shape_.keptAngle());
   } catch (const ScanRayError& e) {
@@ -326,7 +318,7 @@ void ScannedBreast::init() {
   } catch (const std::domain_error& e) {
     fail(file, e.what());
   } catch (const std::invalid_argument& e) {
-    fail(angularLayers, e.what());
+    fail(incision.angularLayers, e.what());
   }
 
   char line[500];

@@ -22,6 +22,7 @@
 #include <utility>
 
 #include "components/breast/BreastMeshGenerator.h"
+#include "components/breast/IncisionFields.h"
 #include "components/exporters/GeometryReport.h"
 #include "components/exporters/SkinPointFields.h"
 #include "components/scan/ScanFrame.h"
@@ -72,42 +73,7 @@ class ScannedBreast : public Component, public MeshProvider, public GeometryRepo
       "is snapped onto the skin, beyond it the scan is refused",
       "m",
       Positive()};
-  Data<double> alphaL{
-      this,  "alphaL",
-      30.0,  "Left angle of the frontal wedge (as BreastGeometry: left cut face at phi = -alphaL)",
-      "deg", InRange(0, 120)};
-  Data<double> alphaR{this,  "alphaR",
-                      30.0,  "Right angle of the frontal wedge: the right cut face is at phi = +alphaR",
-                      "deg", InRange(0, 120)};
-  Data<int> resolution{this, "resolution",   6, "Element layers along each side of the meridian section",
-                       "",   InRange(2, 200)};
-  Data<int> angularLayers{
-      this, "angularLayers",
-      0,    "Element layers in phi over the kept range; 0 = automatic (as BreastGeometry)",
-      "",   InRange(0, 2000)};
-  Data<double> rearAngleLeft{this,
-                             "rearAngleLeft",
-                             0.0,
-                             "Rear incision, left (as BreastGeometry): base cut free over phi in [-alphaL - "
-                             "rearAngleLeft, -alphaL]",
-                             "deg",
-                             NonNegative()};
-  Data<double> rearAngleRight{
-      this,  "rearAngleRight",
-      0.0,   "Rear incision, right: base cut free over phi in [alphaR, alphaR + rearAngleRight]",
-      "deg", NonNegative()};
-  Data<double> rearInnerRadius{this, "rearInnerRadius",
-                               0.0,  "The rear slit runs from the rim inward to this distance from the axis",
-                               "m",  NonNegative()};
-  Data<double> perturbation{
-      this,
-      "perturbation",
-      0.0,
-      "Non-matching cut faces: meridian nodes moved by up to this fraction of a step (as "
-      "BreastGeometry)",
-      "",
-      InRange(0, 0.25)};
-  Data<int> seed{this, "seed", 1, "Seed of the perturbation", "", NonNegative()};
+  breast::IncisionFields incision{this};  // as BreastGeometry's
 
   ScannedBreast();
   ~ScannedBreast() override;

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <set>
 #include <sstream>
 
 #include "components/breast/BreastMeshGenerator.h"
@@ -385,6 +386,27 @@ TEST(ScannedBreast, RadialDistanceToTheScanIsTheDistanceToASphere) {
       break;
     }
   }
+}
+
+}  // namespace
+}  // namespace sutura
+
+namespace sutura {
+namespace {
+
+// The incision fields are BreastGeometry's, resolutionLeft included: a scan meshed with
+// non-matching halves (different node counts on the two cut faces).
+TEST(ScannedBreast, ScansTakeNonMatchingHalves) {
+  const auto scene =
+      scanScene(test::dataPath("scans/ptotic.ply"), std::string(kPtoticMarks) + R"( resolutionLeft="12")");
+  const TetMesh& mesh = breastOf(*scene).mesh();
+  auto nodes = [&](const std::string& region) {
+    std::set<int> n;
+    for (const auto& t : mesh.region(region).triangles) n.insert(t.begin(), t.end());
+    return n.size();
+  };
+  EXPECT_GT(nodes("cutLeft"), nodes("cutRight") + 20);
+  EXPECT_GT(breastOf(*scene).meshInfo().quality.minDihedralDegrees, 3.0);
 }
 
 }  // namespace
