@@ -4,66 +4,73 @@ namespace sutura::breast {
 
 IncisionFields::IncisionFields(Component* owner)
     : alphaL{owner,
-      "alphaL",
-      30.0,
-      "Left angle of the frontal wedge: the left cut face is the half-plane at phi = -alphaL (phi measured around "
-      "the y axis from -z, positive towards -x, the right of the frontal picture)",
-      "deg",
-      InRange(0, 120)},
-      alphaR{owner,  "alphaR",
-                      30.0,  "Right angle of the frontal wedge: the right cut face is at phi = +alphaR",
-                      "deg", InRange(0, 120)},
-      resolution{owner,
-      "resolution",
-      6,
-      "Element layers along each side of the meridian section (axis, base, skin arc); ~n^2 * layers tetrahedra",
-      "",
-      InRange(2, 200)},
-      resolutionLeft{owner,
-      "resolutionLeft",
-      0,
-      "Meridian layers of the left half (phi beyond the middle of the kept range, the left cut face's side): "
-      "resolution / 2 or 2 resolution mesh the two halves differently, so the cut faces and suture lines have "
-      "different node counts (each half gets its own automatic angularLayers; they meet in one transition layer "
-      "at the middle of the range). 0 = resolution",
-      "",
-      InRange(0, 200)},
-      angularLayers{owner,
-      "angularLayers",
-      0,
-      "Element layers in phi over the kept range; 0 = automatic (circumferential spacing at the rim "
-      "equal to the meridian spacing). Near the axis 2, 4, 8... layers are merged into one where the count allows "
-      "(divisible by them, and by twice them for a mirror-symmetric shape), so the tetrahedra at the axis keep a "
-      "wide angle",
-      "",
-      InRange(0, 2000)},
-      rearAngleLeft{owner,
-      "rearAngleLeft",
-      0.0,
-      "Rear incision, left: the base is cut free from the trunk over phi in [-alphaL - rearAngleLeft, -alphaL] "
-      "(region rearLeft, sutured onto the trunk plane instead of fixed); 0 = no rear cut on this side",
-      "deg",
-      NonNegative()},
-      rearAngleRight{owner,
-      "rearAngleRight",
-      0.0,
-      "Rear incision, right: base cut free over phi in [alphaR, alphaR + rearAngleRight] (region rearRight)",
-      "deg",
-      NonNegative()},
-      rearInnerRadius{owner,
-      "rearInnerRadius",
-      0.0,
-      "The rear slit runs from the rim inward to this distance from the axis (0: up to the axis; rounded up to a "
-      "meridian node)",
-      "m",
-      NonNegative()},
-      perturbation{owner,
-      "perturbation",
-      0.0,
-      "Moves the meridian nodes by up to this fraction of a meridian step, growing from 0 at the right cut face to "
-      "full at the left one, so that the two cut faces (and suture lines) have non-matching meshes",
-      "",
-      InRange(0, 0.25)},
+             "alphaL",
+             30.0,
+             "Left angle of the frontal wedge: the left cut face is the half-plane at phi = -alphaL (phi measured around "
+             "the y axis from -z, positive towards -x, the right of the frontal picture)",
+             "deg",
+             InRange(0, 120)},
+      alphaR{owner, "alphaR",
+             30.0,  "Right angle of the frontal wedge: the right cut face is at phi = +alphaR",
+             "deg", InRange(0, 120)},
+      resolution{
+          owner,
+          "resolution",
+          6,
+          "Element layers along each side of the meridian section (axis, base, skin arc); ~n^2 * layers tetrahedra",
+          "",
+          InRange(2, 200)},
+      resolutionLeft{
+          owner,
+          "resolutionLeft",
+          0,
+          "Meridian layers of the left half (phi beyond the middle of the kept range, the left cut face's side): "
+          "resolution / 2 or 2 resolution mesh the two halves differently, so the cut faces and suture lines have "
+          "different node counts (each half gets its own automatic angularLayers; they meet in one transition layer "
+          "at the middle of the range). 0 = resolution",
+          "",
+          InRange(0, 200)},
+      angularLayers{
+          owner,
+          "angularLayers",
+          0,
+          "Element layers in phi over the kept range; 0 = automatic (circumferential spacing at the rim "
+          "equal to the meridian spacing). Near the axis 2, 4, 8... layers are merged into one where the count allows "
+          "(divisible by them, and by twice them for a mirror-symmetric shape), so the tetrahedra at the axis keep a "
+          "wide angle",
+          "",
+          InRange(0, 2000)},
+      rearAngleLeft{
+          owner,
+          "rearAngleLeft",
+          0.0,
+          "Rear incision, left: the base is cut free from the trunk over phi in [-alphaL - rearAngleLeft, -alphaL] "
+          "(region rearLeft, sutured onto the trunk plane instead of fixed); 0 = no rear cut on this side",
+          "deg",
+          NonNegative()},
+      rearAngleRight{
+          owner,
+          "rearAngleRight",
+          0.0,
+          "Rear incision, right: base cut free over phi in [alphaR, alphaR + rearAngleRight] (region rearRight)",
+          "deg",
+          NonNegative()},
+      rearInnerRadius{
+          owner,
+          "rearInnerRadius",
+          0.0,
+          "The rear slit runs from the rim inward to this distance from the axis (0: up to the axis; rounded up to a "
+          "meridian node)",
+          "m",
+          NonNegative()},
+      perturbation{
+          owner,
+          "perturbation",
+          0.0,
+          "Moves the meridian nodes by up to this fraction of a meridian step, growing from 0 at the right cut face to "
+          "full at the left one, so that the two cut faces (and suture lines) have non-matching meshes",
+          "",
+          InRange(0, 0.25)},
       seed{owner, "seed", 1, "Seed of the perturbation", "", NonNegative()} {}
 
 void IncisionFields::applyTo(BreastShape& shape) const {
