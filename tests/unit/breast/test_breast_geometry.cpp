@@ -13,6 +13,7 @@
 #include "framework/core/SceneLoader.h"
 #include "framework/mechanics/mesh/CurveChains.h"
 #include "framework/mechanics/mesh/SurfaceExtraction.h"
+#include "tests/support/MirrorNodes.h"
 
 namespace sutura::breast {
 namespace {
@@ -301,22 +302,7 @@ TEST(BreastGeometry, CoreNearTheAxisIsCoarsenedAgainstSlivers) {
   }
 }
 
-// The node at each node's mirror position x -> -x (-1 when none).
-std::vector<int> mirrorNodes(const TetMesh& m) {
-  std::map<std::array<long long, 3>, int> byPosition;
-  auto key = [](const Vec3& p) {
-    return std::array<long long, 3>{std::llround(p.x() * 1e9), std::llround(p.y() * 1e9),
-                                    std::llround(p.z() * 1e9)};
-  };
-  for (int g = 0; g < m.nodeCount(); ++g) byPosition[key(m.points.col(g))] = g;
-  std::vector<int> mirror(m.nodeCount(), -1);
-  for (int g = 0; g < m.nodeCount(); ++g) {
-    Vec3 p = m.points.col(g);
-    p.x() = -p.x();
-    if (auto it = byPosition.find(key(p)); it != byPosition.end()) mirror[g] = it->second;
-  }
-  return mirror;
-}
+using test::mirrorNodes;
 
 std::set<std::array<int, 4>> mirroredTets(const TetMesh& m, const std::vector<int>& mirror, bool apply) {
   std::set<std::array<int, 4>> out;

@@ -16,28 +16,14 @@
 #include "framework/core/RunContext.h"
 #include "framework/core/SceneLoader.h"
 #include "framework/stage/MechanicalState.h"
+#include "tests/support/MirrorNodes.h"
 
 namespace sutura {
 namespace {
 
 namespace fs = std::filesystem;
 
-// The node at each node's mirror position x -> -x in the rest mesh (-1 when none).
-std::vector<int> mirrorNodes(const TetMesh& m) {
-  std::map<std::array<long long, 3>, int> byPosition;
-  auto key = [](const Vec3& p) {
-    return std::array<long long, 3>{std::llround(p.x() * 1e9), std::llround(p.y() * 1e9),
-                                    std::llround(p.z() * 1e9)};
-  };
-  for (int g = 0; g < m.nodeCount(); ++g) byPosition[key(m.points.col(g))] = g;
-  std::vector<int> mirror(m.nodeCount(), -1);
-  for (int g = 0; g < m.nodeCount(); ++g) {
-    Vec3 p = m.points.col(g);
-    p.x() = -p.x();
-    if (auto it = byPosition.find(key(p)); it != byPosition.end()) mirror[g] = it->second;
-  }
-  return mirror;
-}
+using test::mirrorNodes;
 
 // Largest |x_n − M x_m(n)| over the nodes (m).
 double mirrorDefect(const Vector& x, const std::vector<int>& mirror) {
