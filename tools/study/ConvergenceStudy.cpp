@@ -8,6 +8,7 @@
 #include <fstream>
 #include <regex>
 #include <sstream>
+#include <utility>
 
 #include "tools/study/ConvergenceOrder.h"
 #include "tools/study/FieldComparison.h"
@@ -294,12 +295,7 @@ int runConvergenceStudy(const StudyOptions& options, const std::string& command)
       }
     }
   }
-  md += "## Verdict (computed)\n\n" + verdicts + "\n";
-  if (!allConverged)
-    md += "Some runs did **not** converge (marked **NO** above): their numbers are the last iterate.\n\n";
-  writeFile(out, md);
-  std::fprintf(stderr, "sutura-study: wrote %s\n", out.c_str());
-  return allConverged ? 0 : 1;
+  return finishReport(std::move(md), verdicts, allConverged, out);
 }
 
 }  // namespace sutura::study

@@ -18,6 +18,7 @@
 #include <regex>
 #include <set>
 #include <sstream>
+#include <utility>
 
 #include "components/breast/WedgeClosingMap.h"
 #include "tools/study/ConvergenceOrder.h"
@@ -164,6 +165,15 @@ std::string levelsTable(const Family& f, const std::string& stage) {
                        rows);
 }
 
+// Apex distance (mm), then projection, suture-line length, volume and energy of b against a (%).
+void appendShapeDifferences(std::vector<std::string>& row, const StageNumbers& a, const StageNumbers& b) {
+  row.push_back(fmt("%.3f", mm((b.apex - a.apex).norm())));
+  row.push_back(percent(b.projection, a.projection));
+  row.push_back(percent(sutureLength(b), sutureLength(a)));
+  row.push_back(percent(b.volumeAfter, a.volumeAfter));
+  row.push_back(percent(b.energy, a.energy));
+}
+
 std::string successiveTable(const Family& f, const std::string& stage) {
   std::vector<std::vector<std::string>> rows;
   for (size_t i = 1; i < f.levels.size(); ++i) {
@@ -172,11 +182,7 @@ std::string successiveTable(const Family& f, const std::string& stage) {
     if (!sa || !sb) continue;
     std::vector<std::string> row = {a.label + " → " + b.label};
     for (auto& c : splitCells(fieldCells(fieldDifference(a.run, b.run, stage)))) row.push_back(c);
-    row.push_back(fmt("%.3f", mm((sb->apex - sa->apex).norm())));
-    row.push_back(percent(sb->projection, sa->projection));
-    row.push_back(percent(sutureLength(*sb), sutureLength(*sa)));
-    row.push_back(percent(sb->volumeAfter, sa->volumeAfter));
-    row.push_back(percent(sb->energy, sa->energy));
+    appendShapeDifferences(row, *sa, *sb);
     rows.push_back(row);
   }
   return markdownTable({"refinement", "field RMS Δ mm", "field RMS Δ / RMS u", "field max Δ mm", "apex Δ mm",
@@ -197,11 +203,7 @@ std::string crossTable(const Family& gen, const Family& gmsh, const std::string&
     row.push_back(back && back->rmsMagnitude > 0
                       ? fmt("%.2f %%", 100 * back->rmsDifference / back->rmsMagnitude)
                       : "n/a");
-    row.push_back(fmt("%.3f", mm((sb->apex - sa->apex).norm())));
-    row.push_back(percent(sb->projection, sa->projection));
-    row.push_back(percent(sutureLength(*sb), sutureLength(*sa)));
-    row.push_back(percent(sb->volumeAfter, sa->volumeAfter));
-    row.push_back(percent(sb->energy, sa->energy));
+    appendShapeDifferences(row, *sa, *sb);
     rows.push_back(row);
   }
   return markdownTable(
@@ -557,12 +559,7 @@ int runFamiliesStudy(const StudyOptions& options, const std::string& command) {
                               "dark, Gmsh light)",
                               panels));
   md += "Plot: `" + fs::path(plot).filename().string() + "`.\n\n";
-  md += "## Verdict (computed)\n\n" + verdicts + "\n";
-  if (!allConverged)
-    md += "Some runs did **not** converge (marked **NO** above): their numbers are the last iterate.\n\n";
-  writeFile(out, md);
-  std::fprintf(stderr, "sutura-study: wrote %s\n", out.c_str());
-  return allConverged ? 0 : 1;
+  return finishReport(std::move(md), verdicts, allConverged, out);
 }
 
 }  // namespace sutura::study

@@ -53,4 +53,13 @@ void writeFile(const std::string& path, const std::string& text) {
   if (!out) throw std::runtime_error("cannot write " + path);
 }
 
+int finishReport(std::string md, const std::string& verdicts, bool allConverged, const std::string& out) {
+  md += "## Verdict (computed)\n\n" + verdicts + "\n";
+  if (!allConverged)
+    md += "Some runs did **not** converge (marked **NO** above): their numbers are the last iterate.\n\n";
+  writeFile(out, md);
+  std::fprintf(stderr, "sutura-study: wrote %s\n", out.c_str());
+  return allConverged ? 0 : 1;
+}
+
 }  // namespace sutura::study

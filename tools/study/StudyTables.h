@@ -14,5 +14,8 @@ std::string markdownTable(const std::vector<std::string>& header,
 // "sutura-study convergence scenes/a.xml ..." as typed (arguments quoted when needed).
 std::string commandLine(int argc, char** argv);
 void writeFile(const std::string& path, const std::string& text);
+// The end of a report: its computed verdicts, a notice when some run did not converge, the
+// file written and said on stderr; the study's exit code (1 when a run did not converge).
+int finishReport(std::string md, const std::string& verdicts, bool allConverged, const std::string& out);
 
 }  // namespace sutura::study
