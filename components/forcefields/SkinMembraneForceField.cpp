@@ -1,6 +1,7 @@
 #include "components/forcefields/SkinMembraneForceField.h"
 
 #include "components/forcefields/ForceFieldRegions.h"
+#include "components/forcefields/RelaxedSkinMembrane.h"
 #include "framework/mechanics/mesh/RegionChecks.h"
 
 namespace sutura {
@@ -30,6 +31,8 @@ void SkinMembraneForceField::init() {
 std::unique_ptr<EnergyTerm> SkinMembraneForceField::makeTerm(const TetMesh& rest) const {
   checkRest(rest);
   requirePositiveAreas(*this, rest, triangles_, region);
+  if (wrinkling() == MembraneWrinkling::Relaxed)
+    return std::make_unique<RelaxedSkinMembraneTerm>(rest, triangles_, parameters_.mu, parameters_.lambda);
   return std::make_unique<SkinMembraneTerm>(rest, triangles_, parameters_.mu, parameters_.lambda);
 }
 

@@ -12,8 +12,17 @@
 // μs = 28.9 N/m, λs = 57.9 N/m.
 #include "components/forcefields/ForceFieldComponent.h"
 #include "components/forcefields/SkinMembrane.h"
+#include "framework/base/EnumWords.h"
 
 namespace sutura {
+
+// How the skin answers compression: as the paper's membrane (it carries compressive stress
+// and, having no bending stiffness, wrinkles at the scale of the mesh), or with the relaxed
+// tension-field energy (RelaxedSkinMembrane.h: no stress in a compressed direction).
+enum class MembraneWrinkling { None, Relaxed };
+SUTURA_ENUM_WORDS(MembraneWrinkling, {MembraneWrinkling::None, "none"},
+                  {MembraneWrinkling::Relaxed, "relaxed"})
+inline const char* toString(MembraneWrinkling w) { return enumWord(w); }
 
 class SkinMembraneForceField : public ForceFieldComponent {
  public:
@@ -56,6 +65,13 @@ class SkinMembraneForceField : public ForceFieldComponent {
                             "Poisson's ratio ν of the skin, in (-1, 0.5]",
                             "",
                             HalfOpenInterval(-1.0, 0.5)};
+  Data<MembraneWrinkling> wrinkling{
+      this, "wrinkling", MembraneWrinkling::None,
+      "none (the paper's membrane energy, which carries compression: a compressed skin then "
+      "wrinkles at the scale of the mesh and its shape has no mesh limit there), relaxed (the "
+      "tension-field energy of Pipkin 1986: a compressed direction carries no stress, as a "
+      "sheet of vanishing bending stiffness that wrinkles; identical to none wherever the skin "
+      "is in tension both ways)"};
 
   void init() override;
   std::unique_ptr<EnergyTerm> makeTerm(const TetMesh& rest) const override;

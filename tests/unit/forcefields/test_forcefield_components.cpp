@@ -8,6 +8,7 @@
 #include "components/forcefields/ChassaignacLayerForceField.h"
 #include "components/forcefields/GravityForceField.h"
 #include "components/forcefields/NeoHookeanForceField.h"
+#include "components/forcefields/RelaxedSkinMembrane.h"
 #include "components/forcefields/SkinMembraneForceField.h"
 #include "framework/core/Scene.h"
 #include "framework/mechanics/MeshProvider.h"
@@ -112,6 +113,17 @@ TEST(ForceFieldComponents, SkinMembraneMaterialAndTerm) {
   EXPECT_EQ(errorOf("SkinMembrane", {{"region", "zmax"}, {"mu", "29"}, {"thickness", "1e-3"}}).field(),
             "thickness");
   EXPECT_EQ(errorOf("SkinMembrane", {{"region", "zmax"}, {"thickness", "0"}}).field(), "thickness");
+}
+
+TEST(ForceFieldComponents, SkinMembraneWrinklingChoosesTheEnergy) {
+  auto plain = build("SkinMembrane", {{"region", "zmax"}});
+  auto exact = dynamic_cast<SkinMembraneForceField&>(*plain.component).makeTerm(plain.mesh());
+  EXPECT_NE(dynamic_cast<SkinMembraneTerm*>(exact.get()), nullptr);  // default: the paper's membrane
+  auto relaxedScene = build("SkinMembrane", {{"region", "zmax"}, {"wrinkling", "relaxed"}});
+  auto relaxed = dynamic_cast<SkinMembraneForceField&>(*relaxedScene.component).makeTerm(relaxedScene.mesh());
+  ASSERT_NE(dynamic_cast<RelaxedSkinMembraneTerm*>(relaxed.get()), nullptr);
+  EXPECT_EQ(relaxed->elementCount(), exact->elementCount());
+  EXPECT_EQ(errorOf("SkinMembrane", {{"region", "zmax"}, {"wrinkling", "bent"}}).field(), "wrinkling");
 }
 
 TEST(ForceFieldComponents, GravityAndChassaignacTerms) {
