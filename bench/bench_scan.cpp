@@ -1,5 +1,6 @@
 // From a surface scan to the meshed, region-tagged model: the time of each step, median of
-// 5 runs. `bench_scan [scan.stl [resolution...]]` (default: tests/data/scans/sphere_fine.stl,
+// 5 runs (and of the closest-point query that gives the signed distance to the scan).
+// `bench_scan [scan.stl [resolution...]]` (default: tests/data/scans/sphere_fine.stl,
 // the paper's resolution 6 and 20). The scan must be the sphere of tools/make-test-scans
 // (R 90 mm, centre 20 mm behind the chest plane y = 0, in mm); `tools/make-test-scans --big
 // /tmp/big200k.stl` writes one of 200k triangles.
@@ -12,6 +13,7 @@
 
 #include "components/breast/BreastMeshGenerator.h"
 #include "components/scan/ScannedBreast.h"
+#include "components/scan/SurfaceDistance.h"
 #include "components/scan/SurfaceRays.h"
 #include "components/scan/SurfaceReader.h"
 #include "framework/core/SceneLoader.h"
@@ -53,6 +55,26 @@ int main(int argc, char** argv) {
       }
     });
     std::printf("  ray casting           %8.2f us a ray (all crossings)\n", cast / n * 1e6);
+  }
+  {
+    const double tree = medianSeconds([&] { scan::SurfaceDistance d(surface.vertices, surface.triangles); });
+    std::printf("  distance tree         %8.1f ms (with pseudo-normals)\n", tree * 1e3);
+    scan::SurfaceDistance distance(surface.vertices, surface.triangles);
+    const int n = 100000;
+    double sum = 0;
+    // Points within 20 mm of the sphere's skin, inside and outside (skin nodes of a solved stage).
+    const double query = medianSeconds([&] {
+      for (int q = 0; q < n; ++q) {
+        const double a = 1.3 * q / n, b = 6.283 * q * 0.618034, r = 70 + 40.0 * ((q * 7919) % 1000) / 1000;
+        sum += distance
+                   .nearest(Vec3(0, -20, 0) +
+                            r * Vec3(std::cos(a) * std::sin(b), std::sin(a), std::cos(a) * std::cos(b)))
+                   .signedDistance;
+      }
+    });
+    std::printf("  signed distance       %8.2f us a point (nearest point, pseudo-normal sign)\n",
+                query / n * 1e6);
+    if (!(sum == sum)) std::printf("NaN\n");
   }
   for (int res : resolutions) {
     const std::string xml = "<Scene><ScannedBreast name=\"breast\" file=\"" + file +

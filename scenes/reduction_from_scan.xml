@@ -95,7 +95,8 @@
   <SvgViewExporter name="gravityPictures" state="@/gravity/state" curves="sutureLeft sutureRight fold" pixelsPerMetre="2400"/>
   <MetricsExporter name="metrics" apexRegion="apex" curves="sutureLeft sutureRight"/>
   <!-- The predicted skin after each stage in the scan's own frame and unit (mm), to open over
-       the scan: breast_skin_scan.stl (before surgery), suture_skin_scan.stl, gravity_skin_scan.stl. -->
-  <ScanSurfaceExporter name="sutureScan" state="@/suture/state" scan="@/breast"/>
-  <ScanSurfaceExporter name="gravityScan" state="@/gravity/state" scan="@/breast"/>
+       the scan, as STL, PLY (with each vertex's signed distance to the scan, mm) and OBJ:
+       breast_skin_scan.* (before surgery), suture_skin_scan.*, gravity_skin_scan.*. -->
+  <ScanSurfaceExporter name="sutureScan" state="@/suture/state" scan="@/breast" format="stl ply obj"/>
+  <ScanSurfaceExporter name="gravityScan" state="@/gravity/state" scan="@/breast" format="stl ply obj"/>
 </Scene>

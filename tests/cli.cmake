@@ -136,11 +136,19 @@ sutura_cli_test(run.inverted_start EXIT 3
   TEXT "inverts elements" CLEAN ${SUTURA_CLI_OUT}/inverted_start
   FILE ${SUTURA_CLI_OUT}/inverted_start/squash.vtu FILE_REGEX "${sutura_vtu_not_converged}" FILE_LACKS "${sutura_no_nan}")
 
-# A run on a scan writes each skin node's radial distance to the scan as a point array of the
-# skin file and its range over the skin in metrics.json (and the summary).
-sutura_cli_test(scan.radial_distance EXIT 0 ARGS "run|${SUTURA_SOURCE_SCENES}/reduction_from_scan.xml|--out|${SUTURA_CLI_OUT}/scan_distance"
-  REGEX "radialDistanceToScan on 'skin' from -[0-9.]+ mm to [0-9.]+ mm"
-  CLEAN ${SUTURA_CLI_OUT}/scan_distance FILE ${SUTURA_CLI_OUT}/scan_distance/gravity_skin.vtu FILE_TEXT "Name=\"radialDistanceToScan\"")
-sutura_cli_test(scan.radial_distance_range EXIT 0 ARGS "run|${SUTURA_SOURCE_SCENES}/reduction_from_scan.xml|--out|${SUTURA_CLI_OUT}/scan_distance_range"
+# A run on a scan writes each skin node's signed distance to the scan as a point array of the
+# skin file and its range over the skin in metrics.json (and the summary), and the skin in the
+# scan's frame as STL, PLY (with the distance) and OBJ.
+sutura_cli_test(scan.signed_distance EXIT 0 ARGS "run|${SUTURA_SOURCE_SCENES}/reduction_from_scan.xml|--out|${SUTURA_CLI_OUT}/scan_distance"
+  REGEX "signedDistanceToScan on 'skin' from -[0-9.]+ mm to [0-9.]+ mm"
+  CLEAN ${SUTURA_CLI_OUT}/scan_distance FILE ${SUTURA_CLI_OUT}/scan_distance/gravity_skin.vtu FILE_TEXT "Name=\"signedDistanceToScan\"")
+sutura_cli_test(scan.signed_distance_range EXIT 0 ARGS "run|${SUTURA_SOURCE_SCENES}/reduction_from_scan.xml|--out|${SUTURA_CLI_OUT}/scan_distance_range"
   CLEAN ${SUTURA_CLI_OUT}/scan_distance_range FILE ${SUTURA_CLI_OUT}/scan_distance_range/metrics.json
-  FILE_REGEX "\"skinFields\": {[^}]*\"radialDistanceToScan\": {[^}]*\"min\": -0\\.0[0-9]+")
+  FILE_REGEX "\"skinFields\": {[^}]*\"signedDistanceToScan\": {[^}]*\"min\": -0\\.0[0-9]+")
+sutura_cli_test(scan.surface_ply EXIT 0 ARGS "run|${SUTURA_SOURCE_SCENES}/reduction_from_scan.xml|--out|${SUTURA_CLI_OUT}/scan_ply"
+  EXISTS ${SUTURA_CLI_OUT}/scan_ply/gravity_skin_scan.obj
+  CLEAN ${SUTURA_CLI_OUT}/scan_ply FILE ${SUTURA_CLI_OUT}/scan_ply/gravity_skin_scan.ply
+  FILE_TEXT "format binary_little_endian 1.0|property float signed_distance_to_scan")
+sutura_cli_test(scan.unknown_surface_format EXIT 1
+  ARGS "run|${SUTURA_SOURCE_SCENES}/reduction_from_scan.xml|--set|gravityScan.format=stl vtk|--out|${SUTURA_CLI_OUT}/scan_bad_format"
+  TEXT "unknown format 'vtk' (allowed: stl, ply, obj)" CLEAN ${SUTURA_CLI_OUT}/scan_bad_format MISSING ${SUTURA_CLI_OUT}/scan_bad_format)

@@ -118,19 +118,22 @@ double ScannedBreast::skinRadius(const Vec3& u) const {
 }
 
 std::vector<SkinPointField> ScannedBreast::skinPointFields(const Vector& x) const {
-  const Vec3 centre(0, -depth_, 0);
-  SkinPointField f{"radialDistanceToScan", "m", std::vector<double>(x.size() / 3, 0.0)};
-  for (std::size_t v = 0; v < f.values.size(); ++v) {
-    const Vec3 p = nodeOf(x, static_cast<int>(v)) - centre;
-    const double r = p.norm();
-    if (!(r > 0)) continue;
-    try {
-      const double skin = skinRadius(p / r);
-      if (skin > 0 && std::isfinite(skin)) f.values[v] = r - skin;
-    } catch (const ScanRayError&) {
-      // crossed twice along this ray: no single skin to measure from
-    }
-  }
+  std::call_once(distanceBuilt_, [this] {
+    distance_ = std::make_unique<scan::SurfaceDistance>(rays_->vertices(), rays_->triangles());
+    // Which side the scan's triangles face: the axis ray from the centre leaves through the skin.
+    const auto hits = rays_->hits(Vec3(0, -depth_, 0), Vec3(0, 1, 0), mergeDistance_);
+    outward_ = !hits.empty() && hits.back().cosine < 0 ? -1.0 : 1.0;
+  });
+  // On the skin's nodes only: deep inside, a point's nearest-point query visits many more of
+  // the tree's boxes (the scan is concave seen from there), and nothing reads those values.
+  SkinPointField f{"signedDistanceToScan", "m", std::vector<double>(x.size() / 3, 0.0)};
+  std::vector<char> done(f.values.size(), 0);
+  for (const auto& t : mesh_.region("skin").triangles)
+    for (int v : t)
+      if (!done[v]) {
+        done[v] = 1;
+        f.values[v] = outward_ * distance_->nearest(nodeOf(x, v)).signedDistance;
+      }
   return {std::move(f)};
 }
 

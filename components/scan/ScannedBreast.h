@@ -19,6 +19,7 @@
 // wrong is an InputError saying where (the ray direction and the point, in the scan's own
 // coordinates), never a folded mesh.
 #include <memory>
+#include <mutex>
 #include <utility>
 
 #include "components/breast/BreastMeshGenerator.h"
@@ -26,6 +27,7 @@
 #include "components/exporters/GeometryReport.h"
 #include "components/exporters/SkinPointFields.h"
 #include "components/scan/ScanFrame.h"
+#include "components/scan/SurfaceDistance.h"
 #include "components/scan/SurfaceRays.h"
 #include "components/scan/SurfaceReader.h"
 #include "framework/core/Component.h"
@@ -78,11 +80,12 @@ class ScannedBreast : public Component, public MeshProvider, public GeometryRepo
   ScannedBreast();
   ~ScannedBreast() override;
   void init() override;
-  // "radialDistanceToScan", m: per node, its distance from the centre minus the scan's skin
-  // radius along the same ray (> 0 outside the pre-operative skin, < 0 inside). A distance
-  // along the ray, not to the nearest point of the scan: the two agree where the skin is
-  // normal to the ray (on a sphere, everywhere). 0 where the ray meets no skin in front of
-  // the chest, or meets it twice.
+  // "signedDistanceToScan", m: per node of the skin region, its distance to the nearest point
+  // of the scan (components/scan/SurfaceDistance.h), > 0 outside the pre-operative skin, < 0
+  // inside; 0 on every other node.
+  // Where the nearest point is on the scan's open rim, the distance to that rim point, signed
+  // by the side of the scan's last triangles there. Built on the first call (a second
+  // bounding-volume tree), so that meshing alone does not pay for it.
   std::vector<SkinPointField> skinPointFields(const Vector& x) const override;
   // The chest plane of the scan (point, unit normal out of the chest), scan coordinates:
   // given, or fitted to the boundary of `surface`.
@@ -111,6 +114,9 @@ class ScannedBreast : public Component, public MeshProvider, public GeometryRepo
 
   scan::ScanFrame frame_;
   std::unique_ptr<scan::SurfaceRays> rays_;
+  mutable std::once_flag distanceBuilt_;
+  mutable std::unique_ptr<scan::SurfaceDistance> distance_;  // model frame, m
+  mutable double outward_ = 1;                               // +1 when the scan's triangles face outward
   double depth_ = 0, nominalRadius_ = 0, mergeDistance_ = 0;
   double preoperativeVolume_ = 0, incisedVolume_ = 0;
   breast::BreastShape shape_;

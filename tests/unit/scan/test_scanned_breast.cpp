@@ -349,10 +349,10 @@ TEST(ScannedBreast, ChestPointAndNormalComeTogether) {
 namespace sutura {
 namespace {
 
-// On a sphere the radial distance to the scan is the distance to the sphere, r - R: about 0
+// On a sphere the signed distance to the scan is the distance to the sphere, r - R: about 0
 // on the built skin, +5 mm once every node is moved 5 mm outward along its ray, and what a
 // run writes (point array of <stage>_skin.vtu, range in metrics.json) comes from it.
-TEST(ScannedBreast, RadialDistanceToTheScanIsTheDistanceToASphere) {
+TEST(ScannedBreast, SignedDistanceToTheScanIsTheDistanceToASphere) {
   const auto scene = scanScene(test::dataPath("scans/sphere_fine.stl"),
                                std::string(kSphereMarks) + R"( centreDepth="0.02" angularLayers="16")");
   const ScannedBreast& breast = breastOf(*scene);
@@ -367,7 +367,7 @@ TEST(ScannedBreast, RadialDistanceToTheScanIsTheDistanceToASphere) {
   }
   const std::vector<SkinPointField> atRest = breast.skinPointFields(x), out = breast.skinPointFields(moved);
   ASSERT_EQ(atRest.size(), 1u);
-  EXPECT_EQ(atRest[0].name, "radialDistanceToScan");
+  EXPECT_EQ(atRest[0].name, "signedDistanceToScan");
   EXPECT_EQ(atRest[0].unit, "m");
   int checked = 0;
   for (const auto& t : skin.triangles)
@@ -378,11 +378,11 @@ TEST(ScannedBreast, RadialDistanceToTheScanIsTheDistanceToASphere) {
       ++checked;
     }
   EXPECT_GT(checked, 50);
-  // An interior node: inside by R - r.
+  // An interior node: not measured (the field is the skin's).
   for (int v = 0; v < mesh.nodeCount(); ++v) {
     const double r = (mesh.points.col(v) - centre).norm();
     if (r < 0.06 && mesh.points(1, v) > 0.01) {
-      EXPECT_NEAR(atRest[0].values[v], r - 0.09, 2e-4);
+      EXPECT_EQ(out[0].values[v], 0.0);
       break;
     }
   }
