@@ -1,5 +1,6 @@
 // Signed distance to a triangulated surface (components/scan/SurfaceDistance.h): a faceted
-// sphere gives |p| - R to within its facets' depth inside and outside, a closed box its exact
+// sphere gives |p| - R to within its facets' depth inside and outside, a bumpy non-convex
+// closed surface the sign of ray parity near its edges and corners, a closed box its exact
 // signed distance also where the nearest point is on an edge or a corner (where the nearest
 // triangle's own normal would give 0 or the wrong sign), the tree's answer is the brute-force
 // minimum over every triangle of a synthetic scan, and beyond an open rim the distance is to
@@ -11,6 +12,7 @@
 #include <random>
 
 #include "components/scan/SurfaceDistance.h"
+#include "components/scan/SurfaceRays.h"
 #include "components/scan/SurfaceReader.h"
 #include "components/scan/SurfaceTopology.h"
 #include "tests/support/TestPaths.h"
@@ -139,6 +141,35 @@ TEST(SurfaceDistance, ClosedBoxIsSignedRightNearEdgesAndCorners) {
         inside += exact < 0;
       }
   EXPECT_GT(inside, 500);
+}
+
+// A closed, bumpy, non-convex surface (a sphere's vertices moved in and out along their
+// radii): near its concave and convex edges and corners, the sign agrees with inside/outside
+// by the parity of a ray's crossings. The nearest triangle's own normal gets some of these
+// wrong (where the nearest point is a concave corner), the pseudo-normal none.
+TEST(SurfaceDistance, SignAgreesWithRayParityOnANonConvexSurface) {
+  Mesh m = icosphere(2);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (Vec3& v : m.vertices) v *= 0.7 + 0.6 * u(rng);
+  const SurfaceDistance d(m.vertices, m.triangles);
+  const SurfaceRays rays(m.vertices, m.triangles);
+  const Vec3 direction = Vec3(0.3141, 0.5926, 0.5358).normalized();
+  int checked = 0, corners = 0;
+  for (size_t v = 0; v < m.vertices.size(); ++v)
+    for (int k = 0; k < 20; ++k) {
+      const Vec3 offset = Vec3(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5) * 0.08;
+      const Vec3 p = m.vertices[v] + offset;
+      const auto hits = rays.hits(p, direction, 1e-12);
+      const bool inside = hits.size() % 2 == 1;
+      const auto n = d.nearest(p);
+      if (n.distance < 1e-9) continue;
+      EXPECT_EQ(n.signedDistance < 0, inside) << p.transpose() << " nearest " << n.point.transpose();
+      corners += n.feature != SurfaceDistance::Feature::Face;
+      ++checked;
+    }
+  EXPECT_GT(checked, 3000);
+  EXPECT_GT(corners, 500);  // many nearest points on an edge or a vertex
 }
 
 TEST(SurfaceDistance, TreeFindsTheBruteForceMinimumOnAScan) {
