@@ -43,7 +43,7 @@ class NeoHookeanTerm : public EnergyTerm {
   double mu() const { return mu_; }
   double lambda() const { return lambda_; }
   // Rest volume of element e, m³, and the mesh tetrahedron it comes from.
-  double restVolume(int e) const { return volume_[e]; }
+  double restVolume(int e) const { return rest_[e].volume; }
   int meshTetrahedron(int e) const { return meshTet_[e]; }
 
   // The density W_br(F) itself (Pa), +inf when det F <= 0: for closed-form checks.
@@ -53,8 +53,15 @@ class NeoHookeanTerm : public EnergyTerm {
   double mu_, lambda_;
   std::vector<std::array<int, 4>> nodes_;
   std::vector<int> meshTet_;
-  std::vector<std::array<double, 9>> dmInv_;  // Dm⁻¹, column-major
-  std::vector<double> volume_;
+  // What the kernel needs of the rest shape: Dm⁻¹ (column-major; its rows are the
+  // shape-function gradients d_1..d_3 of nodes 1..3, d_0 = −Σ d_a), the rest volume V and
+  // 1/(6V), so that J = e1·(e2 × e3)/(6V) on the deformed edges e_i = x_i − x_0
+  // (NeoHookean.cpp).
+  struct RestElement {
+    double dmInv[9];
+    double volume, inverseSixVolume;
+  };
+  std::vector<RestElement> rest_;
 };
 
 }  // namespace sutura

@@ -46,7 +46,7 @@ class SkinMembraneTerm : public EnergyTerm {
 
   double mu() const { return mu_; }
   double lambda() const { return lambda_; }
-  double restArea(int e) const { return area_[e]; }  // m²
+  double restArea(int e) const { return rest_[e].area; }  // m²
 
   // W_sk (N/m) for a 2×2 right Cauchy-Green tensor C (column-major); +inf when det C <= 0.
   static double density(double mu, double lambda, const double* C2x2ColumnMajor);
@@ -54,8 +54,14 @@ class SkinMembraneTerm : public EnergyTerm {
  private:
   double mu_, lambda_;
   std::vector<std::array<int, 3>> nodes_;
-  std::vector<std::array<double, 4>> dmInv_;  // Dm⁻¹ (2×2, column-major)
-  std::vector<double> area_;
+  // What the kernel needs of the rest triangle: Dm⁻¹ (2×2, column-major; its rows are the
+  // shape-function gradients d_1, d_2 of nodes 1, 2 in the rest frame), the rest area A and
+  // 1/(2A), so that J = |e1 × e2|/(2A) on the deformed edges (SkinMembrane.cpp).
+  struct RestTriangle {
+    double dmInv[4];
+    double area, inverseTwiceArea;
+  };
+  std::vector<RestTriangle> rest_;
 };
 
 }  // namespace sutura
