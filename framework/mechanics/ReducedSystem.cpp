@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <limits>
+#include <new>
 #include <stdexcept>
 
 #ifdef _OPENMP
@@ -19,7 +21,7 @@ constexpr double kInfinity = std::numeric_limits<double>::infinity();
 // Per element of every term: the unknowns it touches (local numbering 0..u-1, in order of
 // first appearance along the element's coordinates) and where its Hessian entries go in the
 // CSC value array. Only the upper triangle (row <= column) is scattered; the lower triangle
-// is copied from it after each assembly (`mirrorTo`/`mirrorFrom`), so H is exactly symmetric.
+// is copied from it after each assembly (`diagonal`, below), so H is exactly symmetric.
 struct ReducedSystem::Plan {
   // How an element's coordinates map to its unknowns.
   enum Kind : unsigned char {
@@ -51,10 +53,23 @@ struct ReducedSystem::Plan {
     int maxUnknowns = 0;
   };
   std::vector<TermPlan> terms;
-  std::vector<int> mirrorTo, mirrorFrom;  // value[mirrorTo[q]] = value[mirrorFrom[q]]: lower from upper
-  std::vector<double> constantHessian;    // summed contributions of constant-Hessian terms
+  // Position of each column's diagonal entry. The lower triangle is copied from the upper one
+  // column by column: the upper entries (i, j), i < j, of column j, met for j = 0, 1, ..., go
+  // to the lower entries (j, i) of column i in increasing row j, so a cursor per column
+  // (starting below its diagonal) gives their positions: no list of pairs to build or read.
+  std::vector<int> diagonal;
+  std::vector<int> cursor;  // scratch of the mirror pass
+  // The reduced Hessian's pattern (CSC, both triangles, rows sorted): column starts and rows.
+  struct Free {
+    void operator()(int* p) const { std::free(p); }
+  };
+  std::vector<int> outer;
+  std::unique_ptr<int, Free> inner;
+  int nonZeros = 0;
+  std::vector<double> constantHessian;  // summed contributions of constant-Hessian terms
   bool constantHessianReady = false;
-  int maxElementSize = 0;  // 3k over terms
+  bool constantHessianZero = true;  // all of them zero (gravity, or no such term): nothing to add
+  int maxElementSize = 0;           // 3k over terms
   int maxUnknowns = 0;
 };
 
@@ -130,6 +145,27 @@ std::vector<std::vector<int>> colourBlocks(const ReducedSystem::Plan::TermPlan& 
   return colours;
 }
 
+// Prefetches (for writing) the Hessian value lines that Blocks element e scatters into:
+// each 3x3 block is three column segments of three rows (the upper triangle of diagonal
+// blocks touches the same lines).
+inline void prefetchBlocks(const ReducedSystem::Plan::TermPlan& t, int e, const double* hessValues,
+                           const int* outer) {
+  const int* unknowns = t.unknowns.data() + t.unknownStart[e];
+  const int* pos = t.positions.data() + t.positionStart[e];
+  for (int B = 0; B < t.k; ++B) {
+    const int jB = unknowns[3 * B];
+    for (int A = 0; A <= B; ++A) {
+      const int jA = unknowns[3 * A];
+      const double* base = hessValues + *pos++;
+      const int column = jA <= jB ? jB : jA;
+      const int stride = outer[column + 1] - outer[column];
+      __builtin_prefetch(base, 1);
+      __builtin_prefetch(base + stride + 2, 1);
+      __builtin_prefetch(base + 2 * stride + 2, 1);
+    }
+  }
+}
+
 }  // namespace
 
 // The setup runs in time linear in the number of element entries (docs/architecture.md,
@@ -140,8 +176,8 @@ std::vector<std::vector<int>> colourBlocks(const ReducedSystem::Plan::TermPlan& 
 //      sort); Blocks elements whose node columns turn out not to share their rows become
 //      Selection elements;
 //   3. per column j: the distinct rows of the elements touching j (stamp array), sorted (a few
-//      dozen per column), the positions of the element pairs' upper entries in it, and the
-//      list of lower entries with the upper entry each one copies (a cursor per column).
+//      dozen per column), the positions of the element pairs' upper entries in it and of
+//      its diagonal.
 ReducedSystem::ReducedSystem(std::vector<const EnergyTerm*> terms, const AffineMap& map)
     : terms_(std::move(terms)), map_(map), plan_(std::make_unique<Plan>()) {
   const int n = map_.reducedSize();
@@ -275,9 +311,7 @@ ReducedSystem::ReducedSystem(std::vector<const EnergyTerm*> terms, const AffineM
   }
 
   // 3. The pattern column by column: column j holds every unknown that shares an element
-  //    with j. The element pairs get the positions of their upper entries (row <= column), and
-  //    each lower entry (j, i), i < j, is listed with its upper twin (i, j): column i's lower
-  //    entries are met in increasing row j, so a cursor per column gives their positions.
+  //    with j. The element pairs get the positions of their upper entries (row <= column).
   // The pattern's arrays are written in place: the inner array is allocated for an upper
   // bound (pages that are never written cost nothing) and trimmed at the end.
   long long bound = 0;
@@ -290,15 +324,14 @@ ReducedSystem::ReducedSystem(std::vector<const EnergyTerm*> terms, const AffineM
   }
   bound = std::min(bound, static_cast<long long>(n) * n);
   if (bound > std::numeric_limits<int>::max()) throw std::length_error("ReducedSystem: Hessian too large");
-  pattern_.resize(n, n);
-  pattern_.resizeNonZeros(static_cast<Eigen::Index>(bound));
-  int* outer = pattern_.outerIndexPtr();
-  int* inner = pattern_.innerIndexPtr();
-  outer[0] = 0;
-  plan.mirrorTo.reserve(incidenceStart[n] * 3);
-  plan.mirrorFrom.reserve(incidenceStart[n] * 3);
+  plan.outer.assign(static_cast<std::size_t>(n) + 1, 0);
+  plan.inner.reset(static_cast<int*>(std::malloc(sizeof(int) * std::max<long long>(bound, 1))));
+  if (!plan.inner) throw std::bad_alloc();
+  int* outer = plan.outer.data();
+  int* inner = plan.inner.get();
+  plan.diagonal.resize(n);
   {
-    std::vector<int> rowStamp(n, -1), slotOf(n, 0), cursor(n, 0), column;
+    std::vector<int> rowStamp(n, -1), slotOf(n, 0), column;
     auto element = [&](long long q, int& ti) -> Plan::TermPlan& {
       while (incidenceElement[q] >= termStart[ti + 1]) ++ti;  // entries are in term order
       return plan.terms[ti];
@@ -328,11 +361,9 @@ ReducedSystem::ReducedSystem(std::vector<const EnergyTerm*> terms, const AffineM
       for (; r < static_cast<int>(column.size()) && column[r] < j; ++r) {
         const int i = column[r];
         slotOf[i] = first + r;
-        plan.mirrorTo.push_back(cursor[i]++);  // (j, i) in column i
-        plan.mirrorFrom.push_back(first + r);
       }
-      slotOf[j] = first + r;      // the diagonal
-      cursor[j] = first + r + 1;  // column j's first lower entry
+      slotOf[j] = first + r;  // the diagonal
+      plan.diagonal[j] = first + r;
       std::copy(column.begin(), column.end(), inner + first);
       outer[j + 1] = first + static_cast<int>(column.size());
       ti = 0;
@@ -363,12 +394,28 @@ ReducedSystem::ReducedSystem(std::vector<const EnergyTerm*> terms, const AffineM
   std::vector<int>().swap(incidenceElement);
   std::vector<unsigned char>().swap(incidenceLocal);
 
-  pattern_.resizeNonZeros(outer[n]);
-  std::fill(pattern_.valuePtr(), pattern_.valuePtr() + outer[n], 0.0);
+  // Trimmed in place (the pages beyond were never touched); no value array: the pattern has
+  // none, and hessian() gives H its own.
+  if (int* trimmed =
+          static_cast<int*>(std::realloc(plan.inner.release(), sizeof(int) * std::max(outer[n], 1))))
+    plan.inner.reset(trimmed);
+  else
+    throw std::bad_alloc();
+  plan.nonZeros = outer[n];
   for (Plan::TermPlan& t : plan.terms) t.colours = colourBlocks(t, n);
 }
 
 ReducedSystem::~ReducedSystem() = default;
+
+SparseMatrix ReducedSystem::hessianPattern() const {
+  const int n = size();
+  SparseMatrix pattern(n, n);
+  pattern.resizeNonZeros(plan_->nonZeros);
+  std::copy(plan_->outer.begin(), plan_->outer.end(), pattern.outerIndexPtr());
+  std::copy(plan_->inner.get(), plan_->inner.get() + plan_->nonZeros, pattern.innerIndexPtr());
+  std::fill(pattern.valuePtr(), pattern.valuePtr() + plan_->nonZeros, 0.0);
+  return pattern;
+}
 
 int ReducedSystem::size() const { return map_.reducedSize(); }
 
@@ -385,8 +432,8 @@ bool ReducedSystem::assemble(const Vector& X, double* value, Vector* g, double* 
   if (X.size() != size()) throw std::invalid_argument("ReducedSystem: X has the wrong size");
   const Vector x = map_.apply(X);
   Plan& plan = *plan_;
-  const int nnz = static_cast<int>(pattern_.nonZeros());
-  const int* outer = pattern_.outerIndexPtr();
+  const int nnz = plan.nonZeros;
+  const int* outer = plan.outer.data();
   if (g) g->setZero(size());
   if (hessValues) std::fill(hessValues, hessValues + nnz, 0.0);
 
@@ -413,6 +460,10 @@ bool ReducedSystem::assemble(const Vector& X, double* value, Vector* g, double* 
         for (int c = 0; c < count; ++c) {
           const int blockEnd = std::min(elements, (colour[c] + 1) * kBlockSize);
           for (int e = colour[c] * kBlockSize; e < blockEnd; ++e) {
+            // The scatter waits on the cache lines of the Hessian values (a value array far
+            // larger than the caches): ask for the next element's while this one's kernel runs.
+            if (wantHessian && e + 1 < blockEnd && t.kind[e + 1] == Plan::Blocks)
+              prefetchBlocks(t, e + 1, hessValues, outer);
             const int* nodes = t.term->elementNodes(e);
             for (int a = 0; a < k; ++a)
               for (int d = 0; d < 3; ++d) xe[3 * a + d] = x[3 * nodes[a] + d];
@@ -514,9 +565,16 @@ bool ReducedSystem::assemble(const Vector& X, double* value, Vector* g, double* 
       for (double v : elementValue) total += v;  // in element order: independent of threads
   }
 
-  if (hessValues)  // the lower triangle: copies of the upper one, so H is exactly symmetric
-    for (std::size_t q = 0; q < plan.mirrorTo.size(); ++q)
-      hessValues[plan.mirrorTo[q]] = hessValues[plan.mirrorFrom[q]];
+  if (hessValues) {  // the lower triangle: copies of the upper one, so H is exactly symmetric
+    const int n = size();
+    const int* inner = plan.inner.get();
+    const int* diagonal = plan.diagonal.data();
+    plan.cursor.resize(n);
+    int* cursor = plan.cursor.data();
+    for (int j = 0; j < n; ++j) cursor[j] = diagonal[j] + 1;
+    for (int j = 0; j < n; ++j)
+      for (int q = outer[j]; q < diagonal[j]; ++q) hessValues[cursor[inner[q]]++] = hessValues[q];
+  }
   if (value) *value = feasible ? total : kInfinity;
   return feasible;
 }
@@ -537,17 +595,30 @@ bool ReducedSystem::valueAndGradient(const Vector& X, double& value, Vector& g) 
 
 bool ReducedSystem::hessian(const Vector& X, SparseMatrix& H) {
   Plan& plan = *plan_;
-  if (H.rows() != pattern_.rows() || H.cols() != pattern_.cols() || H.nonZeros() != pattern_.nonZeros())
-    H = pattern_;
+  const int n = size();
+  if (H.rows() != n || H.cols() != n || H.nonZeros() != plan.nonZeros || !H.isCompressed()) {
+    // The pattern's indices; the values are written by the assembly below.
+    H.resize(n, n);
+    H.resizeNonZeros(plan.nonZeros);
+    std::copy(plan.outer.begin(), plan.outer.end(), H.outerIndexPtr());
+    std::copy(plan.inner.get(), plan.inner.get() + plan.nonZeros, H.innerIndexPtr());
+  }
+  if (!plan.constantHessianReady &&
+      std::none_of(terms_.begin(), terms_.end(), [](const EnergyTerm* t) { return t->hasConstantHessian(); }))
+    plan.constantHessianReady = true;  // no such term: constantHessianZero stays true
   if (!plan.constantHessianReady) {
     // Constant-Hessian terms (gravity: zero; quadratic terms) are assembled once.
-    plan.constantHessian.assign(pattern_.nonZeros(), 0.0);
+    plan.constantHessian.assign(plan.nonZeros, 0.0);
     if (!assemble(X, nullptr, nullptr, plan.constantHessian.data(), TermFilter::ConstantHessianOnly))
       return false;
     plan.constantHessianReady = true;
+    plan.constantHessianZero = std::all_of(plan.constantHessian.begin(), plan.constantHessian.end(),
+                                           [](double v) { return v == 0; });
+    if (plan.constantHessianZero) std::vector<double>().swap(plan.constantHessian);
   }
   if (!assemble(X, nullptr, nullptr, H.valuePtr(), TermFilter::VariableHessianOnly)) return false;
-  const int nnz = static_cast<int>(pattern_.nonZeros());
+  if (plan.constantHessianZero) return true;
+  const int nnz = plan.nonZeros;
   double* values = H.valuePtr();
   for (int q = 0; q < nnz; ++q) values[q] += plan.constantHessian[q];
   return true;

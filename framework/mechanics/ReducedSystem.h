@@ -44,8 +44,9 @@ class ReducedSystem : public MinimizationProblem {
 
   const AffineMap& map() const { return map_; }
   Vector positions(const Vector& X) const { return map_.apply(X); }
-  // The reduced Hessian's pattern (values zero).
-  const SparseMatrix& hessianPattern() const { return pattern_; }
+  // The reduced Hessian's pattern (values zero), built on each call (the system keeps only
+  // its indices).
+  SparseMatrix hessianPattern() const;
   int colourCount() const;
 
   // Outputs at full positions x (3N): per-term energy (J, +inf when infeasible), per
@@ -64,7 +65,6 @@ class ReducedSystem : public MinimizationProblem {
 
   std::vector<const EnergyTerm*> terms_;
   AffineMap map_;
-  SparseMatrix pattern_;
   std::unique_ptr<Plan> plan_;
 };
 
