@@ -8,6 +8,9 @@
 //   build/bin/bench_assembly                 10k, 100k, 1M tetrahedra
 //   build/bin/bench_assembly 100000          one size
 //   OMP_NUM_THREADS=1 build/bin/bench_assembly   one core (the 0.3 s target at 100k)
+//   build/bin/bench_assembly --profile 100000    only Hessian assemblies (200 of them, after the
+//                                                setup), for `perf record`
+//   build/bin/bench_assembly --profile-setup 100000   only scatter plans (20 of them)
 //
 // Each figure is the median of several repetitions (10 up to 100k tetrahedra, 3 at 1M; after one
 // warm-up call, which also copies the Hessian pattern), in process CPU seconds (on a machine shared
@@ -27,6 +30,7 @@
 #include <vector>
 
 #include "components/forcefields/NeoHookean.h"
+#include "components/forcefields/SkinMembrane.h"
 #include "framework/mechanics/ConstraintSet.h"
 #include "framework/mechanics/ReducedSystem.h"
 #include "framework/mechanics/mesh/BoxMesh.h"
@@ -75,7 +79,27 @@ Timing median(int repetitions, F&& f) {
   return {middle(cpu), middle(wall)};
 }
 
-void run(long long targetTets) {
+enum class Profile { None, Hessian, Setup };
+
+double kernelSum = 0;  // keeps the kernel passes from being optimised away
+
+// Value, gradient and Hessian of every element of `term` at x, into one buffer (no scatter).
+double kernelPass(const sutura::EnergyTerm& term, const sutura::Vector& x) {
+  const int k = term.nodesPerElement(), m = 3 * k;
+  std::vector<double> xe(m), ge(m), he(m * m);
+  double sum = 0;
+  for (int e = 0; e < term.elementCount(); ++e) {
+    const int* nodes = term.elementNodes(e);
+    for (int a = 0; a < k; ++a)
+      for (int d = 0; d < 3; ++d) xe[3 * a + d] = x[3 * nodes[a] + d];
+    double v = 0;
+    term.evaluateElement(e, xe.data(), v, ge.data(), he.data());
+    sum += v + he[m + 1];
+  }
+  return sum;
+}
+
+void run(long long targetTets, Profile profile) {
   using namespace sutura;
   const int n = std::max(1, static_cast<int>(std::lround(std::cbrt(targetTets / 6.0))));
   const auto t0 = Clock::now();
@@ -86,9 +110,15 @@ void run(long long targetTets) {
   ConstraintSet constraints(mesh);
   constraints.fixAt(mesh.region("xmin").nodes, mesh.positions(), "fixed");
   constraints.planeAll(mesh.region("xmax").nodes, Vec3::UnitX(), 0.1, "plane");
-  const Timing tConstraints = median(reps, [&] { constraints.build(); });
+  const Timing tConstraints = median(profile != Profile::None ? 1 : reps, [&] { constraints.build(); });
   const AffineMap& map = constraints.map();
-  const Timing tPlan = median(reps, [&] { ReducedSystem probe({&term}, map); });
+  if (profile == Profile::Setup) {
+    const Timing t = median(20, [&] { ReducedSystem probe({&term}, map); });
+    std::printf("%9d tets: 20 scatter plans, median %.4f s CPU\n", mesh.tetCount(), t.cpu);
+    return;
+  }
+  const Timing tPlan =
+      median(profile != Profile::None ? 1 : reps, [&] { ReducedSystem probe({&term}, map); });
   ReducedSystem system({&term}, map);
 
   // A smooth deformation that keeps every element feasible.
@@ -104,6 +134,12 @@ void run(long long targetTets) {
   if (!system.gradient(X, g)) {
     std::printf("%9d tets: the benchmark configuration is infeasible (an inverted element)\n",
                 mesh.tetCount());
+    return;
+  }
+  if (profile == Profile::Hessian) {
+    const Timing t = median(200, [&] { system.hessian(X, H); });
+    std::printf("%9d tets: 200 Hessian assemblies, median %.4f s CPU, %.0f elements/CPU s\n", mesh.tetCount(),
+                t.cpu, mesh.tetCount() / t.cpu);
     return;
   }
   const auto h0 = Clock::now();
@@ -129,6 +165,21 @@ void run(long long targetTets) {
               tGradient.wall, tets / tGradient.cpu);
   std::printf("          Hessian  %.4f s CPU (%.4f s wall) %12.0f elements/CPU s\n", tHessian.cpu,
               tHessian.wall, tets / tHessian.cpu);
+  // Where the Hessian's time goes: the element kernel alone (value, gradient and 12x12 Hessian
+  // of every element into one buffer, no scatter), the rest is gather, scatter and mirror.
+  const Timing tKernel = median(reps, [&] { kernelSum = kernelPass(term, x); });
+  std::printf("          kernel   %.4f s CPU (%.4f s wall) %12.0f elements/CPU s (%.0f%% of the Hessian)\n",
+              tKernel.cpu, tKernel.wall, tets / tKernel.cpu, 100 * tKernel.cpu / tHessian.cpu);
+  // The skin membrane on the box's boundary triangles, alone.
+  const SkinMembraneTerm skin(mesh, mesh.region("boundary").triangles, 28.9, 57.9);
+  ReducedSystem skinSystem({&skin}, map);
+  SparseMatrix Hs;
+  skinSystem.hessian(X, Hs);
+  const Timing tSkinKernel = median(reps, [&] { kernelSum += kernelPass(skin, x); });
+  const Timing tSkin = median(reps, [&] { skinSystem.hessian(X, Hs); });
+  std::printf(
+      "          membrane Hessian %.5f s CPU %12.0f triangles/CPU s (%d triangles; kernel alone %12.0f/CPU s)\n",
+      tSkin.cpu, skin.elementCount() / tSkin.cpu, skin.elementCount(), skin.elementCount() / tSkinKernel.cpu);
   std::printf("          energy %.6e J, |g| %.3e, peak memory so far %.0f MB\n", value, g.norm(),
               peakMegabytes());
   std::fflush(stdout);
@@ -138,18 +189,26 @@ void run(long long targetTets) {
 
 int main(int argc, char** argv) {
   std::vector<long long> sizes;
+  Profile profile = Profile::None;
   for (int i = 1; i < argc; ++i) {
+    if (std::string(argv[i]) == "--profile" || std::string(argv[i]) == "--profile-setup") {
+      profile = std::string(argv[i]) == "--profile" ? Profile::Hessian : Profile::Setup;
+      continue;
+    }
     char* end = nullptr;
     const long long v = std::strtoll(argv[i], &end, 10);
     if (!end || *end || v <= 0) {
-      std::fprintf(stderr, "usage: %s [TETRAHEDRA...]  (default: 10000 100000 1000000)\n", argv[0]);
+      std::fprintf(
+          stderr,
+          "usage: %s [--profile | --profile-setup] [TETRAHEDRA...]  (default: 10000 100000 1000000)\n",
+          argv[0]);
       return 2;
     }
     sizes.push_back(v);
   }
   if (sizes.empty()) sizes = {10'000, 100'000, 1'000'000};
   std::printf("bench_assembly: neo-Hookean box, %d OpenMP threads\n", omp_get_max_threads());
-  for (long long s : sizes) run(s);
-  std::printf("peak memory (getrusage ru_maxrss): %.0f MB\n", peakMegabytes());
+  for (long long s : sizes) run(s, profile);
+  std::printf("peak memory (getrusage ru_maxrss): %.0f MB (checksum %.3e)\n", peakMegabytes(), kernelSum);
   return 0;
 }
