@@ -3,7 +3,9 @@
 // PᵀHP of the neo-Hookean term on structured boxes of about 10k, 100k and 1M tetrahedra (the face x = 0
 // fixed, the face x = L on a plane, the rest free), the setup of the reduced system (the constraint map,
 // ConstraintSet::build, and the scatter plan and pattern, the ReducedSystem constructor) against one
-// Hessian assembly, and the peak memory.
+// Hessian assembly, and the peak memory. Where the Hessian's time goes: the element kernel alone
+// (value, gradient and Hessian of every element into one buffer, no scatter); and the skin
+// membrane kernel (SkinMembraneTerm on the box's boundary triangles) assembled alone.
 //
 //   build/bin/bench_assembly                 10k, 100k, 1M tetrahedra
 //   build/bin/bench_assembly 100000          one size

@@ -313,7 +313,7 @@ ReducedSystem::ReducedSystem(std::vector<const EnergyTerm*> terms, const AffineM
   // 3. The pattern column by column: column j holds every unknown that shares an element
   //    with j. The element pairs get the positions of their upper entries (row <= column).
   // The pattern's arrays are written in place: the inner array is allocated for an upper
-  // bound (pages that are never written cost nothing) and trimmed at the end.
+  // bound (pages that are never written cost nothing).
   long long bound = 0;
   for (const Plan::TermPlan& t : plan.terms) {
     const int elements = static_cast<int>(t.unknownStart.size()) - 1;
@@ -394,13 +394,9 @@ ReducedSystem::ReducedSystem(std::vector<const EnergyTerm*> terms, const AffineM
   std::vector<int>().swap(incidenceElement);
   std::vector<unsigned char>().swap(incidenceLocal);
 
-  // Trimmed in place (the pages beyond were never touched); no value array: the pattern has
-  // none, and hessian() gives H its own.
-  if (int* trimmed =
-          static_cast<int*>(std::realloc(plan.inner.release(), sizeof(int) * std::max(outer[n], 1))))
-    plan.inner.reset(trimmed);
-  else
-    throw std::bad_alloc();
+  // The inner array keeps its upper-bound allocation: the pages beyond outer[n] were never
+  // touched and cost nothing, where a realloc to the exact size copied the whole array (twice
+  // the setup at 10k tetrahedra). No value array: the pattern has none, hessian() gives H its own.
   plan.nonZeros = outer[n];
   for (Plan::TermPlan& t : plan.terms) t.colours = colourBlocks(t, n);
 }
