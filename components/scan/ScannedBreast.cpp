@@ -37,6 +37,14 @@ Vec3 direction(double psi, double phi) {
 
 double degrees(double rad) { return rad * 180 / kPi; }
 
+// The longest boundary loop of the scan: its rim, where it was cut off at the chest.
+const scan::BoundaryLoop* rimLoop(const std::vector<scan::BoundaryLoop>& loops) {
+  const scan::BoundaryLoop* rim = nullptr;
+  for (const auto& loop : loops)
+    if (!rim || loop.length > rim->length) rim = &loop;
+  return rim;
+}
+
 }  // namespace
 
 ScannedBreast::ScannedBreast() = default;
@@ -148,13 +156,119 @@ double ScannedBreast::rimElevation(double phi) const {
   return hi;  // the side whose ray meets the skin in front of the chest
 }
 
+double ScannedBreast::rimTolerance() const { return std::max(0.002, 0.02 * nominalRadius_); }
+
+// The base's radius (distance of the rim from the axis) at azimuth phi, linear between the
+// meridians checkRays() looked at.
+double ScannedBreast::rimRadius(double phi) const {
+  const int n = static_cast<int>(rimRadii_.size());
+  if (n == 0) return 0;
+  double k = phi / (2 * kPi) * n - 0.5;
+  k -= n * std::floor(k / n);
+  const int m = static_cast<int>(std::floor(k)) % n;
+  const double w = k - std::floor(k);
+  return (1 - w) * rimRadii_[m] + w * rimRadii_[(m + 1) % n];
+}
+
+// Holes found in the triangles: a boundary loop other than the rim (the longest loop) whose
+// every point lies more than rimTolerance() in front of the chest plane. However small (the
+// rays of checkRays() sample the skin every 0.7-1.4 deg, 1-2 mm on a breast), it is named by
+// its centre and size.
+void ScannedBreast::checkHoles(const std::vector<scan::BoundaryLoop>& loops) const {
+  const scan::BoundaryLoop* rim = rimLoop(loops);
+  const std::vector<Vec3>& model = rays_->vertices();
+  int holes = 0;
+  double largest = -1, lowest = 0;
+  Vec3 at = Vec3::Zero();
+  std::size_t edges = 0;
+  for (const auto& loop : loops) {
+    if (&loop == rim || loop.vertices.empty()) continue;
+    double low = INFINITY;
+    Vec3 centre = Vec3::Zero();
+    for (int v : loop.vertices) {
+      low = std::min(low, model[v].y());
+      centre += model[v];
+    }
+    if (!(low > rimTolerance())) continue;  // at the rim: its ragged edge, not a hole
+    ++holes;
+    double size = 0;
+    for (int a : loop.vertices)
+      for (int b : loop.vertices) size = std::max(size, (model[a] - model[b]).norm());
+    if (size > largest) {
+      largest = size;
+      at = centre / static_cast<double>(loop.vertices.size());
+      lowest = low;
+      edges = loop.vertices.size();
+    }
+  }
+  if (holes == 0) return;
+  char line[1500];
+  std::snprintf(
+      line, sizeof line,
+      "the scan has %d hole%s in the skin (boundary loops of its triangles other than the rim, clear of "
+      "the chest plane; or the edges of separate pieces)%s: %.1f mm across, %zu edges round, its centre "
+      "at %s (scan coordinates), %.1f mm or more in front of the chest plane; fill the holes in the "
+      "scanner's software (hole filling), or crop separate pieces off",
+      holes, holes > 1 ? "s" : "", holes > 1 ? ", the largest" : "", largest * 1000, edges,
+      scanPoint(at).c_str(), lowest * 1000);
+  fail(file, line);
+}
+
+// The chest plane must not cut through the breast: no scan point more than rimTolerance()
+// behind it whose foot on the plane lies inside the breast's base by more than that (the
+// base: the rims of checkRays()). The rim's ragged edge below the plane lies outside the base.
+void ScannedBreast::checkChestCrossing() const {
+  const double tolerance = rimTolerance();
+  double deepest = 0, inside = 0, base = 0, phiAt = 0;
+  Vec3 at = Vec3::Zero();
+  for (const Vec3& p : rays_->vertices()) {
+    if (!(-p.y() > tolerance) || !(-p.y() > deepest)) continue;
+    double phi = std::atan2(-p.x(), -p.z());  // direction(psi, phi) = (-cos psi sin phi, ., -cos psi cos phi)
+    if (phi < 0) phi += 2 * kPi;
+    const double rim = rimRadius(phi), rho = std::hypot(p.x(), p.z());
+    if (rho < rim - tolerance) {
+      deepest = -p.y();
+      inside = rim - rho;
+      base = rim;
+      phiAt = phi;
+      at = p;
+    }
+  }
+  if (!(deepest > 0)) return;
+  char line[1500];
+  std::snprintf(
+      line, sizeof line,
+      "scan %s: the scan crosses the chest plane inside the breast: its point %s (scan coordinates) lies %.1f mm behind the "
+      "plane and %.1f mm inside the breast's base (the rim there, at phi = %.0f deg, is %.1f mm from the axis); "
+      "the skin of the breast must lie in front of the chest plane (up to %.1f mm behind it is tolerated): place "
+      "the plane deeper or turn it so that it runs along the chest wall, or crop the scan",
+      file().resolved().c_str(), scanPoint(at).c_str(), deepest * 1000, inside * 1000, degrees(phiAt),
+      base * 1000, tolerance * 1000);
+  if (chestPoints.isSet()) fail(chestPoints, line);
+  if (chestPoint.isSet()) fail(chestPoint, line);
+  fail(file, line);
+}
+
 // Before meshing: along 180 meridians, the rim must lie on the chest plane and every ray
 // above it must cross the skin once (no hole, star-shaped).
 void ScannedBreast::checkRays() {
   const Vec3 centre(0, -depth_, 0);
-  const double rimTolerance = std::max(0.002, 0.02 * nominalRadius_);
-  for (int m = 0; m < 180; ++m) {
-    const double phi = 2 * kPi * (m + 0.5) / 180;
+  const double rimTolerance = this->rimTolerance();
+  constexpr int kMeridians = 180;
+  auto meridian = [](int m) { return 2 * kPi * (m + 0.5) / kMeridians; };
+  // The rim of every meridian first: the breast's base, for the chest-crossing check.
+  std::vector<double> psiRim(kMeridians);
+  rimRadii_.assign(kMeridians, 0.0);
+  for (int m = 0; m < kMeridians; ++m) {
+    psiRim[m] = rimElevation(meridian(m));
+    const double r = skinRadius(direction(psiRim[m], meridian(m)));
+    rimRadii_[m] = r > 0 ? r * std::cos(psiRim[m]) : 0.0;
+  }
+  checkChestCrossing();
+  double gap = 0, gapPhi = 0;
+  Vec3 gapAt = Vec3::Zero();
+  for (int m = 0; m < kMeridians; ++m) {
+    const double phi = meridian(m);
     // From the apex down: once a ray misses the skin in front of the chest, every lower one
     // must too (else the skin has a hole, or the rim bisection below would be misled).
     const Vec3 centreRay(0, -depth_, 0);
@@ -175,7 +289,7 @@ void ScannedBreast::checkRays() {
             scanPoint(centreRay + nominalRadius_ * w) + " (scan coordinates)");
       }
     }
-    const double psiB = rimElevation(phi);
+    const double psiB = psiRim[m];
     const Vec3 u = direction(psiB, phi);
     const double r = skinRadius(u);
     const Vec3 rim = centre + r * u;
@@ -187,6 +301,11 @@ void ScannedBreast::checkRays() {
           std::to_string(std::max(rim.y(), 0.0) * 1000) + " mm above the plane, at " + scanPoint(rim) +
           " (scan coordinates); the scan must run down to (or past) the chest wall all round the breast, or "
           "chestPoint lie lower");
+    if (rim.y() > gap) {
+      gap = rim.y();
+      gapPhi = phi;
+      gapAt = rim;
+    }
     for (int k = 1; k <= 24; ++k) {
       const double psi = psiB + (kPi / 2 - psiB) * k / 24.0;
       const Vec3 v = direction(psi, phi);
@@ -199,6 +318,17 @@ void ScannedBreast::checkRays() {
                            scanPoint(centre + nominalRadius_ * v) + " (scan coordinates)");
     }
   }
+  char line[500];
+  if (gap > 1e-5)
+    std::snprintf(
+        line, sizeof line,
+        "the scan's rim ends above the chest plane by up to %.2f mm (at phi = %.0f deg, %s in the scan's "
+        "coordinates); the model's rim is pulled onto the plane there, the skin above following by a "
+        "share that fades out towards the apex (accepted up to %.1f mm)",
+        gap * 1000, degrees(gapPhi), scanPoint(gapAt).c_str(), rimTolerance * 1000);
+  else
+    std::snprintf(line, sizeof line, "the scan's rim reaches the chest plane all round (within 0.01 mm)");
+  info(line);
 }
 
 // ∫∫ (r³ - r_plane³)/3 cos ψ dψ dφ over the rays in front of the chest, r_plane = d / sin ψ;
@@ -232,32 +362,80 @@ double ScannedBreast::raysVolume(double phiStart, double phiEnd) const {
 }
 
 std::pair<Vec3, Vec3> ScannedBreast::chestPlane(const scan::TriangleSurface& surface) const {
+  if (chestPoints.isSet() && (chestPoint.isSet() || chestNormal.isSet()))
+    fail(chestPoints,
+         "give the chest plane one way: chestPoints (points marked on the chest), or chestPoint with "
+         "chestNormal, or none of them (it is then fitted to the scan's rim)");
   if (chestPoint.isSet() != chestNormal.isSet())
-    fail(chestPoint.isSet() ? "chestNormal" : "chestPoint",
-         "give chestPoint and chestNormal together, or neither (the chest plane is then fitted to the scan's "
-         "boundary)");
+    fail(
+        chestPoint.isSet() ? "chestNormal" : "chestPoint",
+        "give chestPoint and chestNormal together, or neither (the chest plane is then fitted to chestPoints, "
+        "or to the scan's boundary)");
   if (chestPoint.isSet()) return {chestPoint(), chestNormal()};
+  auto towardsNipple = [&](const scan::FittedPlane& plane) {
+    return (nipple() - plane.point).dot(plane.normal) >= 0 ? plane.normal : Vec3(-plane.normal);
+  };
+  char line[480];
+  if (chestPoints.isSet()) {
+    const std::vector<double>& c = chestPoints();
+    if (c.size() % 3 != 0 || c.size() < 9)
+      fail(chestPoints, "needs at least 3 points, 3 numbers (x y z, scan coordinates) each: " +
+                            std::to_string(c.size()) + " numbers given");
+    std::vector<Vec3> points;
+    for (std::size_t k = 0; k + 2 < c.size(); k += 3) points.emplace_back(c[k], c[k + 1], c[k + 2]);
+    // Not on one line: the points' widest pair a, b, and the farthest point from the line ab
+    // at least 2% of |ab| away from it.
+    std::size_t a = 0, b = 0;
+    for (std::size_t i = 0; i < points.size(); ++i)
+      for (std::size_t j = i + 1; j < points.size(); ++j)
+        if ((points[i] - points[j]).norm() > (points[a] - points[b]).norm()) a = i, b = j;
+    const double length = (points[a] - points[b]).norm();
+    double width = 0;
+    if (length > 0)
+      for (const Vec3& p : points)
+        width = std::max(width, (p - points[a]).cross(points[b] - points[a]).norm() / length);
+    const std::optional<scan::FittedPlane> plane = scan::fitPlane(points);
+    if (!(length > 0) || !(width > 0.02 * length) || !plane)
+      fail(chestPoints,
+           "the " + std::to_string(points.size()) + " points lie (nearly) on one line (" +
+               std::to_string(width) + " from the line through the two farthest apart, " +
+               std::to_string(length) +
+               " apart, scan units): mark at least 3 points around the breast, spread over the chest");
+    const Vec3 normal = towardsNipple(*plane);
+    double worst = 0;
+    for (const Vec3& p : points) worst = std::max(worst, std::abs((p - plane->point).dot(normal)));
+    std::snprintf(
+        line, sizeof line,
+        "chest plane fitted to the %zu chestPoints: chestPoint=\"%.6g %.6g %.6g\" chestNormal=\"%.4f %.4f "
+        "%.4f\" (their RMS distance from it %.3g, the largest %.3g, scan units)",
+        points.size(), plane->point.x(), plane->point.y(), plane->point.z(), normal.x(), normal.y(),
+        normal.z(), plane->rmsDistance, worst);
+    info(line);
+    return {plane->point, normal};
+  }
+  const std::vector<scan::BoundaryLoop> loops = scan::boundaryLoops(surface);
+  const scan::BoundaryLoop* loop = rimLoop(loops);
   std::vector<Vec3> rim;
-  for (int v : scan::boundaryVertices(surface)) rim.push_back(surface.vertices[v]);
+  if (loop)
+    for (int v : loop->vertices) rim.push_back(surface.vertices[v]);
   const std::optional<scan::FittedPlane> plane = scan::fitPlane(rim);
   if (!plane)
     fail(file,
          "the scan has no boundary to fit the chest plane to (it is closed, or its rim lies on a line): give "
-         "chestPoint and chestNormal");
-  const Vec3 normal =
-      (nipple() - plane->point).dot(plane->normal) >= 0 ? plane->normal : Vec3(-plane->normal);
+         "chestPoint and chestNormal, or chestPoints");
+  const Vec3 normal = towardsNipple(*plane);
   // The plane through the rim's most anterior point (the normal is the fit's): a ragged rim
   // then reaches the plane all round, and the breast is cut where the scan covers it.
   double front = -std::numeric_limits<double>::infinity();
   for (const Vec3& p : rim) front = std::max(front, (p - plane->point).dot(normal));
   const Vec3 point = plane->point + front * normal;
-  char line[480];
-  std::snprintf(line, sizeof line,
-                "chest plane fitted to the scan's boundary (%zu points): chestPoint=\"%.6g %.6g %.6g\" "
-                "chestNormal=\"%.4f %.4f %.4f\" (through the rim's most anterior point, %.3g in front of the "
-                "least-squares plane; the rim's RMS distance from that plane %.3g, scan units)",
-                rim.size(), point.x(), point.y(), point.z(), normal.x(), normal.y(), normal.z(), front,
-                plane->rmsDistance);
+  std::snprintf(
+      line, sizeof line,
+      "chest plane fitted to the scan's rim (its longest boundary loop, %zu points): chestPoint=\"%.6g %.6g "
+      "%.6g\" chestNormal=\"%.4f %.4f %.4f\" (through the rim's most anterior point, %.3g in front of the "
+      "least-squares plane; the rim's RMS distance from that plane %.3g, scan units)",
+      rim.size(), point.x(), point.y(), point.z(), normal.x(), normal.y(), normal.z(), front,
+      plane->rmsDistance);
   info(line);
   return {point, normal};
 }
@@ -288,7 +466,9 @@ void ScannedBreast::init() {
   checkUnits(model);
   fitCentre(model);
   mergeDistance_ = 1e-9 * nominalRadius_;
+  const std::vector<scan::BoundaryLoop> loops = scan::boundaryLoops(surface);
   rays_ = std::make_unique<scan::SurfaceRays>(std::move(model), std::move(surface.triangles));
+  checkHoles(loops);
 
   const double apexScan = (nipple() - frame_.origin).dot(frame_.axes.col(1)) * scale();
   double apex = 0;
@@ -296,7 +476,7 @@ void ScannedBreast::init() {
     apex = skinRadius(Vec3(0, 1, 0)) - depth_;
     checkRays();
   } catch (const ScanRayError& e) {
-    fail(file, e.what());
+    fail(file, "scan " + path + ": " + e.what());
   }
   if (!(apex > 0) || std::abs(apex - apexScan) > nippleTolerance())
     fail(nipple, "the nipple mark lies " + std::to_string(std::abs(apex - apexScan) * 1000) +
@@ -317,7 +497,7 @@ void ScannedBreast::init() {
     preoperativeVolume_ = raysVolume(0, 2 * kPi);
     incisedVolume_ = raysVolume(phiStart, phiStart + shape_.keptAngle());
   } catch (const ScanRayError& e) {
-    fail(file, e.what());
+    fail(file, "scan " + path + ": " + e.what());
   } catch (const std::domain_error& e) {
     fail(file, e.what());
   } catch (const std::invalid_argument& e) {

@@ -17,10 +17,14 @@
 // (BreastShape::skinRadius). A scan that is crossed twice by a ray, that has a hole, that
 // does not reach the chest plane, whose nipple mark is off the skin or whose unit looks
 // wrong is an InputError saying where (the ray direction and the point, in the scan's own
-// coordinates), never a folded mesh.
+// coordinates), never a folded mesh. So is a chest plane that cuts through the breast (scan
+// points more than rimTolerance() behind it, inside the base by as much), and a hole found in
+// the triangles themselves (a boundary loop other than the rim, clear of the chest plane),
+// however small.
 #include <memory>
 #include <mutex>
 #include <utility>
+#include <vector>
 
 #include "components/breast/BreastMeshGenerator.h"
 #include "components/breast/IncisionFields.h"
@@ -30,6 +34,7 @@
 #include "components/scan/SurfaceDistance.h"
 #include "components/scan/SurfaceRays.h"
 #include "components/scan/SurfaceReader.h"
+#include "components/scan/SurfaceTopology.h"
 #include "framework/core/Component.h"
 #include "framework/mechanics/MeshProvider.h"
 
@@ -50,13 +55,20 @@ class ScannedBreast : public Component, public MeshProvider, public GeometryRepo
   Data<Vec3> chestPoint{
       this, "chestPoint", Vec3::Zero(),
       "A point of the chest-wall plane (the model's trunk plane y = 0), scan coordinates. Give it "
-      "with chestNormal, or neither: the plane is then fitted by least squares to the scan's "
-      "boundary (its rim, where it was cut off at the chest)",
+      "with chestNormal; or give chestPoints instead; or neither: the plane is then fitted by least "
+      "squares to the scan's rim (its longest boundary loop, where it was cut off at the chest)",
       ""};
   Data<Vec3> chestNormal{
       this, "chestNormal", Vec3::Zero(),
       "Normal of the chest-wall plane pointing out of the chest (the model's y axis), scan "
-      "coordinates; with chestPoint, or neither (fitted, turned towards the nipple)",
+      "coordinates; with chestPoint (or chestPoints instead, or neither: fitted, turned towards the "
+      "nipple)",
+      ""};
+  Data<std::vector<double>> chestPoints{
+      this, "chestPoints", std::vector<double>{},
+      "Points marked on the chest wall around the breast, scan coordinates and unit (x y z x y z "
+      "...; at least 3, not on one line): the chest plane is their least-squares plane, its normal "
+      "turned towards the nipple. Instead of chestPoint and chestNormal",
       ""};
   RequiredData<Vec3> up{
       this, "up",
@@ -103,12 +115,19 @@ class ScannedBreast : public Component, public MeshProvider, public GeometryRepo
   double preoperativeVolume() const { return preoperativeVolume_; }
   double incisedVolume() const { return incisedVolume_; }
   std::vector<ReportedQuantity> reportedQuantities() const override;
+  // m: how far the scan's rim may end above the chest plane (it is pulled onto it), how far
+  // behind the plane and inside the breast's base a scan point may lie, and how far above the
+  // plane a boundary loop must lie to be a hole: max(2 mm, 2% of the fitted radius).
+  double rimTolerance() const;
 
  private:
   void checkUnits(const std::vector<Vec3>& model);
   void fitCentre(const std::vector<Vec3>& model);
   double rimElevation(double phi) const;
   void checkRays();
+  void checkHoles(const std::vector<scan::BoundaryLoop>& loops) const;
+  void checkChestCrossing() const;
+  double rimRadius(double phi) const;
   double raysVolume(double phiStart, double phiEnd) const;
   std::string scanPoint(const Vec3& model) const;
 
@@ -118,6 +137,7 @@ class ScannedBreast : public Component, public MeshProvider, public GeometryRepo
   mutable std::unique_ptr<scan::SurfaceDistance> distance_;  // model frame, m
   mutable double outward_ = 1;                               // +1 when the scan's triangles face outward
   double depth_ = 0, nominalRadius_ = 0, mergeDistance_ = 0;
+  std::vector<double> rimRadii_;  // m: the base's radius at the checked meridians (checkRays)
   double preoperativeVolume_ = 0, incisedVolume_ = 0;
   breast::BreastShape shape_;
   breast::BreastMeshInfo info_;

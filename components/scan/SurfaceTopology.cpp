@@ -1,6 +1,8 @@
 #include "components/scan/SurfaceTopology.h"
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <numeric>
@@ -20,23 +22,46 @@ std::string at(const Vec3& p) {
   return b;
 }
 
-// Vertices at bit-identical positions become one (the first); returns how many were merged.
-int mergeRepeatedVertices(TriangleSurface& s) {
+// Vertices closer than `tolerance` to an earlier kept vertex become that vertex (the first
+// within reach, in index order, so the result does not depend on hashing); returns how many
+// were merged. A grid of cells of side `tolerance` finds the candidates.
+int mergeNearVertices(TriangleSurface& s, double tolerance) {
   const int n = static_cast<int>(s.vertices.size());
-  std::vector<int> order(n);
-  std::iota(order.begin(), order.end(), 0);
-  auto key = [&](int i) {
-    return std::array<double, 3>{s.vertices[i].x(), s.vertices[i].y(), s.vertices[i].z()};
-  };
-  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return key(a) < key(b); });
   std::vector<int> target(n);
   std::iota(target.begin(), target.end(), 0);
+  const double cell = tolerance > 0 ? tolerance : 1.0;
+  auto index = [&](const Vec3& p) {
+    return std::array<long long, 3>{static_cast<long long>(std::floor(p.x() / cell)),
+                                    static_cast<long long>(std::floor(p.y() / cell)),
+                                    static_cast<long long>(std::floor(p.z() / cell))};
+  };
+  auto hash = [](const std::array<long long, 3>& k) {
+    std::uint64_t h = 1469598103934665603ull;
+    for (long long c : k) h = (h ^ static_cast<std::uint64_t>(c)) * 1099511628211ull;
+    return h;
+  };
+  std::unordered_map<std::uint64_t, std::vector<int>> grid;  // cell hash -> kept vertices
+  grid.reserve(static_cast<std::size_t>(n));
   int merged = 0;
-  for (int k = 1; k < n; ++k)
-    if (key(order[k]) == key(order[k - 1])) {
-      target[order[k]] = target[order[k - 1]];
+  for (int i = 0; i < n; ++i) {
+    const Vec3& p = s.vertices[i];
+    const auto k = index(p);
+    int best = -1;
+    for (long long dx = -1; dx <= 1; ++dx)
+      for (long long dy = -1; dy <= 1; ++dy)
+        for (long long dz = -1; dz <= 1; ++dz) {
+          const auto it = grid.find(hash({k[0] + dx, k[1] + dy, k[2] + dz}));
+          if (it == grid.end()) continue;
+          for (int j : it->second)
+            if ((s.vertices[j] - p).norm() <= tolerance && (best < 0 || j < best)) best = j;
+        }
+    if (best >= 0) {
+      target[i] = best;
       ++merged;
+    } else {
+      grid[hash(k)].push_back(i);
     }
+  }
   if (merged == 0) return 0;
   std::vector<int> renumber(n, -1);
   std::vector<Vec3> kept;
@@ -79,15 +104,34 @@ std::string SurfaceRepairs::summary() const {
   auto add = [&](int count, const std::string& what) {
     if (count > 0) s += (s.empty() ? "" : "; ") + std::to_string(count) + " " + what;
   };
-  add(mergedVertices, "repeated vertices merged (distinct vertices at one position)");
+  if (mergedVertices > 0) {
+    char what[200];
+    std::snprintf(
+        what, sizeof what,
+        "vertices merged into another within %.3g (file units: %g of the scan's size, the diagonal of "
+        "its bounding box)",
+        mergeTolerance, kMergeTolerance);
+    add(mergedVertices, what);
+  }
   add(droppedTriangles, "collapsed triangles dropped");
   add(flippedTriangles, "triangles flipped to agree with their neighbours' orientation");
   return s;
 }
 
+double surfaceSize(const TriangleSurface& s) {
+  if (s.vertices.empty()) return 0;
+  Vec3 lo = s.vertices.front(), hi = lo;
+  for (const Vec3& p : s.vertices) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  return (hi - lo).norm();
+}
+
 SurfaceRepairs checkAndRepairSurface(TriangleSurface& s) {
   SurfaceRepairs r;
-  r.mergedVertices = mergeRepeatedVertices(s);
+  r.mergeTolerance = kMergeTolerance * surfaceSize(s);
+  r.mergedVertices = mergeNearVertices(s, r.mergeTolerance);
   r.droppedTriangles = dropCollapsedTriangles(s);
   if (s.triangles.empty())
     throw MeshError("no triangle with three distinct corners", SourceLocation{s.file, 0});
@@ -166,6 +210,55 @@ std::vector<int> boundaryVertices(const TriangleSurface& s) {
   for (std::size_t v = 0; v < onBoundary.size(); ++v)
     if (onBoundary[v]) out.push_back(static_cast<int>(v));
   return out;
+}
+
+std::vector<BoundaryLoop> boundaryLoops(const TriangleSurface& s) {
+  // Half-edges a -> b of every triangle; a boundary half-edge has no twin b -> a.
+  std::unordered_map<std::uint64_t, int> half;  // directed (a, b) -> triangle
+  auto directed = [](int a, int b) {
+    return static_cast<std::uint64_t>(a) << 32 | static_cast<std::uint32_t>(b);
+  };
+  for (int t = 0; t < static_cast<int>(s.triangles.size()); ++t)
+    for (int e = 0; e < 3; ++e) half[directed(s.triangles[t][e], s.triangles[t][(e + 1) % 3])] = t;
+  std::vector<std::pair<int, int>> starts;  // boundary half-edges, in triangle order
+  for (const auto& tri : s.triangles)
+    for (int e = 0; e < 3; ++e)
+      if (!half.count(directed(tri[(e + 1) % 3], tri[e]))) starts.emplace_back(tri[e], tri[(e + 1) % 3]);
+  std::unordered_map<std::uint64_t, char> done;
+  auto third = [&](int t, int a, int b) {
+    for (int v : s.triangles[t])
+      if (v != a && v != b) return v;
+    return a;
+  };
+  std::vector<BoundaryLoop> loops;
+  const std::size_t limit = 3 * s.triangles.size() + 3;
+  for (const auto& [a0, b0] : starts) {
+    if (done.count(directed(a0, b0))) continue;
+    BoundaryLoop loop;
+    int a = a0, b = b0;
+    for (std::size_t step = 0; step < limit; ++step) {
+      done[directed(a, b)] = 1;
+      loop.vertices.push_back(a);
+      loop.length += (s.vertices[b] - s.vertices[a]).norm();
+      // Turn about b through the triangles of its fan, from the one of a -> b, to the
+      // boundary half-edge that leaves b: the loop follows the sheet through a vertex where
+      // two fans touch.
+      int t = half.at(directed(a, b)), from = a;
+      int next = third(t, from, b);
+      for (std::size_t turn = 0; turn < limit; ++turn) {
+        const auto twin = half.find(directed(next, b));
+        if (twin == half.end()) break;  // b -> next is on the boundary
+        from = next;
+        t = twin->second;
+        next = third(t, from, b);
+      }
+      a = b;
+      b = next;
+      if (a == a0 && b == b0) break;
+    }
+    loops.push_back(std::move(loop));
+  }
+  return loops;
 }
 
 std::optional<FittedPlane> fitPlane(const std::vector<Vec3>& points) {

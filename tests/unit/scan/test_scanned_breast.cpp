@@ -269,8 +269,9 @@ TEST(ScannedBreast, BadScansSayWhere) {
     scan::writeBinaryStl(path, s.vertices, t);
     const std::string what = failure(path, kSphereMarks);
     std::filesystem::remove(path);
-    EXPECT_NE(what.find("hole"), std::string::npos) << what;
-    EXPECT_NE(what.find("direction"), std::string::npos) << what;
+    EXPECT_NE(what.find("1 hole in the skin"), std::string::npos) << what;
+    EXPECT_NE(what.find("mm across"), std::string::npos) << what;
+    EXPECT_NE(what.find("its centre at ("), std::string::npos) << what;
   }
 }
 

@@ -3,6 +3,8 @@
 // pieces refused with the place named.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <map>
 #include <utility>
 
@@ -75,6 +77,43 @@ TEST(SurfaceTopology, RepeatedVerticesAreMergedSoTheSurfaceIsOneSheet) {
   EXPECT_EQ(r.pieces, 1);
 }
 
+TEST(SurfaceTopology, VerticesCloserThanTheToleranceAreMergedFartherOnesKept) {
+  // The octahedron's size (bounding-box diagonal) is 2 sqrt(3): the tolerance 3.46e-5.
+  TriangleSurface s = octahedron();
+  s.vertices.push_back(s.vertices[4] + Vec3(2e-5, -1e-5, 1e-5));  // 2.4e-5 away: the apex again
+  s.triangles[0][2] = 6;
+  s.vertices.push_back(s.vertices[5] + Vec3(5e-5, 0, 0));  // 5e-5 away: another vertex
+  s.triangles[4][2] = 7;
+  const SurfaceRepairs r = checkAndRepairSurface(s);
+  EXPECT_NEAR(r.mergeTolerance, 2e-5 * std::sqrt(3.0), 1e-9);
+  EXPECT_EQ(r.mergedVertices, 1);
+  EXPECT_EQ(s.vertices.size(), 7u);
+  EXPECT_EQ(s.triangles[0][2], 4);  // the first of the two, in index order
+  EXPECT_NE(r.summary().find("1 vertices merged into another within 3.46e-05"), std::string::npos)
+      << r.summary();
+  EXPECT_NE(r.summary().find("1e-05 of the scan's size"), std::string::npos) << r.summary();
+}
+
+TEST(SurfaceTopology, BoundaryLoopsAreTheRimAndEveryHole) {
+  // A closed surface has no loop; the octahedron's upper half (open at z = 0) one, its rim
+  // of 4 edges; a triangle missing inside adds one more loop, of 3 edges.
+  EXPECT_TRUE(boundaryLoops(octahedron()).empty());
+  TriangleSurface s = octahedron();
+  s.triangles.erase(s.triangles.begin() + 4, s.triangles.end());  // the lower half: open at z = 0
+  auto loops = boundaryLoops(s);
+  ASSERT_EQ(loops.size(), 1u);
+  EXPECT_EQ(loops[0].vertices.size(), 4u);
+  EXPECT_NEAR(loops[0].length, 4 * std::sqrt(2.0), 1e-12);
+  // The fine sphere less one triangle: its rim, and a loop of 3 round the missing triangle.
+  TriangleSurface sphere = readSurface(test::dataPath("scans/sphere_fine.stl"));
+  checkAndRepairSurface(sphere);
+  ASSERT_EQ(boundaryLoops(sphere).size(), 1u);
+  sphere.triangles.erase(sphere.triangles.begin() + 1000);
+  loops = boundaryLoops(sphere);
+  ASSERT_EQ(loops.size(), 2u);
+  EXPECT_EQ(std::min(loops[0].vertices.size(), loops[1].vertices.size()), 3u);
+}
+
 TEST(SurfaceTopology, ANonManifoldEdgeIsRefusedWithItsPlace) {
   TriangleSurface s = octahedron();
   s.vertices.push_back(Vec3(2, 2, 2));
@@ -111,7 +150,9 @@ TEST(SurfaceTopology, AMobiusBandIsRefused) {
 }
 
 TEST(SurfaceTopology, TheSyntheticScansNeedNoRepair) {
-  for (const char* f : {"scans/ptotic.stl", "scans/ptotic.obj", "scans/ptotic.ply"}) {
+  for (const char* f : {"scans/ptotic.stl", "scans/ptotic.obj", "scans/ptotic.ply", "scans/asymmetric.stl",
+                        "scans/asymmetric.obj", "scans/asymmetric.ply", "scans/elongated.stl",
+                        "scans/elongated.obj", "scans/elongated.ply"}) {
     TriangleSurface s = readSurface(test::dataPath(f));
     const std::size_t triangles = s.triangles.size();
     const SurfaceRepairs r = checkAndRepairSurface(s);
