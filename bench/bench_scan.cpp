@@ -16,6 +16,7 @@
 #include "components/scan/SurfaceDistance.h"
 #include "components/scan/SurfaceRays.h"
 #include "components/scan/SurfaceReader.h"
+#include "components/scan/SurfaceTopology.h"
 #include "framework/core/SceneLoader.h"
 
 using namespace sutura;
@@ -42,6 +43,13 @@ int main(int argc, char** argv) {
   std::printf("%s: %zu triangles, %zu vertices\n", file.c_str(), surface.triangles.size(),
               surface.vertices.size());
   std::printf("  read                  %8.1f ms\n", read * 1e3);
+  const double repair = medianSeconds([&] {
+    scan::TriangleSurface copy = surface;
+    (void)scan::checkAndRepairSurface(copy);
+  });
+  std::printf("  topology (merge, orient) %5.1f ms\n", repair * 1e3);
+  const double loops = medianSeconds([&] { (void)scan::boundaryLoops(surface); });
+  std::printf("  boundary loops        %8.1f ms\n", loops * 1e3);
   const double bvh = medianSeconds([&] { scan::SurfaceRays rays(surface.vertices, surface.triangles); });
   std::printf("  bounding-volume tree  %8.1f ms\n", bvh * 1e3);
   {

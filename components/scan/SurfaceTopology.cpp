@@ -23,43 +23,34 @@ std::string at(const Vec3& p) {
 }
 
 // Vertices closer than `tolerance` to an earlier kept vertex become that vertex (the first
-// within reach, in index order, so the result does not depend on hashing); returns how many
-// were merged. A grid of cells of side `tolerance` finds the candidates.
+// within reach, in index order, so the result does not depend on sorting); returns how many
+// were merged. The candidates of a vertex are those within `tolerance` of it in x, a short
+// run of the vertices sorted by x.
 int mergeNearVertices(TriangleSurface& s, double tolerance) {
   const int n = static_cast<int>(s.vertices.size());
   std::vector<int> target(n);
   std::iota(target.begin(), target.end(), 0);
-  const double cell = tolerance > 0 ? tolerance : 1.0;
-  auto index = [&](const Vec3& p) {
-    return std::array<long long, 3>{static_cast<long long>(std::floor(p.x() / cell)),
-                                    static_cast<long long>(std::floor(p.y() / cell)),
-                                    static_cast<long long>(std::floor(p.z() / cell))};
-  };
-  auto hash = [](const std::array<long long, 3>& k) {
-    std::uint64_t h = 1469598103934665603ull;
-    for (long long c : k) h = (h ^ static_cast<std::uint64_t>(c)) * 1099511628211ull;
-    return h;
-  };
-  std::unordered_map<std::uint64_t, std::vector<int>> grid;  // cell hash -> kept vertices
-  grid.reserve(static_cast<std::size_t>(n));
+  std::vector<int> order(n), position(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
+    return s.vertices[a].x() < s.vertices[b].x() || (s.vertices[a].x() == s.vertices[b].x() && a < b);
+  });
+  for (int k = 0; k < n; ++k) position[order[k]] = k;
   int merged = 0;
   for (int i = 0; i < n; ++i) {
     const Vec3& p = s.vertices[i];
-    const auto k = index(p);
     int best = -1;
-    for (long long dx = -1; dx <= 1; ++dx)
-      for (long long dy = -1; dy <= 1; ++dy)
-        for (long long dz = -1; dz <= 1; ++dz) {
-          const auto it = grid.find(hash({k[0] + dx, k[1] + dy, k[2] + dz}));
-          if (it == grid.end()) continue;
-          for (int j : it->second)
-            if ((s.vertices[j] - p).norm() <= tolerance && (best < 0 || j < best)) best = j;
-        }
+    auto consider = [&](int j) {
+      if (j < i && target[j] == j && (best < 0 || j < best) && (s.vertices[j] - p).norm() <= tolerance)
+        best = j;
+    };
+    for (int k = position[i] - 1; k >= 0 && p.x() - s.vertices[order[k]].x() <= tolerance; --k)
+      consider(order[k]);
+    for (int k = position[i] + 1; k < n && s.vertices[order[k]].x() - p.x() <= tolerance; ++k)
+      consider(order[k]);
     if (best >= 0) {
       target[i] = best;
       ++merged;
-    } else {
-      grid[hash(k)].push_back(i);
     }
   }
   if (merged == 0) return 0;
@@ -213,18 +204,27 @@ std::vector<int> boundaryVertices(const TriangleSurface& s) {
 }
 
 std::vector<BoundaryLoop> boundaryLoops(const TriangleSurface& s) {
-  // Half-edges a -> b of every triangle; a boundary half-edge has no twin b -> a.
-  std::unordered_map<std::uint64_t, int> half;  // directed (a, b) -> triangle
+  // Half-edges a -> b of every triangle, sorted; a boundary half-edge has no twin b -> a.
   auto directed = [](int a, int b) {
     return static_cast<std::uint64_t>(a) << 32 | static_cast<std::uint32_t>(b);
   };
+  std::vector<std::pair<std::uint64_t, int>> halves;  // directed (a, b) -> triangle
+  halves.reserve(3 * s.triangles.size());
   for (int t = 0; t < static_cast<int>(s.triangles.size()); ++t)
-    for (int e = 0; e < 3; ++e) half[directed(s.triangles[t][e], s.triangles[t][(e + 1) % 3])] = t;
+    for (int e = 0; e < 3; ++e)
+      halves.emplace_back(directed(s.triangles[t][e], s.triangles[t][(e + 1) % 3]), t);
+  std::sort(halves.begin(), halves.end());
+  auto triangleOf = [&](int a, int b) {  // -1: no triangle runs a -> b
+    const std::uint64_t key = directed(a, b);
+    const auto it = std::lower_bound(halves.begin(), halves.end(), std::pair<std::uint64_t, int>(key, -1));
+    return it != halves.end() && it->first == key ? it->second : -1;
+  };
   std::vector<std::pair<int, int>> starts;  // boundary half-edges, in triangle order
   for (const auto& tri : s.triangles)
     for (int e = 0; e < 3; ++e)
-      if (!half.count(directed(tri[(e + 1) % 3], tri[e]))) starts.emplace_back(tri[e], tri[(e + 1) % 3]);
+      if (triangleOf(tri[(e + 1) % 3], tri[e]) < 0) starts.emplace_back(tri[e], tri[(e + 1) % 3]);
   std::unordered_map<std::uint64_t, char> done;
+  done.reserve(starts.size());
   auto third = [&](int t, int a, int b) {
     for (int v : s.triangles[t])
       if (v != a && v != b) return v;
@@ -243,13 +243,13 @@ std::vector<BoundaryLoop> boundaryLoops(const TriangleSurface& s) {
       // Turn about b through the triangles of its fan, from the one of a -> b, to the
       // boundary half-edge that leaves b: the loop follows the sheet through a vertex where
       // two fans touch.
-      int t = half.at(directed(a, b)), from = a;
+      int t = triangleOf(a, b), from = a;
       int next = third(t, from, b);
       for (std::size_t turn = 0; turn < limit; ++turn) {
-        const auto twin = half.find(directed(next, b));
-        if (twin == half.end()) break;  // b -> next is on the boundary
+        const int twin = triangleOf(next, b);
+        if (twin < 0) break;  // b -> next is on the boundary
         from = next;
-        t = twin->second;
+        t = twin;
         next = third(t, from, b);
       }
       a = b;
