@@ -5,6 +5,7 @@
 #include "components/exporters/ExporterSupport.h"
 #include "components/exporters/GeometricProbes.h"
 #include "components/exporters/SkinPointFields.h"
+#include "components/exporters/StageOutputSource.h"
 #include "framework/base/Progress.h"
 #include "framework/io/VtuWriter.h"
 #include "framework/stage/StageNaming.h"
@@ -149,6 +150,8 @@ void VtuExporter::run(RunContext& context) {
   if (!writeFiles(f, expandStagePattern(file(), stem), surfaceName, stageName(s), "", context) &&
       !surfaceName.empty())
     warn("no skin triangles to write; " + surfaceFile() + " skipped");
+  if (const auto* source = dynamic_cast<const StageOutputSource*>(s.topology.get()))
+    source->writeStageOutputs(s, context);
 }
 
 SUTURA_REGISTER_COMPONENT(

@@ -78,21 +78,38 @@ void ScanSurfaceExporter::init() {
   }
 }
 
-void ScanSurfaceExporter::run(RunContext& context) {
-  const MechanicalState& s = solvedState(*this, stateLink);
-  const ScannedBreast& breast = *scanLink.get();
-  const SkinSurface skin = skinSurface(*this, s.mesh(), skinRegion);
-  if (!restFile().empty() && !s.restFrom && s.topology.get()) {
+void writeScanSkinFiles(const Component& owner, const std::vector<scan::SurfaceFormat>& formats,
+                        const ScannedBreast& breast, const MechanicalState& s,
+                        const std::vector<std::array<int, 3>>& skinTriangles, const std::string& filePattern,
+                        const std::string& restPattern, RunContext& context) {
+  if (formats.empty()) return;
+  // Only the formats whose file this run has not written yet (another exporter may have).
+  auto missing = [&](const std::string& name) {
+    std::vector<scan::SurfaceFormat> left;
+    for (scan::SurfaceFormat f : formats)
+      if (!context.hasOutput(withExtension(name, f))) left.push_back(f);
+    return left;
+  };
+  if (!restPattern.empty() && !s.restFrom && s.topology.get()) {
     const auto* meshComponent = dynamic_cast<const Component*>(s.topology.get());
-    const std::string name = expandStagePattern(restFile(), meshComponent ? meshComponent->name() : "mesh");
-    if (!context.hasOutput(withExtension(name, formats_.front()))) {
+    const std::string name = expandStagePattern(restPattern, meshComponent ? meshComponent->name() : "mesh");
+    const auto left = missing(name);
+    if (!left.empty()) {
       const TetMesh& mesh = s.topology->mesh();
       const Vector x = Eigen::Map<const Vector>(mesh.points.data(), 3 * mesh.nodeCount());
-      writeSkin(*this, formats_, breast, x, skin.triangles, name, "", "restScanSurface", context);
+      writeSkin(owner, left, breast, x, skinTriangles, name, "", "restScanSurface", context);
     }
   }
-  writeSkin(*this, formats_, breast, s.positions(), skin.triangles,
-            expandStagePattern(file(), stageFileStem(s)), stageName(s), "scanSurface", context);
+  const std::string name = expandStagePattern(filePattern, stageFileStem(s));
+  const auto left = missing(name);
+  if (!left.empty())
+    writeSkin(owner, left, breast, s.positions(), skinTriangles, name, stageName(s), "scanSurface", context);
+}
+
+void ScanSurfaceExporter::run(RunContext& context) {
+  const MechanicalState& s = solvedState(*this, stateLink);
+  const SkinSurface skin = skinSurface(*this, s.mesh(), skinRegion);
+  writeScanSkinFiles(*this, formats_, *scanLink.get(), s, skin.triangles, file(), restFile(), context);
 }
 
 SUTURA_REGISTER_COMPONENT(

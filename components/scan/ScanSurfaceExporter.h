@@ -24,6 +24,16 @@
 
 namespace sutura {
 
+// Writes the skin (`skinTriangles`, outward) of the solved stage `state` in `breast`'s scan frame and unit,
+// in each of `formats`, as `filePattern` ({stage}: the stage's file stem; the extension replaced by each
+// format's), and, when the stage rests on the mesh itself, the mesh's skin once as
+// `restPattern` ({stage}: the mesh component's name; empty: not). A file already written in
+// this run is not written again. Errors are InputErrors of `owner`.
+void writeScanSkinFiles(const Component& owner, const std::vector<scan::SurfaceFormat>& formats,
+                        const ScannedBreast& breast, const MechanicalState& state,
+                        const std::vector<std::array<int, 3>>& skinTriangles, const std::string& filePattern,
+                        const std::string& restPattern, RunContext& context);
+
 class ScanSurfaceExporter : public Component {
  public:
   RequiredLink<MechanicalState> stateLink{this, "state", "Solved stage to write, e.g. @/gravity/state"};

@@ -7,6 +7,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "components/scan/ScanSurfaceExporter.h"
 #include "components/scan/SurfaceReader.h"
 #include "components/scan/SurfaceTopology.h"
 #include "framework/base/Progress.h"
@@ -440,7 +441,18 @@ std::pair<Vec3, Vec3> ScannedBreast::chestPlane(const scan::TriangleSurface& sur
   return {point, normal};
 }
 
+void ScannedBreast::writeStageOutputs(const MechanicalState& state, RunContext& context) const {
+  writeScanSkinFiles(*this, surfaceFormats_, *this, state, mesh_.region("skin").triangles,
+                     "{stage}_skin_scan.stl", "{stage}_skin_scan.stl", context);
+}
+
 void ScannedBreast::init() {
+  surfaceFormats_.clear();
+  for (const std::string& word : surfaceFormats()) {
+    const auto f = scan::surfaceFormatNamed(word);
+    if (!f) fail(surfaceFormats, "unknown format '" + word + "' (allowed: stl, ply, obj; empty: none)");
+    surfaceFormats_.push_back(*f);
+  }
   const std::string path = file().resolved();
   scan::TriangleSurface surface;
   try {

@@ -30,17 +30,23 @@
 #include "components/breast/IncisionFields.h"
 #include "components/exporters/GeometryReport.h"
 #include "components/exporters/SkinPointFields.h"
+#include "components/exporters/StageOutputSource.h"
 #include "components/scan/ScanFrame.h"
 #include "components/scan/SurfaceDistance.h"
 #include "components/scan/SurfaceRays.h"
 #include "components/scan/SurfaceReader.h"
 #include "components/scan/SurfaceTopology.h"
+#include "components/scan/SurfaceWriter.h"
 #include "framework/core/Component.h"
 #include "framework/mechanics/MeshProvider.h"
 
 namespace sutura {
 
-class ScannedBreast : public Component, public MeshProvider, public GeometryReport, public SkinPointFields {
+class ScannedBreast : public Component,
+                      public MeshProvider,
+                      public GeometryReport,
+                      public SkinPointFields,
+                      public StageOutputSource {
  public:
   RequiredData<FilePath> file{
       this, "file", "Skin surface of the scan: binary or ASCII STL, OBJ or PLY (relative to the scene file)",
@@ -88,6 +94,11 @@ class ScannedBreast : public Component, public MeshProvider, public GeometryRepo
       "m",
       Positive()};
   breast::IncisionFields incision{this};  // as BreastGeometry's
+  Data<std::vector<std::string>> surfaceFormats{
+      this, "surfaceFormats", std::vector<std::string>{"stl"},
+      "Formats of the skin written in the scan's frame and unit after every stage that a "
+      "VtuExporter writes (breast_skin_scan, then <stage>_skin_scan; any of stl, ply (with the "
+      "signed distance to the scan per vertex), obj; empty: none), to open over the scan"};
 
   ScannedBreast();
   ~ScannedBreast() override;
@@ -99,6 +110,9 @@ class ScannedBreast : public Component, public MeshProvider, public GeometryRepo
   // by the side of the scan's last triangles there. Built on the first call (a second
   // bounding-volume tree), so that meshing alone does not pay for it.
   std::vector<SkinPointField> skinPointFields(const Vector& x) const override;
+  // The skin in the scan's frame and unit after the stage (surfaceFormats), unless another
+  // exporter wrote those files already (ScanSurfaceExporter.h: writeScanSkinFiles).
+  void writeStageOutputs(const MechanicalState& state, RunContext& context) const override;
   // The chest plane of the scan (point, unit normal out of the chest), scan coordinates:
   // given, or fitted to the boundary of `surface`.
   std::pair<Vec3, Vec3> chestPlane(const scan::TriangleSurface& surface) const;
@@ -121,6 +135,7 @@ class ScannedBreast : public Component, public MeshProvider, public GeometryRepo
   double rimTolerance() const;
 
  private:
+  std::vector<scan::SurfaceFormat> surfaceFormats_;  // surfaceFormats, parsed by init()
   void checkUnits(const std::vector<Vec3>& model);
   void fitCentre(const std::vector<Vec3>& model);
   double rimElevation(double phi) const;

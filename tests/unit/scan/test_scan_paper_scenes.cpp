@@ -18,6 +18,7 @@
 
 #include "components/scan/ScannedBreast.h"
 #include "components/scan/SurfaceReader.h"
+#include "framework/base/Error.h"
 #include "framework/core/SceneLoader.h"
 #include "framework/stage/MechanicalState.h"
 #include "tests/support/TestPaths.h"
@@ -106,15 +107,11 @@ TEST_P(PaperSceneOnScan, ConvergesAndWritesTheSkinInTheScansFrame) {
   const Case c = GetParam();
   const std::string scenePath = test::sourcePath(std::string("scenes/") + c.scene + ".xml");
   const std::string scanFile = test::dataPath(std::string("scans/") + c.scan + "." + c.format);
-  std::string xml = onScan(readText(scenePath), scanFile, c.scan);
+  // Only the <BreastGeometry .../> element replaced: the scene's VtuExporters write the skin in
+  // the scan's frame too (ScannedBreast surfaceFormats, default stl).
+  const std::string xml = onScan(readText(scenePath), scanFile, c.scan);
   ASSERT_FALSE(xml.empty()) << c.scene << " has no <BreastGeometry .../>";
-  // The paper scenes write no scan-frame surfaces of their own (BreastGeometry has no scan
-  // frame): the two exporters a scan scene adds (as scenes/reduction_from_scan.xml does).
-  const size_t end = xml.rfind("</Scene>");
-  ASSERT_NE(end, std::string::npos);
-  xml.insert(end,
-             "<ScanSurfaceExporter name=\"sutureScan\" state=\"@/suture/state\" scan=\"@/breast\"/>\n"
-             "<ScanSurfaceExporter name=\"gravityScan\" state=\"@/gravity/state\" scan=\"@/breast\"/>\n");
+  ASSERT_EQ(xml.find("ScanSurfaceExporter"), std::string::npos);
   auto scene = loadSceneFromString(xml, scenePath);
   scene->linkAndInit();
   const std::filesystem::path dir =
@@ -170,6 +167,41 @@ TEST_P(PaperSceneOnScan, ConvergesAndWritesTheSkinInTheScansFrame) {
   // The mesh's chords lie inside the scan's skin: its volume a few % below the scan's.
   EXPECT_LT(meshVolume, scanVolume);
   EXPECT_GT(meshVolume, 0.9 * scanVolume);
+}
+
+// surfaceFormats chooses the scan-frame files the VtuExporters bring along: PLY only, or none.
+TEST(PaperSceneOnScan, SurfaceFormatsChooseTheScanFrameFiles) {
+  const std::string scenePath = test::sourcePath("scenes/reduction_symmetric.xml");
+  const std::string xml = onScan(readText(scenePath), test::dataPath("scans/ptotic.ply"), "ptotic");
+  for (const std::string formats : {"ply", ""}) {
+    std::string text = xml;
+    text.replace(text.find("<ScannedBreast "), 15, "<ScannedBreast surfaceFormats=\"" + formats + "\" ");
+    auto scene = loadSceneFromString(text, scenePath);
+    scene->linkAndInit();
+    const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                      ("sutura_scan_formats_" + std::to_string(::getpid()) + "_" + formats);
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    RunContext context(dir, scene->messages());
+    scene->run(context);
+    EXPECT_TRUE(context.converged());
+    for (const char* stem : {"breast", "suture", "gravity"}) {
+      EXPECT_EQ(std::filesystem::exists(dir / (std::string(stem) + "_skin_scan.ply")), formats == "ply")
+          << stem;
+      EXPECT_FALSE(std::filesystem::exists(dir / (std::string(stem) + "_skin_scan.stl"))) << stem;
+    }
+    EXPECT_TRUE(std::filesystem::exists(dir / "gravity_skin.vtu"));
+    std::filesystem::remove_all(dir);
+  }
+  std::string bad = xml;
+  bad.replace(bad.find("<ScannedBreast "), 15, "<ScannedBreast surfaceFormats=\"step\" ");
+  auto scene = loadSceneFromString(bad, scenePath);
+  try {
+    scene->linkAndInit();
+    ADD_FAILURE() << "surfaceFormats=step accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "surfaceFormats");
+  }
 }
 
 // Each scene reads each scan in a different format, each scan in all three.
