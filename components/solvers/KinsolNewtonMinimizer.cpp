@@ -41,8 +41,10 @@ struct KinsolRun {
   const KinsolOptions& options;
   const IterationObserver& observe;
   NewtonStepSolver step;
-  SparseMatrix H;  // the custom SUNMatrix's content
-  Vector D;        // fixed-point diagonal scaling (N/m)
+  SparseMatrix H;           // the custom SUNMatrix's content
+  SparseMatrix projectedH;  // hessian fallback: the projected Hessian of hessianX
+  Vector hessianX;          // iterate of the last Hessian
+  Vector D;                 // fixed-point diagonal scaling (N/m)
   Vector x, g, solveIn, solveOut;
   LineSearchResult lastLineSearch;
   // Last feasible evaluation: KINSOL's accepted iterate is the last one it evaluated.
@@ -58,6 +60,10 @@ struct KinsolRun {
   long setups = 0;
   long energyBacktracks = 0;  // energy strategy: line-search trials beyond the first
   long shortenedSteps = 0;    // energy strategy: Newton steps taken with alpha < 1
+  // Element Hessian projection (options.hessian): on now; assemblies with it and without.
+  bool projecting = false;
+  long projectedAssemblies = 0, exactAssemblies = 0;
+  double firstResidual = 0;  // |grad E(X0)|_inf, for the hybrid's switch
   std::string lastKinsolError, linearError;
   Stopwatch clock;
   SolveReport* report = nullptr;
@@ -127,10 +133,23 @@ int systemFunction(N_Vector u, N_Vector f, void* data) {
   return 0;
 }
 
+// Hybrid: the exact Hessian from the first iterate whose residual has fallen by
+// hybridSwitch (the last feasible evaluation is the current iterate: KIN_NONE, full Newton).
+void chooseHessian(KinsolRun& r) {
+  if (r.projecting && r.options.hessian == NewtonHessian::Hybrid && r.haveLast && r.lastX == r.x &&
+      maxNorm(r.lastG) <= r.options.hybridSwitch * r.firstResidual) {
+    r.problem.setHessianProjection(false, {});
+    r.projecting = false;
+  }
+  ++(r.projecting ? r.projectedAssemblies : r.exactAssemblies);
+}
+
 int jacobianFunction(N_Vector u, N_Vector, SUNMatrix, void* data, N_Vector, N_Vector) {
   KinsolRun& r = *static_cast<KinsolRun*>(data);
   r.x = view(u);
+  r.hessianX = r.x;
   r.noteProgress(&r.x);
+  chooseHessian(r);
   return r.problem.hessian(r.x, r.H) ? 0 : 1;
 }
 
@@ -353,6 +372,15 @@ std::string endingMessage(const KinsolRun& run, const KinsolOptions& options, co
       msg += ", " + std::to_string(st.krylovSolves) + " steps by CG on a reused factorisation (" +
              std::to_string(st.krylovIterations) + " CG iterations)";
   }
+  if (options.hessian == NewtonHessian::Fallback)
+    msg += ", Hessian fallback: " + std::to_string(st.fallbacks) + " of " +
+           std::to_string(run.exactAssemblies) +
+           " Hessians not positive definite replaced by the projected one";
+  else if (run.projectedAssemblies > 0)
+    msg += ", Hessian " + std::string(toString(options.hessian)) + ": " +
+           std::to_string(run.projectedAssemblies) + " of " +
+           std::to_string(run.projectedAssemblies + run.exactAssemblies) +
+           " assemblies with element Hessians projected onto PSD matrices";
   if (options.strategy == KinsolStrategy::Energy) {
     msg += ", " + std::to_string(run.shortenedSteps) + " steps shortened (" +
            std::to_string(run.energyBacktracks) + " energy backtracks)";
@@ -392,6 +420,26 @@ SolveReport KinsolNewtonMinimizer::minimizeOnce(MinimizationProblem& problem, Ve
     return finish(true, "converged at the starting point: residual " + sci(report.residualNorm) + " N");
   if (options_.strategy == KinsolStrategy::FixedPoint && !setFixedPointScaling(run, X))
     return finish(false, "KINSOL not started: Hessian infeasible at the start");
+
+  // Element Hessian projection, on for this solve only (the problem is left exact).
+  struct ProjectionGuard {
+    TimedProblem& problem;
+    ~ProjectionGuard() { problem.setHessianProjection(false, {}); }
+  } guard{run.problem};
+  run.firstResidual = report.residualNorm;
+  const bool newtonMatrix = options_.strategy != KinsolStrategy::FixedPoint;
+  if (newtonMatrix &&
+      (options_.hessian == NewtonHessian::Projected || options_.hessian == NewtonHessian::Hybrid))
+    run.projecting = run.problem.setHessianProjection(true, options_.projectedTerms);
+  if (newtonMatrix && options_.hessian == NewtonHessian::Fallback &&
+      run.problem.setHessianProjection(false, {}))  // the problem can project
+    run.step.setIndefiniteFallback([&run]() -> const SparseMatrix* {
+      run.problem.setHessianProjection(true, run.options.projectedTerms);
+      const bool ok = run.problem.hessian(run.hessianX, run.projectedH);
+      run.problem.setHessianProjection(false, {});
+      ++run.projectedAssemblies;
+      return ok ? &run.projectedH : nullptr;
+    });
 
   SundialsObjects s;
   if (std::string error = setUpKinsol(s, run, options_, X); !error.empty()) return finish(false, error);

@@ -2,6 +2,7 @@
 // Newton's method on grad E(X) = 0 with SUNDIALS KINSOL (6.x), sparse direct linear solves
 // (CHOLMOD Cholesky, or KLU) on the assembled reduced Hessian.
 #include <string>
+#include <vector>
 
 #include "components/solvers/SolverSupport.h"
 #include "components/solvers/SparseDirectSolver.h"
@@ -24,6 +25,17 @@ SUTURA_ENUM_WORDS(KinsolStrategy, {KinsolStrategy::LineSearch, "linesearch"}, {K
                   {KinsolStrategy::FixedPoint, "fixedpoint"})
 inline const char* toString(KinsolStrategy s) { return enumWord(s); }
 
+// The matrix of the Newton systems (the gradient is always exact, so is the answer).
+enum class NewtonHessian {
+  Exact,      // the Hessian of the energy (shifted where it is not positive definite, energy)
+  Projected,  // each element's Hessian projected onto PSD matrices (ElementProjection.h)
+  Hybrid,     // projected until |grad E| <= hybridSwitch |grad E(X0)|, exact from then on
+  Fallback,   // exact where it is positive definite, projected (instead of shifted) where not
+};
+SUTURA_ENUM_WORDS(NewtonHessian, {NewtonHessian::Exact, "exact"}, {NewtonHessian::Projected, "projected"},
+                  {NewtonHessian::Hybrid, "hybrid"}, {NewtonHessian::Fallback, "fallback"})
+inline const char* toString(NewtonHessian h) { return enumWord(h); }
+
 struct KinsolOptions {
   KinsolStrategy strategy = KinsolStrategy::LineSearch;
   LinearSolverKind linearSolver = LinearSolverKind::Cholmod;
@@ -43,6 +55,11 @@ struct KinsolOptions {
   // 1e-10 for linesearch and Picard, where KINSOL assumes exact solves.
   bool reuseFactorization = true;
   int maxKrylovIterations = 40;
+  // Newton matrix; projectedTerms: labels of the energy terms whose element Hessians are
+  // projected (EnergyTerm::label(): "SkinMembrane", "NeoHookean", ...; empty: all terms).
+  NewtonHessian hessian = NewtonHessian::Exact;
+  std::vector<std::string> projectedTerms;
+  double hybridSwitch = 1e-3;
   // Load stepping: solve at load scales 1/n, ..., 1 when the problem has a load scale
   // (LoadScaling); 1 = one solve at full load.
   int loadSteps = 1;

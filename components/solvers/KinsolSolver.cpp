@@ -1,5 +1,6 @@
 // <KinsolSolver>: Newton's method on grad E = 0 with SUNDIALS KINSOL (KinsolNewtonMinimizer).
 #include <memory>
+#include <sstream>
 
 #include "components/solvers/KinsolNewtonMinimizer.h"
 #include "components/solvers/StoppingFields.h"
@@ -19,6 +20,26 @@ class KinsolSolver : public Component, public SolverComponent {
       "ones), none (full Newton steps, shortened only to stay feasible: for comparisons), picard "
       "(X - L^-1 grad E with the Hessian L, Anderson-accelerated), fixedpoint (X - D^-1 grad E with "
       "a Gershgorin diagonal D, Anderson-accelerated; no Hessian factorisation)"};
+  Data<NewtonHessian> hessian{
+      this, "hessian", NewtonHessian::Exact,
+      "Matrix of the Newton systems (the gradient, hence the converged answer, is always exact): "
+      "exact (the energy's Hessian; with strategy energy shifted by tau diag|H| where it is not "
+      "positive definite), projected (every element's Hessian, in the terms of projectedTerms, "
+      "replaced by its nearest positive semi-definite matrix: negative eigenvalues clamped to 0, "
+      "eigenvectors kept; no shifted factorisations, but Newton converges only linearly where a "
+      "projection is active at the solution), hybrid (projected until the residual |grad E|_inf "
+      "has fallen by hybridSwitch from the start of the solve, exact from then on), fallback (exact where "
+      "it is positive definite; where a Cholesky fails or CG meets negative curvature, the projected "
+      "Hessian of the same iterate instead of a shift)"};
+  Data<std::string> projectedTerms{
+      this, "projectedTerms", "",
+      "With hessian projected, hybrid or fallback: space-separated labels of the energy terms whose element "
+      "Hessians are projected (SkinMembrane, NeoHookean, ChassaignacLayer); empty: every term"};
+  Data<double> hybridSwitch{
+      this, "hybridSwitch", 1e-3,
+      "With hessian hybrid: the exact Hessian is used from the first iterate whose residual is at most "
+      "this fraction of the starting residual (dimensionless, in (0, 1])",
+      Positive() & AtMost(1.0)};
   Data<LinearSolverKind> linearSolver{
       this, "linearSolver", LinearSolverKind::Cholmod,
       "Sparse direct solver of the Newton systems: cholmod (SuiteSparse Cholesky), klu "
@@ -58,6 +79,10 @@ class KinsolSolver : public Component, public SolverComponent {
     o.loadSteps = loadSteps();
     o.strategy = strategy();
     o.linearSolver = linearSolver();
+    o.hessian = hessian();
+    std::istringstream labels(projectedTerms());
+    for (std::string label; labels >> label;) o.projectedTerms.push_back(label);
+    o.hybridSwitch = hybridSwitch();
     o.stop = stop.criteria();
     o.maxSetupCalls = maxSetupCalls();
     o.andersonDepth = andersonDepth();

@@ -15,13 +15,32 @@ NewtonStepSolver::NewtonStepSolver(NewtonStepOptions options) : options_(options
 bool NewtonStepSolver::setHessian(const SparseMatrix& H) {
   Stopwatch w;
   H_ = &H;
+  usingFallback_ = false;
   factorIsCurrent_ = false;
-  const double largest = H.rows() ? H.diagonal().cwiseAbs().maxCoeff() : 0.0;
-  diagonal_ = H.diagonal().cwiseAbs().cwiseMax(1e-12 * largest);
+  setDiagonal();
   bool ok = true;
   if (!options_.reuseFactorization || !haveFactor_ || refactorNext_) ok = factorize(nextShiftToTry());
   stats_.seconds += w.seconds();
   return ok;
+}
+
+void NewtonStepSolver::setDiagonal() {
+  const SparseMatrix& H = *H_;
+  const double largest = H.rows() ? H.diagonal().cwiseAbs().maxCoeff() : 0.0;
+  diagonal_ = H.diagonal().cwiseAbs().cwiseMax(1e-12 * largest);
+}
+
+bool NewtonStepSolver::useFallback() {
+  if (!fallback_ || usingFallback_) return false;
+  const SparseMatrix* replacement = fallback_();
+  if (!replacement) return false;
+  H_ = replacement;
+  usingFallback_ = true;
+  factorIsCurrent_ = false;
+  shift_ = 0;
+  ++stats_.fallbacks;
+  setDiagonal();
+  return true;
 }
 
 bool NewtonStepSolver::solve(const Vector& b, Vector& p) {
@@ -32,7 +51,10 @@ bool NewtonStepSolver::solve(const Vector& b, Vector& p) {
   if (!factorIsCurrent_) {
     // Try a decade less shift than last time; CG's curvature test says if it is too little.
     const double tau = options_.shiftIndefinite ? nextShiftToTry() : 0.0;
-    const CgOutcome outcome = preconditionedCg(b, tau, p);
+    CgOutcome outcome = preconditionedCg(b, tau, p);
+    // Not positive definite: the fallback's matrix, by CG on the same factor first.
+    if (outcome == CgOutcome::NonPositiveCurvature && tau == 0 && useFallback())
+      outcome = preconditionedCg(b, 0.0, p);
     if (outcome == CgOutcome::Converged) {
       shift_ = tau;
       stats_.seconds += w.seconds();
@@ -81,6 +103,7 @@ bool NewtonStepSolver::factorize(double from) {
     while (true) {
       ok = factorizeWith(tau);
       if (ok || !direct_.notPositiveDefinite()) break;  // done, or singular: no shift helps
+      if (tau == 0 && useFallback()) continue;          // the fallback's matrix, unshifted
       tau = tau == 0 ? kSmallestShift : 10 * tau;
       if (tau > kLargestShift) break;
     }

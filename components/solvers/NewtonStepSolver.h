@@ -18,6 +18,11 @@
 // factorisation, tau is first tried a decade below the last one by CG itself (non-positive
 // curvature tells that it is too small), so that an indefinite stretch of iterations costs
 // no failed factorisations.
+// With an indefinite fallback (setIndefiniteFallback), a Hessian found not positive
+// definite (a failed Cholesky, or CG meeting non-positive curvature) is replaced by the
+// fallback's matrix (the element-projected Hessian of the same iterate, PSD by
+// construction) before any shift is tried.
+#include <functional>
 #include <string>
 
 #include "components/solvers/SparseDirectSolver.h"
@@ -41,6 +46,7 @@ struct NewtonStepStatistics {
   double largestShift = 0;         // largest tau used
   long krylovSolves = 0;           // solves done by CG with a reused factorisation
   long krylovIterations = 0;       // CG iterations in all
+  long fallbacks = 0;              // Hessians replaced by the indefinite fallback's matrix
   double seconds = 0;              // factorisations and solves, s
 };
 
@@ -54,6 +60,11 @@ class NewtonStepSolver {
   // p with (H + shift() diag|H|) p = b.
   bool solve(const Vector& b, Vector& p);
   double shift() const { return shift_; }
+  // The matrix to use instead of a Hessian that is not positive definite, for the same
+  // iterate (null when it cannot be had); it must stay alive until the next setHessian().
+  void setIndefiniteFallback(std::function<const SparseMatrix*()> fallback) {
+    fallback_ = std::move(fallback);
+  }
 
   const NewtonStepStatistics& statistics() const { return stats_; }
   const std::string& lastError() const { return lastError_; }
@@ -69,12 +80,17 @@ class NewtonStepSolver {
   enum class CgOutcome { Converged, NonPositiveCurvature, TooManyIterations, Failed };
   CgOutcome preconditionedCg(const Vector& b, double tau, Vector& p);
   double nextShiftToTry() const;
+  // Replaces H_ by the fallback's matrix once per Hessian; false when there is none.
+  bool useFallback();
+  void setDiagonal();  // diagonal_ of H_
 
   NewtonStepOptions options_;
   SparseDirectSolver direct_;
   const SparseMatrix* H_ = nullptr;
   Vector diagonal_;  // diag|H| of the current Hessian (the shift's scale)
   SparseMatrix shifted_;
+  std::function<const SparseMatrix*()> fallback_;
+  bool usingFallback_ = false;    // H_ is the fallback's matrix
   bool factorIsCurrent_ = false;  // the factor is of the current H (+ shift)
   bool haveFactor_ = false;
   bool refactorNext_ = false;  // the last CG was slow: refactorise at the next Hessian

@@ -87,6 +87,9 @@ class TimedProblem {
     seconds += w.seconds();
     return j;
   }
+  bool setHessianProjection(bool project, const std::vector<std::string>& terms) {
+    return p_.setHessianProjection(project, terms);
+  }
   double seconds = 0;  // assembly time, s
   long valueCalls = 0, gradientCalls = 0, hessianCalls = 0;
 

@@ -3,6 +3,8 @@
 // and Hessian, that can be infeasible (+infinity) where an element inverts. Solvers
 // know nothing else of the mechanics.
 #include <limits>
+#include <string>
+#include <vector>
 
 #include "framework/base/Types.h"
 
@@ -26,6 +28,15 @@ class MinimizationProblem {
   virtual bool hessian(const Vector& X, SparseMatrix& H) = 0;
   // Smallest det F over all elements (+infinity when no term has one).
   virtual double minJacobian(const Vector& X) = 0;
+
+  // Optional: from now on, hessian() gives the sum of element Hessians each projected onto
+  // the positive semi-definite matrices (ElementProjection.h) in the terms whose label is
+  // in `terms` (every term when empty), or the exact Hessian when `project` is false.
+  // Returns false when the problem cannot (then hessian() stays exact). The gradient and
+  // the energy never change.
+  virtual bool setHessianProjection(bool /*project*/, const std::vector<std::string>& /*terms*/ = {}) {
+    return false;
+  }
 };
 
 // Optional second base of a problem whose external loads (gravity, ...) can be scaled, for

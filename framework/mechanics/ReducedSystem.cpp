@@ -1,5 +1,7 @@
 #include "framework/mechanics/ReducedSystem.h"
 
+#include "framework/mechanics/ElementProjection.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -442,13 +444,15 @@ bool ReducedSystem::assemble(const Vector& X, double* value, Vector* g, double* 
     if (filter == TermFilter::ConstantHessianOnly && !t.term->hasConstantHessian()) continue;
     if (filter == TermFilter::VariableHessianOnly && t.term->hasConstantHessian()) continue;
     const bool wantHessian = hessValues != nullptr;
+    const bool projectTerm = wantHessian && ti < projectTerm_.size() && projectTerm_[ti];
+    long projected = 0;
     const int elements = static_cast<int>(t.unknownStart.size()) - 1;
     std::vector<double> elementValue(value ? elements : 0, 0.0);
     bool termFeasible = true;
 
     for (const std::vector<int>& colour : t.colours) {
       const int count = static_cast<int>(colour.size());
-#pragma omp parallel reduction(&& : termFeasible) if (count > 1 && elements >= kParallelElements)
+#pragma omp parallel reduction(&& : termFeasible) reduction(+ : projected) if (count > 1 && elements >= kParallelElements)
       {
         std::vector<double> xe(m), ge(m), he(wantHessian ? m * m : 0);
         std::vector<double> gr(t.maxUnknowns), hr(wantHessian ? t.maxUnknowns * t.maxUnknowns : 0);
@@ -471,6 +475,7 @@ bool ReducedSystem::assemble(const Vector& X, double* value, Vector* g, double* 
               continue;
             }
             if (value) elementValue[e] = v;
+            if (wantHessian && projectTerm && projectPositiveSemidefinite(he.data(), m)) ++projected;
             const int u0 = t.unknownStart[e], u = t.unknownStart[e + 1] - u0;
             if (u == 0) continue;
             const int* unknowns = t.unknowns.data() + u0;
@@ -552,6 +557,7 @@ bool ReducedSystem::assemble(const Vector& X, double* value, Vector* g, double* 
         }
       }
     }
+    if (wantHessian) projectedElements_ += projected;
     if (!termFeasible) {
       feasible = false;
       if (value) *value = kInfinity;
@@ -612,11 +618,21 @@ bool ReducedSystem::hessian(const Vector& X, SparseMatrix& H) {
                                            [](double v) { return v == 0; });
     if (plan.constantHessianZero) std::vector<double>().swap(plan.constantHessian);
   }
+  projectedElements_ = 0;
   if (!assemble(X, nullptr, nullptr, H.valuePtr(), TermFilter::VariableHessianOnly)) return false;
   if (plan.constantHessianZero) return true;
   const int nnz = plan.nonZeros;
   double* values = H.valuePtr();
   for (int q = 0; q < nnz; ++q) values[q] += plan.constantHessian[q];
+  return true;
+}
+
+bool ReducedSystem::setHessianProjection(bool project, const std::vector<std::string>& terms) {
+  projectTerm_.assign(terms_.size(), 0);
+  if (!project) return true;
+  for (std::size_t i = 0; i < terms_.size(); ++i)
+    projectTerm_[i] =
+        terms.empty() || std::find(terms.begin(), terms.end(), terms_[i]->label()) != terms.end();
   return true;
 }
 

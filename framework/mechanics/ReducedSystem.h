@@ -41,6 +41,10 @@ class ReducedSystem : public MinimizationProblem {
   // afterwards only its values are overwritten.
   bool hessian(const Vector& X, SparseMatrix& H) override;
   double minJacobian(const Vector& X) override;
+  // Element Hessians of the chosen terms projected onto PSD matrices in hessian().
+  bool setHessianProjection(bool project, const std::vector<std::string>& terms = {}) override;
+  // Elements whose Hessian the last hessian() call changed by the projection.
+  long projectedElements() const { return projectedElements_; }
 
   const AffineMap& map() const { return map_; }
   Vector positions(const Vector& X) const { return map_.apply(X); }
@@ -66,6 +70,8 @@ class ReducedSystem : public MinimizationProblem {
   std::vector<const EnergyTerm*> terms_;
   AffineMap map_;
   std::unique_ptr<Plan> plan_;
+  std::vector<char> projectTerm_;  // per term: project its element Hessians
+  long projectedElements_ = 0;
 };
 
 }  // namespace sutura
