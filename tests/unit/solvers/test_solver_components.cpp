@@ -62,6 +62,20 @@ TEST(SolverComponents, KinsolSolverPassesItsFieldsOn) {
   EXPECT_EQ(k->options().loadSteps, 5);
 }
 
+TEST(SolverComponents, KinsolSolverPassesItsHessianFieldsOn) {
+  auto m = minimizerFrom(
+      R"(<KinsolSolver hessian="hybrid" projectedTerms=" SkinMembrane  NeoHookean " hybridSwitch="0.01"/>)");
+  auto* k = dynamic_cast<KinsolNewtonMinimizer*>(m.get());
+  ASSERT_NE(k, nullptr);
+  EXPECT_EQ(k->options().hessian, NewtonHessian::Hybrid);
+  EXPECT_EQ(k->options().projectedTerms, (std::vector<std::string>{"SkinMembrane", "NeoHookean"}));
+  EXPECT_DOUBLE_EQ(k->options().hybridSwitch, 0.01);
+  auto fm = minimizerFrom(R"(<KinsolSolver hessian="fallback"/>)");
+  auto* f = dynamic_cast<KinsolNewtonMinimizer*>(fm.get());
+  ASSERT_NE(f, nullptr);
+  EXPECT_EQ(f->options().hessian, NewtonHessian::Fallback);
+}
+
 TEST(SolverComponents, DefaultsAreFullNewtonWithEnergyLineSearchAndCholmod) {
   auto m = minimizerFrom("<KinsolSolver/>");
   auto* k = dynamic_cast<KinsolNewtonMinimizer*>(m.get());
@@ -71,6 +85,8 @@ TEST(SolverComponents, DefaultsAreFullNewtonWithEnergyLineSearchAndCholmod) {
   EXPECT_EQ(k->options().maxSetupCalls, 1);
   EXPECT_EQ(k->options().stop.maxIterations, 200);
   EXPECT_EQ(k->options().loadSteps, 1);
+  EXPECT_EQ(k->options().hessian, NewtonHessian::Exact);
+  EXPECT_TRUE(k->options().projectedTerms.empty());
 }
 
 TEST(SolverComponents, DynamicRelaxationSolverPassesItsFieldsOn) {
