@@ -74,46 +74,10 @@ TrianglePoint closestPointOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b
 }
 
 SurfaceDistance::SurfaceDistance(std::vector<Vec3> vertices, std::vector<std::array<int, 3>> triangles)
-    : vertices_(std::move(vertices)), triangles_(std::move(triangles)) {
-  const int n = static_cast<int>(triangles_.size());
-  order_.resize(n);
-  std::vector<Vec3> centroids(n);
-  for (int t = 0; t < n; ++t) {
-    order_[t] = t;
-    const auto& tri = triangles_[t];
-    centroids[t] = (vertices_[tri[0]] + vertices_[tri[1]] + vertices_[tri[2]]) / 3.0;
-  }
-  nodes_.reserve(n / 2 + 2);
-  if (n > 0) build(0, n, centroids);
+    : vertices_(std::move(vertices)),
+      triangles_(std::move(triangles)),
+      tree_(buildTriangleTree(vertices_, triangles_)) {
   pseudoNormals();
-}
-
-int SurfaceDistance::build(int first, int count, const std::vector<Vec3>& centroids) {
-  const int index = static_cast<int>(nodes_.size());
-  nodes_.emplace_back();
-  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
-  for (int q = first; q < first + count; ++q)
-    for (int v : triangles_[order_[q]]) {
-      lo = lo.cwiseMin(vertices_[v]);
-      hi = hi.cwiseMax(vertices_[v]);
-    }
-  nodes_[index].lo = lo;
-  nodes_[index].hi = hi;
-  if (count <= 4) {
-    nodes_[index].first = first;
-    nodes_[index].count = count;
-    return index;
-  }
-  int axis = 0;
-  (hi - lo).maxCoeff(&axis);
-  const int half = count / 2;
-  std::nth_element(order_.begin() + first, order_.begin() + first + half, order_.begin() + first + count,
-                   [&](int a, int b) { return centroids[a][axis] < centroids[b][axis]; });
-  const int left = build(first, half, centroids);
-  const int right = build(first + half, count - half, centroids);
-  nodes_[index].left = left;
-  nodes_[index].right = right;
-  return index;
 }
 
 void SurfaceDistance::pseudoNormals() {
@@ -163,13 +127,13 @@ void SurfaceDistance::pseudoNormals() {
 
 SurfaceDistance::Nearest SurfaceDistance::nearest(const Vec3& p) const {
   Nearest found;
-  if (nodes_.empty()) return found;
-  auto boxDistance2 = [&](const BvhNode& b) {
+  if (tree_.nodes.empty()) return found;
+  auto boxDistance2 = [&](const TriangleTree::Node& b) {
     return (b.lo - p).cwiseMax(p - b.hi).cwiseMax(0.0).squaredNorm();
   };
   // Boxes are skipped only when farther than the best by more than round-off can explain,
   // so the distance found is the smallest over all triangles, as computed triangle by triangle.
-  const double slack = 1e-9 * (nodes_[0].hi - nodes_[0].lo).norm();
+  const double slack = 1e-9 * (tree_.nodes[0].hi - tree_.nodes[0].lo).norm();
   double best = std::numeric_limits<double>::infinity(), bound = best;
   TrianglePoint bestPoint{};
   int bestTriangle = -1;
@@ -177,10 +141,10 @@ SurfaceDistance::Nearest SurfaceDistance::nearest(const Vec3& p) const {
   int top = 0;
   stack[top++] = 0;
   while (top > 0) {
-    const BvhNode& node = nodes_[stack[--top]];
+    const TriangleTree::Node& node = tree_.nodes[stack[--top]];
     if (boxDistance2(node) > bound) continue;
     if (node.left >= 0) {
-      const double dl = boxDistance2(nodes_[node.left]), dr = boxDistance2(nodes_[node.right]);
+      const double dl = boxDistance2(tree_.nodes[node.left]), dr = boxDistance2(tree_.nodes[node.right]);
       const bool leftFirst = dl <= dr;
       if (top + 2 > 128) continue;  // deeper than any median-split tree of int-indexed triangles
       stack[top++] = leftFirst ? node.right : node.left;
@@ -188,7 +152,7 @@ SurfaceDistance::Nearest SurfaceDistance::nearest(const Vec3& p) const {
       continue;
     }
     for (int q = node.first; q < node.first + node.count; ++q) {
-      const int t = order_[q];
+      const int t = tree_.order[q];
       const auto& tri = triangles_[t];
       const TrianglePoint c =
           closestPointOnTriangle(p, vertices_[tri[0]], vertices_[tri[1]], vertices_[tri[2]]);

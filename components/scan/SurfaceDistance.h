@@ -1,7 +1,7 @@
 #pragma once
 // Signed distance from a point to a triangulated surface: the distance to the NEAREST point
-// of the surface, found by a closest-point query on a bounding-volume hierarchy (axis-aligned
-// boxes, median split, at most 4 triangles a leaf; nearer child first, boxes farther than the
+// of the surface, found by a closest-point query on a bounding-volume hierarchy (TriangleTree.h;
+// nearer child first, boxes farther than the
 // best so far skipped: logarithmic time), and its sign by the angle-weighted pseudo-normal of
 // the nearest feature (Bærentzen & Aanæs 2005, IEEE TVCG 11(3)): the face's normal when the
 // nearest point is inside a triangle, the sum of the two faces' normals on an edge, the sum of
@@ -17,6 +17,7 @@
 #include <array>
 #include <vector>
 
+#include "components/scan/TriangleTree.h"
 #include "framework/base/Types.h"
 
 namespace sutura::scan {
@@ -52,18 +53,11 @@ class SurfaceDistance {
   const std::vector<std::array<int, 3>>& triangles() const { return triangles_; }
 
  private:
-  struct BvhNode {
-    Vec3 lo, hi;
-    int left = -1, right = -1;  // children; -1 for a leaf
-    int first = 0, count = 0;   // a leaf's range in order_
-  };
-  int build(int first, int count, const std::vector<Vec3>& centroids);
   void pseudoNormals();
 
   std::vector<Vec3> vertices_;
   std::vector<std::array<int, 3>> triangles_;
-  std::vector<int> order_;
-  std::vector<BvhNode> nodes_;
+  TriangleTree tree_;
   std::vector<Vec3> faceNormal_;                 // unit (zero for a collapsed triangle)
   std::vector<std::array<Vec3, 3>> edgeNormal_;  // per triangle, edge k = (corner k, corner k+1)
   std::vector<std::array<bool, 3>> edgeOnBoundary_;

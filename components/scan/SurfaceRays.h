@@ -1,12 +1,12 @@
 #pragma once
-// Ray casting against a triangulated surface: a bounding-volume hierarchy (axis-aligned
-// boxes, split at the median centroid along the longest side, at most 4 triangles a leaf)
+// Ray casting against a triangulated surface: a bounding-volume hierarchy (TriangleTree.h)
 // and the Möller-Trumbore ray-triangle test in double precision. A query returns every
 // crossing of the ray, not only the nearest, so that a caller can tell a surface that is
 // crossed once (star-shaped about the origin) from one crossed several times.
 #include <array>
 #include <vector>
 
+#include "components/scan/TriangleTree.h"
 #include "framework/base/Types.h"
 
 namespace sutura::scan {
@@ -27,19 +27,9 @@ class SurfaceRays {
   const std::vector<std::array<int, 3>>& triangles() const { return triangles_; }
 
  private:
-  struct Box {
-    Vec3 lo, hi;
-  };
-  struct BvhNode {
-    Box box;
-    int left = -1, right = -1;  // children; -1 for a leaf
-    int first = 0, count = 0;   // a leaf's range in order_
-  };
-  int build(int first, int count, std::vector<Vec3>& centroids);
   std::vector<Vec3> vertices_;
   std::vector<std::array<int, 3>> triangles_;
-  std::vector<int> order_;
-  std::vector<BvhNode> nodes_;
+  TriangleTree tree_;
 };
 
 }  // namespace sutura::scan
