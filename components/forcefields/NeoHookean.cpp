@@ -7,6 +7,8 @@
 
 #include <Eigen/Dense>
 
+#include "components/forcefields/RawVec3.h"
+
 namespace sutura {
 
 namespace {
@@ -76,13 +78,8 @@ struct Deformation {
   }
 };
 
-inline void cross(const double* u, const double* v, double* w) {
-  w[0] = u[1] * v[2] - u[2] * v[1];
-  w[1] = u[2] * v[0] - u[0] * v[2];
-  w[2] = u[0] * v[1] - u[1] * v[0];
-}
-
-inline double dot(const double* u, const double* v) { return u[0] * v[0] + u[1] * v[1] + u[2] * v[2]; }
+using raw::cross;
+using raw::dot;
 
 }  // namespace
 

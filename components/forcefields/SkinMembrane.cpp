@@ -6,6 +6,8 @@
 
 #include <Eigen/Dense>
 
+#include "components/forcefields/RawVec3.h"
+
 namespace sutura {
 
 LameParameters membraneLameFromYoungPoisson(double youngModulus, double poissonRatio, double thickness) {
@@ -53,13 +55,8 @@ double SkinMembraneTerm::density(double mu, double lambda, const double* C2x2Col
 
 namespace {
 
-inline void cross(const double* u, const double* v, double* w) {
-  w[0] = u[1] * v[2] - u[2] * v[1];
-  w[1] = u[2] * v[0] - u[0] * v[2];
-  w[2] = u[0] * v[1] - u[1] * v[0];
-}
-
-inline double dot(const double* u, const double* v) { return u[0] * v[0] + u[1] * v[1] + u[2] * v[2]; }
+using raw::cross;
+using raw::dot;
 
 }  // namespace
 
