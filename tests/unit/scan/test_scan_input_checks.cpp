@@ -21,32 +21,16 @@
 #include "components/scan/SurfaceTopology.h"
 #include "components/scan/SurfaceWriter.h"
 #include "framework/core/SceneLoader.h"
+#include "tests/support/ScanScenes.h"
 #include "tests/support/TestPaths.h"
 
 namespace sutura {
 namespace {
 
-const char* kSphereMarks = R"(nipple="0 70 0" chestPoint="0 0 0" chestNormal="0 1 0" up="0 0 1")";
-
-std::unique_ptr<Scene> scanScene(const std::string& file, const std::string& attributes) {
-  auto scene = loadSceneFromString("<Scene><ScannedBreast name=\"breast\" file=\"" + file +
-                                   "\" scale=\"0.001\" " + attributes + "/></Scene>");
-  scene->linkAndInit();
-  return scene;
-}
-
-const ScannedBreast& breastOf(const Scene& scene) {
-  return *dynamic_cast<const ScannedBreast*>(scene.components().front());
-}
-
-std::string failure(const std::string& file, const std::string& attributes) {
-  try {
-    scanScene(file, attributes);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+using test::breastOf;
+using test::kSphereMarks;
+using test::scanScene;
+using test::scanSceneFailure;
 
 std::string tempPath(const std::string& name) {
   return (std::filesystem::temp_directory_path() /
@@ -59,7 +43,7 @@ std::string failureOn(const scan::TriangleSurface& s, const std::string& name,
                       const std::string& attributes) {
   const std::string path = tempPath(name);
   scan::writeBinaryStl(path, s.vertices, s.triangles);
-  const std::string what = failure(path, attributes);
+  const std::string what = scanSceneFailure(path, attributes);
   std::filesystem::remove(path);
   return what;
 }
@@ -277,20 +261,20 @@ TEST(ScanInputChecks, ChestPointsNeedThreePointsOffALineAndComeAlone) {
   const std::string file = test::dataPath("scans/ptotic.ply");
   auto marks = marksOf("ptotic");
   const std::string frame = "nipple=\"" + marks["nipple"] + "\" up=\"" + marks["up"] + "\" ";
-  std::string m = failure(file, frame + R"(chestPoints="0 0 0 100 0 0")");
+  std::string m = scanSceneFailure(file, frame + R"(chestPoints="0 0 0 100 0 0")");
   EXPECT_NE(m.find("field 'chestPoints'"), std::string::npos) << m;
   EXPECT_NE(m.find("at least 3 points"), std::string::npos) << m;
-  m = failure(file, frame + R"(chestPoints="0 0 0 100 0 0 0")");
+  m = scanSceneFailure(file, frame + R"(chestPoints="0 0 0 100 0 0 0")");
   EXPECT_NE(m.find("7 numbers given"), std::string::npos) << m;
-  m = failure(file, frame + R"(chestPoints="0 0 0 100 0 0 200 0.5 0 50 0 0.1")");
+  m = scanSceneFailure(file, frame + R"(chestPoints="0 0 0 100 0 0 200 0.5 0 50 0 0.1")");
   EXPECT_NE(m.find("field 'chestPoints'"), std::string::npos) << m;
   EXPECT_NE(m.find("on one line"), std::string::npos) << m;
-  m = failure(file, frame + "chestPoints=\"" + marks["chestPoints"] + "\" chestPoint=\"" +
-                        marks["chestPoint"] + "\"");
+  m = scanSceneFailure(file, frame + "chestPoints=\"" + marks["chestPoints"] + "\" chestPoint=\"" +
+                                 marks["chestPoint"] + "\"");
   EXPECT_NE(m.find("field 'chestPoints'"), std::string::npos) << m;
   EXPECT_NE(m.find("one way"), std::string::npos) << m;
-  m = failure(file, frame + "chestPoints=\"" + marks["chestPoints"] + "\" chestNormal=\"" +
-                        marks["chestNormal"] + "\"");
+  m = scanSceneFailure(file, frame + "chestPoints=\"" + marks["chestPoints"] + "\" chestNormal=\"" +
+                                 marks["chestNormal"] + "\"");
   EXPECT_NE(m.find("one way"), std::string::npos) << m;
 }
 

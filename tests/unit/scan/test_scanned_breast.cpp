@@ -19,41 +19,25 @@
 #include "components/scan/SurfaceWriter.h"
 #include "framework/core/SceneLoader.h"
 #include "framework/stage/MechanicalState.h"
+#include "tests/support/ScanScenes.h"
 #include "tests/support/TestPaths.h"
 
 namespace sutura {
 namespace {
 
-const char* kSphereMarks = R"(nipple="0 70 0" chestPoint="0 0 0" chestNormal="0 1 0" up="0 0 1")";
 // tests/data/scans/ptotic.txt
 const char* kPtoticMarks =
     R"(nipple="88.5575 35.7867 879.7826" chestPoint="120.0000 -40.0000 900.0000" chestNormal="-0.4912 0.8653 0.1000" up="-0.2454 -0.2476 0.9373")";
-
-std::unique_ptr<Scene> scanScene(const std::string& file, const std::string& attributes) {
-  auto scene = loadSceneFromString("<Scene><ScannedBreast name=\"breast\" file=\"" + file +
-                                   "\" scale=\"0.001\" " + attributes + "/></Scene>");
-  scene->linkAndInit();
-  return scene;
-}
-
-const ScannedBreast& breastOf(const Scene& scene) {
-  return *dynamic_cast<const ScannedBreast*>(scene.components().front());
-}
 
 std::string tempPath(const std::string& name) {
   return (std::filesystem::temp_directory_path() / ("sutura_scan_" + std::to_string(::getpid()) + "_" + name))
       .string();
 }
 
-// The InputError message of a scene that must fail.
-std::string failure(const std::string& file, const std::string& attributes) {
-  try {
-    scanScene(file, attributes);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+using test::breastOf;
+using test::kSphereMarks;
+using test::scanScene;
+using test::scanSceneFailure;
 
 TEST(ScannedBreast, SphereAsStlReproducesBreastGeometryWithFallingError) {
   breast::BreastShape sphere;
@@ -207,7 +191,7 @@ TEST(ScannedBreast, BadScansSayWhere) {
   const std::string sphere = test::dataPath("scans/sphere_coarse.stl");
   // Bad files: the reader's error with the component and the file.
   for (const char* bad : {"empty.stl", "truncated.stl", "nan.obj", "inf.ply"}) {
-    const std::string what = failure(test::dataPath(std::string("scans/bad/") + bad), kSphereMarks);
+    const std::string what = scanSceneFailure(test::dataPath(std::string("scans/bad/") + bad), kSphereMarks);
     EXPECT_NE(what.find(bad), std::string::npos) << what;
     EXPECT_NE(what.find("ScannedBreast"), std::string::npos) << what;
   }
@@ -225,22 +209,22 @@ TEST(ScannedBreast, BadScansSayWhere) {
   // The chest plane 10 mm behind the scan's lower edge: it does not reach the chest.
   {
     const std::string what =
-        failure(sphere, R"(nipple="0 70 0" chestPoint="0 -10 0" chestNormal="0 1 0" up="0 0 1")");
+        scanSceneFailure(sphere, R"(nipple="0 70 0" chestPoint="0 -10 0" chestNormal="0 1 0" up="0 0 1")");
     EXPECT_NE(what.find("does not reach the chest plane"), std::string::npos) << what;
     EXPECT_NE(what.find("meridian phi"), std::string::npos) << what;
   }
   // A nipple mark 20 mm in front of the skin.
   {
     const std::string what =
-        failure(sphere, R"(nipple="0 90 0" chestPoint="0 0 0" chestNormal="0 1 0" up="0 0 1")");
+        scanSceneFailure(sphere, R"(nipple="0 90 0" chestPoint="0 0 0" chestNormal="0 1 0" up="0 0 1")");
     EXPECT_NE(what.find("field 'nipple'"), std::string::npos) << what;
     EXPECT_NE(what.find("20.0"), std::string::npos) << what;
   }
   // chestNormal into the chest: nothing in front of it.
-  EXPECT_NE(failure(sphere, R"(nipple="0 70 0" chestPoint="0 0 0" chestNormal="0 -1 0" up="0 0 1")")
+  EXPECT_NE(scanSceneFailure(sphere, R"(nipple="0 70 0" chestPoint="0 0 0" chestNormal="0 -1 0" up="0 0 1")")
                 .find("field 'chestNormal'"),
             std::string::npos);
-  EXPECT_NE(failure(sphere, R"(nipple="0 70 0" chestPoint="0 0 0" chestNormal="0 1 0" up="0 2 0")")
+  EXPECT_NE(scanSceneFailure(sphere, R"(nipple="0 70 0" chestPoint="0 0 0" chestNormal="0 1 0" up="0 2 0")")
                 .find("field 'up'"),
             std::string::npos);
 
@@ -254,7 +238,7 @@ TEST(ScannedBreast, BadScansSayWhere) {
     for (const auto& tri : s.triangles) t.push_back({tri[0] + n, tri[1] + n, tri[2] + n});
     const std::string path = tempPath("double.stl");
     scan::writeBinaryStl(path, v, t);
-    const std::string what = failure(path, kSphereMarks);
+    const std::string what = scanSceneFailure(path, kSphereMarks);
     std::filesystem::remove(path);
     EXPECT_NE(what.find("not star-shaped"), std::string::npos) << what;
     EXPECT_NE(what.find("direction"), std::string::npos) << what;
@@ -267,7 +251,7 @@ TEST(ScannedBreast, BadScansSayWhere) {
       if ((s.vertices[tri[0]] - spot).norm() > 15) t.push_back(tri);
     const std::string path = tempPath("hole.stl");
     scan::writeBinaryStl(path, s.vertices, t);
-    const std::string what = failure(path, kSphereMarks);
+    const std::string what = scanSceneFailure(path, kSphereMarks);
     std::filesystem::remove(path);
     EXPECT_NE(what.find("1 hole in the skin"), std::string::npos) << what;
     EXPECT_NE(what.find("mm across"), std::string::npos) << what;
@@ -337,9 +321,9 @@ TEST(ScannedBreast, ChestPlaneIsFittedToTheScansRim) {
 }
 
 TEST(ScannedBreast, ChestPointAndNormalComeTogether) {
-  const std::string m =
-      failure(test::dataPath("scans/ptotic.ply"),
-              R"(nipple="88.5575 35.7867 879.7826" chestPoint="120 -40 900" up="-0.2454 -0.2476 0.9373")");
+  const std::string m = scanSceneFailure(
+      test::dataPath("scans/ptotic.ply"),
+      R"(nipple="88.5575 35.7867 879.7826" chestPoint="120 -40 900" up="-0.2454 -0.2476 0.9373")");
   EXPECT_NE(m.find("chestNormal"), std::string::npos) << m;
   EXPECT_NE(m.find("together, or neither"), std::string::npos) << m;
 }
