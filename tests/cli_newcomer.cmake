@@ -27,4 +27,9 @@ if(TARGET sutura-study)
   sutura_study_test(help EXIT 0 ARGS "convergence|--help" TEXT "default out/studies/<study>.md")
   sutura_study_test(missing_scene EXIT 1 ARGS "symmetry|no_such_scene.xml|--out|${SUTURA_CLI_OUT}/study/symmetry.md"
     TEXT "scene not found: no_such_scene.xml" MISSING ${SUTURA_CLI_OUT}/study/symmetry.md)
+  # A grade below 1 would coarsen the singular lines: refused as a usage error, before any run.
+  sutura_study_test(gmsh_grade_below_one EXIT 2 ARGS "families|--gmsh-grade|0.5|--out|${SUTURA_CLI_OUT}/study/families.md"
+    TEXT "--gmsh-grade: must be at least 1" MISSING ${SUTURA_CLI_OUT}/study/families.md)
+  sutura_study_test(gmsh_grade_not_a_number EXIT 2 ARGS "families|--gmsh-grade|x3|--out|${SUTURA_CLI_OUT}/study/families.md"
+    TEXT "--gmsh-grade: 'x3' is not a number > 0" MISSING ${SUTURA_CLI_OUT}/study/families.md)
 endif()

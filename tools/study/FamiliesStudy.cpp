@@ -67,11 +67,12 @@ std::string gmshScene(const std::string& xml, const std::string& mshFile) {
   return out;
 }
 
-// Runs gmsh for the geometry at size h (m) into `msh` unless it is there already.
-void meshWithGmsh(const std::string& geo, double h, const std::string& msh) {
+// Runs gmsh for the geometry at size h (m), graded to h / grade at the singular lines
+// (grade 1: uniform), into `msh` unless it is there already.
+void meshWithGmsh(const std::string& geo, double h, double grade, const std::string& msh) {
   if (fs::exists(msh)) return;
-  char size[32];
-  std::snprintf(size, sizeof size, "%.6g", h);
+  char size[64];
+  std::snprintf(size, sizeof size, "%.6g -setnumber grade %.6g", h, grade);
   const std::string temp = msh + ".part.msh";
   const std::string command = "gmsh -3 -format msh41 -setnumber h " + std::string(size) + " '" + geo +
                               "' -o '" + temp + "' > '" + msh + ".log' 2>&1";
@@ -442,6 +443,7 @@ int runFamiliesStudy(const StudyOptions& options, const std::string& command) {
   std::vector<double> sizes = options.sizes.empty() ? std::vector<double>{9, 6.5, 4.8, 3.6} : options.sizes;
   std::sort(sizes.rbegin(), sizes.rend());
   const std::string out = options.out.empty() ? sourcePath("docs/studies/families.md") : options.out;
+  const bool graded = options.gmshGrade > 1;
   const fs::path meshDir = fs::path(SUTURA_BINARY_DIR) / "study-meshes";
   fs::create_directories(meshDir);
 
@@ -451,7 +453,12 @@ int runFamiliesStudy(const StudyOptions& options, const std::string& command) {
       "(`<BreastGeometry>`, structured, `resolution` below; a scene's own `angularLayers` is scaled with it, "
       "or set by --layers-per-resolution) and "
       "on Gmsh meshes of the same geometry (`tools/study/geometries/<scene>.geo`, unstructured, maximum size h, "
-      "minimum h/2), both stages. *u* = displacement of the stage (solved minus the stage's rest); the field "
+      "minimum h/2" +
+      (graded
+           ? "; graded: the size falls linearly to h/" + fmt("%.3g", options.gmshGrade) +
+                 " within 20 mm of the singular lines (fold, released sectors' edges, suture lines, axis, apex)"
+           : std::string()) +
+      "), both stages. *u* = displacement of the stage (solved minus the stage's rest); the field "
       "differences compare u of the two meshes in the incised rest configuration: one mesh's nodal u against "
       "the other's u interpolated there (linear in each tetrahedron; a node outside the other mesh, on the "
       "chords of the curved skin, takes the nearest tetrahedron's clamped weights), RMS and max over the "
@@ -503,12 +510,14 @@ int runFamiliesStudy(const StudyOptions& options, const std::string& command) {
     }
     for (double h : sizes) {
       Level level;
-      level.label = "h " + fmt("%.3g", h) + " mm";
+      level.label = "h " + fmt("%.3g", h) + " mm" + (graded ? " / " + fmt("%.3g", options.gmshGrade) : "");
       level.refinement = 1 / h;
-      const std::string msh = (meshDir / (stem + "_h" + fmt("%.3g", h) + ".msh")).string();
+      const std::string meshStem =
+          stem + "_h" + fmt("%.3g", h) + (graded ? "_grade" + fmt("%.3g", options.gmshGrade) : "");
+      const std::string msh = (meshDir / (meshStem + ".msh")).string();
       try {
-        meshWithGmsh(geo, h * 1e-3, msh);
-        const std::string sceneFile = (meshDir / (stem + "_h" + fmt("%.3g", h) + ".xml")).string();
+        meshWithGmsh(geo, h * 1e-3, options.gmshGrade, msh);
+        const std::string sceneFile = (meshDir / (meshStem + ".xml")).string();
         writeFile(sceneFile, gmshScene(xml, msh));
         RunRequest request{sceneFile, options.overrides, options.solverElement};
         level.run = runStudyScene(request, stem + " Gmsh h " + fmt("%.3g", h) + " mm");

@@ -15,6 +15,20 @@ std::string sourcePath(const std::string& relative) {
 
 std::string defaultReport(const std::string& study) { return "out/studies/" + study + ".md"; }
 
+namespace {
+double positiveNumber(const std::string& option, const std::string& v) {
+  size_t used = 0;
+  double x = 0;
+  try {
+    x = std::stod(v, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != v.size() || !(x > 0)) throw std::invalid_argument(option + ": '" + v + "' is not a number > 0");
+  return x;
+}
+}  // namespace
+
 StudyOptions parseStudyOptions(const std::vector<std::string>& args) {
   StudyOptions o;
   for (size_t i = 0; i < args.size(); ++i) {
@@ -43,15 +57,10 @@ StudyOptions parseStudyOptions(const std::vector<std::string>& args) {
       }
       if (o.resolutions.size() < 2) throw std::invalid_argument("--resolutions needs at least two values");
     } else if (a == "--layers-per-resolution") {
-      const std::string v = value();
-      size_t used = 0;
-      try {
-        o.layersPerResolution = std::stod(v, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used != v.size() || !(o.layersPerResolution > 0))
-        throw std::invalid_argument("--layers-per-resolution: '" + v + "' is not a number > 0");
+      o.layersPerResolution = positiveNumber(a, value());
+    } else if (a == "--gmsh-grade") {
+      o.gmshGrade = positiveNumber(a, value());
+      if (o.gmshGrade < 1) throw std::invalid_argument("--gmsh-grade: must be at least 1 (1 = uniform)");
     } else if (a == "--sizes") {
       std::stringstream s(value());
       std::string item;

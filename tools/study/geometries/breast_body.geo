@@ -108,6 +108,38 @@ Physical Curve("sutureRight") = {sutureRight[]};
 Physical Curve("fold") = {fold[]};
 Physical Point("apex") = {apex[]};
 
+// Optional grading at the singular lines of the problem (-setnumber grade G, G > 1): the
+// size falls linearly to h / G at the fold (skin meets trunk plane), the edges of the
+// released sectors (fixed back to sliding base, cut face to base), the suture lines, the
+// axis and the apex, from gradeDistance (m, default 0.02) away. Without grade: uniform.
+If (!Exists(grade))
+  grade = 1;
+EndIf
+If (!Exists(gradeDistance))
+  gradeDistance = 0.02;
+EndIf
+If (grade > 1)
+  singular[] = fold[];
+  singular[] += Abs(Boundary{ Surface{rearLeft[], rearRight[]}; });
+  singular[] += sutureLeft[];
+  singular[] += sutureRight[];
+  singular[] += axis[];
+  singular[] = Unique(singular[]);
+  Field[1] = Distance;
+  Field[1].CurvesList = {singular[]};
+  Field[1].PointsList = {apex[]};
+  Field[1].NumPointsPerCurve = 200;
+  Field[2] = Threshold;
+  Field[2].InField = 1;
+  Field[2].SizeMin = h / grade;
+  Field[2].SizeMax = h;
+  Field[2].DistMin = 0;
+  Field[2].DistMax = gradeDistance;
+  Background Field = 2;
+  Mesh.MeshSizeExtendFromBoundary = 0;
+  Mesh.MeshSizeFromPoints = 0;
+  Mesh.MeshSizeFromCurvature = 0;
+EndIf
 Mesh.CharacteristicLengthMax = h;
-Mesh.CharacteristicLengthMin = 0.5 * h;
+Mesh.CharacteristicLengthMin = 0.5 * h / grade;
 Mesh.Optimize = 1;
