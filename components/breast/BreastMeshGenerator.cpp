@@ -31,13 +31,15 @@ struct Meridian {
   const std::function<double(const Vec3&)>* profile = nullptr;  // null: the sphere
   double phi = 0;                                               // of this section (profile only)
   double rimOffset = 0;  // y of the skin at ψB (profile only: a ragged scan edge), faded out along the arc
+  double grading = 1;    // BreastShape::rimGrading
   explicit Meridian(const BreastShape& s)
       : R(s.radius),
         d(s.truncation),
         a(s.baseRadius()),
         h(s.apexHeight()),
         psiB(std::asin(s.truncation / s.radius)),
-        profile(s.skinRadius ? &s.skinRadius : nullptr) {}
+        profile(s.skinRadius ? &s.skinRadius : nullptr),
+        grading(s.rimGrading) {}
   double arcLength() const { return R * (kPi / 2 - psiB); }
   // Skin radius at elevation ψ in this section.
   double skin(double psi) const {
@@ -62,8 +64,29 @@ struct Meridian {
     m.h = m.skin(kPi / 2) - d;
     return m;
   }
+  // Rim grading: the lattice point at lattice distance t = 1 - λB from the rim B moves along
+  // its ray from B to g(t), with g' = c (1/G + (1 - 1/G) min(t/τ, 1)), τ = 1/2 and c making
+  // g(1) = 1. So the elements at the rim are G/c times smaller than the uniform lattice's,
+  // growing linearly to c times larger over half the section (c = 1/(1 - τ(1 - 1/G)/2):
+  // 1.2 for G = 3); the sides of the section map onto themselves and the axis is unchanged.
+  double gradedDistance(double t) const {
+    constexpr double tau = 0.5;
+    const double G = grading, c = 1 / (1 - tau * (1 - 1 / G) / 2);
+    if (t <= tau) return c * (t / G + (1 - 1 / G) * t * t / (2 * tau));
+    return c * (tau / G + (1 - 1 / G) * tau / 2 + (t - tau));
+  }
+  // λB of the base lattice point λB after grading (ρ = a times it on the nominal section).
+  double gradedBase(double lB) const { return grading > 1 && lB < 1 ? 1 - gradedDistance(1 - lB) : lB; }
   // (ρ, y) of the lattice point.
   Vec2 map(double lB, double lA) const {
+    if (grading > 1) {
+      const double t = 1 - lB;
+      if (t > 1e-14) {
+        const double g = gradedDistance(t);
+        lA *= g / t;
+        lB = 1 - g;
+      }
+    }
     Vec2 p(lB * a, lA * h);
     const double s = lB + lA;
     if (s > 1e-14) {
@@ -130,6 +153,8 @@ std::vector<std::pair<std::string, std::string>> shapeProblems(const BreastShape
     p.push_back({"rearInnerRadius", "must be in [0, base radius sqrt(radius² - truncation²)) m"});
   if (!finite(s.perturbation) || s.perturbation < 0 || s.perturbation > 0.25)
     p.push_back({"perturbation", "must be in [0, 0.25] (fraction of a meridian step)"});
+  if (!finite(s.rimGrading) || s.rimGrading < 1 || s.rimGrading > 8)
+    p.push_back({"rimGrading", "must be in [1, 8] (1 = a uniform meridian lattice)"});
   if (s.meridianSubdivisionsLeft != 0) {
     const int n = s.meridianSubdivisions, nL = s.meridianSubdivisionsLeft;
     if (nL < 2 || nL > 200 || (nL != n && nL != 2 * n && 2 * nL != n))
@@ -174,9 +199,11 @@ int twos(int v) {
 std::vector<int> wantedLevels(const BreastShape& s, int layers) {
   const int n = s.meridianSubdivisions;
   const double step = s.keptAngle() / layers, spacing = meridianSpacing(s);
+  const Meridian mer(s);
   std::vector<int> level(n + 1, 0);
   for (int i = 1; i < n; ++i) {
-    const double rho = i * s.baseRadius() / n;
+    const double rho =
+        mer.grading > 1 ? mer.gradedBase(double(i) / n) * s.baseRadius() : i * s.baseRadius() / n;
     while (rho * step * double(2 << level[i]) <= spacing) ++level[i];
   }
   return level;
@@ -275,7 +302,14 @@ LayerPlan planLayers(const BreastShape& s, const Meridian& mer) {
                       {}, {}, "resolution");
   const double theta = s.keptAngle();
   const double phiStart = s.alphaRightDeg * BreastShape::degree;
+  // The first base node at or beyond rearInnerRadius (rounded up to a meridian node).
   plan.iInner = std::clamp(static_cast<int>(std::ceil(s.rearInnerRadius / (mer.a / n) - 1e-9)), 0, n - 1);
+  if (mer.grading > 1) {
+    plan.iInner = 0;
+    while (plan.iInner < n - 1 &&
+           mer.gradedBase(double(plan.iInner) / n) * mer.a < s.rearInnerRadius - 1e-9 * mer.a)
+      ++plan.iInner;
+  }
 
   // Coarsening levels per column, limited by what the layer count allows.
   std::vector<int>& level = plan.level = wantedLevels(s, layers);
@@ -683,7 +717,9 @@ void describePlan(const BreastShape& s, const Meridian& mer, const LayerPlan& pl
   info.rearLayersRight = plan.mR;
   info.rearLeftDeg = plan.mL > 0 ? s.rearLeftDeg : 0;
   info.rearRightDeg = plan.mR > 0 ? s.rearRightDeg : 0;
-  info.rearInnerRadius = s.hasRearCut() ? plan.iInner * mer.a / n : 0;
+  info.rearInnerRadius = !s.hasRearCut()   ? 0
+                         : mer.grading > 1 ? mer.gradedBase(double(plan.iInner) / n) * mer.a
+                                           : plan.iInner * mer.a / n;
   info.axisLayers = plan.layers / plan.width[1];
   info.coarseColumns =
       static_cast<int>(std::count_if(plan.level.begin() + 1, plan.level.end(), [](int m) { return m > 0; }));

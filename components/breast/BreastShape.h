@@ -34,6 +34,7 @@ struct BreastShape {
   double rearRightDeg = 0;     // βR, degrees
   double rearInnerRadius = 0;  // m: the rear slit runs from the rim inward to this radius
   double perturbation = 0;     // fraction of a meridian step; left and right faces then differ
+  double rimGrading = 1;       // G >= 1: meridian elements at the rim G/c times smaller (BreastMeshGenerator)
   unsigned seed = 1;           // of the perturbation
   // Optional radial profile (a scanned breast, components/scan/ScannedBreast.h): the skin's
   // distance, m, from the centre (0, -d, 0) along the unit direction u (u.y > 0 above the

@@ -71,7 +71,18 @@ IncisionFields::IncisionFields(Component* owner)
           "full at the left one, so that the two cut faces (and suture lines) have non-matching meshes",
           "",
           InRange(0, 0.25)},
-      seed{owner, "seed", 1, "Seed of the perturbation", "", NonNegative()} {}
+      seed{owner, "seed", 1, "Seed of the perturbation", "", NonNegative()},
+      rimGrading{
+          owner,
+          "rimGrading",
+          1.0,
+          "Grading of the meridian section towards the rim circle (the fold, where the skin, the base and the "
+          "edges of the released sectors meet, the worst singular line of the suture stage): the elements "
+          "there are about rimGrading/1.2 times smaller (for 3; c = 1/(1 - (1 - 1/G)/4) in general) than the "
+          "uniform lattice's, growing linearly over half the section to c times larger; 1 = uniform. The "
+          "angular layers stay as they are",
+          "",
+          InRange(1, 8)} {}
 
 void IncisionFields::applyTo(BreastShape& shape) const {
   shape.alphaLeftDeg = alphaL();
@@ -84,6 +95,7 @@ void IncisionFields::applyTo(BreastShape& shape) const {
   shape.rearInnerRadius = rearInnerRadius();
   shape.perturbation = perturbation();
   shape.seed = static_cast<unsigned>(seed());
+  shape.rimGrading = rimGrading();
 }
 
 }  // namespace sutura::breast

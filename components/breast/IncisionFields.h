@@ -20,6 +20,7 @@ struct IncisionFields {
   Data<double> rearInnerRadius;
   Data<double> perturbation;
   Data<int> seed;
+  Data<double> rimGrading;
 
   // Sets the shape's incision and meshing from the fields (its size is the owner's).
   void applyTo(BreastShape& shape) const;

@@ -344,6 +344,51 @@ TEST(BreastGeometry, SymmetricShapeGetsAMirrorSymmetricMesh) {
     }
 }
 
+// Rim grading: the base nodes move to ρ = a (1 - g(1 - i/n)), g' = c (1/G + (1 - 1/G) min(2t, 1)),
+// c = 1/(1 - (1 - 1/G)/4) (computed here from that definition, not from the generator), the
+// axis does not move, and the mesh stays conforming, valid, mirror-symmetric and of the same
+// volume to the chords' order. (The coarsening near the axis follows the graded column radii, so
+// the node count may differ from the uniform mesh's.)
+double gradedBaseRadius(double a, double G, double lB) {
+  const double c = 1 / (1 - 0.5 * (1 - 1 / G) / 2), t = 1 - lB;
+  const double g =
+      t <= 0.5 ? c * (t / G + (1 - 1 / G) * t * t) : c * (0.5 / G + (1 - 1 / G) * 0.25 + (t - 0.5));
+  return a * (1 - g);
+}
+
+TEST(BreastGeometry, RimGradingRefinesTheMeridianAtTheRim) {
+  for (const BreastShape& base : {BreastShape{}, frontRear()})
+    for (double G : {2.0, 3.0}) {
+      BreastShape s = base;
+      s.meridianSubdivisions = 12;
+      BreastShape graded = s;
+      graded.rimGrading = G;
+      const TetMesh uniform = generateBreastMesh(s), m = generateBreastMesh(graded);
+      // Distinct radii of the base line (the right cut face on the trunk plane), axis to rim.
+      std::vector<double> radii;
+      for (int g : m.region("baseLineRight").nodes) radii.push_back(rhoOf(m.points.col(g)));
+      std::sort(radii.begin(), radii.end());
+      ASSERT_EQ(radii.size(), 13u);
+      const double a = s.baseRadius();
+      for (int i = 0; i <= 12; ++i)
+        EXPECT_NEAR(radii[i], gradedBaseRadius(a, G, i / 12.0), 1e-12) << "i = " << i;
+      // The last meridian step at the rim is G/c times smaller than the uniform one.
+      const double c = 1 / (1 - (1 - 1 / G) / 4);
+      EXPECT_NEAR((radii[12] - radii[11]) / (a / 12), c * (1 / G + (1 - 1 / G) / 12), 1e-9);
+      // The axis nodes (the first n + 1) do not move.
+      for (int j = 0; j <= 12; ++j) EXPECT_NEAR((m.points.col(j) - uniform.points.col(j)).norm(), 0.0, 1e-15);
+      expectConforming(graded, "rim grading " + std::to_string(G));
+      const std::vector<int> mirror = mirrorNodes(m);
+      EXPECT_EQ(std::count(mirror.begin(), mirror.end(), -1), 0);
+      EXPECT_EQ(mirroredTets(m, mirror, true), mirroredTets(m, mirror, false));
+    }
+  BreastShape bad;
+  bad.rimGrading = 0.5;
+  const auto problems = shapeProblems(bad);
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_EQ(problems[0].first, "rimGrading");
+}
+
 TEST(BreastGeometry, RearFacesCoverTheirSectors) {
   // The rear faces are the base sectors φ in [αR, αR + βR], ρ in [r_in, a] (and the left one),
   // up to the chords of the rim, wherever the layers near the axis are merged.
