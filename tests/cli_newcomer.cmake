@@ -30,6 +30,8 @@ if(TARGET sutura-study)
   # A grade below 1 would coarsen the singular lines: refused as a usage error, before any run.
   sutura_study_test(gmsh_grade_below_one EXIT 2 ARGS "families|--gmsh-grade|0.5|--out|${SUTURA_CLI_OUT}/study/families.md"
     TEXT "--gmsh-grade: must be at least 1" MISSING ${SUTURA_CLI_OUT}/study/families.md)
+  sutura_study_test(rim_grading_below_one EXIT 2 ARGS "families|--rim-grading|0.9|--out|${SUTURA_CLI_OUT}/study/families.md"
+    TEXT "--rim-grading: must be at least 1" MISSING ${SUTURA_CLI_OUT}/study/families.md)
   sutura_study_test(gmsh_grade_not_a_number EXIT 2 ARGS "families|--gmsh-grade|x3|--out|${SUTURA_CLI_OUT}/study/families.md"
     TEXT "--gmsh-grade: 'x3' is not a number > 0" MISSING ${SUTURA_CLI_OUT}/study/families.md)
 endif()

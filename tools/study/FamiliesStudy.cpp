@@ -485,6 +485,11 @@ int runFamiliesStudy(const StudyOptions& options, const std::string& command) {
       level.refinement = r;
       RunRequest request{scene, options.overrides, options.solverElement};
       request.overrides.insert(request.overrides.begin(), "breast.resolution=" + std::to_string(r));
+      if (options.rimGrading > 1) {
+        request.overrides.insert(request.overrides.begin() + 1,
+                                 "breast.rimGrading=" + fmt("%.6g", options.rimGrading));
+        level.label += " / rim " + fmt("%.3g", options.rimGrading);
+      }
       if (options.layersPerResolution > 0) {
         const int layers =
             std::max(8, 8 * static_cast<int>(std::lround(options.layersPerResolution * r / 8)));

@@ -58,6 +58,9 @@ StudyOptions parseStudyOptions(const std::vector<std::string>& args) {
       if (o.resolutions.size() < 2) throw std::invalid_argument("--resolutions needs at least two values");
     } else if (a == "--layers-per-resolution") {
       o.layersPerResolution = positiveNumber(a, value());
+    } else if (a == "--rim-grading") {
+      o.rimGrading = positiveNumber(a, value());
+      if (o.rimGrading < 1) throw std::invalid_argument("--rim-grading: must be at least 1 (1 = uniform)");
     } else if (a == "--gmsh-grade") {
       o.gmshGrade = positiveNumber(a, value());
       if (o.gmshGrade < 1) throw std::invalid_argument("--gmsh-grade: must be at least 1 (1 = uniform)");

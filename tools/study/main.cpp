@@ -31,6 +31,7 @@ const char* kUsage =
     "  --sizes 9,6.5,4.8,3.6    Gmsh mesh sizes h in mm (families; resolutions 10,14,19,25 there)\n"
     "  --layers-per-resolution X  families: generated angularLayers = 8 round(X resolution / 8)\n"
     "  --gmsh-grade G             families: Gmsh meshes graded to h/G at the singular lines (1 = uniform)\n"
+    "  --rim-grading G            families: the generated family's BreastGeometry rimGrading (1 = uniform)\n"
     "  --solver kinsol|dr|cg    replace every stage's solver element\n"
     "  --set node/comp.field=v  override applied to every run (repeatable)\n"
     "  --out FILE               report file (default out/studies/<study>.md; docs/studies/ holds the published ones)\n"
