@@ -2,6 +2,7 @@
 """Compare sutura's and FEniCSx's solutions of the peer-benchmark cap (bench/peers/README.md).
 
   compare.py --mesh cap.msh --sutura DIR --fenics DIR [--tol 1e-6] [--json OUT.json]
+             [--save-sutura U.npy]
 
 Reads the .msh (node coordinates), sutura's DIR/gravity.vtu (point data `displacement`;
 points = rest positions) and DIR/metrics.json, and fenics_cap.py's DIR/fenics_u.npy (one row
@@ -9,6 +10,8 @@ per .msh node) and DIR/fenics.json. Nodes are matched by their rest coordinates 
 .msh node; the match must be exact to 1e-12 m). Prints the agreement
   max over nodes |u_fenics - u_sutura| / max over nodes |u_sutura|
 and both codes' energies per term, and exits 1 when the agreement is worse than --tol.
+--save-sutura writes sutura's displacement in the .msh node order (for
+`fenics_cap.py --displacement`: FEniCSx's energy at sutura's solution).
 """
 import argparse
 import json
@@ -28,6 +31,7 @@ def main():
     ap.add_argument("--stage", default="gravity")
     ap.add_argument("--tol", type=float, default=1e-6)
     ap.add_argument("--json", help="write the comparison here")
+    ap.add_argument("--save-sutura", help="write sutura's displacement here (.npy, one row per .msh node)")
     args = ap.parse_args()
 
     X = np.asarray(meshio.read(args.mesh).points, dtype=float)
@@ -37,6 +41,10 @@ def main():
     dist, idx = cKDTree(X).query(P)
     if dist.max() > 1e-12 or len(np.unique(idx)) != len(P):
         sys.exit("sutura's nodes do not match the .msh nodes (max distance %.3e m)" % dist.max())
+    if args.save_sutura:
+        U = np.zeros_like(X)
+        U[idx] = Us
+        np.save(args.save_sutura, U)
     Uf_all = np.load(os.path.join(args.fenics, "fenics_u.npy"))
     Uf = Uf_all[idx]
     scale = np.linalg.norm(Us, axis=1).max()

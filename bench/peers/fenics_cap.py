@@ -74,6 +74,28 @@ def read_msh(path):
     return points, tets, tri, tri_tag, tags
 
 
+def relaxed_membrane(Ic, Js, W_taut, mu_s, lmbda_s):
+    """The tension-field (Pipkin) relaxation of the membrane energy, as RelaxedSkinMembrane.cpp:
+    with the principal stretches l1 <= l2 of C (eigenvalues c1 <= c2 from tr C = Ic and
+    det C = Js^2: c2 = (Ic + sqrt(Ic^2 - 4 Js^2))/2, c1 = Js^2/c2),
+      taut     (l1 >= nu(l2)):          W(l1, l2)  (W_taut, the membrane energy in Ic, Js),
+      wrinkled (l1 < nu(l2), l2 > 1):   W(nu(l2), l2),
+      slack    (l2 <= 1):               0,
+    nu(l2) the natural width under uniaxial tension l2 (dW/dl1 = 0):
+      (mu_s + lambda_s l2^2) nu^2 - lambda_s l2 nu - mu_s = 0, the positive root.
+    The derivatives are UFL's of each branch (the conditions are not differentiated)."""
+    D = ufl.sqrt(ufl.max_value(Ic * Ic - 4 * Js * Js, 0.0))
+    c2 = (Ic + D) / 2
+    l2 = ufl.sqrt(c2)
+    l1 = Js / l2  # sqrt(c1) = sqrt(Js^2 / c2)
+    a = mu_s + lmbda_s * c2
+    b = lmbda_s * l2
+    nu = (b + ufl.sqrt(b * b + 4 * a * mu_s)) / (2 * a)
+    g = nu * l2 - 1
+    W_wrinkled = mu_s / 2 * (nu * nu + c2 - 2 - 2 * ufl.ln(nu) - 2 * ufl.ln(l2)) + lmbda_s / 2 * g * g
+    return ufl.conditional(ufl.le(l2, 1.0), 0.0, ufl.conditional(ufl.lt(l1, nu), W_wrinkled, W_taut))
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--mesh", required=True, help="Gmsh .msh (4.1) of bench/peers/cap.geo")
@@ -81,6 +103,9 @@ def main():
     ap.add_argument("--tol", type=float, default=1e-8, help="|dE/du|_inf tolerance, N (default 1e-8)")
     ap.add_argument("--max-iterations", type=int, default=100)
     ap.add_argument("--linesearch", choices=["none", "energy"], default="none")
+    ap.add_argument("--wrinkling", choices=["none", "relaxed"], default="none",
+                    help="skin energy: the membrane (none, the paper's) or its tension-field relaxation "
+                    "(relaxed: sutura's <SkinMembrane wrinkling=\"relaxed\">)")
     ap.add_argument("--displacement", help="evaluate the energy at this displacement (.npy, msh node "
                     "order) and exit: for checking the energy against sutura's")
     args = ap.parse_args()
@@ -124,7 +149,10 @@ def main():
     FN = F * N
     cofN = ufl.cofac(F) * N  # cof(F) = J F^-T (UFL's Cofactor is the true cofactor matrix)
     Js = ufl.sqrt(ufl.dot(cofN, cofN))
-    Ws = mu_s / 2 * (trFF - ufl.dot(FN, FN) - 2 - 2 * ufl.ln(Js)) + lmbda_s / 2 * (Js - 1) ** 2
+    Ic = trFF - ufl.dot(FN, FN)  # tr C, C the 2x2 right Cauchy-Green tensor of the facet
+    Ws = mu_s / 2 * (Ic - 2 - 2 * ufl.ln(Js)) + lmbda_s / 2 * (Js - 1) ** 2
+    if args.wrinkling == "relaxed":
+        Ws = relaxed_membrane(Ic, Js, Ws, mu_s, lmbda_s)
     b = ufl.as_vector([rho * a for a in accel])
     dx0 = ufl.Measure("dx", domain=mesh, metadata={"quadrature_degree": 0})
     dx1 = ufl.Measure("dx", domain=mesh, metadata={"quadrature_degree": 1})
@@ -252,6 +280,7 @@ def main():
         "converged": bool(converged), "iterations": it, "tolerance_inf": args.tol,
         "residual_inf": res, "residual_2": residual_2,
         "linesearch": args.linesearch,
+        "wrinkling": args.wrinkling,
         "energy": dict(e, total=sum(e.values())),
         "max_displacement": float(np.linalg.norm(U, axis=1).max()),
         "seconds": phases,
