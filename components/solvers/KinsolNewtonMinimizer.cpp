@@ -35,6 +35,8 @@ struct KinsolRun {
     // the step is ours (energy) or taken as it is (none).
     s.inexact = o.strategy == KinsolStrategy::Energy || o.strategy == KinsolStrategy::None;
     s.maxKrylovIterations = o.maxKrylovIterations;
+    // Inexact steps need not be more exact than the stopping test: a tenth of its tolerance.
+    if (s.inexact) s.absoluteTolerance = 0.1 * o.stop.residualTolerance;
     return s;
   }
   TimedProblem problem;

@@ -146,10 +146,14 @@ NewtonStepSolver::CgOutcome NewtonStepSolver::preconditionedCg(const Vector& b, 
     const double a = rz / curvature;
     p.noalias() += a * d;
     r.noalias() -= a * Ad;
-    if (r.norm() <= eta * bNorm) {
+    if (r.norm() <= eta * bNorm ||
+        (options_.absoluteTolerance > 0 && maxNorm(r) <= options_.absoluteTolerance)) {
       stats_.krylovIterations += k;
       ++stats_.krylovSolves;
-      if (2 * k > options_.maxKrylovIterations) refactorNext_ = true;  // the factor is getting stale
+      // The factor is getting stale: refactorise at the next Hessian. Only past three quarters
+      // of the budget: a factorisation costs 40-50 CG iterations on the 20k-100k caps
+      // (bench/peers), and a fresh factor saves only a few iterations per solve there.
+      if (4 * k > 3 * options_.maxKrylovIterations) refactorNext_ = true;
       return CgOutcome::Converged;
     }
     if (!direct_.solve(r, z)) return CgOutcome::Failed;

@@ -11,7 +11,9 @@
 //     factorisation of a 3D stiffness matrix. The CG tolerance follows the residual
 //     (inexact Newton, Dembo-Eisenstat-Steihaug): |H p - b| <= eta |b| with
 //     eta = min(1e-3, |b| / |b_first|), floored at krylovTolerance, so that steps are
-//     cheap far from the solution and exact near it (superlinear convergence).
+//     cheap far from the solution and exact near it (superlinear convergence); and it
+//     stops once |H p - b|_inf is below `absoluteTolerance` (the Newton solvers pass a
+//     tenth of their own tolerance on |grad E|_inf: the step cannot do better than that).
 // With `shiftIndefinite`, the system is (H + tau diag|H|) p = b with the smallest tau in
 // 0, 1e-4, 1e-3, ..., 1e4 that makes it positive definite (a Levenberg-Marquardt-like
 // modified Newton step), so that p is a descent direction of the energy. With a reused
@@ -38,6 +40,10 @@ struct NewtonStepOptions {
   bool inexact = true;
   double krylovTolerance = 1e-10;
   int maxKrylovIterations = 40;
+  // Reused factorisation: CG also stops once |H p - b|_inf <= absoluteTolerance (0: never).
+  // H p - b is the first-order change of the gradient at the new iterate, so iterating
+  // below a fraction of the nonlinear solve's own tolerance on |grad E|_inf buys nothing.
+  double absoluteTolerance = 0;
 };
 
 struct NewtonStepStatistics {
