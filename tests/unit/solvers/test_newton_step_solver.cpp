@@ -73,6 +73,37 @@ TEST(NewtonStepSolver, ReusedFactorisationGivesTheSameStepsWithOneFactorisation)
   EXPECT_GT(s.statistics().krylovIterations, 3);
 }
 
+// absoluteTolerance: CG stops as soon as |H p - b|_inf is at most it, before its relative
+// tolerance; without it the same solve goes on to the relative tolerance.
+TEST(NewtonStepSolver, ReusedFactorisationStopsAtTheAbsoluteTolerance) {
+  const SparseMatrix A0 = perturbed(test::gridMatrix(20, 15, 0.0), 0.0);
+  const SparseMatrix A1 = perturbed(test::gridMatrix(20, 15, 0.0), 0.09);
+  const Vector b = test::smoothVector(A0.rows(), 1.0);
+  const double absolute = 1e-4 * b.lpNorm<Eigen::Infinity>();
+  long iterations[2] = {0, 0};
+  for (int withAbsolute = 0; withAbsolute < 2; ++withAbsolute) {
+    NewtonStepOptions o;
+    o.reuseFactorization = true;
+    o.inexact = false;  // relative tolerance krylovTolerance = 1e-10
+    o.absoluteTolerance = withAbsolute ? absolute : 0.0;
+    NewtonStepSolver s(o);
+    Vector p;
+    ASSERT_TRUE(s.setHessian(A0));
+    ASSERT_TRUE(s.solve(b, p));
+    ASSERT_TRUE(s.setHessian(A1));
+    ASSERT_TRUE(s.solve(b, p));
+    EXPECT_EQ(s.statistics().factorizations, 1);
+    EXPECT_EQ(s.statistics().krylovSolves, 1);
+    const double residual = (A1 * p - b).lpNorm<Eigen::Infinity>();
+    if (withAbsolute)
+      EXPECT_LE(residual, absolute * (1 + 1e-12));
+    else
+      EXPECT_LT((A1 * p - b).norm(), 1e-9 * b.norm());
+    iterations[withAbsolute] = s.statistics().krylovIterations;
+  }
+  EXPECT_LT(iterations[1], iterations[0]);
+}
+
 TEST(NewtonStepSolver, RefactorisesWhenTheOldFactorNoLongerPreconditions) {
   NewtonStepOptions o;
   o.reuseFactorization = true;
