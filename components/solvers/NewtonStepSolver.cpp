@@ -4,11 +4,37 @@
 
 #include "components/solvers/SolverSupport.h"
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 namespace sutura {
 
 namespace {
 constexpr double kSmallestShift = 1e-4, kLargestShift = 1e4;
-}
+
+// CHOLMOD 3's supernodal factorisation runs loops of large supernodes on a fixed number of
+// OpenMP threads (CHOLMOD_OMP_NUM_THREADS, a build-time constant: 4), whatever
+// OMP_NUM_THREADS says. With one thread wanted, this makes every parallel region inactive
+// for the scope (max-active-levels 0), so those loops run on the caller's thread: the same
+// factor, without thousands of thread wake-ups per factorisation (on the 20k cap: 9 000
+// context switches and 15 % more CPU time, and more wall time on a loaded machine).
+class SerialWhenOneThread {
+ public:
+#ifdef _OPENMP
+  SerialWhenOneThread() : levels_(omp_get_max_active_levels()), serial_(omp_get_max_threads() == 1) {
+    if (serial_) omp_set_max_active_levels(0);
+  }
+  ~SerialWhenOneThread() {
+    if (serial_) omp_set_max_active_levels(levels_);
+  }
+
+ private:
+  int levels_;
+  bool serial_;
+#endif
+};
+}  // namespace
 
 NewtonStepSolver::NewtonStepSolver(NewtonStepOptions options) : options_(options), direct_(options.kind) {}
 
@@ -74,6 +100,7 @@ bool NewtonStepSolver::solve(const Vector& b, Vector& p) {
 
 bool NewtonStepSolver::factorizeWith(double tau) {
   ++stats_.factorizations;
+  const SerialWhenOneThread serial;
   if (tau == 0) return direct_.factorize(*H_);
   ++stats_.shiftedFactorizations;
   shifted_ = *H_;  // same pattern: the symbolic analysis is kept
