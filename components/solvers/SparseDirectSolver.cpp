@@ -1,5 +1,7 @@
 #include "components/solvers/SparseDirectSolver.h"
 
+#include "components/solvers/HugePageMemory.h"
+
 #include <cholmod.h>
 #include <klu.h>
 
@@ -32,6 +34,7 @@ struct SparseDirectSolver::Cholmod {
   cholmod_factor* L = nullptr;
   Pattern pattern;
   Cholmod() {
+    useHugePagesInSuiteSparse();  // the factor's pages: fewer page faults (HugePageMemory.h)
     cholmod_start(&c);
     c.print = 0;                       // failures are reported by us, not printed by CHOLMOD
     c.quick_return_if_not_posdef = 1;  // indefinite: stop early, we fall back to KLU

@@ -1,5 +1,6 @@
 #include "framework/mechanics/ReducedSystem.h"
 
+#include "framework/base/HugePages.h"
 #include "framework/mechanics/ElementProjection.h"
 
 #include <algorithm>
@@ -329,6 +330,7 @@ ReducedSystem::ReducedSystem(std::vector<const EnergyTerm*> terms, const AffineM
   plan.outer.assign(static_cast<std::size_t>(n) + 1, 0);
   plan.inner.reset(static_cast<int*>(std::malloc(sizeof(int) * std::max<long long>(bound, 1))));
   if (!plan.inner) throw std::bad_alloc();
+  adviseHugePages(plan.inner.get(), sizeof(int) * static_cast<std::size_t>(bound));
   int* outer = plan.outer.data();
   int* inner = plan.inner.get();
   plan.diagonal.resize(n);
@@ -602,6 +604,8 @@ bool ReducedSystem::hessian(const Vector& X, SparseMatrix& H) {
     // The pattern's indices; the values are written by the assembly below.
     H.resize(n, n);
     H.resizeNonZeros(plan.nonZeros);
+    adviseHugePages(H.valuePtr(), sizeof(double) * plan.nonZeros);  // before the first touch
+    adviseHugePages(H.innerIndexPtr(), sizeof(int) * plan.nonZeros);
     std::copy(plan.outer.begin(), plan.outer.end(), H.outerIndexPtr());
     std::copy(plan.inner.get(), plan.inner.get() + plan.nonZeros, H.innerIndexPtr());
   }
