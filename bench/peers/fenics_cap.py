@@ -15,6 +15,9 @@ The SAME discrete problem as bench/peers/cap.xml in sutura, on the same Gmsh tet
       tr C = tr(F^T F) - |F N|^2       (the in-plane trace: drop the normal direction),
       J_s  = |cof(F) N| = |J F^-T N|   (Nanson: (F t1) x (F t2) = cof(F) (t1 x t2)),
       ln det C = 2 ln J_s;
+    With --wrinkling relaxed, W_s is replaced by its tension-field relaxation (taut: W_s;
+    wrinkled: W_s at the natural width; slack: 0), as sutura's <SkinMembrane
+    wrinkling="relaxed"> (relaxed_membrane below);
   - gravity: - rho a.u per rest volume, rho = 1000 kg/m^3, a = (0, 0, -9.81) m/s^2;
   - the nodes of Physical Surface "base" fixed (u = 0).
 F is constant per tetrahedron, so one quadrature point integrates W and W_s exactly; the
