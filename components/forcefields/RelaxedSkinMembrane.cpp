@@ -9,6 +9,9 @@ namespace sutura {
 
 namespace {
 
+// Principal stretches count as equal when c2 − c1 <= this times c1 + c2 (see evaluateElement).
+constexpr double kEqualStretches = 1e-6;
+
 using Mat32 = Eigen::Matrix<double, 3, 2>;
 using Vec6 = Eigen::Matrix<double, 6, 1>;
 using Mat6 = Eigen::Matrix<double, 6, 6>;
@@ -64,6 +67,22 @@ bool RelaxedSkinMembraneTerm::evaluateElement(int e, const double* xe, double& v
   if (!(J > 0) || !std::isfinite(J) || !std::isfinite(I)) return false;
   // Eigenvalues of C: c1 <= c2, D = c2 − c1 = sqrt(I² − 4J²).
   const double D = std::sqrt(std::max(I * I - 4.0 * J * J, 0.0));
+  // Equal stretches to within 1e-6 (the rest shape, for one): D is then mostly rounding (the
+  // square root of a difference of nearly equal numbers, 1e-8 for equal stretches), and so
+  // would be λ1, λ2 and the regime, and the wrinkled Hessian (1/D³ terms that cancel) would
+  // be noise of 1e16. Wrinkling needs λ1 < ν(λ2) < 1 < λ2, far from equal stretches unless
+  // both are within D of 1, where the three regimes meet and W, ∇W are 0 in all of them:
+  // such a triangle is taut unless its area has shrunk beyond rounding (J < 1 − 1e-9:
+  // slack). Energy and gradient move by O(D²) and O(D) there, below what a solve resolves.
+  if (D <= kEqualStretches * I) {
+    if (J < 1.0 - 1e-9) {
+      value = 0;
+      if (grad) Eigen::Map<Eigen::VectorXd>(grad, 9).setZero();
+      if (hess) Eigen::Map<Eigen::MatrixXd>(hess, 9, 9).setZero();
+      return true;
+    }
+    return exact_.evaluateElement(e, xe, value, grad, hess);
+  }
   const double c2 = 0.5 * (I + D), c1 = J * J / c2;
   const double l1 = std::sqrt(c1), l2 = std::sqrt(c2);
   const MembraneRegime r = regime(l1, l2);

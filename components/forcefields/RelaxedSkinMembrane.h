@@ -12,6 +12,9 @@
 // W_rel is C¹ (the stress is continuous across the three regimes) and is convex in the
 // compressed direction (zero stiffness there), so a compressed skin no longer has
 // wrinkles at the scale of the mesh. Taut triangles are evaluated by SkinMembraneTerm.
+// Triangles whose principal stretches are equal to within 1e-6 (the rest shape, where the
+// three regimes meet) are taut, or slack if their area has shrunk: there the stretches
+// computed from tr C and det C are rounding, and a wrinkled Hessian would be noise.
 #include <array>
 #include <string>
 #include <vector>

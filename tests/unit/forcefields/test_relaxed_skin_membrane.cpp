@@ -97,6 +97,40 @@ TEST(RelaxedSkinMembrane, RegimesAgainstClosedForm) {
   EXPECT_EQ(g.norm(), 0.0);
 }
 
+// At the rest shape (and at any equal stretch of 1 to within rounding) the three regimes
+// meet; the triangle is taut there, with the membrane's Hessian, not the noise of a wrinkled
+// Hessian computed from rounding (|H| of 1e16 before); compressed equally both ways it is
+// slack.
+TEST(RelaxedSkinMembrane, EqualStretchesAreTautOrSlackNotRoundingNoise) {
+  const TetMesh rest = triangle();
+  const RelaxedSkinMembraneTerm relaxed(rest, kTriangles, kMu, kLambda);
+  const SkinMembraneTerm exact(rest, kTriangles, kMu, kLambda);
+  std::mt19937 rng(5);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Mat3 R = test::randomRotation(rng);
+    for (double a : {1.0, 1.0 + 1e-12, 1.0 + 1e-7}) {
+      const Vector x = deformed(rest, stretch(a, a), R);
+      double vr = 0, ve = 0;
+      Vector gr(9), ge(9);
+      Eigen::Matrix<double, 9, 9> hr, he;
+      ASSERT_TRUE(relaxed.evaluateElement(0, x.data(), vr, gr.data(), hr.data()));
+      ASSERT_TRUE(exact.evaluateElement(0, x.data(), ve, ge.data(), he.data()));
+      EXPECT_EQ(vr, ve) << "a " << a;
+      EXPECT_EQ((gr - ge).norm(), 0.0) << "a " << a;
+      EXPECT_EQ((hr - he).norm(), 0.0) << "a " << a;
+      EXPECT_LT(hr.norm(), 1e3 * kMu);
+    }
+    const Vector compressed = deformed(rest, stretch(0.99, 0.99), R);
+    double v = 1;
+    Vector g(9);
+    Eigen::Matrix<double, 9, 9> h;
+    ASSERT_TRUE(relaxed.evaluateElement(0, compressed.data(), v, g.data(), h.data()));
+    EXPECT_EQ(v, 0.0);
+    EXPECT_EQ(g.norm(), 0.0);
+    EXPECT_EQ(h.norm(), 0.0);
+  }
+}
+
 TEST(RelaxedSkinMembrane, WrinkledDerivativesMatchCentralDifferences) {
   const TetMesh rest = triangle();
   const RelaxedSkinMembraneTerm term(rest, kTriangles, kMu, kLambda);
