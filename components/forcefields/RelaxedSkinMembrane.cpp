@@ -70,7 +70,7 @@ bool RelaxedSkinMembraneTerm::evaluateElement(int e, const double* xe, double& v
   // Equal stretches to within 1e-6 (the rest shape, for one): D is then mostly rounding (the
   // square root of a difference of nearly equal numbers, 1e-8 for equal stretches), and so
   // would be λ1, λ2 and the regime, and the wrinkled Hessian (1/D³ terms that cancel) would
-  // be noise of 1e16. Wrinkling needs λ1 < ν(λ2) < 1 < λ2, far from equal stretches unless
+  // be noise. Wrinkling needs λ1 < ν(λ2) < 1 < λ2, far from equal stretches unless
   // both are within D of 1, where the three regimes meet and W, ∇W are 0 in all of them:
   // such a triangle is taut unless its area has shrunk beyond rounding (J < 1 − 1e-9:
   // slack). Energy and gradient move by O(D²) and O(D) there, below what a solve resolves.

@@ -178,9 +178,9 @@ NewtonStepSolver::CgOutcome NewtonStepSolver::preconditionedCg(const Vector& b, 
       stats_.krylovIterations += k;
       ++stats_.krylovSolves;
       // The factor is getting stale: refactorise at the next Hessian. Only past three quarters
-      // of the budget: a factorisation costs about 30 (96k tetrahedra) to 40 (20k) CG
-      // iterations on the peer-benchmark caps (docs/studies/peers.md), and a fresh factor
-      // saved only a few iterations per solve there (21 -> 16-18 at 96k).
+      // of the budget: a factorisation costs about 30 to 40 CG iterations on the 20k and 96k
+      // peer-benchmark caps (docs/studies/peers.md), and a fresh factor saved only a few
+      // iterations per solve there (21 -> 16-18 at 96k).
       if (4 * k > 3 * options_.maxKrylovIterations) refactorNext_ = true;
       return CgOutcome::Converged;
     }
