@@ -42,6 +42,7 @@ find_package(tinyxml2 REQUIRED)
 find_package(SUNDIALS REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(SuiteSparseLibs REQUIRED)
+find_package(Hypre REQUIRED)
 
 add_compile_definitions(SUTURA_VERSION="${PROJECT_VERSION}"
                         SUTURA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -5,7 +5,7 @@ add_library(sutura_components_archive STATIC ${SUTURA_COMPONENT_SOURCES} ${CMAKE
 set_target_properties(sutura_components_archive PROPERTIES LINKER_LANGUAGE CXX)
 target_link_libraries(sutura_components_archive PUBLIC sutura_framework
   SUNDIALS::kinsol_shared SUNDIALS::nvecserial_shared
-  SuiteSparse::cholmod SuiteSparse::klu PRIVATE sutura_warnings)
+  SuiteSparse::cholmod SuiteSparse::klu PRIVATE Hypre::HYPRE sutura_warnings)
 target_include_directories(sutura_components_archive PUBLIC ${SUITESPARSE_INCLUDE_DIR})
 # What programs and tests link: every registrar kept.
 add_library(sutura_components INTERFACE)

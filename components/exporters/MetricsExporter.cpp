@@ -137,6 +137,18 @@ JsonObject MetricsExporter::stageMetrics(const MechanicalState& state,
   time.set("solve", number(r.solve.seconds));
   time.set("assembly", number(r.solve.assemblySeconds));
   time.set("linearSolves", number(r.solve.linearSolveSeconds));
+  time.set("linearSetup", number(r.solve.linearSetupSeconds));
+  if (!r.solve.linearSolver.empty()) {
+    // The Newton systems' solver: its kind (auto resolved), factorisations or AMG setups, CG
+    // iterations and its own size (nonzeros of the factor, or of the AMG hierarchy).
+    JsonObject& linear = m.child("linearSolver");
+    linear.set("kind", r.solve.linearSolver);
+    linear.set("setups", static_cast<int>(r.solve.factorizations));
+    linear.set("krylovIterations", static_cast<int>(r.solve.krylovIterations));
+    linear.set("nonzeros", number(double(r.solve.linearSolverNonzeros)));
+    linear.set("megabytes", number(double(r.solve.linearSolverNonzeros) * 12.0 / (1024.0 * 1024.0)));
+  }
+  m.set("peakResidentMiB", number(r.peakResidentMiB));
   m.set("nodes", rest.nodeCount());
   m.set("tetrahedra", rest.tetCount());
   m.set("unknowns", r.unknowns);

@@ -3,6 +3,7 @@
 #include "components/solvers/EnergyLineSearch.h"
 #include "components/solvers/LoadStepping.h"
 #include "components/solvers/NewtonStepSolver.h"
+#include "framework/mechanics/ReducedSystem.h"
 
 #include <kinsol/kinsol.h>
 #include <nvector/nvector_serial.h>
@@ -11,6 +12,7 @@
 #include <sundials/sundials_matrix.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 
 namespace sutura {
@@ -23,11 +25,16 @@ struct KinsolRun {
       : problem(p),
         options(o),
         observe(obs),
-        step(stepOptions(o)),
+        step(stepOptions(o, p)),
         report(&r),
         log(problem, r, observe, clock) {}
-  static NewtonStepOptions stepOptions(const KinsolOptions& o) {
+  static NewtonStepOptions stepOptions(const KinsolOptions& o, MinimizationProblem& p) {
     NewtonStepOptions s;
+    // AMG: the component of each unknown from the constraint map (systems AMG), when the
+    // problem is a reduced system whose unknowns each move one component.
+    if (resolveLinearSolver(o.linearSolver, p.size()) == LinearSolverKind::Amg)
+      if (const auto* reduced = dynamic_cast<const ReducedSystem*>(&p))
+        s.components = unknownComponents(reduced->map().P);
     s.kind = o.linearSolver;
     s.shiftIndefinite = o.strategy == KinsolStrategy::Energy;
     s.reuseFactorization = o.reuseFactorization;
@@ -297,7 +304,14 @@ SolveReport finishReport(KinsolRun& run, SolveReport& report, bool converged, st
   report.seconds = run.clock.seconds();
   report.assemblySeconds = run.problem.seconds;
   report.linearSolveSeconds = run.step.statistics().seconds;
-  report.factorizations = run.step.statistics().factorizations;
+  const NewtonStepStatistics& st = run.step.statistics();
+  report.factorizations = st.factorizations;
+  if (run.options.strategy != KinsolStrategy::FixedPoint) {
+    report.linearSolver = toString(st.kind);
+    report.krylovIterations = st.krylovIterations;
+    report.linearSetupSeconds = st.setupSeconds;
+    report.linearSolverNonzeros = st.solverNonzeros;
+  }
   return report;
 }
 
@@ -356,6 +370,12 @@ std::string setUpKinsol(SundialsObjects& s, KinsolRun& run, const KinsolOptions&
   return {};
 }
 
+std::string twoDecimals(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.2f", v);
+  return text;
+}
+
 // The message of a finished KINSOL solve: how it ended and what the strategy did.
 std::string endingMessage(const KinsolRun& run, const KinsolOptions& options, const SolveReport& report,
                           int flag, bool converged) {
@@ -365,10 +385,17 @@ std::string endingMessage(const KinsolRun& run, const KinsolOptions& options, co
                     std::to_string(run.recorded) + " iterations: residual " + sci(report.residualNorm) +
                     " N (tolerance " + sci(stop.residualTolerance) + " N), strategy " +
                     toString(options.strategy);
-  if (options.strategy != KinsolStrategy::FixedPoint)
-    msg += ", linear solver " + std::string(toString(options.linearSolver));
   const NewtonStepStatistics& st = run.step.statistics();
   if (options.strategy != KinsolStrategy::FixedPoint) {
+    msg += ", linear solver " + std::string(toString(options.linearSolver));
+    if (options.linearSolver != st.kind) msg += std::string(" (") + toString(st.kind) + ")";
+  }
+  if (options.strategy != KinsolStrategy::FixedPoint && st.kind == LinearSolverKind::Amg) {
+    msg += ", " + std::to_string(st.amgSetups) + " AMG setups (" + std::to_string(st.amgLevels) +
+           " levels, operator complexity " + twoDecimals(st.amgOperatorComplexity) + ", " +
+           (run.step.amgComponents() ? "3 components" : "scalar") + "), " +
+           std::to_string(st.krylovIterations) + " CG iterations";
+  } else if (options.strategy != KinsolStrategy::FixedPoint) {
     msg += ", " + std::to_string(st.factorizations) + " factorisations";
     if (options.reuseFactorization)
       msg += ", " + std::to_string(st.krylovSolves) + " steps by CG on a reused factorisation (" +
@@ -388,7 +415,8 @@ std::string endingMessage(const KinsolRun& run, const KinsolOptions& options, co
            std::to_string(run.energyBacktracks) + " energy backtracks)";
     if (st.largestShift > 0)
       msg += ", Hessian not positive definite: shifted by up to " + sci(st.largestShift) + " diag|H| (" +
-             std::to_string(st.shiftedFactorizations) + " shifted factorisations)";
+             std::to_string(st.shiftedFactorizations) +
+             (st.kind == LinearSolverKind::Amg ? " shifted AMG setups)" : " shifted factorisations)");
   }
   if (!converged && flag == KIN_STEP_LT_STPTOL)
     msg += "; stalled: step below stepTolerance " + sci(stop.stepTolerance) + " m";

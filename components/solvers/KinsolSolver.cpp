@@ -42,9 +42,13 @@ class KinsolSolver : public Component, public SolverComponent {
       Positive() & AtMost(1.0)};
   Data<LinearSolverKind> linearSolver{
       this, "linearSolver", LinearSolverKind::Cholmod,
-      "Sparse direct solver of the Newton systems: cholmod (SuiteSparse Cholesky), klu "
-      "(SuiteSparse LU), ldlt (Eigen SimplicialLDLT). A Hessian that is not positive definite "
-      "is factorised by KLU instead (and said so)"};
+      "Linear solver of the Newton systems: cholmod (SuiteSparse Cholesky), klu "
+      "(SuiteSparse LU), ldlt (Eigen SimplicialLDLT), amg (conjugate gradients preconditioned "
+      "by algebraic multigrid, Hypre BoomerAMG: memory and time about linear in the unknowns, for "
+      "large meshes; it needs a positive definite system, so strategy energy, which shifts "
+      "indefinite Hessians), auto (cholmod below 150000 unknowns, amg from there on). With a "
+      "direct solver, a Hessian that is not positive definite and not shifted is factorised by "
+      "KLU instead (and said so)"};
   StoppingFields stop{this, 200};
   Data<int> maxSetupCalls{
       this, "maxSetupCalls", 1,
@@ -94,6 +98,6 @@ class KinsolSolver : public Component, public SolverComponent {
 
 SUTURA_REGISTER_COMPONENT(
     KinsolSolver, "KinsolSolver", "solver",
-    "Newton's method on grad E = 0 (SUNDIALS KINSOL) with CHOLMOD/KLU/LDLT sparse direct solves");
+    "Newton's method on grad E = 0 (SUNDIALS KINSOL) with CHOLMOD/KLU/LDLT sparse direct solves or AMG-preconditioned CG");
 
 }  // namespace sutura

@@ -36,7 +36,11 @@ class SerialWhenOneThread {
 };
 }  // namespace
 
-NewtonStepSolver::NewtonStepSolver(NewtonStepOptions options) : options_(options), direct_(options.kind) {}
+NewtonStepSolver::NewtonStepSolver(NewtonStepOptions options)
+    : options_(std::move(options)),
+      direct_(isDirect(options_.kind) ? options_.kind : LinearSolverKind::Cholmod) {
+  stats_.kind = options_.kind;
+}
 
 bool NewtonStepSolver::setHessian(const SparseMatrix& H) {
   Stopwatch w;
@@ -44,10 +48,104 @@ bool NewtonStepSolver::setHessian(const SparseMatrix& H) {
   usingFallback_ = false;
   factorIsCurrent_ = false;
   setDiagonal();
+  if (!kindResolved_) {
+    // auto: by the size of the first system (the pattern, hence the size, stays).
+    stats_.kind = resolveLinearSolver(options_.kind, H.rows());
+    if (stats_.kind == LinearSolverKind::Amg) amg_ = std::make_unique<AmgPreconditioner>();
+    kindResolved_ = true;
+  }
   bool ok = true;
-  if (!options_.reuseFactorization || !haveFactor_ || refactorNext_) ok = factorize(nextShiftToTry());
+  if (amg_) {
+    if (!options_.reuseFactorization || !amg_->ready() || refactorNext_)
+      ok = setupAmg(options_.shiftIndefinite ? nextShiftToTry() : 0.0);
+  } else if (!options_.reuseFactorization || !haveFactor_ || refactorNext_) {
+    ok = factorize(nextShiftToTry());
+  }
   stats_.seconds += w.seconds();
   return ok;
+}
+
+bool NewtonStepSolver::setupAmg(double tau) {
+  Stopwatch w;
+  ++stats_.factorizations;
+  ++stats_.amgSetups;
+  const SparseMatrix* A = H_;
+  if (tau > 0) {
+    ++stats_.shiftedFactorizations;
+    shifted_ = *H_;
+    for (int i = 0; i < shifted_.rows(); ++i) shifted_.coeffRef(i, i) += tau * diagonal_[i];
+    A = &shifted_;
+  }
+  const std::vector<int>& components =
+      int(options_.components.size()) == H_->rows() ? options_.components : std::vector<int>{};
+  const bool ok = amg_->setup(*A, components);
+  if (!ok) lastError_ = amg_->lastError();
+  amgShift_ = tau;
+  amgBaseline_ = -1;
+  factorIsCurrent_ = ok;
+  refactorNext_ = false;
+  if (ok) {
+    const AmgStatistics& a = amg_->statistics();
+    stats_.solverNonzeros = std::max(stats_.solverNonzeros, a.hierarchyNonzeros);
+    stats_.amgLevels = a.levels;
+    stats_.amgOperatorComplexity = a.operatorComplexity;
+  }
+  stats_.setupSeconds += w.seconds();
+  return ok;
+}
+
+bool NewtonStepSolver::precondition(const Vector& r, Vector& z) {
+  return amg_ ? amg_->apply(r, z) : direct_.solve(r, z);
+}
+
+// AMG-CG: the hierarchy may be of an earlier Hessian (reuse) or of another shift; CG tells
+// when it must be rebuilt (too slow) or the shift raised (non-positive curvature).
+bool NewtonStepSolver::solveAmg(const Vector& b, Vector& p) {
+  double tau = factorIsCurrent_ ? amgShift_ : (options_.shiftIndefinite ? nextShiftToTry() : 0.0);
+  while (true) {
+    const long before = stats_.krylovIterations;
+    const CgOutcome outcome = preconditionedCg(b, tau, p);
+    const long iterations = stats_.krylovIterations - before;
+    if (outcome == CgOutcome::Converged) {
+      shift_ = tau;
+      stats_.largestShift = std::max(stats_.largestShift, tau);
+      if (factorIsCurrent_ && amgBaseline_ < 0) amgBaseline_ = iterations;
+      if (amgBaseline_ >= 0 && iterations > 2 * amgBaseline_ + 10) refactorNext_ = true;
+      if (!factorIsCurrent_ && amgBaseline_ < 0) refactorNext_ = true;  // no baseline yet
+      return true;
+    }
+    if (outcome == CgOutcome::Failed) {
+      lastError_ = "amg: the V-cycle failed (" + amg_->lastError() + ")";
+      return false;
+    }
+    if (outcome == CgOutcome::NonPositiveCurvature) {
+      if (tau == 0 && useFallback()) {  // the fallback's (PSD) matrix, its own hierarchy
+        if (!setupAmg(0.0)) return false;
+        continue;
+      }
+      if (!options_.shiftIndefinite) {
+        lastError_ =
+            "amg: the Hessian is not positive definite (CG met non-positive curvature) and this strategy "
+            "does not shift it: use strategy energy, or a direct linearSolver";
+        return false;
+      }
+      tau = tau == 0 ? kSmallestShift : 10 * tau;
+      if (tau > kLargestShift) {
+        lastError_ = "amg: Hessian not positive definite even shifted by 1e4 diag|H|";
+        return false;
+      }
+      if (!setupAmg(tau)) return false;
+      continue;
+    }
+    // Too many iterations: rebuild a hierarchy that is not of this very matrix, else give up.
+    if (!factorIsCurrent_ || amgShift_ != tau) {
+      if (!setupAmg(tau)) return false;
+      continue;
+    }
+    lastError_ = "amg: CG did not reach its tolerance in " + std::to_string(options_.maxAmgIterations) +
+                 " iterations on a fresh hierarchy";
+    return false;
+  }
 }
 
 void NewtonStepSolver::setDiagonal() {
@@ -73,6 +171,11 @@ bool NewtonStepSolver::solve(const Vector& b, Vector& p) {
   Stopwatch w;
   lastError_.clear();
   if (firstRhsNorm_ == 0) firstRhsNorm_ = b.norm();
+  if (amg_) {
+    const bool done = solveAmg(b, p);
+    stats_.seconds += w.seconds();
+    return done;
+  }
   bool ok = true;
   if (!factorIsCurrent_) {
     // Try a decade less shift than last time; CG's curvature test says if it is too little.
@@ -99,13 +202,21 @@ bool NewtonStepSolver::solve(const Vector& b, Vector& p) {
 }
 
 bool NewtonStepSolver::factorizeWith(double tau) {
+  Stopwatch w;
   ++stats_.factorizations;
   const SerialWhenOneThread serial;
-  if (tau == 0) return direct_.factorize(*H_);
-  ++stats_.shiftedFactorizations;
-  shifted_ = *H_;  // same pattern: the symbolic analysis is kept
-  for (int i = 0; i < shifted_.rows(); ++i) shifted_.coeffRef(i, i) += tau * diagonal_[i];
-  return direct_.factorize(shifted_);
+  bool ok;
+  if (tau == 0) {
+    ok = direct_.factorize(*H_);
+  } else {
+    ++stats_.shiftedFactorizations;
+    shifted_ = *H_;  // same pattern: the symbolic analysis is kept
+    for (int i = 0; i < shifted_.rows(); ++i) shifted_.coeffRef(i, i) += tau * diagonal_[i];
+    ok = direct_.factorize(shifted_);
+  }
+  if (ok) stats_.solverNonzeros = std::max(stats_.solverNonzeros, direct_.factorNonzeros());
+  stats_.setupSeconds += w.seconds();
+  return ok;
 }
 
 double NewtonStepSolver::nextShiftToTry() const { return shift_ > kSmallestShift ? 0.1 * shift_ : 0.0; }
@@ -157,10 +268,11 @@ NewtonStepSolver::CgOutcome NewtonStepSolver::preconditionedCg(const Vector& b, 
   double eta = options_.krylovTolerance;
   if (options_.inexact && firstRhsNorm_ > 0) eta = std::max(eta, std::min(1e-3, bNorm / firstRhsNorm_));
   Vector r = b, z, d, Ad;
-  if (!direct_.solve(r, z)) return CgOutcome::Failed;
+  if (!precondition(r, z)) return CgOutcome::Failed;
   d = z;
   double rz = r.dot(z);
-  for (int k = 1; k <= options_.maxKrylovIterations; ++k) {
+  const int maxIterations = amg_ ? options_.maxAmgIterations : options_.maxKrylovIterations;
+  for (int k = 1; k <= maxIterations; ++k) {
     Ad.noalias() = H * d;  // both triangles are stored
     if (tau > 0) Ad.noalias() += tau * diagonal_.cwiseProduct(d);
     const double curvature = d.dot(Ad);
@@ -181,15 +293,15 @@ NewtonStepSolver::CgOutcome NewtonStepSolver::preconditionedCg(const Vector& b, 
       // of the budget: a factorisation costs about 30 to 40 CG iterations on the 20k and 96k
       // peer-benchmark caps (docs/studies/peers.md), and a fresh factor saved only a few
       // iterations per solve there (21 -> 16-18 at 96k).
-      if (4 * k > 3 * options_.maxKrylovIterations) refactorNext_ = true;
+      if (!amg_ && 4 * k > 3 * maxIterations) refactorNext_ = true;
       return CgOutcome::Converged;
     }
-    if (!direct_.solve(r, z)) return CgOutcome::Failed;
+    if (!precondition(r, z)) return CgOutcome::Failed;
     const double rzNext = r.dot(z);
     d = z + (rzNext / rz) * d;
     rz = rzNext;
   }
-  stats_.krylovIterations += options_.maxKrylovIterations;
+  stats_.krylovIterations += maxIterations;
   return CgOutcome::TooManyIterations;
 }
 

@@ -24,9 +24,23 @@
 // definite (a failed Cholesky, or CG meeting non-positive curvature) is replaced by the
 // fallback's matrix (the element-projected Hessian of the same iterate, PSD by
 // construction) before any shift is tried.
+//
+// With kind amg (or auto on a system of at least kAutoAmgUnknowns unknowns), every system
+// is solved by CG preconditioned with an algebraic multigrid V-cycle (AmgPreconditioner,
+// Hypre BoomerAMG): memory and time grow about linearly with the unknowns, where a
+// Cholesky factor of a 3D mesh grows like n^(4/3) in memory and n^2 in time. The AMG setup
+// plays the factorisation's part: with reuseFactorization it is kept across Hessians while
+// CG stays fast (redone when CG needs more than twice the iterations it took right after
+// the setup, plus 10), else redone per Hessian. The tolerance is the same (inexact Newton).
+// AMG cannot tell an indefinite matrix at setup: CG meeting non-positive curvature does,
+// and then (shiftIndefinite) the shift tau goes up a decade (1e-4 first) and the hierarchy
+// is rebuilt for H + tau diag|H|; without shiftIndefinite the solve fails and says so.
 #include <functional>
+#include <memory>
 #include <string>
+#include <vector>
 
+#include "components/solvers/AmgPreconditioner.h"
 #include "components/solvers/SparseDirectSolver.h"
 
 namespace sutura {
@@ -44,16 +58,29 @@ struct NewtonStepOptions {
   // H p - b is the first-order change of the gradient at the new iterate, so iterating
   // below a fraction of the nonlinear solve's own tolerance on |grad E|_inf buys nothing.
   double absoluteTolerance = 0;
+  // amg: CG iterations allowed per system (a fresh hierarchy that needs more fails).
+  int maxAmgIterations = 1000;
+  // amg: the displacement component (0, 1, 2) of each unknown for systems AMG
+  // (unknownComponents(), AmgPreconditioner.h); empty: scalar AMG.
+  std::vector<int> components;
 };
 
 struct NewtonStepStatistics {
-  long factorizations = 0;         // numerical factorisations, shifted ones included
-  long shiftedFactorizations = 0;  // factorisations of H + tau diag|H|
-  double largestShift = 0;         // largest tau used
-  long krylovSolves = 0;           // solves done by CG with a reused factorisation
-  long krylovIterations = 0;       // CG iterations in all
-  long fallbacks = 0;              // Hessians replaced by the indefinite fallback's matrix
-  double seconds = 0;              // factorisations and solves, s
+  long factorizations = 0;                            // numerical factorisations, shifted ones included
+  long shiftedFactorizations = 0;                     // factorisations of H + tau diag|H|
+  double largestShift = 0;                            // largest tau used
+  long krylovSolves = 0;                              // solves done by CG with a reused factorisation
+  long krylovIterations = 0;                          // CG iterations in all
+  long fallbacks = 0;                                 // Hessians replaced by the indefinite fallback's matrix
+  double seconds = 0;                                 // factorisations and solves, s
+  double setupSeconds = 0;                            // of which factorisations or AMG setups, s
+  LinearSolverKind kind = LinearSolverKind::Cholmod;  // what was used (auto resolved)
+  long amgSetups = 0;  // AMG hierarchies built (also counted in factorizations)
+  // The linear solver's own size, largest over the solve: nonzeros of the factor (direct)
+  // or of the AMG hierarchy (operators and interpolations of all levels).
+  long solverNonzeros = 0;
+  int amgLevels = 0;                 // last hierarchy
+  double amgOperatorComplexity = 0;  // last hierarchy: sum nnz(A_l) / nnz(A_0)
 };
 
 class NewtonStepSolver {
@@ -77,6 +104,8 @@ class NewtonStepSolver {
   // Set once when a non-positive-definite Hessian was handed to KLU (no shift).
   const std::string& fallbackNote() const { return fallbackNote_; }
   void setIteration(long k) { iteration_ = k; }  // for the fallback note
+  // amg: the hierarchies are of systems AMG (a component per unknown), not scalar.
+  bool amgComponents() const { return amg_ && int(options_.components.size()) == (H_ ? H_->rows() : -1); }
 
  private:
   // H + tau diag|H| with tau searched upwards from `from` (shiftIndefinite), or H.
@@ -89,9 +118,17 @@ class NewtonStepSolver {
   // Replaces H_ by the fallback's matrix once per Hessian; false when there is none.
   bool useFallback();
   void setDiagonal();  // diagonal_ of H_
+  // amg: the hierarchy of H + tau diag|H|; the solve by AMG-CG.
+  bool setupAmg(double tau);
+  bool solveAmg(const Vector& b, Vector& p);
+  bool precondition(const Vector& r, Vector& z);
 
   NewtonStepOptions options_;
   SparseDirectSolver direct_;
+  std::unique_ptr<AmgPreconditioner> amg_;  // amg (auto resolved at the first Hessian)
+  bool kindResolved_ = false;
+  double amgShift_ = 0;    // tau of the current hierarchy
+  long amgBaseline_ = -1;  // CG iterations of the first solve after the last setup
   const SparseMatrix* H_ = nullptr;
   Vector diagonal_;  // diag|H| of the current Hessian (the shift's scale)
   SparseMatrix shifted_;

@@ -184,6 +184,17 @@ bool SparseDirectSolver::factorize(const SparseMatrix& A) {
   return klu_->factorize(A, analyses_, lastError_);
 }
 
+long SparseDirectSolver::factorNonzeros() const {
+  if (usedFallback_ || kind_ == LinearSolverKind::Klu) {
+    if (!klu_ || !klu_->numeric) return 0;
+    return long(klu_->numeric->lnz) + long(klu_->numeric->unz);
+  }
+  if (kind_ == LinearSolverKind::Cholmod) return cholmod_ && cholmod_->L ? long(cholmod_->c.lnz) : 0;
+  if (kind_ == LinearSolverKind::Ldlt)
+    return ldlt_ && ldlt_->analysed ? long(ldlt_->ldlt.matrixL().nestedExpression().nonZeros()) : 0;
+  return 0;
+}
+
 bool SparseDirectSolver::failNotPositiveDefinite() {
   lastError_ = std::string(toString(kind_)) + ": matrix not positive definite";
   notPositiveDefinite_ = true;

@@ -11,12 +11,28 @@
 
 namespace sutura {
 
-enum class LinearSolverKind { Cholmod, Klu, Ldlt };
+// The linear solver of the Newton systems (NewtonStepSolver): the three direct ones of
+// SparseDirectSolver, conjugate gradients preconditioned by algebraic multigrid
+// (AmgPreconditioner), or auto: cholmod below kAutoAmgUnknowns unknowns, amg from there on.
+enum class LinearSolverKind { Cholmod, Klu, Ldlt, Amg, Auto };
 SUTURA_ENUM_WORDS(LinearSolverKind, {LinearSolverKind::Cholmod, "cholmod"}, {LinearSolverKind::Klu, "klu"},
-                  {LinearSolverKind::Ldlt, "ldlt"})
+                  {LinearSolverKind::Ldlt, "ldlt"}, {LinearSolverKind::Amg, "amg"},
+                  {LinearSolverKind::Auto, "auto"})
+// auto: AMG-preconditioned CG from this many unknowns (reduced system size) on, CHOLMOD
+// below (docs/studies/speed.md, "A million tetrahedra").
+constexpr long kAutoAmgUnknowns = 150000;
+inline bool isDirect(LinearSolverKind k) {
+  return k == LinearSolverKind::Cholmod || k == LinearSolverKind::Klu || k == LinearSolverKind::Ldlt;
+}
+// What `auto` (or any kind) resolves to for a system of n unknowns.
+inline LinearSolverKind resolveLinearSolver(LinearSolverKind k, long n) {
+  if (k != LinearSolverKind::Auto) return k;
+  return n >= kAutoAmgUnknowns ? LinearSolverKind::Amg : LinearSolverKind::Cholmod;
+}
 
 class SparseDirectSolver {
  public:
+  // kind: cholmod, klu or ldlt (not amg or auto).
   explicit SparseDirectSolver(LinearSolverKind kind);
   ~SparseDirectSolver();
   SparseDirectSolver(const SparseDirectSolver&) = delete;
@@ -39,6 +55,8 @@ class SparseDirectSolver {
   bool usedFallback() const { return usedFallback_; }   // last factorisation
   int fallbackCount() const { return fallbackCount_; }  // since construction
   int symbolicAnalyses() const { return analyses_; }    // pattern analyses done
+  // Nonzeros of the last factor (L for Cholesky and LDL', L + U for KLU); 0 before any.
+  long factorNonzeros() const;
   const std::string& lastError() const { return lastError_; }
 
  private:

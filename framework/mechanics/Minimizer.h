@@ -1,5 +1,6 @@
 #pragma once
 // The solver interface: minimise a MinimizationProblem from a starting X.
+#include <algorithm>
 #include <functional>
 #include <string>
 #include <vector>
@@ -30,6 +31,13 @@ struct SolveReport {
   double assemblySeconds = 0, linearSolveSeconds = 0;
   // Numerical factorisations of a Hessian (solvers that factorise; 0 for the others).
   long factorizations = 0;
+  // Newton solvers: the linear solver used ("cholmod", "amg", ...; auto resolved), CG
+  // iterations, seconds of factorisations or AMG setups (part of linearSolveSeconds), and
+  // the solver's own size: nonzeros of the factor or of the AMG hierarchy (largest).
+  std::string linearSolver;
+  long krylovIterations = 0;
+  double linearSetupSeconds = 0;
+  long linearSolverNonzeros = 0;
 
   // Appends the report of a solve that continued from this one's end (a load or closing step):
   // iterations, times and history continue; the last step decides the outcome. The message
@@ -45,6 +53,10 @@ struct SolveReport {
     assemblySeconds += step.assemblySeconds;
     linearSolveSeconds += step.linearSolveSeconds;
     factorizations += step.factorizations;
+    if (!step.linearSolver.empty()) linearSolver = step.linearSolver;
+    krylovIterations += step.krylovIterations;
+    linearSetupSeconds += step.linearSetupSeconds;
+    linearSolverNonzeros = std::max(linearSolverNonzeros, step.linearSolverNonzeros);
     solver = step.solver;
     energy = step.energy;
     residualNorm = step.residualNorm;

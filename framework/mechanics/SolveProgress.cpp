@@ -46,6 +46,12 @@ void SolveProgress::summary(const SolveReport& report, int unknowns) {
       report.converged ? "converged" : "NOT CONVERGED", report.iterations, report.residualNorm, report.energy,
       unknowns, report.seconds, report.assemblySeconds, report.linearSolveSeconds);
   std::string text = line;
+  if (!report.linearSolver.empty()) {
+    std::snprintf(line, sizeof line, "; linear solver %s: %ld setups (%.3f s), %ld CG iterations, %.1f MiB",
+                  report.linearSolver.c_str(), report.factorizations, report.linearSetupSeconds,
+                  report.krylovIterations, double(report.linearSolverNonzeros) * 12.0 / (1024.0 * 1024.0));
+    text += line;
+  }
   if (!report.converged && !report.message.empty()) text += ": " + report.message;
   Progress::line(stage_, text);
 }

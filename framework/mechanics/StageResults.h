@@ -26,6 +26,12 @@ struct StageResults {
   double minJacobian = 0;
   double setupSeconds = 0;          // terms, constraint map, scatter plan
   double initialGuessResidual = 0;  // max |x_guess - x_projected|, m
+  // Peak resident memory of the process (MiB) when the stage's solve ended: the largest
+  // so far, so that of this stage or an earlier one (getrusage ru_maxrss).
+  double peakResidentMiB = 0;
 };
+
+// The process's peak resident memory so far, MiB (0 where it cannot be had).
+double peakResidentMiB();
 
 }  // namespace sutura

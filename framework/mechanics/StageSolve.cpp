@@ -12,6 +12,8 @@
 #include "framework/mechanics/Continuation.h"
 #include "framework/mechanics/ReducedSystem.h"
 
+#include <sys/resource.h>
+
 namespace sutura {
 namespace {
 
@@ -164,6 +166,12 @@ void measureSolution(const StageProblem& problem, const ReducedSystem& system,
 
 }  // namespace
 
+double peakResidentMiB() {
+  rusage usage{};
+  if (getrusage(RUSAGE_SELF, &usage) != 0) return 0;
+  return double(usage.ru_maxrss) / 1024.0;  // Linux: KiB
+}
+
 StageSolution solveStage(const StageProblem& problem, const StageReporting& report) {
   assert(problem.rest && problem.constraints && problem.minimizer && !problem.terms.empty());
   const TetMesh& rest = *problem.rest;
@@ -202,6 +210,7 @@ StageSolution solveStage(const StageProblem& problem, const StageReporting& repo
     if (results.solve.solver.empty()) results.solve.solver = problem.solverName;
   }
 
+  results.peakResidentMiB = peakResidentMiB();
   Vector x = map.apply(X);
   measureSolution(problem, system, constraints, x, results);
   return {std::move(x), std::move(results)};

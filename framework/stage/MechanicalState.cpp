@@ -116,6 +116,8 @@ void MechanicalState::run(RunContext& context) {
   std::snprintf(line, sizeof line, "constraint residual %.3e m over %zu conditions",
                 solution.results.constraints.maxResidual, solution.results.constraints.perCondition.size());
   info(line);
+  std::snprintf(line, sizeof line, "peak resident memory %.0f MiB", solution.results.peakResidentMiB);
+  info(line);
   if (!solution.results.solve.converged)
     context.markNotConverged(path() + ": " + solution.results.solve.message);
   setSolution(std::move(solution.positions), std::move(solution.results));
