@@ -29,6 +29,12 @@ void initializeHypre() {
     int initialized = 0;
     MPI_Initialized(&initialized);
     if (!initialized) {
+      // One process, no mpirun: no daemon (OpenMPI's singleton would fork an orted, left a
+      // zombie where nothing reaps it), and only messages to itself (no network probing).
+      // 0.1 s instead of 0.5 s. Settings from the environment win.
+      setenv("OMPI_MCA_ess_singleton_isolated", "1", 0);
+      setenv("OMPI_MCA_pml", "ob1", 0);
+      setenv("OMPI_MCA_btl", "self", 0);
       int provided = 0;
       MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
     }

@@ -1,0 +1,222 @@
+// linearSolver amg: CG preconditioned by BoomerAMG (AmgPreconditioner) for the Newton
+// systems; the components of the reduced unknowns; auto's choice; indefinite systems
+// shifted (or refused) as with the direct solvers; the same answer as CHOLMOD on a scene.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+#include <filesystem>
+
+#include "components/solvers/AmgPreconditioner.h"
+#include "components/solvers/KinsolNewtonMinimizer.h"
+#include "components/solvers/NewtonStepSolver.h"
+#include "framework/core/RunContext.h"
+#include "framework/core/SceneLoader.h"
+#include "framework/mechanics/SolverComponent.h"
+#include "framework/stage/MechanicalState.h"
+#include "unit/solvers/HyperelasticBlock.h"
+
+namespace sutura {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A clamped soft block under gravity: the stiffness at rest is an SPD elasticity matrix.
+struct Elasticity {
+  std::unique_ptr<test::HyperelasticBlock> block =
+      test::HyperelasticBlock::gravityLoaded(Vec3(0.12, 0.08, 0.08), {12, 8, 8});
+  SparseMatrix H;
+  Vector b;
+  Elasticity() {
+    EXPECT_TRUE(block->system->hessian(block->start, H));
+    EXPECT_TRUE(block->system->gradient(block->start, b));
+    b = -b;
+  }
+};
+
+NewtonStepOptions amgOptions(const std::vector<int>& components, bool shift = false) {
+  NewtonStepOptions o;
+  o.kind = LinearSolverKind::Amg;
+  o.inexact = false;
+  o.krylovTolerance = 1e-10;
+  o.components = components;
+  o.shiftIndefinite = shift;
+  return o;
+}
+
+TEST(AmgSolver, UnknownsOfAClampedBlockMoveOneComponentEachInNodeBlocks) {
+  Elasticity e;
+  bool blocks = false;
+  const std::vector<int> c = unknownComponents(e.block->map.P, &blocks);
+  ASSERT_EQ(int(c.size()), e.H.rows());
+  EXPECT_TRUE(blocks);
+  for (int j = 0; j < int(c.size()); ++j) ASSERT_EQ(c[j], j % 3) << j;
+}
+
+TEST(AmgSolver, AnUnknownMovingTwoComponentsGivesScalarAmg) {
+  // Node 0 slides on the plane x = y (one unknown moves both x and y), node 1 is free.
+  SparseMatrix P(6, 5);
+  P.insert(0, 0) = std::sqrt(0.5);
+  P.insert(1, 0) = std::sqrt(0.5);
+  P.insert(2, 1) = 1;
+  P.insert(3, 2) = 1;
+  P.insert(4, 3) = 1;
+  P.insert(5, 4) = 1;
+  P.makeCompressed();
+  bool blocks = true;
+  EXPECT_TRUE(unknownComponents(P, &blocks).empty());
+  EXPECT_FALSE(blocks);
+}
+
+TEST(AmgSolver, CgReachesItsToleranceOnElasticityWithAndWithoutComponents) {
+  Elasticity e;
+  for (bool systems : {true, false}) {
+    NewtonStepSolver s(amgOptions(systems ? unknownComponents(e.block->map.P) : std::vector<int>{}));
+    ASSERT_TRUE(s.setHessian(e.H));
+    Vector p;
+    ASSERT_TRUE(s.solve(e.b, p)) << s.lastError();
+    EXPECT_LE((e.H * p - e.b).norm(), 1e-10 * e.b.norm()) << "systems " << systems;
+    EXPECT_EQ(s.statistics().kind, LinearSolverKind::Amg);
+    EXPECT_EQ(s.statistics().amgSetups, 1);
+    EXPECT_GE(s.statistics().amgLevels, 2);
+    EXPECT_GT(s.statistics().solverNonzeros, e.H.nonZeros());  // the finest operator and more
+    EXPECT_GT(s.statistics().krylovIterations, 1);
+    EXPECT_LT(s.statistics().krylovIterations, 200) << "AMG should precondition well";
+    EXPECT_EQ(s.amgComponents(), systems);
+  }
+}
+
+TEST(AmgSolver, ReusedHierarchyServesTheNextHessian) {
+  Elasticity e;
+  NewtonStepOptions o = amgOptions(unknownComponents(e.block->map.P));
+  o.reuseFactorization = true;
+  NewtonStepSolver s(o);
+  ASSERT_TRUE(s.setHessian(e.H));
+  Vector p;
+  ASSERT_TRUE(s.solve(e.b, p));
+  // The Hessian of a nearby iterate (a tenth of the step): a new matrix, the old hierarchy.
+  SparseMatrix H1;
+  ASSERT_TRUE(e.block->system->hessian(e.block->start + 0.1 * p, H1));
+  ASSERT_TRUE(s.setHessian(H1));
+  Vector p1;
+  ASSERT_TRUE(s.solve(e.b, p1)) << s.lastError();
+  EXPECT_LE((H1 * p1 - e.b).norm(), 1e-10 * e.b.norm());
+  EXPECT_EQ(s.statistics().amgSetups, 1);
+}
+
+TEST(AmgSolver, IndefiniteSystemIsShiftedOrRefusedNeverSolvedSilently) {
+  Elasticity e;
+  // H - 0.3 diag(H): elasticity's smallest eigenvalues are far below its diagonal, so
+  // this has negative eigenvalues.
+  SparseMatrix A = e.H;
+  for (int i = 0; i < A.rows(); ++i) A.coeffRef(i, i) -= 0.3 * e.H.coeff(i, i);
+  const std::vector<int> c = unknownComponents(e.block->map.P);
+  {
+    NewtonStepSolver s(amgOptions(c, /*shift=*/true));
+    ASSERT_TRUE(s.setHessian(A));
+    Vector p;
+    ASSERT_TRUE(s.solve(e.b, p)) << s.lastError();
+    EXPECT_GT(s.shift(), 0);
+    EXPECT_GT(s.statistics().shiftedFactorizations, 0);
+    Vector shifted = A * p + s.shift() * A.diagonal().cwiseAbs().cwiseProduct(p);
+    EXPECT_LE((shifted - e.b).norm(), 1e-9 * e.b.norm());
+    EXPECT_GT(p.dot(e.b), 0) << "a descent direction of the energy";
+  }
+  {
+    NewtonStepSolver s(amgOptions(c, /*shift=*/false));
+    ASSERT_TRUE(s.setHessian(A));
+    Vector p;
+    EXPECT_FALSE(s.solve(e.b, p));
+    EXPECT_NE(s.lastError().find("not positive definite"), std::string::npos) << s.lastError();
+  }
+}
+
+TEST(AmgSolver, AutoPicksCholmodBelowTheThresholdAndAmgFromIt) {
+  EXPECT_EQ(resolveLinearSolver(LinearSolverKind::Auto, kAutoAmgUnknowns - 1), LinearSolverKind::Cholmod);
+  EXPECT_EQ(resolveLinearSolver(LinearSolverKind::Auto, kAutoAmgUnknowns), LinearSolverKind::Amg);
+  EXPECT_EQ(resolveLinearSolver(LinearSolverKind::Klu, 10 * kAutoAmgUnknowns), LinearSolverKind::Klu);
+  Elasticity e;
+  NewtonStepOptions o;
+  o.kind = LinearSolverKind::Auto;
+  NewtonStepSolver s(o);
+  ASSERT_TRUE(s.setHessian(e.H));
+  Vector p;
+  ASSERT_TRUE(s.solve(e.b, p));
+  EXPECT_EQ(s.statistics().kind, LinearSolverKind::Cholmod);
+  EXPECT_EQ(s.statistics().factorizations, 1);
+  EXPECT_GT(s.statistics().solverNonzeros, 0);  // the factor's
+}
+
+std::unique_ptr<Minimizer> minimizerFrom(const std::string& element) {
+  auto scene = loadSceneFromString("<Scene>\n  " + element + "\n</Scene>\n", "solver.xml");
+  scene->linkAndInit();
+  return scene->root().findOneComponent<SolverComponent>()->makeMinimizer();
+}
+
+TEST(AmgSolver, KinsolSolverTakesAmgAndAutoAndRefusesAnUnknownWordNamingTheField) {
+  for (auto [word, kind] :
+       {std::pair{"amg", LinearSolverKind::Amg}, std::pair{"auto", LinearSolverKind::Auto}}) {
+    auto m = minimizerFrom(std::string(R"(<KinsolSolver linearSolver=")") + word + R"("/>)");
+    auto* k = dynamic_cast<KinsolNewtonMinimizer*>(m.get());
+    ASSERT_NE(k, nullptr);
+    EXPECT_EQ(k->options().linearSolver, kind);
+  }
+  std::string error;
+  try {
+    minimizerFrom(R"(<KinsolSolver linearSolver="multigrid"/>)");
+  } catch (const InputError& e) {
+    error = e.what();
+  }
+  EXPECT_NE(error.find("linearSolver"), std::string::npos) << error;
+  EXPECT_NE(error.find("multigrid"), std::string::npos) << error;
+}
+
+TEST(AmgSolver, NewtonOnABlockEndsWhereCholmodEnds) {
+  auto block = test::HyperelasticBlock::gravityLoaded(Vec3(0.1, 0.06, 0.06), {10, 6, 6});
+  KinsolOptions o;
+  o.strategy = KinsolStrategy::Energy;
+  o.stop.residualTolerance = 1e-9;
+  Vector Xc = block->start, Xa = block->start;
+  o.linearSolver = LinearSolverKind::Cholmod;
+  const SolveReport c = KinsolNewtonMinimizer(o).minimize(*block->system, Xc, {});
+  o.linearSolver = LinearSolverKind::Amg;
+  const SolveReport a = KinsolNewtonMinimizer(o).minimize(*block->system, Xa, {});
+  ASSERT_TRUE(c.converged) << c.message;
+  ASSERT_TRUE(a.converged) << a.message;
+  EXPECT_EQ(a.linearSolver, "amg");
+  EXPECT_NE(a.message.find("3 components"), std::string::npos) << a.message;
+  EXPECT_LT((Xa - Xc).lpNorm<Eigen::Infinity>(), 1e-8 * std::max(1.0, Xc.lpNorm<Eigen::Infinity>()));
+}
+
+// The paper's symmetric scene (coarse default mesh), both stages with amg and with
+// cholmod: the same shapes to the Newton tolerance (1e-8 N on a ~30 N/m soft tissue).
+TEST(AmgSolver, SymmetricSceneEndsWhereCholmodEnds) {
+  std::vector<Vector> shapes;
+  for (const std::string kind : {"cholmod", "amg"}) {
+    LoadOptions options;
+    options.overrides.push_back(parseFieldOverride("suture/solver.linearSolver=" + kind));
+    options.overrides.push_back(parseFieldOverride("gravity/solver.linearSolver=" + kind));
+    options.overrides.push_back(parseFieldOverride("metrics.summary=false"));
+    auto scene = loadScene(std::string(SUTURA_SOURCE_DIR) + "/scenes/reduction_symmetric.xml", options);
+    scene->linkAndInit();
+    const fs::path dir =
+        fs::temp_directory_path() / ("sutura-amg-" + kind + "-" + std::to_string(::getpid()));
+    fs::create_directories(dir);
+    RunContext context(dir, scene->messages());
+    scene->run(context);
+    std::error_code ec;
+    fs::remove_all(dir, ec);
+    ASSERT_TRUE(context.converged()) << kind;
+    for (const std::string stage : {"suture", "gravity"}) {
+      auto states = scene->root().child(stage)->findComponent<MechanicalState>();
+      ASSERT_EQ(states.size(), 1u);
+      EXPECT_EQ(states.front()->results().solve.linearSolver, kind);
+      shapes.push_back(states.front()->positions());
+    }
+  }
+  ASSERT_EQ(shapes.size(), 4u);
+  EXPECT_LT((shapes[0] - shapes[2]).lpNorm<Eigen::Infinity>(), 1e-7) << "suture stage, m";
+  EXPECT_LT((shapes[1] - shapes[3]).lpNorm<Eigen::Infinity>(), 1e-7) << "gravity stage, m";
+}
+
+}  // namespace
+}  // namespace sutura
