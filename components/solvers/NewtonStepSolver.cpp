@@ -1,6 +1,7 @@
 #include "components/solvers/NewtonStepSolver.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "components/solvers/SolverSupport.h"
 
@@ -109,8 +110,11 @@ bool NewtonStepSolver::solveAmg(const Vector& b, Vector& p) {
     if (outcome == CgOutcome::Converged) {
       shift_ = tau;
       stats_.largestShift = std::max(stats_.largestShift, tau);
-      if (factorIsCurrent_ && amgBaseline_ < 0) amgBaseline_ = iterations;
-      if (amgBaseline_ >= 0 && iterations > 2 * amgBaseline_ + 10) refactorNext_ = true;
+      // CG iterations per decade of residual reduction: the inexact tolerance changes from
+      // one system to the next, the rate is what a stale hierarchy degrades.
+      const double rate = double(iterations) / std::max(1.0, -std::log10(lastEta_));
+      if (factorIsCurrent_ && amgBaseline_ < 0) amgBaseline_ = rate;
+      if (amgBaseline_ >= 0 && rate > 2 * amgBaseline_ + 2) refactorNext_ = true;
       if (!factorIsCurrent_ && amgBaseline_ < 0) refactorNext_ = true;  // no baseline yet
       return true;
     }
@@ -133,6 +137,13 @@ bool NewtonStepSolver::solveAmg(const Vector& b, Vector& p) {
       if (tau > kLargestShift) {
         lastError_ = "amg: Hessian not positive definite even shifted by 1e4 diag|H|";
         return false;
+      }
+      // A hierarchy that preconditioned an earlier (positive definite) system well is
+      // tried on the larger shift first: CG's iteration cap for a stale hierarchy says soon
+      // enough when it no longer does.
+      if (options_.reuseFactorization && amgBaseline_ >= 0) {
+        factorIsCurrent_ = false;
+        continue;
       }
       if (!setupAmg(tau)) return false;
       continue;
@@ -267,11 +278,15 @@ NewtonStepSolver::CgOutcome NewtonStepSolver::preconditionedCg(const Vector& b, 
   if (bNorm == 0) return CgOutcome::Converged;
   double eta = options_.krylovTolerance;
   if (options_.inexact && firstRhsNorm_ > 0) eta = std::max(eta, std::min(1e-3, bNorm / firstRhsNorm_));
+  lastEta_ = eta;
   Vector r = b, z, d, Ad;
   if (!precondition(r, z)) return CgOutcome::Failed;
   d = z;
   double rz = r.dot(z);
-  const int maxIterations = amg_ ? options_.maxAmgIterations : options_.maxKrylovIterations;
+  int maxIterations = amg_ ? options_.maxAmgIterations : options_.maxKrylovIterations;
+  // A stale AMG hierarchy: at most 3x the iterations per decade it took when fresh (+ 20).
+  if (amg_ && !factorIsCurrent_ && amgBaseline_ >= 0)
+    maxIterations = std::min(maxIterations, int(3 * amgBaseline_ * std::max(1.0, -std::log10(eta))) + 20);
   for (int k = 1; k <= maxIterations; ++k) {
     Ad.noalias() = H * d;  // both triangles are stored
     if (tau > 0) Ad.noalias() += tau * diagonal_.cwiseProduct(d);

@@ -30,9 +30,9 @@
 // Hypre BoomerAMG): memory and time grow about linearly with the unknowns, where a
 // Cholesky factor of a 3D mesh grows like n^(4/3) in memory and n^2 in time. The AMG setup
 // plays the factorisation's part: with reuseFactorization it is kept across Hessians while
-// CG stays fast (redone when CG needs more than twice the iterations it took right after
-// the setup, plus 10), else redone per Hessian. The tolerance is the same (inexact Newton).
-// AMG cannot tell an indefinite matrix at setup: CG meeting non-positive curvature does,
+// CG stays fast (redone when CG needs more than twice the iterations per decade of residual
+// reduction it took right after the setup, plus 2), else redone per Hessian. The tolerance is the same
+// (inexact Newton). AMG cannot tell an indefinite matrix at setup: CG meeting non-positive curvature does,
 // and then (shiftIndefinite) the shift tau goes up a decade (1e-4 first) and the hierarchy
 // is rebuilt for H + tau diag|H|; without shiftIndefinite the solve fails and says so.
 #include <functional>
@@ -127,8 +127,9 @@ class NewtonStepSolver {
   SparseDirectSolver direct_;
   std::unique_ptr<AmgPreconditioner> amg_;  // amg (auto resolved at the first Hessian)
   bool kindResolved_ = false;
-  double amgShift_ = 0;    // tau of the current hierarchy
-  long amgBaseline_ = -1;  // CG iterations of the first solve after the last setup
+  double amgShift_ = 0;      // tau of the current hierarchy
+  double amgBaseline_ = -1;  // CG iterations per decade of the first solve after the last setup
+  double lastEta_ = 1;       // relative tolerance of the last CG
   const SparseMatrix* H_ = nullptr;
   Vector diagonal_;  // diag|H| of the current Hessian (the shift's scale)
   SparseMatrix shifted_;
