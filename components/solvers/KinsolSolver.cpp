@@ -46,7 +46,7 @@ class KinsolSolver : public Component, public SolverComponent {
       "(SuiteSparse LU), ldlt (Eigen SimplicialLDLT), amg (conjugate gradients preconditioned "
       "by algebraic multigrid, Hypre BoomerAMG: memory and time about linear in the unknowns, for "
       "large meshes; it needs a positive definite system, so strategy energy, which shifts "
-      "indefinite Hessians), auto (cholmod below 150000 unknowns, amg from there on). With a "
+      "indefinite Hessians), auto (cholmod below 50000 unknowns, amg from there on). With a "
       "direct solver, a Hessian that is not positive definite and not shifted is factorised by "
       "KLU instead (and said so)"};
   StoppingFields stop{this, 200};

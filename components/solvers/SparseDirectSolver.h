@@ -20,7 +20,7 @@ SUTURA_ENUM_WORDS(LinearSolverKind, {LinearSolverKind::Cholmod, "cholmod"}, {Lin
                   {LinearSolverKind::Auto, "auto"})
 // auto: AMG-preconditioned CG from this many unknowns (reduced system size) on, CHOLMOD
 // below (docs/studies/speed.md, "A million tetrahedra").
-constexpr long kAutoAmgUnknowns = 150000;
+constexpr long kAutoAmgUnknowns = 50000;
 inline bool isDirect(LinearSolverKind k) {
   return k == LinearSolverKind::Cholmod || k == LinearSolverKind::Klu || k == LinearSolverKind::Ldlt;
 }
