@@ -67,10 +67,13 @@ class KinsolSolver : public Component, public SolverComponent {
       "min(1e-3, |grad E| / |grad E at the start|), at least 1e-10, with energy and none "
       "(inexact Newton: cheap steps far from the solution, exact near it), and at 1e-10 "
       "with linesearch and picard (KINSOL assumes exact solves there); false: factorise "
-      "every Hessian"};
+      "every Hessian. With linearSolver amg, the AMG hierarchy is what is reused (rebuilt when CG "
+      "needs twice the iterations per decade it took fresh); CG always runs there"};
   Data<int> maxKrylovIterations{
       this, "maxKrylovIterations", 40,
-      "With reuseFactorization: CG iterations allowed before the Hessian is refactorised", AtLeast(1)};
+      "With reuseFactorization and a direct linearSolver: CG iterations allowed before the Hessian is "
+      "refactorised (amg allows up to 1000 per system)",
+      AtLeast(1)};
 
   Data<int> loadSteps{
       this, "loadSteps", 1,
