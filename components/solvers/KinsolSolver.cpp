@@ -67,8 +67,8 @@ class KinsolSolver : public Component, public SolverComponent {
       "min(1e-3, |grad E| / |grad E at the start|), at least 1e-10, with energy and none "
       "(inexact Newton: cheap steps far from the solution, exact near it), and at 1e-10 "
       "with linesearch and picard (KINSOL assumes exact solves there); false: factorise "
-      "every Hessian. With linearSolver amg, the AMG hierarchy is what is reused (rebuilt when CG "
-      "needs twice the iterations per decade it took fresh); CG always runs there"};
+      "every Hessian. Not for linearSolver amg, which builds its hierarchy per Hessian "
+      "(measured faster than reusing it on large meshes)"};
   Data<int> maxKrylovIterations{
       this, "maxKrylovIterations", 40,
       "With reuseFactorization and a direct linearSolver: CG iterations allowed before the Hessian is "

@@ -57,7 +57,7 @@ bool NewtonStepSolver::setHessian(const SparseMatrix& H) {
   }
   bool ok = true;
   if (amg_) {
-    if (!options_.reuseFactorization || !amg_->ready() || refactorNext_)
+    if (!options_.reuseAmgHierarchy || !amg_->ready() || refactorNext_)
       ok = setupAmg(options_.shiftIndefinite ? nextShiftToTry() : 0.0);
   } else if (!options_.reuseFactorization || !haveFactor_ || refactorNext_) {
     ok = factorize(nextShiftToTry());
@@ -141,7 +141,7 @@ bool NewtonStepSolver::solveAmg(const Vector& b, Vector& p) {
       // A hierarchy that preconditioned an earlier (positive definite) system well is
       // tried on the larger shift first: CG's iteration cap for a stale hierarchy says soon
       // enough when it no longer does.
-      if (options_.reuseFactorization && amgBaseline_ >= 0) {
+      if (options_.reuseAmgHierarchy && amgBaseline_ >= 0) {
         factorIsCurrent_ = false;
         continue;
       }

@@ -29,12 +29,12 @@
 // is solved by CG preconditioned with an algebraic multigrid V-cycle (AmgPreconditioner,
 // Hypre BoomerAMG): memory and time grow about linearly with the unknowns, where a
 // Cholesky factor of a 3D mesh grows like n^(4/3) in memory and n^2 in time. The AMG setup
-// plays the factorisation's part: with reuseFactorization it is kept across Hessians while
-// CG stays fast (redone when CG needs more than twice the iterations per decade of residual
-// reduction it took right after the setup, plus 2), else redone per Hessian. The tolerance is the same
-// (inexact Newton). AMG cannot tell an indefinite matrix at setup: CG meeting non-positive curvature does,
-// and then (shiftIndefinite) the shift tau goes up a decade (1e-4 first) and the hierarchy
-// is rebuilt for H + tau diag|H|; without shiftIndefinite the solve fails and says so.
+// plays the factorisation's part: it is redone per Hessian, or, with reuseAmgHierarchy,
+// kept across Hessians while CG stays fast (redone when CG needs more than twice the
+// iterations per decade of residual reduction it took right after the setup, plus 2). The tolerance is the
+// same (inexact Newton). AMG cannot tell an indefinite matrix at setup: CG meeting non-positive curvature
+// does, and then (shiftIndefinite) the shift tau goes up a decade (1e-4 first) and the hierarchy is rebuilt
+// for H + tau diag|H|; without shiftIndefinite the solve fails and says so.
 #include <functional>
 #include <memory>
 #include <string>
@@ -58,6 +58,11 @@ struct NewtonStepOptions {
   // H p - b is the first-order change of the gradient at the new iterate, so iterating
   // below a fraction of the nonlinear solve's own tolerance on |grad E|_inf buys nothing.
   double absoluteTolerance = 0;
+  // amg: keep a hierarchy across Hessians while CG stays fast (as reuseFactorization does
+  // for a factor). Off: a setup per Hessian, measured faster at 1M tetrahedra (216 s against
+  // 526 s for the symmetric scene; docs/studies/speed.md, "A million tetrahedra") and at par at
+  // 113k. reuseFactorization does not apply to amg.
+  bool reuseAmgHierarchy = false;
   // amg: CG iterations allowed per system (a fresh hierarchy that needs more fails).
   int maxAmgIterations = 1000;
   // amg: the displacement component (0, 1, 2) of each unknown for systems AMG

@@ -88,7 +88,7 @@ TEST(AmgSolver, CgReachesItsToleranceOnElasticityWithAndWithoutComponents) {
 TEST(AmgSolver, ReusedHierarchyServesTheNextHessian) {
   Elasticity e;
   NewtonStepOptions o = amgOptions(unknownComponents(e.block->map.P));
-  o.reuseFactorization = true;
+  o.reuseAmgHierarchy = true;
   NewtonStepSolver s(o);
   ASSERT_TRUE(s.setHessian(e.H));
   Vector p;
@@ -101,6 +101,19 @@ TEST(AmgSolver, ReusedHierarchyServesTheNextHessian) {
   ASSERT_TRUE(s.solve(e.b, p1)) << s.lastError();
   EXPECT_LE((H1 * p1 - e.b).norm(), 1e-10 * e.b.norm());
   EXPECT_EQ(s.statistics().amgSetups, 1);
+}
+
+TEST(AmgSolver, ByDefaultEachHessianGetsItsOwnHierarchy) {
+  Elasticity e;
+  NewtonStepOptions o = amgOptions(unknownComponents(e.block->map.P));
+  o.reuseFactorization = true;  // the direct solvers' reuse: not the AMG's
+  NewtonStepSolver s(o);
+  Vector p;
+  for (int k = 0; k < 2; ++k) {
+    ASSERT_TRUE(s.setHessian(e.H));
+    ASSERT_TRUE(s.solve(e.b, p));
+  }
+  EXPECT_EQ(s.statistics().amgSetups, 2);
 }
 
 TEST(AmgSolver, IndefiniteSystemIsShiftedOrRefusedNeverSolvedSilently) {
