@@ -34,7 +34,8 @@ class KinsolSolver : public Component, public SolverComponent {
   Data<std::string> projectedTerms{
       this, "projectedTerms", "",
       "With hessian projected, hybrid or fallback: space-separated labels of the energy terms whose element "
-      "Hessians are projected (SkinMembrane, NeoHookean, ChassaignacLayer); empty: every term"};
+      "Hessians are projected (SkinMembrane, NeoHookean, ChassaignacLayer); empty: every term; a label that "
+      "names no term of the stage is an error"};
   Data<double> hybridSwitch{
       this, "hybridSwitch", 1e-3,
       "With hessian hybrid: the exact Hessian is used from the first iterate whose residual is at most "

@@ -1,5 +1,6 @@
 #include "framework/mechanics/ReducedSystem.h"
 
+#include "framework/base/Error.h"
 #include "framework/base/HugePages.h"
 #include "framework/mechanics/ElementProjection.h"
 
@@ -634,6 +635,15 @@ bool ReducedSystem::hessian(const Vector& X, SparseMatrix& H) {
 bool ReducedSystem::setHessianProjection(bool project, const std::vector<std::string>& terms) {
   projectTerm_.assign(terms_.size(), 0);
   if (!project) return true;
+  // A label that names no term would silently project nothing: refused, with the labels there are.
+  for (const std::string& wanted : terms)
+    if (std::none_of(terms_.begin(), terms_.end(),
+                     [&](const EnergyTerm* t) { return t->label() == wanted; })) {
+      std::string known;
+      for (const EnergyTerm* t : terms_) known += (known.empty() ? "" : ", ") + t->label();
+      throw InputError("no energy term of this stage is labelled '" + wanted + "' (its terms: " + known + ")",
+                       {}, {}, "projectedTerms");
+    }
   for (std::size_t i = 0; i < terms_.size(); ++i)
     projectTerm_[i] =
         terms.empty() || std::find(terms.begin(), terms.end(), terms_[i]->label()) != terms.end();

@@ -6,6 +6,7 @@
 #include <Eigen/Dense>
 #include <random>
 
+#include "framework/base/Error.h"
 #include "framework/mechanics/ElementProjection.h"
 #include "unit/solvers/HyperelasticBlock.h"
 
@@ -67,7 +68,8 @@ TEST(ElementProjection, ZeroMatrixIsLeftAlone) {
 
 // A block sheared and squeezed to half its length: some element Hessians are indefinite;
 // projected, the reduced Hessian is PSD while the energy and gradient stay bitwise the same,
-// projection is limited to the terms named, and switching it off restores the exact one.
+// projection is limited to the terms named (a label of no term is refused), and switching it
+// off restores the exact one.
 TEST(ReducedSystemProjection, ChangesOnlyTheHessianAndMakesItPositiveSemidefinite) {
   Mat3 F = Mat3::Identity();
   F(0, 0) = 0.5;  // strong compression: element Hessians of neo-Hookean tets turn indefinite
@@ -99,11 +101,12 @@ TEST(ReducedSystemProjection, ChangesOnlyTheHessianAndMakesItPositiveSemidefinit
   EXPECT_EQ((D1 - D1.transpose()).norm(), 0.0);
   const Vector l1 = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(D1).eigenvalues();
   EXPECT_GE(l1.minCoeff(), -1e-10 * l1.cwiseAbs().maxCoeff());
-  // Another term label: nothing projected.
-  ASSERT_TRUE(system.setHessianProjection(true, {"SkinMembrane"}));
+  // The term by its label: the same projection (the block's only term).
+  ASSERT_TRUE(system.setHessianProjection(true, {"NeoHookean"}));
   ASSERT_TRUE(system.hessian(X, H2));
-  EXPECT_EQ(system.projectedElements(), 0);
-  EXPECT_EQ((Eigen::MatrixXd(H2) - D0).norm(), 0.0);
+  EXPECT_EQ((Eigen::MatrixXd(H2) - D1).norm(), 0.0);
+  // A label of no term here would project nothing: refused, naming the field.
+  EXPECT_THROW(system.setHessianProjection(true, {"SkinMembrane"}), InputError);
   ASSERT_TRUE(system.setHessianProjection(false));
   ASSERT_TRUE(system.hessian(X, H2));
   EXPECT_EQ((Eigen::MatrixXd(H2) - D0).norm(), 0.0);

@@ -8,6 +8,7 @@
 #include "components/forcefields/NeoHookean.h"
 #include "components/forcefields/SkinMembrane.h"
 #include "components/solvers/KinsolNewtonMinimizer.h"
+#include "framework/base/Error.h"
 #include "framework/mechanics/ConstraintSet.h"
 #include "framework/mechanics/ReducedSystem.h"
 #include "framework/mechanics/mesh/BoxMesh.h"
@@ -69,6 +70,24 @@ TEST(HessianProjection, EveryChoiceConvergesToTheSameEquilibrium) {
   SparseMatrix H;
   ASSERT_TRUE(c.system->hessian(exact, H));
   EXPECT_EQ(c.system->projectedElements(), 0);
+}
+
+// A projectedTerms label that names no energy term would project nothing and leave the
+// exact Hessian: refused, naming the field, the label and the labels there are.
+TEST(HessianProjection, AnUnknownTermLabelIsRefused) {
+  SkinnedCantilever c;
+  Vector X;
+  try {
+    c.solve(NewtonHessian::Projected, X, {"SkinMembrane", "Skinmembrane"});
+    FAIL() << "an unknown label was accepted";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("projectedTerms"), std::string::npos) << m;
+    EXPECT_NE(m.find("'Skinmembrane'"), std::string::npos) << m;
+    EXPECT_NE(m.find("SkinMembrane"), std::string::npos) << m;
+  }
+  // Known labels still solve.
+  EXPECT_TRUE(c.solve(NewtonHessian::Projected, X, {"SkinMembrane"}).converged);
 }
 
 }  // namespace
