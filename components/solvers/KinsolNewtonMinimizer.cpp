@@ -32,10 +32,10 @@ struct KinsolRun {
     NewtonStepOptions s;
     // AMG: the component of each unknown from the constraint map (systems AMG), when the
     // problem is a reduced system whose unknowns each move one component.
-    if (resolveLinearSolver(o.linearSolver, p.size()) == LinearSolverKind::Amg)
+    s.kind = autoForStrategy(o.linearSolver, o.strategy == KinsolStrategy::Energy);
+    if (resolveLinearSolver(s.kind, p.size()) == LinearSolverKind::Amg)
       if (const auto* reduced = dynamic_cast<const ReducedSystem*>(&p))
         s.components = unknownComponents(reduced->map().P);
-    s.kind = o.linearSolver;
     s.shiftIndefinite = o.strategy == KinsolStrategy::Energy;
     s.reuseFactorization = o.reuseFactorization;
     // KINSOL's line search and Picard assume exact linear solves; inexact steps only where

@@ -42,12 +42,13 @@ class KinsolSolver : public Component, public SolverComponent {
       "this fraction of the starting residual (dimensionless, in (0, 1])",
       Positive() & AtMost(1.0)};
   Data<LinearSolverKind> linearSolver{
-      this, "linearSolver", LinearSolverKind::Cholmod,
+      this, "linearSolver", LinearSolverKind::Auto,
       "Linear solver of the Newton systems: cholmod (SuiteSparse Cholesky), klu "
       "(SuiteSparse LU), ldlt (Eigen SimplicialLDLT), amg (conjugate gradients preconditioned "
       "by algebraic multigrid, Hypre BoomerAMG: memory and time about linear in the unknowns, for "
       "large meshes; it needs a positive definite system, so strategy energy, which shifts "
-      "indefinite Hessians), auto (cholmod below 50000 unknowns, amg from there on). With a "
+      "indefinite Hessians), auto (the default: cholmod below 50000 unknowns, amg from there on with "
+      "strategy energy; cholmod with the other strategies). With a "
       "direct solver, a Hessian that is not positive definite and not shifted is factorised by "
       "KLU instead (and said so)"};
   StoppingFields stop{this, 200};

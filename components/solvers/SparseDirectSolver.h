@@ -24,6 +24,13 @@ constexpr long kAutoAmgUnknowns = 50000;
 inline bool isDirect(LinearSolverKind k) {
   return k == LinearSolverKind::Cholmod || k == LinearSolverKind::Klu || k == LinearSolverKind::Ldlt;
 }
+// What `auto` means for a nonlinear solver: AMG-CG needs positive definite systems, so only a
+// solver that shifts indefinite Hessians (KinsolSolver strategy energy) may take it; for
+// the others `auto` is cholmod. Any other kind is kept.
+inline LinearSolverKind autoForStrategy(LinearSolverKind k, bool shiftsIndefinite) {
+  return k == LinearSolverKind::Auto && !shiftsIndefinite ? LinearSolverKind::Cholmod : k;
+}
+
 // What `auto` (or any kind) resolves to for a system of n unknowns.
 inline LinearSolverKind resolveLinearSolver(LinearSolverKind k, long n) {
   if (k != LinearSolverKind::Auto) return k;

@@ -147,6 +147,10 @@ TEST(AmgSolver, AutoPicksCholmodBelowTheThresholdAndAmgFromIt) {
   EXPECT_EQ(resolveLinearSolver(LinearSolverKind::Auto, kAutoAmgUnknowns - 1), LinearSolverKind::Cholmod);
   EXPECT_EQ(resolveLinearSolver(LinearSolverKind::Auto, kAutoAmgUnknowns), LinearSolverKind::Amg);
   EXPECT_EQ(resolveLinearSolver(LinearSolverKind::Klu, 10 * kAutoAmgUnknowns), LinearSolverKind::Klu);
+  // Only a solver that shifts indefinite Hessians may take AMG through auto.
+  EXPECT_EQ(autoForStrategy(LinearSolverKind::Auto, true), LinearSolverKind::Auto);
+  EXPECT_EQ(autoForStrategy(LinearSolverKind::Auto, false), LinearSolverKind::Cholmod);
+  EXPECT_EQ(autoForStrategy(LinearSolverKind::Amg, false), LinearSolverKind::Amg);  // asked for: kept
   Elasticity e;
   NewtonStepOptions o;
   o.kind = LinearSolverKind::Auto;

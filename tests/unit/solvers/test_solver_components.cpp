@@ -76,12 +76,12 @@ TEST(SolverComponents, KinsolSolverPassesItsHessianFieldsOn) {
   EXPECT_EQ(f->options().hessian, NewtonHessian::Fallback);
 }
 
-TEST(SolverComponents, DefaultsAreFullNewtonWithEnergyLineSearchAndCholmod) {
+TEST(SolverComponents, DefaultsAreFullNewtonWithEnergyLineSearchAndAutoLinearSolver) {
   auto m = minimizerFrom("<KinsolSolver/>");
   auto* k = dynamic_cast<KinsolNewtonMinimizer*>(m.get());
   ASSERT_NE(k, nullptr);
   EXPECT_EQ(k->options().strategy, KinsolStrategy::Energy);
-  EXPECT_EQ(k->options().linearSolver, LinearSolverKind::Cholmod);
+  EXPECT_EQ(k->options().linearSolver, LinearSolverKind::Auto);  // cholmod below 50k unknowns
   EXPECT_EQ(k->options().maxSetupCalls, 1);
   EXPECT_EQ(k->options().stop.maxIterations, 200);
   EXPECT_EQ(k->options().loadSteps, 1);
