@@ -77,10 +77,11 @@ IncisionFields::IncisionFields(Component* owner)
           "rimGrading",
           1.0,
           "Grading of the meridian section towards the rim circle (the fold, where the skin, the base and the "
-          "edges of the released sectors meet, the worst singular line of the suture stage): the elements "
-          "there are about rimGrading/1.2 times smaller (for 3; c = 1/(1 - (1 - 1/G)/4) in general) than the "
-          "uniform lattice's, growing linearly over half the section to c times larger; 1 = uniform. The "
-          "angular layers stay as they are",
+          "edges of the released sectors meet, the worst singular line of the suture stage): with G = "
+          "rimGrading the meridian elements there are G/c times smaller than the uniform lattice's "
+          "(c = 1/(1 - (1 - 1/G)/4): 2.5 times for G = 3), growing linearly over half the section to c "
+          "times larger; 1 = uniform (the default), 3 for convergence studies. The angular layers stay as "
+          "they are",
           "",
           InRange(1, 8)} {}
 
