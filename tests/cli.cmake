@@ -79,7 +79,7 @@ sutura_cli_test(components EXIT 0 ARGS "components" TEXT "RequiredPlugin")
 sutura_cli_test(components.plugin EXIT 0 ARGS "components|--plugin|sutura_example" TEXT "[plugin sutura_example]")
 sutura_cli_test(help.component EXIT 0 ARGS "help|MechanicalState" TEXT "mesh  (link to MeshProvider, required)")
 # An enumeration field lists its words and its default.
-sutura_cli_test(help.enumeration EXIT 0 ARGS "help|KinsolSolver" TEXT "strategy  (one of linesearch|none|energy|picard|fixedpoint, default energy)")
+sutura_cli_test(help.enumeration EXIT 0 ARGS "help|KinsolSolver" TEXT "strategy  (one of linesearch|none|energy|picard|fixedpoint|trustregion, default energy)")
 sutura_cli_test(help.plugin_component EXIT 0 ARGS "help|ExampleOutput|--plugin|sutura_example" TEXT "value  (number, m, default 1, >= 0)")
 
 # Good scenes.

@@ -3,6 +3,7 @@
 #include "components/solvers/EnergyLineSearch.h"
 #include "components/solvers/LoadStepping.h"
 #include "components/solvers/NewtonStepSolver.h"
+#include "components/solvers/TrustRegionNewton.h"
 #include "framework/mechanics/ReducedSystem.h"
 
 #include <kinsol/kinsol.h>
@@ -17,6 +18,28 @@
 
 namespace sutura {
 
+NewtonStepOptions newtonStepOptions(const KinsolOptions& o, MinimizationProblem& p) {
+  // The strategies whose own steps go downhill on an indefinite Hessian: energy shifts it,
+  // trustregion bounds the step (its preconditioner is shifted until positive definite).
+  const bool ownsStep = o.strategy == KinsolStrategy::Energy || o.strategy == KinsolStrategy::TrustRegion;
+  NewtonStepOptions s;
+  // AMG: the component of each unknown from the constraint map (systems AMG), when the
+  // problem is a reduced system whose unknowns each move one component.
+  s.kind = autoForStrategy(o.linearSolver, ownsStep);
+  if (resolveLinearSolver(s.kind, p.size()) == LinearSolverKind::Amg)
+    if (const auto* reduced = dynamic_cast<const ReducedSystem*>(&p))
+      s.components = unknownComponents(reduced->map().P);
+  s.shiftIndefinite = ownsStep;
+  s.reuseFactorization = o.reuseFactorization;
+  // KINSOL's line search and Picard assume exact linear solves; inexact steps only where
+  // the step is ours (energy, trustregion) or taken as it is (none).
+  s.inexact = ownsStep || o.strategy == KinsolStrategy::None;
+  s.maxKrylovIterations = o.maxKrylovIterations;
+  // Inexact steps need not be more exact than the stopping test: a tenth of its tolerance.
+  if (s.inexact) s.absoluteTolerance = 0.1 * o.stop.residualTolerance;
+  return s;
+}
+
 namespace {
 
 // Everything one KINSOL solve needs; KINSOL's user_data.
@@ -25,27 +48,9 @@ struct KinsolRun {
       : problem(p),
         options(o),
         observe(obs),
-        step(stepOptions(o, p)),
+        step(newtonStepOptions(o, p)),
         report(&r),
         log(problem, r, observe, clock) {}
-  static NewtonStepOptions stepOptions(const KinsolOptions& o, MinimizationProblem& p) {
-    NewtonStepOptions s;
-    // AMG: the component of each unknown from the constraint map (systems AMG), when the
-    // problem is a reduced system whose unknowns each move one component.
-    s.kind = autoForStrategy(o.linearSolver, o.strategy == KinsolStrategy::Energy);
-    if (resolveLinearSolver(s.kind, p.size()) == LinearSolverKind::Amg)
-      if (const auto* reduced = dynamic_cast<const ReducedSystem*>(&p))
-        s.components = unknownComponents(reduced->map().P);
-    s.shiftIndefinite = o.strategy == KinsolStrategy::Energy;
-    s.reuseFactorization = o.reuseFactorization;
-    // KINSOL's line search and Picard assume exact linear solves; inexact steps only where
-    // the step is ours (energy) or taken as it is (none).
-    s.inexact = o.strategy == KinsolStrategy::Energy || o.strategy == KinsolStrategy::None;
-    s.maxKrylovIterations = o.maxKrylovIterations;
-    // Inexact steps need not be more exact than the stopping test: a tenth of its tolerance.
-    if (s.inexact) s.absoluteTolerance = 0.1 * o.stop.residualTolerance;
-    return s;
-  }
   TimedProblem problem;
   const KinsolOptions& options;
   const IterationObserver& observe;
@@ -260,6 +265,8 @@ int kinsolStrategy(KinsolStrategy s) {
       return KIN_PICARD;
     case KinsolStrategy::FixedPoint:
       return KIN_FP;
+    case KinsolStrategy::TrustRegion:  // not a KINSOL strategy (TrustRegionNewton.h)
+      break;
   }
   return KIN_LINESEARCH;
 }
@@ -303,14 +310,11 @@ SolveReport finishReport(KinsolRun& run, SolveReport& report, bool converged, st
   report.iterations = int(run.recorded);
   report.seconds = run.clock.seconds();
   report.assemblySeconds = run.problem.seconds;
-  report.linearSolveSeconds = run.step.statistics().seconds;
-  const NewtonStepStatistics& st = run.step.statistics();
-  report.factorizations = st.factorizations;
   if (run.options.strategy != KinsolStrategy::FixedPoint) {
-    report.linearSolver = toString(st.kind);
-    report.krylovIterations = st.krylovIterations;
-    report.linearSetupSeconds = st.setupSeconds;
-    report.linearSolverNonzeros = st.solverNonzeros;
+    reportLinearSolver(run.step.statistics(), report);
+  } else {
+    report.linearSolveSeconds = run.step.statistics().seconds;
+    report.factorizations = run.step.statistics().factorizations;
   }
   return report;
 }
@@ -430,6 +434,8 @@ std::string endingMessage(const KinsolRun& run, const KinsolOptions& options, co
 
 SolveReport KinsolNewtonMinimizer::minimizeOnce(MinimizationProblem& problem, Vector& X,
                                                 const IterationObserver& observe) {
+  if (options_.strategy == KinsolStrategy::TrustRegion)
+    return trustRegionNewton(problem, X, options_, observe);
   SolveReport report;
   report.solver = "KinsolSolver";
   KinsolRun run(problem, options_, observe, report);

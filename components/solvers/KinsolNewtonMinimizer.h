@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "components/solvers/NewtonStepSolver.h"
 #include "components/solvers/SolverSupport.h"
 #include "components/solvers/SparseDirectSolver.h"
 #include "framework/base/EnumWords.h"
@@ -11,18 +12,19 @@
 namespace sutura {
 
 enum class KinsolStrategy {
-  LineSearch,  // KIN_LINESEARCH: Newton + backtracking on 1/2 |grad E|^2 (default)
-  None,        // KIN_NONE: full Newton steps (halved only when a trial point is infeasible)
-  Energy,      // KIN_NONE on the Newton step scaled by a backtracking line search on the
-               // energy (EnergyLineSearch.h: feasible, Armijo), the Hessian shifted where it is
-               // not positive definite (NewtonStepSolver.h) so that the step goes downhill
-  Picard,      // KIN_PICARD: X <- X - L^-1 grad E(X), Anderson-accelerated; L the Hessian as KINSOL
-               // refreshes it (KINSOL 6.4 asked for it every iteration in our tests, whatever maxSetupCalls)
-  FixedPoint,  // KIN_FP: X <- X - D^-1 grad E(X), D = Gershgorin diagonal of H(X0), Anderson-accelerated
+  LineSearch,   // KIN_LINESEARCH: Newton + backtracking on 1/2 |grad E|^2 (default)
+  None,         // KIN_NONE: full Newton steps (halved only when a trial point is infeasible)
+  Energy,       // KIN_NONE on the Newton step scaled by a backtracking line search on the
+                // energy (EnergyLineSearch.h: feasible, Armijo), the Hessian shifted where it is
+                // not positive definite (NewtonStepSolver.h) so that the step goes downhill
+  Picard,       // KIN_PICARD: X <- X - L^-1 grad E(X), Anderson-accelerated; L the Hessian as KINSOL
+                // refreshes it (KINSOL 6.4 asked for it every iteration in our tests, whatever maxSetupCalls)
+  FixedPoint,   // KIN_FP: X <- X - D^-1 grad E(X), D = Gershgorin diagonal of H(X0), Anderson-accelerated
+  TrustRegion,  // trust-region Newton with Steihaug-Toint CG (TrustRegionNewton.h); KINSOL not used
 };
 SUTURA_ENUM_WORDS(KinsolStrategy, {KinsolStrategy::LineSearch, "linesearch"}, {KinsolStrategy::None, "none"},
                   {KinsolStrategy::Energy, "energy"}, {KinsolStrategy::Picard, "picard"},
-                  {KinsolStrategy::FixedPoint, "fixedpoint"})
+                  {KinsolStrategy::FixedPoint, "fixedpoint"}, {KinsolStrategy::TrustRegion, "trustregion"})
 inline const char* toString(KinsolStrategy s) { return enumWord(s); }
 
 // The matrix of the Newton systems (the gradient is always exact, so is the answer).
@@ -64,6 +66,10 @@ struct KinsolOptions {
   // (LoadScaling); 1 = one solve at full load.
   int loadSteps = 1;
 };
+
+// The Newton step solver's options for these solver options and this problem (the linear
+// solver, shifts, inexact CG, systems-AMG components of a reduced system).
+NewtonStepOptions newtonStepOptions(const KinsolOptions& o, MinimizationProblem& p);
 
 class KinsolNewtonMinimizer : public Minimizer {
  public:

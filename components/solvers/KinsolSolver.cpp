@@ -13,9 +13,13 @@ class KinsolSolver : public Component, public SolverComponent {
  public:
   Data<KinsolStrategy> strategy{
       this, "strategy", KinsolStrategy::Energy,
-      "Globalisation: energy (the default: Newton steps shortened by a backtracking line search "
-      "until the energy decreases enough, the Hessian shifted where it is not positive definite; "
-      "the robust choice for hyperelastic minimisation), linesearch (KINSOL's own backtracking on "
+      "Globalisation: trustregion (trust-region Newton on the energy; each step by "
+      "Steihaug-Toint CG preconditioned with the factorisation or AMG hierarchy of the Hessian, "
+      "following a direction of negative curvature to the region's boundary where the Hessian is "
+      "indefinite instead of shifting it away; a trial that does not lower the energy as predicted "
+      "shrinks the region; KINSOL itself is not used), energy (the default: Newton steps shortened by a "
+      "backtracking line search until the energy decreases enough, the Hessian shifted where it is "
+      "not positive definite), linesearch (KINSOL's own backtracking on "
       "|grad E|^2/2: for problems that are not minimisations; it stalls or crawls on hyperelastic "
       "ones), none (full Newton steps, shortened only to stay feasible: for comparisons), picard "
       "(X - L^-1 grad E with the Hessian L, Anderson-accelerated), fixedpoint (X - D^-1 grad E with "
@@ -24,7 +28,7 @@ class KinsolSolver : public Component, public SolverComponent {
       this, "hessian", NewtonHessian::Exact,
       "Matrix of the Newton systems (the gradient, hence the converged answer, is always exact): "
       "exact (the energy's Hessian; with strategy energy shifted by tau diag|H| where it is not "
-      "positive definite), projected (every element's Hessian, in the terms of projectedTerms, "
+      "positive definite; with trustregion as it is, only its preconditioner shifted), projected (every element's Hessian, in the terms of projectedTerms, "
       "replaced by its nearest positive semi-definite matrix: negative eigenvalues clamped to 0, "
       "eigenvectors kept; no shifted factorisations, but Newton converges only linearly where a "
       "projection is active at the solution), hybrid (projected until the residual |grad E|_inf "
@@ -47,15 +51,15 @@ class KinsolSolver : public Component, public SolverComponent {
       "(SuiteSparse LU), ldlt (Eigen SimplicialLDLT), amg (conjugate gradients preconditioned "
       "by algebraic multigrid, Hypre BoomerAMG: memory and time about linear in the unknowns, for "
       "large meshes; it needs a positive definite system, so strategy energy, which shifts "
-      "indefinite Hessians), auto (the default: cholmod below 50000 unknowns, amg from there on with "
-      "strategy energy; cholmod with the other strategies). With a "
+      "indefinite Hessians, or trustregion), auto (the default: cholmod below 50000 unknowns, amg from there "
+      "on with strategy energy or trustregion; cholmod with the other strategies). With a "
       "direct solver, a Hessian that is not positive definite and not shifted is factorised by "
       "KLU instead (and said so)"};
   StoppingFields stop{this, 200};
   Data<int> maxSetupCalls{
       this, "maxSetupCalls", 1,
       "Nonlinear iterations between Hessian refreshes: 1 = full Newton; KINSOL's own default is "
-      "10 (modified Newton)",
+      "10 (modified Newton); not used by trustregion (a Hessian per iteration)",
       AtLeast(1)};
   Data<int> andersonDepth{
       this, "andersonDepth", 10,
@@ -66,7 +70,7 @@ class KinsolSolver : public Component, public SolverComponent {
       "Solve each Newton system by conjugate gradients preconditioned with the factorisation "
       "of an earlier Hessian, refactorising only when CG needs more than maxKrylovIterations: "
       "far fewer factorisations on large meshes. CG stops at a relative residual of "
-      "min(1e-3, |grad E| / |grad E at the start|), at least 1e-10, with energy and none "
+      "min(1e-3, |grad E| / |grad E at the start|), at least 1e-10, with trustregion, energy and none "
       "(inexact Newton: cheap steps far from the solution, exact near it), and at 1e-10 "
       "with linesearch and picard (KINSOL assumes exact solves there); false: factorise "
       "every Hessian. Not for linearSolver amg, which builds its hierarchy per Hessian "
@@ -82,6 +86,13 @@ class KinsolSolver : public Component, public SolverComponent {
       "Load stepping: solve with the loads (gravity, ...) scaled to 1/n, 2/n, ..., 1, each step from "
       "the previous solution (for hard problems); 1 = one solve at full load",
       AtLeast(1)};
+
+  void init() override {
+    if (strategy() == KinsolStrategy::TrustRegion && hessian() == NewtonHessian::Fallback)
+      fail(hessian,
+           "fallback replaces the shift of an indefinite Hessian, and strategy trustregion shifts none: "
+           "use exact, projected or hybrid");
+  }
 
   std::unique_ptr<Minimizer> makeMinimizer() const override {
     KinsolOptions o;

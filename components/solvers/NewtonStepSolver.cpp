@@ -58,7 +58,7 @@ bool NewtonStepSolver::setHessian(const SparseMatrix& H) {
   bool ok = true;
   if (amg_) {
     if (!options_.reuseAmgHierarchy || !amg_->ready() || refactorNext_)
-      ok = setupAmg(options_.shiftIndefinite ? nextShiftToTry() : 0.0);
+      ok = setupAmgFrom(options_.shiftIndefinite ? nextShiftToTry() : 0.0);
   } else if (!options_.reuseFactorization || !haveFactor_ || refactorNext_) {
     ok = factorize(nextShiftToTry());
   }
@@ -92,6 +92,18 @@ bool NewtonStepSolver::setupAmg(double tau) {
     stats_.amgOperatorComplexity = a.operatorComplexity;
   }
   stats_.setupSeconds += w.seconds();
+  return ok;
+}
+
+// BoomerAMG may refuse to coarsen an indefinite matrix (a setup error rather than a poor
+// V-cycle); with shifts allowed, the next shift up is tried instead of failing the solve.
+bool NewtonStepSolver::setupAmgFrom(double tau) {
+  bool ok = setupAmg(tau);
+  while (!ok && options_.shiftIndefinite) {
+    tau = tau == 0 ? kSmallestShift : 10 * tau;
+    if (tau > kLargestShift) break;
+    ok = setupAmg(tau);
+  }
   return ok;
 }
 
@@ -145,12 +157,14 @@ bool NewtonStepSolver::solveAmg(const Vector& b, Vector& p) {
         factorIsCurrent_ = false;
         continue;
       }
-      if (!setupAmg(tau)) return false;
+      if (!setupAmgFrom(tau)) return false;
+      tau = amgShift_;
       continue;
     }
     // Too many iterations: rebuild a hierarchy that is not of this very matrix, else give up.
     if (!factorIsCurrent_ || amgShift_ != tau) {
-      if (!setupAmg(tau)) return false;
+      if (!setupAmgFrom(tau)) return false;
+      tau = amgShift_;
       continue;
     }
     lastError_ = "amg: CG did not reach its tolerance in " + std::to_string(options_.maxAmgIterations) +
@@ -269,6 +283,122 @@ bool NewtonStepSolver::factorize(double from) {
   haveFactor_ = factorIsCurrent_ = ok;
   if (ok) refactorNext_ = false;
   return ok;
+}
+
+bool NewtonStepSolver::solveInTrustRegion(const Vector& b, double radius, Vector& p, TrustRegionStep& step) {
+  Stopwatch w;
+  lastError_.clear();
+  if (firstRhsNorm_ == 0) firstRhsNorm_ = b.norm();
+  // M must be positive definite: a factor is (shifted until it is); a hierarchy is set up on
+  // the shift of the last step and raised when a V-cycle turns out indefinite.
+  bool ok = true;
+  if (amg_ && !amg_->ready()) ok = setupAmgFrom(nextShiftToTry());
+  if (!amg_ && !haveFactor_) ok = factorize(nextShiftToTry());
+  while (ok) {
+    const SteihaugOutcome outcome = steihaugCg(b, radius, p, step);
+    if (outcome == SteihaugOutcome::Done) break;
+    if (outcome == SteihaugOutcome::Failed) {
+      lastError_ = amg_ ? "amg: the V-cycle failed (" + amg_->lastError() + ")"
+                        : "sparse solve failed (" + std::string(toString(options_.kind)) + ")";
+      ok = false;
+      break;
+    }
+    if (outcome == SteihaugOutcome::PreconditionerIndefinite) {
+      // Only a hierarchy can be (a Cholesky factor is positive definite by construction).
+      const double tau = amgShift_ == 0 ? kSmallestShift : 10 * amgShift_;
+      if (!amg_ || tau > kLargestShift) {
+        lastError_ = "trust region: no positive definite preconditioner (shifted up to 1e4 diag|H|)";
+        ok = false;
+        break;
+      }
+      ok = setupAmgFrom(tau);
+      continue;
+    }
+    // Too many CG iterations: a preconditioner of an earlier Hessian is rebuilt for this one;
+    // with a fresh one, CG's last iterate is the step (the model decreased at every iterate).
+    if (factorIsCurrent_) break;
+    ok = amg_ ? setupAmg(amgShift_) : factorize(nextShiftToTry());
+  }
+  if (ok) {
+    if (amg_) shift_ = amgShift_;
+    stats_.largestShift = std::max(stats_.largestShift, shift_);
+  }
+  stats_.seconds += w.seconds();
+  return ok;
+}
+
+NewtonStepSolver::SteihaugOutcome NewtonStepSolver::steihaugCg(const Vector& b, double radius, Vector& p,
+                                                               TrustRegionStep& step) {
+  const SparseMatrix& H = *H_;
+  step = TrustRegionStep{};
+  p.setZero(b.size());
+  const double bNorm = b.norm();
+  if (bNorm == 0) return SteihaugOutcome::Done;
+  double eta = options_.krylovTolerance;
+  if (options_.inexact && firstRhsNorm_ > 0) eta = std::max(eta, std::min(1e-3, bNorm / firstRhsNorm_));
+  lastEta_ = eta;
+  Vector r = b, z, d, Ad;
+  if (!precondition(r, z)) return SteihaugOutcome::Failed;
+  double rz = r.dot(z);
+  if (!(rz > 0)) return SteihaugOutcome::PreconditionerIndefinite;
+  d = z;
+  // |p|_M^2, p.M d and d.M d by recurrences (Conn, Gould & Toint, Trust-Region Methods, 7.5.1):
+  // M itself is never applied, only its inverse.
+  double pMp = 0, pMd = 0, dMd = rz;
+  const bool bounded = std::isfinite(radius);
+  const double curvatureRadius = bounded ? radius : std::sqrt(rz);
+  // p + sigma d on |.|_M = delta, sigma >= 0 (pMp <= delta^2: the root is real and >= 0).
+  auto toBoundary = [&](double delta) {
+    const double c = pMp - delta * delta;
+    const double sigma = (-pMd + std::sqrt(std::max(0.0, pMd * pMd - dMd * c))) / dMd;
+    p.noalias() += sigma * d;
+    step.onBoundary = true;
+    step.normM = delta;
+  };
+  auto finish = [&](SteihaugOutcome outcome, int k) {
+    stats_.krylovIterations += k;
+    ++stats_.krylovSolves;
+    step.cgIterations = k;
+    step.modelChange = -b.dot(p) + 0.5 * p.dot(H * p);
+    return outcome;
+  };
+  int maxIterations = amg_ ? options_.maxAmgIterations : options_.maxKrylovIterations;
+  if (amg_ && !factorIsCurrent_ && amgBaseline_ >= 0)
+    maxIterations = std::min(maxIterations, int(3 * amgBaseline_ * std::max(1.0, -std::log10(eta))) + 20);
+  for (int k = 1; k <= maxIterations; ++k) {
+    Ad.noalias() = H * d;
+    const double curvature = d.dot(Ad);
+    if (!(curvature > 0)) {  // the model is unbounded below along d: to the boundary
+      step.negativeCurvature = true;
+      toBoundary(std::max(curvatureRadius, std::sqrt(pMp)));
+      return finish(SteihaugOutcome::Done, k);
+    }
+    const double alpha = rz / curvature;
+    const double pMpNext = pMp + 2 * alpha * pMd + alpha * alpha * dMd;
+    if (bounded && pMpNext >= radius * radius) {
+      toBoundary(radius);
+      return finish(SteihaugOutcome::Done, k);
+    }
+    p.noalias() += alpha * d;
+    r.noalias() -= alpha * Ad;
+    pMp = pMpNext;
+    step.normM = std::sqrt(pMp);
+    if (r.norm() <= eta * bNorm ||
+        (options_.absoluteTolerance > 0 && maxNorm(r) <= options_.absoluteTolerance)) {
+      if (!amg_ && 4 * k > 3 * maxIterations) refactorNext_ = true;  // as in preconditionedCg
+      return finish(SteihaugOutcome::Done, k);
+    }
+    if (!precondition(r, z)) return SteihaugOutcome::Failed;
+    const double rzNext = r.dot(z);
+    if (!(rzNext > 0)) return SteihaugOutcome::PreconditionerIndefinite;
+    const double beta = rzNext / rz;
+    pMd = beta * (pMd + alpha * dMd);
+    dMd = rzNext + beta * beta * dMd;
+    d = z + beta * d;
+    rz = rzNext;
+  }
+  refactorNext_ = true;
+  return finish(SteihaugOutcome::TooManyIterations, maxIterations);
 }
 
 NewtonStepSolver::CgOutcome NewtonStepSolver::preconditionedCg(const Vector& b, double tau, Vector& p) {

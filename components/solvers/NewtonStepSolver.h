@@ -42,6 +42,7 @@
 
 #include "components/solvers/AmgPreconditioner.h"
 #include "components/solvers/SparseDirectSolver.h"
+#include "framework/mechanics/Minimizer.h"
 
 namespace sutura {
 
@@ -70,6 +71,15 @@ struct NewtonStepOptions {
   std::vector<int> components;
 };
 
+// One trust-region step (NewtonStepSolver::solveInTrustRegion).
+struct TrustRegionStep {
+  double normM = 0;                // |p|_M
+  double modelChange = 0;          // m(p) = -b.p + p.H p / 2, J (negative: the model decreases)
+  bool onBoundary = false;         // |p|_M = radius (stopped there)
+  bool negativeCurvature = false;  // CG met d.H d <= 0 and followed d to the boundary
+  int cgIterations = 0;
+};
+
 struct NewtonStepStatistics {
   long factorizations = 0;                            // numerical factorisations, shifted ones included
   long shiftedFactorizations = 0;                     // factorisations of H + tau diag|H|
@@ -88,6 +98,16 @@ struct NewtonStepStatistics {
   double amgOperatorComplexity = 0;  // last hierarchy: sum nnz(A_l) / nnz(A_0)
 };
 
+// The linear solver's part of a solve report (used, CG iterations, setup time, size).
+inline void reportLinearSolver(const NewtonStepStatistics& st, SolveReport& report) {
+  report.linearSolveSeconds = st.seconds;
+  report.factorizations = st.factorizations;
+  report.linearSolver = toString(st.kind);
+  report.krylovIterations = st.krylovIterations;
+  report.linearSetupSeconds = st.setupSeconds;
+  report.linearSolverNonzeros = st.solverNonzeros;
+}
+
 class NewtonStepSolver {
  public:
   explicit NewtonStepSolver(NewtonStepOptions options);
@@ -98,6 +118,17 @@ class NewtonStepSolver {
   // p with (H + shift() diag|H|) p = b.
   bool solve(const Vector& b, Vector& p);
   double shift() const { return shift_; }
+  // Trust region (Steihaug-Toint truncated CG): p approximately minimising the model
+  // m(p) = -b.p + 1/2 p.H p over |p|_M <= radius, with the norm |p|_M = sqrt(p.M p) of the
+  // preconditioner M: the factor or hierarchy of H + tau diag|H| (tau >= 0 the smallest
+  // shift on the ladder that makes it positive definite; an earlier Hessian's with a reused
+  // factorisation). CG runs on H itself, unshifted, and stops at the inexact-Newton tolerance,
+  // on the boundary, or at a direction of non-positive curvature, which it follows to the
+  // boundary: where H is indefinite the step uses that direction instead of shifting it away.
+  // With M = H (positive definite, fresh factor), the first CG iterate is the Newton step.
+  // radius = infinity: no bound, except along a direction of non-positive curvature, which
+  // is followed to |M^-1 b|_M (the norm of the preconditioned step).
+  bool solveInTrustRegion(const Vector& b, double radius, Vector& p, TrustRegionStep& step);
   // The matrix to use instead of a Hessian that is not positive definite, for the same
   // iterate (null when it cannot be had); it must stay alive until the next setHessian().
   void setIndefiniteFallback(std::function<const SparseMatrix*()> fallback) {
@@ -125,8 +156,11 @@ class NewtonStepSolver {
   void setDiagonal();  // diagonal_ of H_
   // amg: the hierarchy of H + tau diag|H|; the solve by AMG-CG.
   bool setupAmg(double tau);
+  bool setupAmgFrom(double tau);  // setupAmg(tau), the shift raised while the setup fails
   bool solveAmg(const Vector& b, Vector& p);
   bool precondition(const Vector& r, Vector& z);
+  enum class SteihaugOutcome { Done, TooManyIterations, PreconditionerIndefinite, Failed };
+  SteihaugOutcome steihaugCg(const Vector& b, double radius, Vector& p, TrustRegionStep& step);
 
   NewtonStepOptions options_;
   SparseDirectSolver direct_;

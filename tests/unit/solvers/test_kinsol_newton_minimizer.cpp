@@ -37,7 +37,7 @@ TEST_P(KinsolQuadratic, ReachesTheDirectSolveMinimizer) {
   EXPECT_EQ(int(r.history.size()), r.iterations);
   EXPECT_GT(r.iterations, 0);
   if (GetParam() == KinsolStrategy::LineSearch || GetParam() == KinsolStrategy::None ||
-      GetParam() == KinsolStrategy::Energy) {
+      GetParam() == KinsolStrategy::Energy || GetParam() == KinsolStrategy::TrustRegion) {
     EXPECT_EQ(r.iterations, 1) << "Newton on a quadratic: exact in one step";
   } else if (GetParam() == KinsolStrategy::Picard) {
     EXPECT_LE(r.iterations, 2) << "Picard with the exact constant Hessian";
@@ -48,7 +48,7 @@ TEST_P(KinsolQuadratic, ReachesTheDirectSolveMinimizer) {
 INSTANTIATE_TEST_SUITE_P(AllStrategies, KinsolQuadratic,
                          ::testing::Values(KinsolStrategy::LineSearch, KinsolStrategy::None,
                                            KinsolStrategy::Energy, KinsolStrategy::Picard,
-                                           KinsolStrategy::FixedPoint),
+                                           KinsolStrategy::FixedPoint, KinsolStrategy::TrustRegion),
                          [](const auto& info) { return std::string(toString(info.param)); });
 
 TEST(KinsolNewtonMinimizer, CholmodKluAndLdltGiveTheSameAnswer) {
