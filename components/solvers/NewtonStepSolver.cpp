@@ -368,6 +368,15 @@ NewtonStepSolver::SteihaugOutcome NewtonStepSolver::steihaugCg(const Vector& b, 
   for (int k = 1; k <= maxIterations; ++k) {
     Ad.noalias() = H * d;
     const double curvature = d.dot(Ad);
+    // A hierarchy is only a valid (positive definite) preconditioner when the matrix it was
+    // built on is: non-positive curvature of H + tau diag|H| along d proves that one is not,
+    // and its V-cycle may then be close to singular (steps of metres at a small |p|_M). The
+    // shift goes up instead. A Cholesky factor needs no such test: it exists only when its
+    // matrix is positive definite.
+    if (amg_ && !(curvature + amgShift_ * d.dot(diagonal_.cwiseProduct(d)) > 0)) {
+      stats_.krylovIterations += k;
+      return SteihaugOutcome::PreconditionerIndefinite;
+    }
     if (!(curvature > 0)) {  // the model is unbounded below along d: to the boundary
       step.negativeCurvature = true;
       toBoundary(std::max(curvatureRadius, std::sqrt(pMp)));

@@ -6,6 +6,8 @@
 #include <unistd.h>
 #include <filesystem>
 
+#include <Eigen/SparseCholesky>
+
 #include "components/solvers/AmgPreconditioner.h"
 #include "components/solvers/KinsolNewtonMinimizer.h"
 #include "components/solvers/NewtonStepSolver.h"
@@ -141,6 +143,35 @@ TEST(AmgSolver, IndefiniteSystemIsShiftedOrRefusedNeverSolvedSilently) {
     EXPECT_FALSE(s.solve(e.b, p));
     EXPECT_NE(s.lastError().find("not positive definite"), std::string::npos) << s.lastError();
   }
+}
+
+// Trust region on AMG: a V-cycle is a valid (positive definite) preconditioner only for a
+// positive definite matrix. On an indefinite Hessian the hierarchy of H itself can be close
+// to singular, and a step bounded in its norm could then be metres long; the shift goes up
+// until CG finds no non-positive curvature of H + tau diag|H|, and the step stays that of
+// a shifted Newton system's scale.
+TEST(AmgSolver, TrustRegionStepsOnAnIndefiniteHessianUseAShiftedPositiveDefiniteHierarchy) {
+  Elasticity e;
+  SparseMatrix A = e.H;
+  for (int i = 0; i < A.rows(); ++i) A.coeffRef(i, i) -= 0.3 * e.H.coeff(i, i);
+  const std::vector<int> c = unknownComponents(e.block->map.P);
+  NewtonStepOptions o = amgOptions(c, /*shift=*/true);
+  NewtonStepSolver s(o);
+  ASSERT_TRUE(s.setHessian(A));
+  Vector p;
+  TrustRegionStep step;
+  ASSERT_TRUE(s.solveInTrustRegion(e.b, std::numeric_limits<double>::infinity(), p, step)) << s.lastError();
+  EXPECT_GT(s.shift(), 0) << "the hierarchy of the indefinite H itself is not a preconditioner";
+  EXPECT_TRUE(std::isfinite(step.normM));
+  EXPECT_LT(step.modelChange, 0);
+  EXPECT_NEAR(step.modelChange, -e.b.dot(p) + 0.5 * p.dot(A * p), 1e-9 * std::abs(step.modelChange));
+  // Not longer than the step of the shifted system itself, (A + tau diag|A|)^-1 b, by more
+  // than the radius allows: |p|_M <= |M^-1 b|_M, so within a small factor in the 2-norm.
+  SparseMatrix shifted = A;
+  for (int i = 0; i < A.rows(); ++i) shifted.coeffRef(i, i) += s.shift() * std::abs(A.coeff(i, i));
+  Eigen::SimplicialLDLT<SparseMatrix> ldlt(shifted);
+  const Vector reference = ldlt.solve(e.b);
+  EXPECT_LT(p.norm(), 10 * reference.norm());
 }
 
 TEST(AmgSolver, AutoPicksCholmodBelowTheThresholdAndAmgFromIt) {
