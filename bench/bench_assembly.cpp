@@ -12,7 +12,8 @@
 //   OMP_NUM_THREADS=1 build/bin/bench_assembly   one core (the 0.3 s target at 100k)
 //   build/bin/bench_assembly --profile 100000    only Hessian assemblies (200 of them, after the
 //                                                setup), for `perf record`
-//   build/bin/bench_assembly --profile-setup 100000   only scatter plans (20 of them)
+//   build/bin/bench_assembly --profile-setup 100000   only the setup: constraint maps, then scatter
+//                                                     plans (20 of each)
 //
 // Each figure is the median of several repetitions (10 up to 100k tetrahedra, 3 at 1M; after one
 // warm-up call, which also copies the Hessian pattern), in process CPU seconds (on a machine shared
@@ -115,8 +116,10 @@ void run(long long targetTets, Profile profile) {
   const Timing tConstraints = median(profile != Profile::None ? 1 : reps, [&] { constraints.build(); });
   const AffineMap& map = constraints.map();
   if (profile == Profile::Setup) {
+    const Timing tc = median(20, [&] { constraints.build(); });
     const Timing t = median(20, [&] { ReducedSystem probe({&term}, map); });
-    std::printf("%9d tets: 20 scatter plans, median %.4f s CPU\n", mesh.tetCount(), t.cpu);
+    std::printf("%9d tets: 20 constraint maps, median %.4f s CPU; 20 scatter plans, median %.4f s CPU\n",
+                mesh.tetCount(), tc.cpu, t.cpu);
     return;
   }
   const Timing tPlan =

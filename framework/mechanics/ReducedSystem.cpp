@@ -188,11 +188,18 @@ ReducedSystem::ReducedSystem(std::vector<const EnergyTerm*> terms, const AffineM
   const Eigen::SparseMatrix<double, Eigen::RowMajor, int> rows = map_.P;
   Plan& plan = *plan_;
 
-  // 1. Per element: unknowns, kind, rows of P of General elements.
+  // 1. Per element: unknowns, kind, rows of P of General elements. One pass over the
+  //    element's rows of P finds its unknowns and whether it is a Selection (or Blocks)
+  //    element; only General elements (a few: plane and follow nodes) go over their rows
+  //    again to record their entries.
+  const int* rowStart = rows.outerIndexPtr();
+  const int* rowColumn = rows.innerIndexPtr();
+  const double* rowValue = rows.valuePtr();
   std::vector<int> localStamp(n, -1), localOf(n, 0);
   int stamp = 0;  // element number over all terms
-  std::vector<int> coordinateStart, entryLocal;
-  std::vector<double> entryWeight;
+  constexpr int kMaxUnknowns = 255;
+  int local[kMaxUnknowns];
+  unsigned char localCoordinate[kMaxUnknowns];
   for (const EnergyTerm* term : terms_) {
     if (!term) throw std::logic_error("ReducedSystem: null energy term");
     Plan::TermPlan t;
@@ -205,55 +212,58 @@ ReducedSystem::ReducedSystem(std::vector<const EnergyTerm*> terms, const AffineM
     t.unknownStart.push_back(0);
     t.unknowns.reserve(static_cast<std::size_t>(m) * elements);
     t.coordOf.reserve(static_cast<std::size_t>(m) * elements);
+    adviseHugePages(t.unknowns.data(), sizeof(int) * t.unknowns.capacity());  // before the first touch
+    adviseHugePages(t.coordOf.data(), t.coordOf.capacity());
     t.kind.reserve(elements);
     t.general.reserve(elements);
     t.coordinateStart.push_back(0);
     for (int e = 0; e < elements; ++e, ++stamp) {
       const int* nodes = term->elementNodes(e);
-      const int u0 = static_cast<int>(t.unknowns.size());
       bool selection = true;
-      coordinateStart.clear();
-      entryLocal.clear();
-      entryWeight.clear();
+      int u = 0;
       for (int a = 0; a < t.k; ++a)
         for (int d = 0; d < 3; ++d) {
-          const int coordinate = 3 * a + d;
-          int count = 0;
-          for (decltype(rows)::InnerIterator it(rows, 3 * nodes[a] + d); it; ++it, ++count) {
-            const int j = it.col();
-            if (localStamp[j] != stamp) {
-              localStamp[j] = stamp;
-              localOf[j] = static_cast<int>(t.unknowns.size()) - u0;
-              t.unknowns.push_back(j);
-              t.coordOf.push_back(static_cast<unsigned char>(coordinate));
-            } else {
+          const int row = 3 * nodes[a] + d;
+          const int q0 = rowStart[row], q1 = rowStart[row + 1];
+          if (q1 - q0 > 1) selection = false;
+          for (int q = q0; q < q1; ++q) {
+            const int j = rowColumn[q];
+            if (rowValue[q] != 1.0) selection = false;
+            if (localStamp[j] == stamp) {
               selection = false;  // an unknown shared by two coordinates
+              continue;
             }
-            if (it.value() != 1.0) selection = false;
-            entryLocal.push_back(localOf[j]);
-            entryWeight.push_back(it.value());
+            if (u == kMaxUnknowns) throw std::logic_error("ReducedSystem: element with too many unknowns");
+            localStamp[j] = stamp;
+            localOf[j] = u;
+            local[u] = j;
+            localCoordinate[u] = static_cast<unsigned char>(3 * a + d);
+            ++u;
           }
-          if (count > 1) selection = false;
-          coordinateStart.push_back(static_cast<int>(entryLocal.size()));
         }
-      const int u = static_cast<int>(t.unknowns.size()) - u0;
-      if (u > 255) throw std::logic_error("ReducedSystem: element with too many unknowns");
+      const int u0 = static_cast<int>(t.unknowns.size());
+      t.unknowns.insert(t.unknowns.end(), local, local + u);
+      t.coordOf.insert(t.coordOf.end(), localCoordinate, localCoordinate + u);
       t.unknownStart.push_back(u0 + u);
       t.maxUnknowns = std::max(t.maxUnknowns, u);
       bool blocks = selection && u == m;
       for (int a = 0; blocks && a < t.k; ++a)
-        blocks = t.unknowns[u0 + 3 * a + 1] == t.unknowns[u0 + 3 * a] + 1 &&
-                 t.unknowns[u0 + 3 * a + 2] == t.unknowns[u0 + 3 * a] + 2;
+        blocks = local[3 * a + 1] == local[3 * a] + 1 && local[3 * a + 2] == local[3 * a] + 2;
       t.kind.push_back(!selection ? Plan::General : blocks ? Plan::Blocks : Plan::Selection);
       if (selection) {
         t.general.push_back(-1);
         continue;
       }
       t.general.push_back(static_cast<int>(t.coordinateStart.size() - 1) / m);
-      const int base = static_cast<int>(t.entryLocal.size());
-      for (int c : coordinateStart) t.coordinateStart.push_back(base + c);
-      t.entryLocal.insert(t.entryLocal.end(), entryLocal.begin(), entryLocal.end());
-      t.entryWeight.insert(t.entryWeight.end(), entryWeight.begin(), entryWeight.end());
+      for (int a = 0; a < t.k; ++a)
+        for (int d = 0; d < 3; ++d) {
+          const int row = 3 * nodes[a] + d;
+          for (int q = rowStart[row]; q < rowStart[row + 1]; ++q) {
+            t.entryLocal.push_back(localOf[rowColumn[q]]);
+            t.entryWeight.push_back(rowValue[q]);
+          }
+          t.coordinateStart.push_back(static_cast<int>(t.entryLocal.size()));
+        }
     }
     plan.maxElementSize = std::max(plan.maxElementSize, m);
     plan.maxUnknowns = std::max(plan.maxUnknowns, t.maxUnknowns);
@@ -273,8 +283,11 @@ ReducedSystem::ReducedSystem(std::vector<const EnergyTerm*> terms, const AffineM
   for (const Plan::TermPlan& t : plan.terms)
     for (int j : t.unknowns) ++incidenceStart[j + 1];
   for (int j = 0; j < n; ++j) incidenceStart[j + 1] += incidenceStart[j];
-  std::vector<int> incidenceElement(incidenceStart[n]);
-  std::vector<unsigned char> incidenceLocal(incidenceStart[n]);
+  // Every entry is written by the fill below: allocated without zeroing, huge pages asked for.
+  std::unique_ptr<int[]> incidenceElement(new int[incidenceStart[n]]);
+  std::unique_ptr<unsigned char[]> incidenceLocal(new unsigned char[incidenceStart[n]]);
+  adviseHugePages(incidenceElement.get(), sizeof(int) * incidenceStart[n]);
+  adviseHugePages(incidenceLocal.get(), incidenceStart[n]);
   {
     std::vector<long long> fill(incidenceStart.begin(), incidenceStart.end() - 1);
     for (int ti = 0; ti < termCount; ++ti) {
@@ -295,7 +308,7 @@ ReducedSystem::ReducedSystem(std::vector<const EnergyTerm*> terms, const AffineM
     if (incidenceStart[j + 2] - incidenceStart[j + 1] != c ||
         incidenceStart[j + 3] - incidenceStart[j + 2] != c)
       continue;
-    const int* e0 = incidenceElement.data() + incidenceStart[j];
+    const int* e0 = incidenceElement.get() + incidenceStart[j];
     sameRows[j] = std::equal(e0, e0 + c, e0 + c) && std::equal(e0, e0 + c, e0 + 2 * c);
   }
   for (Plan::TermPlan& t : plan.terms) {
@@ -311,6 +324,8 @@ ReducedSystem::ReducedSystem(std::vector<const EnergyTerm*> terms, const AffineM
           t.kind[e] == Plan::Blocks ? t.k * (t.k + 1) / 2 : static_cast<long long>(u) * (u + 1) / 2;
       t.positionStart.push_back(t.positionStart.back() + count);
     }
+    t.positions.reserve(t.positionStart.back());
+    adviseHugePages(t.positions.data(), sizeof(int) * t.positions.capacity());
     t.positions.assign(t.positionStart.back(), -1);
   }
 
@@ -336,31 +351,65 @@ ReducedSystem::ReducedSystem(std::vector<const EnergyTerm*> terms, const AffineM
   int* inner = plan.inner.get();
   plan.diagonal.resize(n);
   {
-    std::vector<int> rowStamp(n, -1), slotOf(n, 0), column;
+    std::vector<int> rowStamp(n, -1), slotOf(n, 0), column, heads;
     auto element = [&](long long q, int& ti) -> Plan::TermPlan& {
       while (incidenceElement[q] >= termStart[ti + 1]) ++ti;  // entries are in term order
       return plan.terms[ti];
     };
     int reuseUntil = -1;  // columns up to this one have the rows of the previous column
+    int skipUntil = -1;   // columns up to this one have no element pair to place (see below)
     for (int j = 0; j < n; ++j) {
       int ti = 0;
       const bool reuse = j <= reuseUntil;
       if (sameRows[j]) reuseUntil = std::max(reuseUntil, j + 2);
-      if (!reuse) column.clear();
-      for (long long q = incidenceStart[j]; !reuse && q < incidenceStart[j + 1]; ++q) {
+      // A node column with the same elements as the next two (sameRows): those columns are the
+      // node's second and third unknowns in Blocks elements, whose blocks are placed with the
+      // node column's; they only take its rows.
+      const bool skip = j <= skipUntil;
+      // Column j's elements all Blocks, j the first unknown of its node in each: the rows are
+      // whole nodes (triples i, i + 1, i + 2), found and sorted by their first unknowns only.
+      bool nodeColumn = !skip;
+      for (long long q = incidenceStart[j]; nodeColumn && q < incidenceStart[j + 1]; ++q) {
         const Plan::TermPlan& t = element(q, ti);
-        const int e = incidenceElement[q] - termStart[ti];
-        const int* unknowns = t.unknowns.data() + t.unknownStart[e];
-        const int u = t.unknownStart[e + 1] - t.unknownStart[e];
-        for (int a = 0; a < u; ++a) {
-          const int i = unknowns[a];
-          if (rowStamp[i] != j) {
-            rowStamp[i] = j;
-            column.push_back(i);
+        nodeColumn =
+            incidenceLocal[q] % 3 == 0 && t.kind[incidenceElement[q] - termStart[ti]] == Plan::Blocks;
+      }
+      ti = 0;
+      if (!reuse) {
+        column.clear();
+        if (nodeColumn) {
+          heads.clear();
+          for (long long q = incidenceStart[j]; q < incidenceStart[j + 1]; ++q) {
+            const Plan::TermPlan& t = element(q, ti);
+            const int e = incidenceElement[q] - termStart[ti];
+            const int* unknowns = t.unknowns.data() + t.unknownStart[e];
+            for (int a = 0; a < t.k; ++a) {
+              const int i = unknowns[3 * a];
+              if (rowStamp[i] != j) {
+                rowStamp[i] = j;
+                heads.push_back(i);
+              }
+            }
           }
+          std::sort(heads.begin(), heads.end());
+          for (int i : heads) column.insert(column.end(), {i, i + 1, i + 2});
+        } else {
+          for (long long q = incidenceStart[j]; q < incidenceStart[j + 1]; ++q) {
+            const Plan::TermPlan& t = element(q, ti);
+            const int e = incidenceElement[q] - termStart[ti];
+            const int* unknowns = t.unknowns.data() + t.unknownStart[e];
+            const int u = t.unknownStart[e + 1] - t.unknownStart[e];
+            for (int a = 0; a < u; ++a) {
+              const int i = unknowns[a];
+              if (rowStamp[i] != j) {
+                rowStamp[i] = j;
+                column.push_back(i);
+              }
+            }
+          }
+          std::sort(column.begin(), column.end());
         }
       }
-      if (!reuse) std::sort(column.begin(), column.end());
       const int first = outer[j];
       int r = 0;
       for (; r < static_cast<int>(column.size()) && column[r] < j; ++r) {
@@ -371,6 +420,8 @@ ReducedSystem::ReducedSystem(std::vector<const EnergyTerm*> terms, const AffineM
       plan.diagonal[j] = first + r;
       std::copy(column.begin(), column.end(), inner + first);
       outer[j + 1] = first + static_cast<int>(column.size());
+      if (nodeColumn && sameRows[j]) skipUntil = j + 2;
+      if (skip) continue;
       ti = 0;
       for (long long q = incidenceStart[j]; q < incidenceStart[j + 1]; ++q) {
         Plan::TermPlan& t = element(q, ti);
@@ -396,8 +447,8 @@ ReducedSystem::ReducedSystem(std::vector<const EnergyTerm*> terms, const AffineM
   }
   std::vector<unsigned char>().swap(sameRows);
   std::vector<long long>().swap(incidenceStart);
-  std::vector<int>().swap(incidenceElement);
-  std::vector<unsigned char>().swap(incidenceLocal);
+  incidenceElement.reset();
+  incidenceLocal.reset();
 
   // The inner array keeps its upper-bound allocation: the pages beyond outer[n] were never
   // touched and cost nothing, where a realloc to the exact size copied the whole array (twice
