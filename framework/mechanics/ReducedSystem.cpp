@@ -8,8 +8,10 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
+#include <functional>
 #include <limits>
 #include <new>
+#include <queue>
 #include <stdexcept>
 
 #ifdef _OPENMP
@@ -54,6 +56,7 @@ struct ReducedSystem::Plan {
     std::vector<long long> positionStart;   // per element: range in `positions`
     std::vector<int> positions;             // CSC value indices (see Kind)
     std::vector<std::vector<int>> colours;  // blocks (of kBlockSize consecutive elements) per colour
+    std::vector<std::vector<int>> serial;   // one list: the blocks in their order on one thread
     int maxUnknowns = 0;
   };
   std::vector<TermPlan> terms;
@@ -91,33 +94,45 @@ constexpr int kParallelElements = 8192;
 
 inline long long triangleIndex(int a, int b) { return static_cast<long long>(b) * (b + 1) / 2 + a; }
 
-// Greedy colouring of the blocks, first-fit in block order. The colours already used around
-// each unknown are a 64-bit mask (one linear pass); more than 64 colours, which needs a
-// pathological mesh order, falls back to lists.
-std::vector<std::vector<int>> colourBlocks(const ReducedSystem::Plan::TermPlan& t, int unknownCount) {
+// The distinct unknowns of each block (block b's are touched[touchedStart[b] ..
+// touchedStart[b + 1]), in order of first appearance.
+struct BlockUnknowns {
+  std::vector<int> touchedStart, touched;
+};
+
+BlockUnknowns blockUnknowns(const ReducedSystem::Plan::TermPlan& t, int unknownCount) {
   const int elements = static_cast<int>(t.unknownStart.size()) - 1;
   const int blocks = (elements + kBlockSize - 1) / kBlockSize;
-  std::vector<std::vector<int>> colours;
+  BlockUnknowns u;
+  u.touchedStart.reserve(blocks + 1);
+  u.touchedStart.push_back(0);
   std::vector<int> stamp(unknownCount, -1);
-  std::vector<int> touched;
-  auto touchedBy = [&](int b) {
-    touched.clear();
+  for (int b = 0; b < blocks; ++b) {
     const int first = t.unknownStart[b * kBlockSize];
     const int last = t.unknownStart[std::min(elements, (b + 1) * kBlockSize)];
     for (int q = first; q < last; ++q) {
       const int j = t.unknowns[q];
       if (stamp[j] != b) {
         stamp[j] = b;
-        touched.push_back(j);
+        u.touched.push_back(j);
       }
     }
-  };
+    u.touchedStart.push_back(static_cast<int>(u.touched.size()));
+  }
+  return u;
+}
+
+// Greedy colouring of the blocks, first-fit in block order. The colours already used around
+// each unknown are a 64-bit mask (one linear pass); more than 64 colours, which needs a
+// pathological mesh order, falls back to lists.
+std::vector<std::vector<int>> colourBlocks(const BlockUnknowns& u, int unknownCount) {
+  const int blocks = static_cast<int>(u.touchedStart.size()) - 1;
+  std::vector<std::vector<int>> colours;
   std::vector<std::uint64_t> mask(unknownCount, 0);
   bool overflow = false;
   for (int b = 0; b < blocks && !overflow; ++b) {
-    touchedBy(b);
     std::uint64_t taken = 0;
-    for (int j : touched) taken |= mask[j];
+    for (int q = u.touchedStart[b]; q < u.touchedStart[b + 1]; ++q) taken |= mask[u.touched[q]];
     if (~taken == 0) {
       overflow = true;
       break;
@@ -125,18 +140,17 @@ std::vector<std::vector<int>> colourBlocks(const ReducedSystem::Plan::TermPlan& 
     const int colour = __builtin_ctzll(~taken);
     if (colour == static_cast<int>(colours.size())) colours.emplace_back();
     colours[colour].push_back(b);
-    for (int j : touched) mask[j] |= std::uint64_t(1) << colour;
+    for (int q = u.touchedStart[b]; q < u.touchedStart[b + 1]; ++q)
+      mask[u.touched[q]] |= std::uint64_t(1) << colour;
   }
   if (!overflow) return colours;
 
   colours.clear();
-  std::fill(stamp.begin(), stamp.end(), -1);
   std::vector<std::vector<int>> coloursOfUnknown(unknownCount);
   std::vector<int> mark;  // mark[c] == b: colour c is taken for block b
   for (int b = 0; b < blocks; ++b) {
-    touchedBy(b);
-    for (int j : touched)
-      for (int c : coloursOfUnknown[j]) mark[c] = b;
+    for (int q = u.touchedStart[b]; q < u.touchedStart[b + 1]; ++q)
+      for (int c : coloursOfUnknown[u.touched[q]]) mark[c] = b;
     int colour = 0;
     while (colour < static_cast<int>(colours.size()) && mark[colour] == b) ++colour;
     if (colour == static_cast<int>(colours.size())) {
@@ -144,9 +158,53 @@ std::vector<std::vector<int>> colourBlocks(const ReducedSystem::Plan::TermPlan& 
       mark.push_back(-1);
     }
     colours[colour].push_back(b);
-    for (int j : touched) coloursOfUnknown[j].push_back(colour);
+    for (int q = u.touchedStart[b]; q < u.touchedStart[b + 1]; ++q)
+      coloursOfUnknown[u.touched[q]].push_back(colour);
   }
   return colours;
+}
+
+// The order of the blocks on one thread: every unknown receives the contributions of the
+// blocks touching it in the order the colours give (colour by colour, blocks in increasing
+// order within a colour), so the results are the bits of the coloured, parallel order; but
+// among the orders that do so, the one closest to block order (always the lowest-numbered
+// block whose predecessors are done), so that consecutive blocks share their Hessian value
+// lines instead of sweeping the whole value array once per colour. Kahn's algorithm without
+// an explicit graph: per unknown, the list of its blocks in colour order and a cursor on the
+// next one; a block is ready when it is the next block of each of its unknowns.
+std::vector<int> serialOrder(const BlockUnknowns& u, const std::vector<std::vector<int>>& colours,
+                             int unknownCount) {
+  const int blocks = static_cast<int>(u.touchedStart.size()) - 1;
+  std::vector<int> listStart(static_cast<std::size_t>(unknownCount) + 1, 0);
+  for (int j : u.touched) ++listStart[j + 1];
+  for (int j = 0; j < unknownCount; ++j) listStart[j + 1] += listStart[j];
+  std::vector<int> list(u.touched.size());
+  std::vector<int> next(listStart.begin(), listStart.end() - 1);  // per unknown: cursor in its list
+  for (const std::vector<int>& colour : colours)
+    for (int b : colour)
+      for (int q = u.touchedStart[b]; q < u.touchedStart[b + 1]; ++q) list[next[u.touched[q]]++] = b;
+  std::copy(listStart.begin(), listStart.end() - 1, next.begin());
+  std::vector<int> waiting(blocks, 0);  // unknowns of the block whose next block it is not yet
+  for (int b = 0; b < blocks; ++b)
+    for (int q = u.touchedStart[b]; q < u.touchedStart[b + 1]; ++q)
+      if (list[next[u.touched[q]]] != b) ++waiting[b];
+  std::priority_queue<int, std::vector<int>, std::greater<int>> ready;
+  for (int b = 0; b < blocks; ++b)
+    if (waiting[b] == 0) ready.push(b);
+  std::vector<int> order;
+  order.reserve(blocks);
+  while (!ready.empty()) {
+    const int b = ready.top();
+    ready.pop();
+    order.push_back(b);
+    for (int q = u.touchedStart[b]; q < u.touchedStart[b + 1]; ++q) {
+      const int j = u.touched[q];
+      if (++next[j] < listStart[j + 1] && --waiting[list[next[j]]] == 0) ready.push(list[next[j]]);
+    }
+  }
+  if (static_cast<int>(order.size()) != blocks)
+    throw std::logic_error("ReducedSystem: block order incomplete");
+  return order;
 }
 
 // Prefetches (for writing) the Hessian value lines that Blocks element e scatters into:
@@ -454,7 +512,11 @@ ReducedSystem::ReducedSystem(std::vector<const EnergyTerm*> terms, const AffineM
   // touched and cost nothing, where a realloc to the exact size copied the whole array (twice
   // the setup at 10k tetrahedra). No value array: the pattern has none, hessian() gives H its own.
   plan.nonZeros = outer[n];
-  for (Plan::TermPlan& t : plan.terms) t.colours = colourBlocks(t, n);
+  for (Plan::TermPlan& t : plan.terms) {
+    const BlockUnknowns u = blockUnknowns(t, n);
+    t.colours = colourBlocks(u, n);
+    t.serial.assign(1, serialOrder(u, t.colours, n));
+  }
 }
 
 ReducedSystem::~ReducedSystem() = default;
@@ -504,9 +566,17 @@ bool ReducedSystem::assemble(const Vector& X, double* value, Vector* g, double* 
     std::vector<double> elementValue(value ? elements : 0, 0.0);
     bool termFeasible = true;
 
-    for (const std::vector<int>& colour : t.colours) {
+    // One thread (a small term, or OMP_NUM_THREADS=1): the blocks in their serial order, which
+    // gives every value the bits of the coloured order (serialOrder()) with fewer cache misses.
+    bool serial = elements < kParallelElements;
+#ifdef _OPENMP
+    serial = serial || omp_get_max_threads() == 1;
+#else
+    serial = true;
+#endif
+    for (const std::vector<int>& colour : serial ? t.serial : t.colours) {
       const int count = static_cast<int>(colour.size());
-#pragma omp parallel reduction(&& : termFeasible) reduction(+ : projected) if (count > 1 && elements >= kParallelElements)
+#pragma omp parallel reduction(&& : termFeasible) reduction(+ : projected) if (!serial && count > 1)
       {
         std::vector<double> xe(m), ge(m), he(wantHessian ? m * m : 0);
         std::vector<double> gr(t.maxUnknowns), hr(wantHessian ? t.maxUnknowns * t.maxUnknowns : 0);
