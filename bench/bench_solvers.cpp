@@ -3,9 +3,12 @@
 // base z = 0 clamped, gravity along -y), for each solver and each KINSOL linear solver.
 // Times are also given as ratios to the first solver of the list (by default KINSOL with the
 // energy line search and CG on a reused CHOLMOD factorisation), measured in the same run.
-// Solver names: kinsol-[reuse-][energy-|none-]{cholmod,klu,ldlt} (KINSOL's own line search
-// unless energy/none; reuse = reuseFactorization), dr-{kinetic,adaptive},
-// cg-{analytic,forwardDifference}; "facts" = numerical factorisations.
+// Solver names: kinsol-[reuse-][energy-|none-]{cholmod,klu,ldlt,amg,auto} (KINSOL's own line
+// search unless energy/none; reuse = reuseFactorization, which amg ignores; amg = CG
+// preconditioned by a BoomerAMG V-cycle, set up per Hessian; auto = cholmod below
+// kAutoAmgUnknowns unknowns and amg from there on, with the energy strategy only, cholmod
+// otherwise), dr-{kinetic,adaptive}, cg-{analytic,forwardDifference}; "facts" = numerical
+// factorisations or AMG setups.
 //
 //   bench_solvers [--tets 10000,100000] [--solvers kinsol-reuse-energy-cholmod,...] [--force 1e-8]
 //                 [--time-limit 600]
@@ -27,6 +30,7 @@
 #include <functional>
 #include <memory>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -42,15 +46,10 @@ namespace {
 struct Settings {
   std::vector<int> tets{10000, 100000};
   // The first one is the reference of the ratios and distances.
-  std::vector<std::string> solvers{"kinsol-reuse-energy-cholmod",
-                                   "kinsol-energy-cholmod",
-                                   "kinsol-cholmod",
-                                   "kinsol-klu",
-                                   "kinsol-ldlt",
-                                   "dr-kinetic",
-                                   "dr-adaptive",
-                                   "cg-analytic",
-                                   "cg-forwardDifference"};
+  std::vector<std::string> solvers{
+      "kinsol-reuse-energy-cholmod", "kinsol-energy-cholmod", "kinsol-cholmod", "kinsol-klu",  "kinsol-ldlt",
+      "kinsol-energy-amg",           "kinsol-energy-auto",    "dr-kinetic",     "dr-adaptive", "cg-analytic",
+      "cg-forwardDifference"};
   double force = 1e-8;     // N
   double timeLimit = 600;  // s, for DR and CG (KINSOL is not interrupted)
 };
@@ -75,7 +74,7 @@ double currentRssMb() {
 
 std::unique_ptr<Minimizer> makeSolver(const std::string& name, const StoppingCriteria& stop) {
   if (name.rfind("kinsol-", 0) == 0) {
-    // kinsol-[energy-|none-]{cholmod,klu,ldlt}: KINSOL's line search unless named.
+    // kinsol-[reuse-][energy-|none-]{cholmod,klu,ldlt,amg,auto}: KINSOL's line search unless named.
     KinsolOptions o;
     o.stop = stop;
     std::string kind = name.substr(7);
@@ -91,9 +90,19 @@ std::unique_ptr<Minimizer> makeSolver(const std::string& name, const StoppingCri
       o.strategy = KinsolStrategy::None;
       kind = kind.substr(5);
     }
-    o.linearSolver = kind == "klu"    ? LinearSolverKind::Klu
-                     : kind == "ldlt" ? LinearSolverKind::Ldlt
-                                      : LinearSolverKind::Cholmod;
+    if (kind == "cholmod")
+      o.linearSolver = LinearSolverKind::Cholmod;
+    else if (kind == "klu")
+      o.linearSolver = LinearSolverKind::Klu;
+    else if (kind == "ldlt")
+      o.linearSolver = LinearSolverKind::Ldlt;
+    else if (kind == "amg")
+      o.linearSolver = LinearSolverKind::Amg;
+    else if (kind == "auto")
+      o.linearSolver = LinearSolverKind::Auto;
+    else
+      throw std::invalid_argument("bench_solvers: unknown linear solver '" + kind + "' in solver '" + name +
+                                  "' (cholmod, klu, ldlt, amg, auto)");
     return std::make_unique<KinsolNewtonMinimizer>(o);
   }
   if (name.rfind("dr-", 0) == 0) {
@@ -250,7 +259,7 @@ Settings parse(int argc, char** argv) {
       std::fprintf(
           stderr,
           "usage: bench_solvers [--tets 10000,100000] [--solvers kinsol-reuse-energy-cholmod,kinsol-cholmod,kinsol-klu,kinsol-ldlt,"
-          "kinsol-energy-cholmod,kinsol-none-cholmod,dr-kinetic,dr-adaptive,cg-analytic,cg-forwardDifference] "
+          "kinsol-energy-cholmod,kinsol-none-cholmod,kinsol-energy-amg,kinsol-energy-auto,dr-kinetic,dr-adaptive,cg-analytic,cg-forwardDifference] "
           "[--force N] [--time-limit s]\n");
       std::exit(2);
     }
@@ -304,6 +313,13 @@ int main(int argc, char** argv) {
               perIt / (cg->out.seconds / cg->out.iterations), cg->out.iterations, perIt * cg->out.iterations,
               reference ? perIt * cg->out.iterations / reference->out.seconds : NAN);
         std::printf("\n");
+      }
+      if (solver.size() > 5 && solver.compare(solver.size() - 5, 5, "-auto") == 0 && r.out.unknowns > 0) {
+        const bool energy = solver.find("-energy-") != std::string::npos;
+        const LinearSolverKind kind =
+            resolveLinearSolver(autoForStrategy(LinearSolverKind::Auto, energy), r.out.unknowns);
+        std::printf("    auto: %s at %d unknowns (amg from %ld on, strategy energy only)\n", enumWord(kind),
+                    r.out.unknowns, kAutoAmgUnknowns);
       }
       if (!r.out.converged && !perIteration) std::printf("    %s\n", r.out.message);
       std::fflush(stdout);
