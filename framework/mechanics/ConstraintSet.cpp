@@ -474,6 +474,9 @@ class ConstraintSet::FollowResolver {
   bool isFollow(int n) const { return isFollow_[n] != 0; }
   // Node n's row of P: its follow row, or the row of its own unknowns.
   Row rowOf(int n) const { return isFollow_[n] ? followRow_[n] : rowOfSubspace(n, space_[n]); }
+  // The same without a copy: a follow node's row, or the subspace of a node with its own unknowns.
+  const Row& followRow(int n) const { return followRow_[n]; }
+  const Subspace& space(int n) const { return space_[n]; }
 
  private:
   enum class State : char { Unvisited, InProgress, Done };
@@ -667,25 +670,45 @@ int ConstraintSet::numberUnknowns(const FollowResolver& follows, const std::vect
 }
 
 // Step 5: P (3N x columns) and c from every node's row, the row's keys turned into
-// columns by the numbering.
+// columns by the numbering. P is written in place in two passes over the nodes (entries per
+// column, then the entries): a column's rows come in node order, so they are sorted, and a
+// row's keys are distinct, so there is nothing to sum; no triplets, no transposed copy.
 void ConstraintSet::assembleMap(const FollowResolver& follows, int columns) {
   const int N = nodeCount_;
-  std::vector<Triplet> triplets;
-  triplets.reserve(static_cast<size_t>(3) * columns + 64);
   map_.c = Vector::Zero(3 * static_cast<Eigen::Index>(N));
-  for (int n = 0; n < N; ++n) {
-    const Row r = follows.rowOf(n);
-    map_.c.segment<3>(3 * n) = r.c;
-    for (const auto& t : r.terms) {
-      const int owner = t.first / 3, i = t.first % 3;
-      const int col = firstUnknown_[owner] + i;
-      for (int k = 0; k < 3; ++k)
-        if (t.second[k] != 0.0) triplets.emplace_back(3 * n + k, col, t.second[k]);
+  // f(column, coefficients) for each term of node n's row.
+  auto forEachTerm = [&](int n, auto&& f) {
+    if (follows.isFollow(n)) {
+      for (const auto& t : follows.followRow(n).terms) f(firstUnknown_[t.first / 3] + t.first % 3, t.second);
+    } else {
+      const Subspace& s = follows.space(n);
+      for (int i = 0; i < s.dim; ++i) f(firstUnknown_[n] + i, s.t[i]);
     }
-  }
+  };
   map_.P = SparseMatrix(3 * static_cast<Eigen::Index>(N), columns);
-  map_.P.setFromTriplets(triplets.begin(), triplets.end());
-  map_.P.makeCompressed();
+  SparseMatrix& P = map_.P;
+  int* outer = P.outerIndexPtr();
+  std::fill(outer, outer + columns + 1, 0);
+  for (int n = 0; n < N; ++n)
+    forEachTerm(n, [&](int col, const Vec3& coef) {
+      for (int k = 0; k < 3; ++k)
+        if (coef[k] != 0.0) ++outer[col + 1];
+    });
+  for (int col = 0; col < columns; ++col) outer[col + 1] += outer[col];
+  P.resizeNonZeros(outer[columns]);
+  int* rows = P.innerIndexPtr();
+  double* values = P.valuePtr();
+  std::vector<int> next(outer, outer + columns);
+  for (int n = 0; n < N; ++n) {
+    map_.c.segment<3>(3 * n) = follows.isFollow(n) ? follows.followRow(n).c : follows.space(n).p0;
+    forEachTerm(n, [&](int col, const Vec3& coef) {
+      for (int k = 0; k < 3; ++k)
+        if (coef[k] != 0.0) {
+          rows[next[col]] = 3 * n + k;
+          values[next[col]++] = coef[k];
+        }
+    });
+  }
 }
 
 const AffineMap& ConstraintSet::build() {
