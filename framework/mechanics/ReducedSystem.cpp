@@ -239,7 +239,11 @@ inline void prefetchBlocks(const ReducedSystem::Plan::TermPlan& t, int e, const 
 //      Selection elements;
 //   3. per column j: the distinct rows of the elements touching j (stamp array), sorted (a few
 //      dozen per column), the positions of the element pairs' upper entries in it and of
-//      its diagonal.
+//      its diagonal. A free node's first column whose elements are all Blocks finds and sorts
+//      its rows by node (a third of the entries); its second and third columns take its rows
+//      and have no pair to place (their Blocks positions are the first column's);
+//   4. the blocks of elements: their colours (parallel order) and their serial order (one
+//      thread), see serialOrder().
 ReducedSystem::ReducedSystem(std::vector<const EnergyTerm*> terms, const AffineMap& map)
     : terms_(std::move(terms)), map_(map), plan_(std::make_unique<Plan>()) {
   const int n = map_.reducedSize();

@@ -11,7 +11,9 @@
 // consecutive elements, and the blocks are coloured so that no two blocks of one colour
 // share an unknown; colours run in sequence, the blocks of a colour in parallel and the
 // elements of a block in order, so every gradient and Hessian entry receives its
-// contributions in the same order and is bitwise identical for any thread count. The
+// contributions in the same order and is bitwise identical for any thread count. On one
+// thread the blocks run in a serial order that gives each unknown its blocks in that same
+// order but stays close to block order (no sweep of the value array per colour). The
 // energy keeps one value per element, summed in element order after the term: also
 // bitwise independent of the thread count.
 //
