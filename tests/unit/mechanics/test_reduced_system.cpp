@@ -3,6 +3,7 @@
 // conditions, and independence of the thread count.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 #ifdef _OPENMP
@@ -198,6 +199,76 @@ TEST(ReducedSystem, ResultsDoNotDependOnTheThreadCount) {
   EXPECT_EQ(v1, v2);
   EXPECT_EQ((g1 - g2).lpNorm<Eigen::Infinity>(), 0.0);
   EXPECT_EQ((Eigen::MatrixXd(H1) - Eigen::MatrixXd(H2)).lpNorm<Eigen::Infinity>(), 0.0);
+  EXPECT_GT(system.colourCount(), 1);
+#else
+  GTEST_SKIP() << "built without OpenMP";
+#endif
+}
+
+// The same with every kind of node (fixed, on tilted and axis planes, following two masters),
+// a term large enough for the threaded path and a small one: on one thread the blocks run in
+// their serial order, on two by colours, and every value must have the same bits.
+TEST(ReducedSystem, EveryKindOfNodeGivesTheSameBitsOnOneAndTwoThreads) {
+#ifdef _OPENMP
+  const TetMesh mesh = test::makeBox(12, 12, 12, 0.1, 0.1, 0.1);
+  const NeoHookeanTerm term(mesh, 1000.0, 5000.0);
+  std::vector<int> some;
+  for (int t = 0; t < mesh.tetCount(); t += 7) some.push_back(t);
+  const NeoHookeanTerm small(mesh, 300.0, 2000.0, some);
+  ConstraintSet set(mesh);
+  const double h = 0.1 / 12;
+  for (int n = 0; n < mesh.nodeCount(); ++n) {
+    const Vec3 p = mesh.points.col(n);
+    if (p.z() < 1e-12)
+      set.fix(n, p, "fix");
+    else if (p.x() < 1e-12)
+      set.plane(n, Vec3(1.0, 0.2, 0.1).normalized(), Vec3(1.0, 0.2, 0.1).normalized().dot(p), "tilted");
+    else if (p.y() < 1e-12)
+      set.plane(n, Vec3(0, 1, 0), 0.0, "plane");
+  }
+  // Interior nodes of the top layer with odd x index follow their two neighbours on x.
+  for (int n = 0; n < mesh.nodeCount(); ++n) {
+    const Vec3 p = mesh.points.col(n);
+    const int ix = static_cast<int>(std::lround(p.x() / h));
+    if (std::abs(p.z() - 0.1) > 1e-12 || ix % 2 == 0 || ix == 12 || p.y() < 1e-12) continue;
+    int left = -1, right = -1;
+    for (int m = 0; m < mesh.nodeCount(); ++m) {
+      const Vec3 q = mesh.points.col(m);
+      if ((q - (p - Vec3(h, 0, 0))).norm() < 1e-9) left = m;
+      if ((q - (p + Vec3(h, 0, 0))).norm() < 1e-9) right = m;
+    }
+    ASSERT_GE(left, 0);
+    ASSERT_GE(right, 0);
+    set.follow(n, {left, right}, {0.4, 0.6}, "follow");
+  }
+  set.build();
+  ReducedSystem system({&term, &small}, set.map());
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1e-4, 1e-4);
+  Vector X = set.map().reduce(mesh.positions());
+  for (int i = 0; i < X.size(); ++i) X[i] += u(rng);
+  ASSERT_GT(system.minJacobian(X), 0.0);
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+  Vector g1;
+  SparseMatrix H1;
+  const double v1 = system.value(X);
+  ASSERT_TRUE(system.gradient(X, g1));
+  ASSERT_TRUE(system.hessian(X, H1));
+  omp_set_num_threads(std::max(2, threads));
+  Vector g2;
+  SparseMatrix H2;
+  const double v2 = system.value(X);
+  ASSERT_TRUE(system.gradient(X, g2));
+  ASSERT_TRUE(system.hessian(X, H2));
+  omp_set_num_threads(threads);
+  EXPECT_EQ(v1, v2);
+  EXPECT_EQ((g1 - g2).lpNorm<Eigen::Infinity>(), 0.0);
+  ASSERT_EQ(H1.nonZeros(), H2.nonZeros());
+  for (Eigen::Index q = 0; q < H1.nonZeros(); ++q) {
+    ASSERT_EQ(H1.innerIndexPtr()[q], H2.innerIndexPtr()[q]);
+    ASSERT_EQ(H1.valuePtr()[q], H2.valuePtr()[q]) << "entry " << q;
+  }
   EXPECT_GT(system.colourCount(), 1);
 #else
   GTEST_SKIP() << "built without OpenMP";
