@@ -285,6 +285,24 @@ bool NewtonStepSolver::factorize(double from) {
   return ok;
 }
 
+// Inexact Newton (Dembo-Eisenstat-Steihaug): |H p - b| <= eta |b| with
+// eta = min(1e-3, |b| / |b_first|), floored at krylovTolerance; krylovTolerance when exact.
+double NewtonStepSolver::relativeTolerance(double bNorm) {
+  double eta = options_.krylovTolerance;
+  if (options_.inexact && firstRhsNorm_ > 0) eta = std::max(eta, std::min(1e-3, bNorm / firstRhsNorm_));
+  lastEta_ = eta;
+  return eta;
+}
+
+// CG iterations allowed for one system; a stale AMG hierarchy gets at most 3x the iterations
+// per decade it took when fresh (+ 20).
+int NewtonStepSolver::iterationBudget(double eta) const {
+  int budget = amg_ ? options_.maxAmgIterations : options_.maxKrylovIterations;
+  if (amg_ && !factorIsCurrent_ && amgBaseline_ >= 0)
+    budget = std::min(budget, int(3 * amgBaseline_ * std::max(1.0, -std::log10(eta))) + 20);
+  return budget;
+}
+
 bool NewtonStepSolver::solveInTrustRegion(const Vector& b, double radius, Vector& p, TrustRegionStep& step) {
   Stopwatch w;
   lastError_.clear();
@@ -334,9 +352,7 @@ NewtonStepSolver::SteihaugOutcome NewtonStepSolver::steihaugCg(const Vector& b, 
   p.setZero(b.size());
   const double bNorm = b.norm();
   if (bNorm == 0) return SteihaugOutcome::Done;
-  double eta = options_.krylovTolerance;
-  if (options_.inexact && firstRhsNorm_ > 0) eta = std::max(eta, std::min(1e-3, bNorm / firstRhsNorm_));
-  lastEta_ = eta;
+  const double eta = relativeTolerance(bNorm);
   Vector r = b, z, d, Ad;
   if (!precondition(r, z)) return SteihaugOutcome::Failed;
   double rz = r.dot(z);
@@ -362,9 +378,7 @@ NewtonStepSolver::SteihaugOutcome NewtonStepSolver::steihaugCg(const Vector& b, 
     step.modelChange = -b.dot(p) + 0.5 * p.dot(H * p);
     return outcome;
   };
-  int maxIterations = amg_ ? options_.maxAmgIterations : options_.maxKrylovIterations;
-  if (amg_ && !factorIsCurrent_ && amgBaseline_ >= 0)
-    maxIterations = std::min(maxIterations, int(3 * amgBaseline_ * std::max(1.0, -std::log10(eta))) + 20);
+  const int maxIterations = iterationBudget(eta);
   for (int k = 1; k <= maxIterations; ++k) {
     Ad.noalias() = H * d;
     const double curvature = d.dot(Ad);
@@ -415,17 +429,12 @@ NewtonStepSolver::CgOutcome NewtonStepSolver::preconditionedCg(const Vector& b, 
   const double bNorm = b.norm();
   p.setZero(b.size());
   if (bNorm == 0) return CgOutcome::Converged;
-  double eta = options_.krylovTolerance;
-  if (options_.inexact && firstRhsNorm_ > 0) eta = std::max(eta, std::min(1e-3, bNorm / firstRhsNorm_));
-  lastEta_ = eta;
+  const double eta = relativeTolerance(bNorm);
   Vector r = b, z, d, Ad;
   if (!precondition(r, z)) return CgOutcome::Failed;
   d = z;
   double rz = r.dot(z);
-  int maxIterations = amg_ ? options_.maxAmgIterations : options_.maxKrylovIterations;
-  // A stale AMG hierarchy: at most 3x the iterations per decade it took when fresh (+ 20).
-  if (amg_ && !factorIsCurrent_ && amgBaseline_ >= 0)
-    maxIterations = std::min(maxIterations, int(3 * amgBaseline_ * std::max(1.0, -std::log10(eta))) + 20);
+  const int maxIterations = iterationBudget(eta);
   for (int k = 1; k <= maxIterations; ++k) {
     Ad.noalias() = H * d;  // both triangles are stored
     if (tau > 0) Ad.noalias() += tau * diagonal_.cwiseProduct(d);

@@ -159,6 +159,8 @@ class NewtonStepSolver {
   bool setupAmgFrom(double tau);  // setupAmg(tau), the shift raised while the setup fails
   bool solveAmg(const Vector& b, Vector& p);
   bool precondition(const Vector& r, Vector& z);
+  double relativeTolerance(double bNorm);  // CG's eta for a right-hand side of norm bNorm
+  int iterationBudget(double eta) const;
   enum class SteihaugOutcome { Done, TooManyIterations, PreconditionerIndefinite, Failed };
   SteihaugOutcome steihaugCg(const Vector& b, double radius, Vector& p, TrustRegionStep& step);
 

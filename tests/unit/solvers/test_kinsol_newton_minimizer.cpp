@@ -10,6 +10,7 @@ namespace {
 using test::BarrierBarProblem;
 using test::ConvexProblem;
 using test::CountingProblem;
+using test::DoubleWell;
 using test::QuadraticProblem;
 
 KinsolOptions options(KinsolStrategy s, LinearSolverKind k = LinearSolverKind::Cholmod) {
@@ -171,26 +172,6 @@ TEST(KinsolNewtonMinimizer, EnergyStrategyFindsTheRosenbrockMinimumWhereTheLineS
   ASSERT_TRUE(r.converged) << r.message;
   EXPECT_LT((X - p.exactMinimizer()).lpNorm<Eigen::Infinity>(), 1e-9);
 }
-
-// E = sum_i (X_i^2 - 1)^2 / 4 (J, X in m): concave for |X_i| < 1/sqrt(3), minima at +-1.
-class DoubleWell : public MinimizationProblem {
- public:
-  int size() const override { return 5; }
-  double value(const Vector& X) override { return 0.25 * (X.array().square() - 1).square().sum(); }
-  bool gradient(const Vector& X, Vector& g) override {
-    g = X.array().cube() - X.array();
-    return true;
-  }
-  bool hessian(const Vector& X, SparseMatrix& H) override {
-    H.resize(5, 5);
-    std::vector<Triplet> t;
-    for (int i = 0; i < 5; ++i) t.emplace_back(i, i, 3 * X[i] * X[i] - 1);
-    H.setFromTriplets(t.begin(), t.end());
-    H.makeCompressed();
-    return true;
-  }
-  double minJacobian(const Vector&) override { return test::kInf; }
-};
 
 TEST(KinsolNewtonMinimizer, EnergyStrategyShiftsAnIndefiniteHessianToGoDownhill) {
   for (LinearSolverKind k : {LinearSolverKind::Cholmod, LinearSolverKind::Ldlt}) {

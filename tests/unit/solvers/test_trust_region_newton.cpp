@@ -122,25 +122,7 @@ TEST(TrustRegionNewton, ReachesTheMinimumOfAQuadraticInOneStep) {
 }
 
 TEST(TrustRegionNewton, FindsTheMinimumDownhillFromWhereTheHessianIsNegativeDefinite) {
-  // E = sum (X_i^2 - 1)^2 / 4 from 0.3..0.38, where the Hessian 3 X^2 - 1 < 0.
-  class DoubleWell : public MinimizationProblem {
-   public:
-    int size() const override { return 5; }
-    double value(const Vector& X) override { return 0.25 * (X.array().square() - 1).square().sum(); }
-    bool gradient(const Vector& X, Vector& g) override {
-      g = X.array().cube() - X.array();
-      return true;
-    }
-    bool hessian(const Vector& X, SparseMatrix& H) override {
-      H.resize(5, 5);
-      std::vector<Triplet> t;
-      for (int i = 0; i < 5; ++i) t.emplace_back(i, i, 3 * X[i] * X[i] - 1);
-      H.setFromTriplets(t.begin(), t.end());
-      H.makeCompressed();
-      return true;
-    }
-    double minJacobian(const Vector&) override { return test::kInf; }
-  } p;
+  test::DoubleWell p;  // from 0.3..0.38, where the Hessian 3 X^2 - 1 < 0
   Vector X(5);
   X << 0.3, 0.32, 0.34, 0.36, 0.38;
   double previous = p.value(X);
