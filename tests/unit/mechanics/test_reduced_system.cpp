@@ -154,6 +154,26 @@ TEST(ReducedSystem, SeveralTermsAndEveryKindOfNodeGiveTheDenseProductAndTheExact
   EXPECT_EQ((Eigen::MatrixXd(H2) - dense).lpNorm<Eigen::Infinity>(), 0.0);
 }
 
+#ifdef _OPENMP
+// Value, gradient and Hessian of the system at X with `threads` OpenMP threads (at least
+// that many; the caller's setting is restored).
+struct Evaluation {
+  double value = 0;
+  Vector g;
+  SparseMatrix H;
+  bool ok = false;
+};
+Evaluation evaluateOnThreads(ReducedSystem& system, const Vector& X, int threads) {
+  const int before = omp_get_max_threads();
+  omp_set_num_threads(threads == 1 ? 1 : std::max(threads, before));
+  Evaluation e;
+  e.value = system.value(X);
+  e.ok = system.gradient(X, e.g) && system.hessian(X, e.H);
+  omp_set_num_threads(before);
+  return e;
+}
+#endif
+
 TEST(ReducedSystem, InfeasibleConfigurationIsInfinityNotNaN) {
   Fixture f;
   ReducedSystem system({&f.term}, f.set.map());
@@ -182,23 +202,10 @@ TEST(ReducedSystem, ResultsDoNotDependOnTheThreadCount) {
   Vector X = set.map().reduce(mesh.positions());
   for (int i = 0; i < X.size(); ++i) X[i] += u(rng);
   ASSERT_GT(system.minJacobian(X), 0.0);
-  const int threads = omp_get_max_threads();
-  omp_set_num_threads(1);
-  Vector g1;
-  SparseMatrix H1;
-  const double v1 = system.value(X);
-  system.gradient(X, g1);
-  system.hessian(X, H1);
-  omp_set_num_threads(std::max(2, threads));
-  Vector g2;
-  SparseMatrix H2;
-  const double v2 = system.value(X);
-  system.gradient(X, g2);
-  system.hessian(X, H2);
-  omp_set_num_threads(threads);
-  EXPECT_EQ(v1, v2);
-  EXPECT_EQ((g1 - g2).lpNorm<Eigen::Infinity>(), 0.0);
-  EXPECT_EQ((Eigen::MatrixXd(H1) - Eigen::MatrixXd(H2)).lpNorm<Eigen::Infinity>(), 0.0);
+  const Evaluation one = evaluateOnThreads(system, X, 1), two = evaluateOnThreads(system, X, 2);
+  EXPECT_EQ(one.value, two.value);
+  EXPECT_EQ((one.g - two.g).lpNorm<Eigen::Infinity>(), 0.0);
+  EXPECT_EQ((Eigen::MatrixXd(one.H) - Eigen::MatrixXd(two.H)).lpNorm<Eigen::Infinity>(), 0.0);
   EXPECT_GT(system.colourCount(), 1);
 #else
   GTEST_SKIP() << "built without OpenMP";
@@ -248,26 +255,14 @@ TEST(ReducedSystem, EveryKindOfNodeGivesTheSameBitsOnOneAndTwoThreads) {
   Vector X = set.map().reduce(mesh.positions());
   for (int i = 0; i < X.size(); ++i) X[i] += u(rng);
   ASSERT_GT(system.minJacobian(X), 0.0);
-  const int threads = omp_get_max_threads();
-  omp_set_num_threads(1);
-  Vector g1;
-  SparseMatrix H1;
-  const double v1 = system.value(X);
-  ASSERT_TRUE(system.gradient(X, g1));
-  ASSERT_TRUE(system.hessian(X, H1));
-  omp_set_num_threads(std::max(2, threads));
-  Vector g2;
-  SparseMatrix H2;
-  const double v2 = system.value(X);
-  ASSERT_TRUE(system.gradient(X, g2));
-  ASSERT_TRUE(system.hessian(X, H2));
-  omp_set_num_threads(threads);
-  EXPECT_EQ(v1, v2);
-  EXPECT_EQ((g1 - g2).lpNorm<Eigen::Infinity>(), 0.0);
-  ASSERT_EQ(H1.nonZeros(), H2.nonZeros());
-  for (Eigen::Index q = 0; q < H1.nonZeros(); ++q) {
-    ASSERT_EQ(H1.innerIndexPtr()[q], H2.innerIndexPtr()[q]);
-    ASSERT_EQ(H1.valuePtr()[q], H2.valuePtr()[q]) << "entry " << q;
+  const Evaluation one = evaluateOnThreads(system, X, 1), two = evaluateOnThreads(system, X, 2);
+  ASSERT_TRUE(one.ok && two.ok);
+  EXPECT_EQ(one.value, two.value);
+  EXPECT_EQ((one.g - two.g).lpNorm<Eigen::Infinity>(), 0.0);
+  ASSERT_EQ(one.H.nonZeros(), two.H.nonZeros());
+  for (Eigen::Index q = 0; q < one.H.nonZeros(); ++q) {
+    ASSERT_EQ(one.H.innerIndexPtr()[q], two.H.innerIndexPtr()[q]);
+    ASSERT_EQ(one.H.valuePtr()[q], two.H.valuePtr()[q]) << "entry " << q;
   }
   EXPECT_GT(system.colourCount(), 1);
 #else
