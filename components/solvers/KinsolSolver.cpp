@@ -12,12 +12,12 @@ namespace sutura {
 class KinsolSolver : public Component, public SolverComponent {
  public:
   Data<KinsolStrategy> strategy{
-      this, "strategy", KinsolStrategy::Energy,
-      "Globalisation: trustregion (trust-region Newton on the energy; each step by "
+      this, "strategy", KinsolStrategy::TrustRegion,
+      "Globalisation: trustregion (the default: trust-region Newton on the energy; each step by "
       "Steihaug-Toint CG preconditioned with the factorisation or AMG hierarchy of the Hessian, "
       "following a direction of negative curvature to the region's boundary where the Hessian is "
       "indefinite instead of shifting it away; a trial that does not lower the energy as predicted "
-      "shrinks the region; KINSOL itself is not used), energy (the default: Newton steps shortened by a "
+      "shrinks the region; KINSOL itself is not used), energy (Newton steps shortened by a "
       "backtracking line search until the energy decreases enough, the Hessian shifted where it is "
       "not positive definite), linesearch (KINSOL's own backtracking on "
       "|grad E|^2/2: for problems that are not minimisations; it stalls or crawls on hyperelastic "
