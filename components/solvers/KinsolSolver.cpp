@@ -1,4 +1,5 @@
-// <KinsolSolver>: Newton's method on grad E = 0 with SUNDIALS KINSOL (KinsolNewtonMinimizer).
+// <KinsolSolver>: Newton's method on grad E = 0 (KinsolNewtonMinimizer): trust region by default
+// (TrustRegionNewton.h), or one of SUNDIALS KINSOL's strategies.
 #include <memory>
 #include <sstream>
 
@@ -32,9 +33,9 @@ class KinsolSolver : public Component, public SolverComponent {
       "replaced by its nearest positive semi-definite matrix: negative eigenvalues clamped to 0, "
       "eigenvectors kept; no shifted factorisations, but Newton converges only linearly where a "
       "projection is active at the solution), hybrid (projected until the residual |grad E|_inf "
-      "has fallen by hybridSwitch from the start of the solve, exact from then on), fallback (exact where "
-      "it is positive definite; where a Cholesky fails or CG meets negative curvature, the projected "
-      "Hessian of the same iterate instead of a shift)"};
+      "has fallen by hybridSwitch from the start of the solve, exact from then on), fallback (strategy "
+      "energy only: exact where it is positive definite; where a Cholesky fails or CG meets negative "
+      "curvature, the projected Hessian of the same iterate instead of a shift)"};
   Data<std::string> projectedTerms{
       this, "projectedTerms", "",
       "With hessian projected, hybrid or fallback: space-separated labels of the energy terms whose element "
@@ -114,6 +115,7 @@ class KinsolSolver : public Component, public SolverComponent {
 
 SUTURA_REGISTER_COMPONENT(
     KinsolSolver, "KinsolSolver", "solver",
-    "Newton's method on grad E = 0 (SUNDIALS KINSOL) with CHOLMOD/KLU/LDLT sparse direct solves or AMG-preconditioned CG");
+    "Newton's method on grad E = 0 (trust region by default, or SUNDIALS KINSOL's strategies) with CHOLMOD/KLU/LDLT "
+    "sparse direct solves or AMG-preconditioned CG");
 
 }  // namespace sutura
