@@ -75,9 +75,12 @@
     <StickConstraint name="stickFaces" mesh="@/breast" slave="cutRight" master="cutLeft" priority="1"/>
 
     <MechanicalState name="state" mesh="@/breast" rest="@/suture/state"/>
-    <!-- Newton (KINSOL), its default strategy "energy": an energy line search and a diagonal shift where the Hessian is
-         indefinite, as in the generated-mesh scenes. -->
-    <KinsolSolver name="solver"/>
+    <!-- Trust-region Newton (strategy "trustregion"): the compressed skin of the gravity stage
+         makes the Hessian indefinite at the solution; the trust region follows that curvature
+         instead of shifting it away and takes fewer iterations here than the default "energy"
+         (8-9 against 10 at 113k tetrahedra, 16-22 against 23-28 on Gmsh meshes at 89k; it converges
+         the 1M mesh, which "energy" does not: docs/studies/speed.md, "Trust region"). -->
+    <KinsolSolver name="solver" strategy="trustregion"/>
   </Node>
 
   <!-- Results in the output folder: ParaView files (displacement, region tags, det F, energy

@@ -79,7 +79,7 @@ sutura_cli_test(components EXIT 0 ARGS "components" TEXT "RequiredPlugin")
 sutura_cli_test(components.plugin EXIT 0 ARGS "components|--plugin|sutura_example" TEXT "[plugin sutura_example]")
 sutura_cli_test(help.component EXIT 0 ARGS "help|MechanicalState" TEXT "mesh  (link to MeshProvider, required)")
 # An enumeration field lists its words and its default.
-sutura_cli_test(help.enumeration EXIT 0 ARGS "help|KinsolSolver" TEXT "strategy  (one of linesearch|none|energy|picard|fixedpoint|trustregion, default trustregion)")
+sutura_cli_test(help.enumeration EXIT 0 ARGS "help|KinsolSolver" TEXT "strategy  (one of linesearch|none|energy|picard|fixedpoint|trustregion, default energy)")
 sutura_cli_test(help.plugin_component EXIT 0 ARGS "help|ExampleOutput|--plugin|sutura_example" TEXT "value  (number, m, default 1, >= 0)")
 
 # Good scenes.
@@ -126,11 +126,11 @@ sutura_cli_test(run.solver_hits_max_iterations EXIT 3
 sutura_cli_test(run.solver_hits_max_iterations.picture EXIT 3
   ARGS "run|${SUTURA_SOURCE_SCENES}/block_gravity.xml|--set|gravity/solver.maxIterations=1|--out|${SUTURA_CLI_OUT}/max_iterations_svg"
   CLEAN ${SUTURA_CLI_OUT}/max_iterations_svg FILE ${SUTURA_CLI_OUT}/max_iterations_svg/gravity_frontal.svg
-  FILE_REGEX "NOT CONVERGED<.*maxIterations reached")
+  FILE_REGEX "NOT CONVERGED<.*KIN_MAXITER_REACHED")
 sutura_cli_test(run.solver_hits_max_iterations.run_json EXIT 3
   ARGS "run|${SUTURA_SOURCE_SCENES}/block_gravity.xml|--set|gravity/solver.maxIterations=1|--out|${SUTURA_CLI_OUT}/max_iterations_json"
   CLEAN ${SUTURA_CLI_OUT}/max_iterations_json FILE ${SUTURA_CLI_OUT}/max_iterations_json/run.json
-  FILE_TEXT "\"converged\": false|/gravity/state: not converged (maxIterations reached)")
+  FILE_TEXT "\"converged\": false|/gravity/state: not converged (KIN_MAXITER_REACHED)")
 sutura_cli_test(run.inverted_start EXIT 3
   ARGS "run|${SUTURA_SCENES}/inverted_start.xml|--set|VtuExporter.encoding=ascii|--out|${SUTURA_CLI_OUT}/inverted_start"
   TEXT "inverts elements" CLEAN ${SUTURA_CLI_OUT}/inverted_start

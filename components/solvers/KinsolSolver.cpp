@@ -1,5 +1,5 @@
-// <KinsolSolver>: Newton's method on grad E = 0 (KinsolNewtonMinimizer): trust region by default
-// (TrustRegionNewton.h), or one of SUNDIALS KINSOL's strategies.
+// <KinsolSolver>: Newton's method on grad E = 0 (KinsolNewtonMinimizer): one of SUNDIALS KINSOL's
+// strategies, or a trust region (TrustRegionNewton.h).
 #include <memory>
 #include <sstream>
 
@@ -13,14 +13,16 @@ namespace sutura {
 class KinsolSolver : public Component, public SolverComponent {
  public:
   Data<KinsolStrategy> strategy{
-      this, "strategy", KinsolStrategy::TrustRegion,
-      "Globalisation: trustregion (the default: trust-region Newton on the energy; each step by "
+      this, "strategy", KinsolStrategy::Energy,
+      "Globalisation: energy (the default: Newton steps shortened by a backtracking line search until "
+      "the energy decreases enough, the Hessian shifted where it is not positive definite; the robust "
+      "choice for closing a wound, where trials end next to inverting elements), trustregion "
+      "(trust-region Newton on the energy; each step by "
       "Steihaug-Toint CG preconditioned with the factorisation or AMG hierarchy of the Hessian, "
       "following a direction of negative curvature to the region's boundary where the Hessian is "
       "indefinite instead of shifting it away; a trial that does not lower the energy as predicted "
-      "shrinks the region; KINSOL itself is not used), energy (Newton steps shortened by a "
-      "backtracking line search until the energy decreases enough, the Hessian shifted where it is "
-      "not positive definite), linesearch (KINSOL's own backtracking on "
+      "shrinks the region; KINSOL itself is not used; the choice for a compressed membrane skin, whose Hessian is "
+      "indefinite at the solution, as in the gravity stage), linesearch (KINSOL's own backtracking on "
       "|grad E|^2/2: for problems that are not minimisations; it stalls or crawls on hyperelastic "
       "ones), none (full Newton steps, shortened only to stay feasible: for comparisons), picard "
       "(X - L^-1 grad E with the Hessian L, Anderson-accelerated), fixedpoint (X - D^-1 grad E with "
@@ -115,7 +117,7 @@ class KinsolSolver : public Component, public SolverComponent {
 
 SUTURA_REGISTER_COMPONENT(
     KinsolSolver, "KinsolSolver", "solver",
-    "Newton's method on grad E = 0 (trust region by default, or SUNDIALS KINSOL's strategies) with CHOLMOD/KLU/LDLT "
+    "Newton's method on grad E = 0 (SUNDIALS KINSOL's strategies, or a trust region) with CHOLMOD/KLU/LDLT "
     "sparse direct solves or AMG-preconditioned CG");
 
 }  // namespace sutura

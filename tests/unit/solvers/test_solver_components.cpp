@@ -70,17 +70,17 @@ TEST(SolverComponents, KinsolSolverPassesItsHessianFieldsOn) {
   EXPECT_EQ(k->options().hessian, NewtonHessian::Hybrid);
   EXPECT_EQ(k->options().projectedTerms, (std::vector<std::string>{"SkinMembrane", "NeoHookean"}));
   EXPECT_DOUBLE_EQ(k->options().hybridSwitch, 0.01);
-  auto fm = minimizerFrom(R"(<KinsolSolver strategy="energy" hessian="fallback"/>)");
+  auto fm = minimizerFrom(R"(<KinsolSolver hessian="fallback"/>)");
   auto* f = dynamic_cast<KinsolNewtonMinimizer*>(fm.get());
   ASSERT_NE(f, nullptr);
   EXPECT_EQ(f->options().hessian, NewtonHessian::Fallback);
 }
 
-TEST(SolverComponents, DefaultsAreTrustRegionNewtonWithAutoLinearSolver) {
+TEST(SolverComponents, DefaultsAreFullNewtonWithEnergyLineSearchAndAutoLinearSolver) {
   auto m = minimizerFrom("<KinsolSolver/>");
   auto* k = dynamic_cast<KinsolNewtonMinimizer*>(m.get());
   ASSERT_NE(k, nullptr);
-  EXPECT_EQ(k->options().strategy, KinsolStrategy::TrustRegion);
+  EXPECT_EQ(k->options().strategy, KinsolStrategy::Energy);
   EXPECT_EQ(k->options().linearSolver, LinearSolverKind::Auto);  // cholmod below 50k unknowns
   EXPECT_EQ(k->options().maxSetupCalls, 1);
   EXPECT_EQ(k->options().stop.maxIterations, 200);
