@@ -168,6 +168,7 @@ SolveReport trustRegionNewton(MinimizationProblem& p, Vector& X, const KinsolOpt
       accepted = true;
       break;
     }
+    accepted = accepted || best.valid;  // the trials ran out during enlargements: the best one holds
     if (accepted) {
       counts.onBoundary += best.info.onBoundary;
       counts.negativeCurvature += best.info.negativeCurvature;
