@@ -145,7 +145,7 @@ bool NewtonStepSolver::solveAmg(const Vector& b, Vector& p) {
             "does not shift it: use strategy energy, or a direct linearSolver";
         return false;
       }
-      tau = tau == 0 ? kSmallestShift : 10 * tau;
+      tau = shiftAbove(tau);
       if (tau > kLargestShift) {
         lastError_ = "amg: Hessian not positive definite even shifted by 1e4 diag|H|";
         return false;
@@ -216,7 +216,7 @@ bool NewtonStepSolver::solve(const Vector& b, Vector& p) {
     }
     // Non-positive curvature proved tau too small: the factorisation starts above it.
     const bool tooSmall = outcome == CgOutcome::NonPositiveCurvature && options_.shiftIndefinite;
-    ok = factorize(tooSmall ? (tau == 0 ? kSmallestShift : 10 * tau) : tau);
+    ok = factorize(tooSmall ? shiftAbove(tau) : tau);
   }
   if (ok) {
     ok = direct_.solve(b, p);
@@ -245,6 +245,15 @@ bool NewtonStepSolver::factorizeWith(double tau) {
 }
 
 double NewtonStepSolver::nextShiftToTry() const { return shift_ > kSmallestShift ? 0.1 * shift_ : 0.0; }
+
+// The ladder's decades (1e-4, 1e-3, ...) are kept, so the shift that succeeds is the one the
+// ladder would have reached; only the rungs that curvature already ruled out are skipped
+// (each would cost an AMG setup or a factorisation, and CG iterations, to fail).
+double NewtonStepSolver::shiftAbove(double tau) const {
+  double next = tau == 0 ? kSmallestShift : 10 * tau;
+  while (next <= zeroCurvatureShift_ && next <= kLargestShift) next *= 10;
+  return next;
+}
 
 bool NewtonStepSolver::factorize(double from) {
   const bool shift = options_.shiftIndefinite && options_.kind != LinearSolverKind::Klu;
@@ -443,6 +452,8 @@ NewtonStepSolver::CgOutcome NewtonStepSolver::preconditionedCg(const Vector& b, 
     // factorisation (shifted, or KLU) decides what to do with it.
     if (!(curvature > 0) || !(rz > 0)) {
       stats_.krylovIterations += k;
+      const double dDd = d.dot(diagonal_.cwiseProduct(d));
+      zeroCurvatureShift_ = curvature <= 0 && dDd > 0 ? tau - curvature / dDd : 0.0;
       return CgOutcome::NonPositiveCurvature;
     }
     const double a = rz / curvature;

@@ -151,6 +151,9 @@ class NewtonStepSolver {
   enum class CgOutcome { Converged, NonPositiveCurvature, TooManyIterations, Failed };
   CgOutcome preconditionedCg(const Vector& b, double tau, Vector& p);
   double nextShiftToTry() const;
+  // The shift to try after CG met non-positive curvature at tau: the next decade of the
+  // ladder above the shift that curvature proved necessary.
+  double shiftAbove(double tau) const;
   // Replaces H_ by the fallback's matrix once per Hessian; false when there is none.
   bool useFallback();
   void setDiagonal();  // diagonal_ of H_
@@ -180,6 +183,9 @@ class NewtonStepSolver {
   bool haveFactor_ = false;
   bool refactorNext_ = false;  // the last CG was slow: refactorise at the next Hessian
   double shift_ = 0;           // tau of the current system
+  // Where CG met non-positive curvature along d: the tau making d's curvature zero,
+  // -d'Hd / d'diag|H|d; every smaller shift leaves H + tau diag|H| indefinite.
+  double zeroCurvatureShift_ = 0;
   double firstRhsNorm_ = 0;
   long iteration_ = 0;
   NewtonStepStatistics stats_;

@@ -145,6 +145,35 @@ TEST(AmgSolver, IndefiniteSystemIsShiftedOrRefusedNeverSolvedSilently) {
   }
 }
 
+// The shift ladder (decades from 1e-4) skips the rungs that the curvature CG met proves too
+// small, and ends on the rung the full ladder would reach: the smallest decade that makes
+// the matrix positive definite, checked here by Cholesky factorisations.
+TEST(AmgSolver, ShiftLadderSkipsRungsThatCurvatureRulesOutAndEndsOnTheLaddersShift) {
+  Elasticity e;
+  SparseMatrix A = e.H;
+  for (int i = 0; i < A.rows(); ++i) A.coeffRef(i, i) -= 0.3 * e.H.coeff(i, i);
+  const Vector D = A.diagonal().cwiseAbs();
+  auto positiveDefinite = [&](double tau) {
+    SparseMatrix S = A;
+    for (int i = 0; i < S.rows(); ++i) S.coeffRef(i, i) += tau * D[i];
+    return Eigen::SimplicialLLT<SparseMatrix>(S).info() == Eigen::Success;
+  };
+  double ladder = 1e-4;
+  while (!positiveDefinite(ladder)) ladder *= 10;
+  ASSERT_GE(ladder, 1e-2) << "the test needs a shift several rungs up";
+  int rungs = 2;  // tau = 0 and the last rung
+  for (double t = 1e-4; t < ladder; t *= 10) ++rungs;
+
+  NewtonStepSolver s(amgOptions(unknownComponents(e.block->map.P), /*shift=*/true));
+  ASSERT_TRUE(s.setHessian(A));
+  Vector p;
+  ASSERT_TRUE(s.solve(e.b, p)) << s.lastError();
+  EXPECT_DOUBLE_EQ(s.shift(), ladder);
+  EXPECT_LT(s.statistics().amgSetups, rungs) << "no rung skipped";
+  const Vector shifted = A * p + s.shift() * D.cwiseProduct(p);
+  EXPECT_LE((shifted - e.b).norm(), 1e-9 * e.b.norm());
+}
+
 // Trust region on AMG: a V-cycle is a valid (positive definite) preconditioner only for a
 // positive definite matrix. On an indefinite Hessian the hierarchy of H itself can be close
 // to singular, and a step bounded in its norm could then be metres long; the shift goes up
