@@ -33,6 +33,13 @@ struct Elasticity {
     EXPECT_TRUE(block->system->gradient(block->start, b));
     b = -b;
   }
+  // H - 0.3 diag(H): elasticity's smallest eigenvalues are far below its diagonal, so
+  // this has negative eigenvalues.
+  SparseMatrix indefinite() const {
+    SparseMatrix A = H;
+    for (int i = 0; i < A.rows(); ++i) A.coeffRef(i, i) -= 0.3 * H.coeff(i, i);
+    return A;
+  }
 };
 
 NewtonStepOptions amgOptions(const std::vector<int>& components, bool shift = false) {
@@ -120,10 +127,7 @@ TEST(AmgSolver, ByDefaultEachHessianGetsItsOwnHierarchy) {
 
 TEST(AmgSolver, IndefiniteSystemIsShiftedOrRefusedNeverSolvedSilently) {
   Elasticity e;
-  // H - 0.3 diag(H): elasticity's smallest eigenvalues are far below its diagonal, so
-  // this has negative eigenvalues.
-  SparseMatrix A = e.H;
-  for (int i = 0; i < A.rows(); ++i) A.coeffRef(i, i) -= 0.3 * e.H.coeff(i, i);
+  const SparseMatrix A = e.indefinite();
   const std::vector<int> c = unknownComponents(e.block->map.P);
   {
     NewtonStepSolver s(amgOptions(c, /*shift=*/true));
@@ -150,8 +154,7 @@ TEST(AmgSolver, IndefiniteSystemIsShiftedOrRefusedNeverSolvedSilently) {
 // the matrix positive definite, checked here by Cholesky factorisations.
 TEST(AmgSolver, ShiftLadderSkipsRungsThatCurvatureRulesOutAndEndsOnTheLaddersShift) {
   Elasticity e;
-  SparseMatrix A = e.H;
-  for (int i = 0; i < A.rows(); ++i) A.coeffRef(i, i) -= 0.3 * e.H.coeff(i, i);
+  const SparseMatrix A = e.indefinite();
   const Vector D = A.diagonal().cwiseAbs();
   auto positiveDefinite = [&](double tau) {
     SparseMatrix S = A;
@@ -181,8 +184,7 @@ TEST(AmgSolver, ShiftLadderSkipsRungsThatCurvatureRulesOutAndEndsOnTheLaddersShi
 // a shifted Newton system's scale.
 TEST(AmgSolver, TrustRegionStepsOnAnIndefiniteHessianUseAShiftedPositiveDefiniteHierarchy) {
   Elasticity e;
-  SparseMatrix A = e.H;
-  for (int i = 0; i < A.rows(); ++i) A.coeffRef(i, i) -= 0.3 * e.H.coeff(i, i);
+  const SparseMatrix A = e.indefinite();
   const std::vector<int> c = unknownComponents(e.block->map.P);
   NewtonStepOptions o = amgOptions(c, /*shift=*/true);
   NewtonStepSolver s(o);
