@@ -4,7 +4,8 @@
 // fixed, the face x = L on a plane, the rest free), the setup of the reduced system (the constraint map,
 // ConstraintSet::build, and the scatter plan and pattern, the ReducedSystem constructor) against one
 // Hessian assembly, and the peak memory. Where the Hessian's time goes: the element kernel alone
-// (value, gradient and Hessian of every element into one buffer, no scatter); and the skin
+// (value, gradient and Hessian of every element into one buffer, no scatter; through the lane
+// kernel, one element per SIMD lane, and element by element); and the skin
 // membrane kernel (SkinMembraneTerm on the box's boundary triangles) assembled alone.
 //
 //   build/bin/bench_assembly                 10k, 100k, 1M tetrahedra
@@ -86,12 +87,29 @@ enum class Profile { None, Hessian, Setup };
 
 double kernelSum = 0;  // keeps the kernel passes from being optimised away
 
-// Value, gradient and Hessian of every element of `term` at x, into one buffer (no scatter).
-double kernelPass(const sutura::EnergyTerm& term, const sutura::Vector& x) {
-  const int k = term.nodesPerElement(), m = 3 * k;
-  std::vector<double> xe(m), ge(m), he(m * m);
+// Value, gradient and Hessian of every element of `term` at x, into one buffer (no scatter):
+// through the lane kernel (EnergyTerm::kLanes elements at once) when the term has one and
+// `lanes` is set, else element by element.
+double kernelPass(const sutura::EnergyTerm& term, const sutura::Vector& x, bool lanes) {
+  constexpr int L = sutura::EnergyTerm::kLanes;
+  const int k = term.nodesPerElement(), m = 3 * k, n = term.elementCount();
   double sum = 0;
-  for (int e = 0; e < term.elementCount(); ++e) {
+  if (lanes && term.hasLaneKernel()) {
+    std::vector<double> xl(L * m), vl(L), gl(L * m), hl(L * m * m);
+    for (int e = 0; e < n; e += L) {
+      const int count = std::min(L, n - e);
+      for (int l = 0; l < L; ++l) {
+        const int* nodes = term.elementNodes(e + std::min(l, count - 1));
+        for (int a = 0; a < k; ++a)
+          for (int d = 0; d < 3; ++d) xl[(3 * a + d) * L + l] = x[3 * nodes[a] + d];
+      }
+      term.evaluateLanes(e, count, xl.data(), vl.data(), gl.data(), hl.data());
+      sum += vl[0] + hl[(m + 1) * L];
+    }
+    return sum;
+  }
+  std::vector<double> xe(m), ge(m), he(m * m);
+  for (int e = 0; e < n; ++e) {
     const int* nodes = term.elementNodes(e);
     for (int a = 0; a < k; ++a)
       for (int d = 0; d < 3; ++d) xe[3 * a + d] = x[3 * nodes[a] + d];
@@ -171,16 +189,21 @@ void run(long long targetTets, Profile profile) {
   std::printf("          Hessian  %.4f s CPU (%.4f s wall) %12.0f elements/CPU s\n", tHessian.cpu,
               tHessian.wall, tets / tHessian.cpu);
   // Where the Hessian's time goes: the element kernel alone (value, gradient and 12x12 Hessian
-  // of every element into one buffer, no scatter), the rest is gather, scatter and mirror.
-  const Timing tKernel = median(reps, [&] { kernelSum = kernelPass(term, x); });
-  std::printf("          kernel   %.4f s CPU (%.4f s wall) %12.0f elements/CPU s (%.0f%% of the Hessian)\n",
-              tKernel.cpu, tKernel.wall, tets / tKernel.cpu, 100 * tKernel.cpu / tHessian.cpu);
+  // of every element into one buffer, no scatter), the rest is gather, scatter and mirror. The
+  // assembly uses the lane kernel; the element-by-element kernel is its scalar reference.
+  const Timing tKernel = median(reps, [&] { kernelSum = kernelPass(term, x, true); });
+  const Timing tScalar = median(reps, [&] { kernelSum += kernelPass(term, x, false); });
+  std::printf(
+      "          kernel   %.4f s CPU (%.4f s wall) %12.0f elements/CPU s (%.0f%% of the Hessian; %d lanes; "
+      "element by element %.0f/CPU s)\n",
+      tKernel.cpu, tKernel.wall, tets / tKernel.cpu, 100 * tKernel.cpu / tHessian.cpu, EnergyTerm::kLanes,
+      tets / tScalar.cpu);
   // The skin membrane on the box's boundary triangles, alone.
   const SkinMembraneTerm skin(mesh, mesh.region("boundary").triangles, 28.9, 57.9);
   ReducedSystem skinSystem({&skin}, map);
   SparseMatrix Hs;
   skinSystem.hessian(X, Hs);
-  const Timing tSkinKernel = median(reps, [&] { kernelSum += kernelPass(skin, x); });
+  const Timing tSkinKernel = median(reps, [&] { kernelSum += kernelPass(skin, x, true); });
   const Timing tSkin = median(reps, [&] { skinSystem.hessian(X, Hs); });
   std::printf(
       "          membrane Hessian %.5f s CPU %12.0f triangles/CPU s (%d triangles; kernel alone %12.0f/CPU s)\n",

@@ -1,13 +1,13 @@
 #include "components/forcefields/NeoHookean.h"
 
+#include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <numeric>
 
 #include <Eigen/Dense>
-
-#include "components/forcefields/RawVec3.h"
 
 namespace sutura {
 
@@ -64,37 +64,72 @@ double NeoHookeanTerm::density(double mu, double lambda, const double* F3x3Colum
 
 namespace {
 
-// The deformed edges e_i = x_i − x_0 of a tetrahedron (xe node-major, 4 x 3) and
-// F = [e1 e2 e3] Dm⁻¹ (F_ij = Σ_k e_k+1,i M_kj, M = Dm⁻¹ column-major).
+// One element per lane of a SIMD register (a GCC/Clang vector type: arithmetic is lane by
+// lane, a double operand is broadcast). The kernel below is one template, instantiated for
+// double (evaluateElement) and for Lanes (evaluateLanes), so each lane performs the scalar
+// kernel's operations in the same order (the build contracts no a*b+c into an FMA) and its
+// results have the same bits.
+constexpr int kLanes = EnergyTerm::kLanes;
+using Lanes = double __attribute__((vector_size(kLanes * sizeof(double))));
+
+// Reads and writes of entry i of a kernel array: plain for double, the interleaved lanes of
+// EnergyTerm::evaluateLanes for Lanes (memcpy: unaligned, no aliasing question).
+inline void load(const double* in, int i, double& v) { v = in[i]; }
+inline void load(const double* in, int i, Lanes& v) { std::memcpy(&v, in + i * kLanes, sizeof v); }
+inline void store(double* out, int i, const double& v) { out[i] = v; }
+inline void store(double* out, int i, const Lanes& v) { std::memcpy(out + i * kLanes, &v, sizeof v); }
+
+// `!(J > 0)` also catches NaN from non-finite input.
+inline bool feasible(const double& J) { return J > 0 && std::isfinite(J); }
+inline bool feasible(const Lanes& J, int count) {
+  for (int l = 0; l < count; ++l)
+    if (!feasible(J[l])) return false;
+  return true;
+}
+inline void logarithm(const double& J, double& out) { out = std::log(J); }
+inline void logarithm(const Lanes& J, Lanes& out) {
+  for (int l = 0; l < kLanes; ++l) out[l] = std::log(J[l]);
+}
+
+template <class T>
+inline void cross(const T* u, const T* v, T* w) {
+  w[0] = u[1] * v[2] - u[2] * v[1];
+  w[1] = u[2] * v[0] - u[0] * v[2];
+  w[2] = u[0] * v[1] - u[1] * v[0];
+}
+template <class T>
+inline void dot(const T* u, const T* v, T& out) {
+  out = u[0] * v[0] + u[1] * v[1] + u[2] * v[2];
+}
+
+// What the kernel reads of an element's rest shape (NeoHookeanTerm::RestElement).
+template <class T>
+struct RestShape {
+  T M[9];  // Dm⁻¹, column-major
+  T V, s;  // rest volume and 1/(6V)
+};
+
+// The deformed edges e_i = x_i − x_0 of a tetrahedron (xe node-major, 4 x 3),
+// F = [e1 e2 e3] Dm⁻¹ (F_ij = Σ_k e_k+1,i M_kj, M = Dm⁻¹ column-major) and J = det F
+// = F_0·(F_1 × F_2) on the columns of F: J from F itself, not from the edges, so that at
+// rest the first-order round-off of F cancels in |F|² − 3 − 2 ln J (the energy of a
+// stress-free element is zero to second order).
+template <class T>
 struct Deformation {
-  double e[3][3];  // e[i - 1][c]: coordinate c of edge i
-  double F[3][3];  // F[j][i] = F_ij (column j)
-  Deformation(const double* xe, const double* M) {
+  T e[3][3];  // e[i - 1][c]: coordinate c of edge i
+  T F[3][3];  // F[j][i] = F_ij (column j)
+  T J;
+  [[gnu::always_inline]] Deformation(const T* xe, const T* M) {
     for (int i = 0; i < 3; ++i)
       for (int c = 0; c < 3; ++c) e[i][c] = xe[3 * (i + 1) + c] - xe[c];
     for (int j = 0; j < 3; ++j)
       for (int i = 0; i < 3; ++i)
         F[j][i] = e[0][i] * M[3 * j] + e[1][i] * M[3 * j + 1] + e[2][i] * M[3 * j + 2];
+    T c[3];
+    cross(F[1], F[2], c);
+    dot(F[0], c, J);
   }
 };
-
-using raw::cross;
-using raw::dot;
-
-}  // namespace
-
-// det F = F_0·(F_1 × F_2) on the columns of F.
-static inline double determinant(const double (&F)[3][3]) {
-  double c[3];
-  cross(F[1], F[2], c);
-  return dot(F[0], c);
-}
-
-double NeoHookeanTerm::elementJacobian(int e, const double* xe) const {
-  const Deformation d(xe, rest_[e].dmInv);
-  const double J = determinant(d.F);
-  return std::isfinite(J) ? J : -std::numeric_limits<double>::infinity();
-}
 
 // The kernel in closed form on the deformed edges (no general matrix product but F itself):
 //   J = det F = e1·(e2 × e3)/(6V),  ∂J/∂x_a = G_a:  G_1 = (e2 × e3)/(6V), G_2 = (e3 × e1)/(6V),
@@ -109,63 +144,70 @@ double NeoHookeanTerm::elementJacobian(int e, const double* xe) const {
 //   (1,2): e3,  (1,3): −e2,  (2,3): e1,  (0,1): e3 − e2,  (0,2): e1 − e3,  (0,3): e2 − e1.
 // The last block is antisymmetric and changes sign with (a, b), so H is symmetric: only the
 // blocks a <= b are computed, the others are their transposes.
-bool NeoHookeanTerm::evaluateElement(int e, const double* xe, double& value, double* grad,
-                                     double* hess) const {
-  const RestElement& r = rest_[e];
-  const Deformation d(xe, r.dmInv);
-  const double(&E)[3][3] = d.e;
-  const double(&F)[3][3] = d.F;
-  // J = det F from F itself, not from the edges: at rest, the first-order round-off of F
-  // then cancels in |F|² − 3 − 2 ln J (the energy of a stress-free element is zero to
-  // second order).
-  const double J = determinant(F);
-  // `!(J > 0)` also catches NaN from non-finite input.
-  if (!(J > 0) || !std::isfinite(J)) return false;
+// Called once J is known to be feasible; `grad` and `hess` as in evaluateElement, through
+// store(). Always inlined, so that each clone of neoHookeanLanes below compiles it for its own
+// instruction set.
+template <class T>
+[[gnu::always_inline]] inline void energyAndDerivatives(const Deformation<T>& d, const RestShape<T>& r,
+                                                        double mu, double lambda, T& value, double* grad,
+                                                        double* hess) {
+  const T(&E)[3][3] = d.e;
+  const T(&F)[3][3] = d.F;
+  const T& J = d.J;
   // P_a = F d_a with d_a = row a − 1 of M = Dm⁻¹.
-  const double* M = r.dmInv;
-  double P[4][3];
+  const T* M = r.M;
+  T P[4][3];
   for (int a = 1; a < 4; ++a)
     for (int i = 0; i < 3; ++i) P[a][i] = F[0][i] * M[a - 1] + F[1][i] * M[a + 2] + F[2][i] * M[a + 5];
-  const double I1 = dot(F[0], F[0]) + dot(F[1], F[1]) + dot(F[2], F[2]);
-  const double V = r.volume;
-  const double logJ = std::log(J);
-  value = V * (0.5 * mu_ * (I1 - 3.0 - 2.0 * logJ) + 0.5 * lambda_ * (J - 1.0) * (J - 1.0));
-  if (!grad && !hess) return true;
+  T F0, F1, F2;
+  dot(F[0], F[0], F0);
+  dot(F[1], F[1], F1);
+  dot(F[2], F[2], F2);
+  const T I1 = F0 + F1 + F2;
+  const T& V = r.V;
+  T logJ;
+  logarithm(J, logJ);
+  value = V * (0.5 * mu * (I1 - 3.0 - 2.0 * logJ) + 0.5 * lambda * (J - 1.0) * (J - 1.0));
+  if (!grad && !hess) return;
 
   // G_a = ∂J/∂x_a from the edges.
-  double G[4][3];
+  T G[4][3];
   cross(E[1], E[2], G[1]);
   cross(E[2], E[0], G[2]);
   cross(E[0], E[1], G[3]);
-  const double s = r.inverseSixVolume;
+  const T& s = r.s;
   for (int a = 1; a < 4; ++a)
     for (int c = 0; c < 3; ++c) G[a][c] *= s;
   for (int c = 0; c < 3; ++c) {
     G[0][c] = -(G[1][c] + G[2][c] + G[3][c]);
     P[0][c] = -(P[1][c] + P[2][c] + P[3][c]);
   }
-  const double dpsi = lambda_ * (J - 1.0) - mu_ / J;
+  const T dpsi = lambda * (J - 1.0) - mu / J;
   if (grad) {
-    const double Vmu = V * mu_, Vdpsi = V * dpsi;
+    const T Vmu = V * mu, Vdpsi = V * dpsi;
     for (int a = 0; a < 4; ++a)
-      for (int c = 0; c < 3; ++c) grad[3 * a + c] = Vmu * P[a][c] + Vdpsi * G[a][c];
+      for (int c = 0; c < 3; ++c) store(grad, 3 * a + c, Vmu * P[a][c] + Vdpsi * G[a][c]);
   }
   if (hess) {
-    const double ddpsi = lambda_ + mu_ / (J * J);
-    const double Vmu = V * mu_, Vddpsi = V * ddpsi, t = dpsi / 6.0;
+    const T ddpsi = lambda + mu / (J * J);
+    const T Vmu = V * mu, Vddpsi = V * ddpsi, t = dpsi / 6.0;
     // μ V d_a·d_b, upper triangle in node pairs (d_a = row a − 1 of M, d_0 = −Σ d_a).
-    double d[4][3];
+    T dd[4][3];
     for (int j = 0; j < 3; ++j) {
-      d[1][j] = M[3 * j];
-      d[2][j] = M[3 * j + 1];
-      d[3][j] = M[3 * j + 2];
-      d[0][j] = -(d[1][j] + d[2][j] + d[3][j]);
+      dd[1][j] = M[3 * j];
+      dd[2][j] = M[3 * j + 1];
+      dd[3][j] = M[3 * j + 2];
+      dd[0][j] = -(dd[1][j] + dd[2][j] + dd[3][j]);
     }
-    double m[4][4];
+    T m[4][4];
     for (int b = 0; b < 4; ++b)
-      for (int a = 0; a <= b; ++a) m[a][b] = Vmu * dot(d[a], d[b]);
+      for (int a = 0; a <= b; ++a) {
+        T ab;
+        dot(dd[a], dd[b], ab);
+        m[a][b] = Vmu * ab;
+      }
     // V ψ' F (d_a × d_b) = ψ'/6 (an edge combination, see above), a < b.
-    double w[4][4][3];
+    T w[4][4][3];
     for (int c = 0; c < 3; ++c) {
       w[1][2][c] = t * E[2][c];
       w[1][3][c] = -t * E[1][c];
@@ -174,16 +216,16 @@ bool NeoHookeanTerm::evaluateElement(int e, const double* xe, double& value, dou
       w[0][2][c] = t * (E[0][c] - E[2][c]);
       w[0][3][c] = t * (E[1][c] - E[0][c]);
     }
-    double sG[4][3];
+    T sG[4][3];
     for (int a = 0; a < 4; ++a)
       for (int c = 0; c < 3; ++c) sG[a][c] = Vddpsi * G[a][c];
     // H column-major 12 x 12: entry (row 3a + p, column 3b + q) at (3b + q) 12 + 3a + p.
     for (int b = 0; b < 4; ++b) {
       for (int a = 0; a < b; ++a) {
-        double B[3][3];  // B[p][q]
+        T B[3][3];  // B[p][q]
         for (int p = 0; p < 3; ++p)
           for (int q = 0; q < 3; ++q) B[p][q] = sG[a][p] * G[b][q];
-        const double* wv = w[a][b];
+        const T* wv = w[a][b];
         for (int p = 0; p < 3; ++p) B[p][p] += m[a][b];
         // − [w]×
         B[0][1] += wv[2];
@@ -194,20 +236,82 @@ bool NeoHookeanTerm::evaluateElement(int e, const double* xe, double& value, dou
         B[2][1] -= wv[0];
         for (int p = 0; p < 3; ++p)
           for (int q = 0; q < 3; ++q) {
-            hess[(3 * b + q) * 12 + 3 * a + p] = B[p][q];
-            hess[(3 * a + p) * 12 + 3 * b + q] = B[p][q];
+            store(hess, (3 * b + q) * 12 + 3 * a + p, B[p][q]);
+            store(hess, (3 * a + p) * 12 + 3 * b + q, B[p][q]);
           }
       }
       // The diagonal block, exactly symmetric.
       for (int q = 0; q < 3; ++q)
         for (int p = 0; p <= q; ++p) {
-          const double v = sG[b][p] * G[b][q] + (p == q ? m[b][b] : 0.0);
-          hess[(3 * b + q) * 12 + 3 * b + p] = v;
-          hess[(3 * b + p) * 12 + 3 * b + q] = v;
+          const T v = sG[b][p] * G[b][q] + (p == q ? m[b][b] : T{});
+          store(hess, (3 * b + q) * 12 + 3 * b + p, v);
+          store(hess, (3 * b + p) * 12 + 3 * b + q, v);
         }
     }
   }
+}
+
+// evaluateLanes' work, compiled for AVX2 (4 doubles a register) and for the baseline x86-64
+// (two SSE2 halves), the loader picking one at run time; other architectures build the
+// generic version only.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define SUTURA_LANE_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define SUTURA_LANE_CLONES
+#endif
+
+SUTURA_LANE_CLONES
+bool neoHookeanLanes(const double* const* dmInv, const double* volume, const double* inverseSixVolume,
+                     int count, double mu, double lambda, const double* xe, double* value, double* grad,
+                     double* hess) {
+  Lanes x[12];
+  for (int i = 0; i < 12; ++i) load(xe, i, x[i]);
+  RestShape<Lanes> r;
+  for (int l = 0; l < kLanes; ++l) {
+    for (int i = 0; i < 9; ++i) r.M[i][l] = dmInv[l][i];
+    r.V[l] = volume[l];
+    r.s[l] = inverseSixVolume[l];
+  }
+  const Deformation<Lanes> d(x, r.M);
+  if (!feasible(d.J, count)) return false;
+  Lanes v;
+  energyAndDerivatives(d, r, mu, lambda, v, grad, hess);
+  store(value, 0, v);
   return true;
+}
+
+}  // namespace
+
+double NeoHookeanTerm::elementJacobian(int e, const double* xe) const {
+  const Deformation<double> d(xe, rest_[e].dmInv);
+  return std::isfinite(d.J) ? d.J : -std::numeric_limits<double>::infinity();
+}
+
+bool NeoHookeanTerm::evaluateElement(int e, const double* xe, double& value, double* grad,
+                                     double* hess) const {
+  const RestElement& rest = rest_[e];
+  RestShape<double> r;
+  std::copy(rest.dmInv, rest.dmInv + 9, r.M);
+  r.V = rest.volume;
+  r.s = rest.inverseSixVolume;
+  const Deformation<double> d(xe, r.M);
+  if (!feasible(d.J)) return false;
+  energyAndDerivatives(d, r, mu_, lambda_, value, grad, hess);
+  return true;
+}
+
+bool NeoHookeanTerm::evaluateLanes(int first, int count, const double* xe, double* value, double* grad,
+                                   double* hess) const {
+  // Padding lanes repeat the last element's rest shape (and so stay finite).
+  const double* dmInv[kLanes];
+  double volume[kLanes], inverseSixVolume[kLanes];
+  for (int l = 0; l < kLanes; ++l) {
+    const RestElement& r = rest_[first + std::min(l, count - 1)];
+    dmInv[l] = r.dmInv;
+    volume[l] = r.volume;
+    inverseSixVolume[l] = r.inverseSixVolume;
+  }
+  return neoHookeanLanes(dmInv, volume, inverseSixVolume, count, mu_, lambda_, xe, value, grad, hess);
 }
 
 }  // namespace sutura

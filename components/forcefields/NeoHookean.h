@@ -38,6 +38,10 @@ class NeoHookeanTerm : public EnergyTerm {
   int elementCount() const override { return static_cast<int>(nodes_.size()); }
   const int* elementNodes(int e) const override { return nodes_[e].data(); }
   bool evaluateElement(int e, const double* xe, double& value, double* grad, double* hess) const override;
+  // The same kernel, one element per SIMD lane, each lane with evaluateElement's bits.
+  bool hasLaneKernel() const override { return true; }
+  bool evaluateLanes(int first, int count, const double* xe, double* value, double* grad,
+                     double* hess) const override;
   double elementJacobian(int e, const double* xe) const override;
 
   double mu() const { return mu_; }

@@ -30,6 +30,19 @@ class EnergyTerm {
   // element (det F <= 0): the outputs are then unspecified and must not be used.
   virtual bool evaluateElement(int e, const double* xe, double& value, double* grad, double* hess) const = 0;
 
+  // The same for elements first, first + 1, ..., first + count − 1 at once (1 <= count <=
+  // kLanes), for kernels that run one element per SIMD lane. Every array is interleaved by
+  // lane: entry i of element first + l is at [i kLanes + l] (xe and grad 3k entries each, hess
+  // (3k)², value 1), so lanes l >= count are padding and their outputs unspecified. Returns
+  // false when some element is infeasible. Each element's outputs must have the bits that
+  // evaluateElement gives it (the assembly's results must not depend on the path taken).
+  // The default calls evaluateElement element by element; a term with a kernel of its own
+  // says so by hasLaneKernel(), and only then does the assembler take this path.
+  static constexpr int kLanes = 4;
+  virtual bool hasLaneKernel() const { return false; }
+  virtual bool evaluateLanes(int first, int count, const double* xe, double* value, double* grad,
+                             double* hess) const;
+
   // Smallest det F of element e at `xe`, for reports and line searches; terms without
   // a deformation gradient return +infinity.
   virtual double elementJacobian(int /*e*/, const double* /*xe*/) const {

@@ -228,6 +228,46 @@ inline void prefetchBlocks(const ReducedSystem::Plan::TermPlan& t, int e, const 
   }
 }
 
+// Scatters a Blocks element's gradient and the upper triangle of its Hessian (node a's
+// coordinates are unknowns j_a + p: the element arrays scatter by 3x3 blocks). Entry i of the
+// element's arrays is at [i S]: S = 1 for one element's arrays, EnergyTerm::kLanes when they
+// are one lane of a lane kernel's output.
+template <int S>
+inline void scatterBlocks(const ReducedSystem::Plan::TermPlan& t, int e, const int* unknowns,
+                          const double* ge, const double* he, Vector* g, double* hessValues,
+                          const int* outer) {
+  const int k = t.k, m = 3 * k;
+  if (g)
+    for (int a = 0; a < m; ++a) (*g)[unknowns[a]] += ge[a * S];
+  if (!hessValues) return;
+  const int* pos = t.positions.data() + t.positionStart[e];
+  for (int B = 0; B < k; ++B) {
+    const int jB = unknowns[3 * B];
+    for (int A = 0; A <= B; ++A) {
+      const int jA = unknowns[3 * A];
+      double* base = hessValues + *pos++;
+      const double* block = he + (static_cast<std::size_t>(3 * B) * m + 3 * A) * S;
+      if (A == B) {  // the upper triangle of the diagonal block
+        const int stride = outer[jB + 1] - outer[jB];
+        base[0] += block[0];
+        base[stride] += block[m * S];
+        base[stride + 1] += block[(m + 1) * S];
+        base[2 * stride] += block[2 * m * S];
+        base[2 * stride + 1] += block[(2 * m + 1) * S];
+        base[2 * stride + 2] += block[(2 * m + 2) * S];
+      } else if (jA < jB) {  // rows of A in the columns of B: block(p, q) at q stride + p
+        const int stride = outer[jB + 1] - outer[jB];
+        for (int q = 0; q < 3; ++q)
+          for (int p = 0; p < 3; ++p) base[q * stride + p] += block[(q * m + p) * S];
+      } else {  // rows of B in the columns of A: block(p, q) at p stride + q
+        const int stride = outer[jA + 1] - outer[jA];
+        for (int q = 0; q < 3; ++q)
+          for (int p = 0; p < 3; ++p) base[p * stride + q] += block[(q * m + p) * S];
+      }
+    }
+  }
+}
+
 }  // namespace
 
 // The setup runs in time linear in the number of element entries (docs/architecture.md,
@@ -569,6 +609,7 @@ bool ReducedSystem::assemble(const Vector& X, double* value, Vector* g, double* 
     const int elements = static_cast<int>(t.unknownStart.size()) - 1;
     std::vector<double> elementValue(value ? elements : 0, 0.0);
     bool termFeasible = true;
+    const bool lanes = t.term->hasLaneKernel();
 
     // One thread (a small term, or OMP_NUM_THREADS=1): the blocks in their serial order, which
     // gives every value the bits of the coloured order (serialOrder()) with fewer cache misses.
@@ -584,62 +625,85 @@ bool ReducedSystem::assemble(const Vector& X, double* value, Vector* g, double* 
       {
         std::vector<double> xe(m), ge(m), he(wantHessian ? m * m : 0);
         std::vector<double> gr(t.maxUnknowns), hr(wantHessian ? t.maxUnknowns * t.maxUnknowns : 0);
+        // A lane kernel's inputs and outputs, interleaved by lane (EnergyTerm::evaluateLanes).
+        constexpr int L = EnergyTerm::kLanes;
+        std::vector<double> xl(lanes ? L * m : 0), vl(L), gl(lanes ? L * m : 0),
+            hl(lanes && wantHessian ? L * m * m : 0);
+        bool lanesFeasible = true;
 #pragma omp for schedule(dynamic, 1)
         for (int c = 0; c < count; ++c) {
+          const int blockStart = colour[c] * kBlockSize;
           const int blockEnd = std::min(elements, (colour[c] + 1) * kBlockSize);
-          for (int e = colour[c] * kBlockSize; e < blockEnd; ++e) {
-            // The scatter waits on the cache lines of the Hessian values (a value array far
-            // larger than the caches): ask for the next element's while this one's kernel runs.
-            if (wantHessian && e + 1 < blockEnd && t.kind[e + 1] == Plan::Blocks)
-              prefetchBlocks(t, e + 1, hessValues, outer);
-            const int* nodes = t.term->elementNodes(e);
-            for (int a = 0; a < k; ++a)
-              for (int d = 0; d < 3; ++d) xe[3 * a + d] = x[3 * nodes[a] + d];
+          for (int e = blockStart; e < blockEnd; ++e) {
             double v = 0;
-            const bool ok = t.term->evaluateElement(e, xe.data(), v, (g || wantHessian) ? ge.data() : nullptr,
-                                                    wantHessian ? he.data() : nullptr);
-            if (!ok || !std::isfinite(v)) {
+            const double* gp = ge.data();  // the element's gradient and Hessian, entry i at [i S]
+            const double* hp = he.data();
+            bool strided = false;  // S = L (one lane of the lane kernel's output), else S = 1
+            if (lanes) {
+              const int lane = (e - blockStart) % L;
+              if (lane == 0) {
+                // The next L elements at once. The scatter waits on the cache lines of the Hessian
+                // values (an array far larger than the caches): ask for the next group's while this
+                // group's kernel and scatter run (for the first group of a block, its own too).
+                const int n = std::min(L, blockEnd - e);
+                for (int l = (e == blockStart ? 0 : L); l < std::min(2 * L, blockEnd - e); ++l)
+                  if (wantHessian && t.kind[e + l] == Plan::Blocks)
+                    prefetchBlocks(t, e + l, hessValues, outer);
+                for (int l = 0; l < L; ++l) {  // padding lanes repeat the last element
+                  const int* nodes = t.term->elementNodes(e + std::min(l, n - 1));
+                  for (int a = 0; a < k; ++a)
+                    for (int d = 0; d < 3; ++d) xl[(3 * a + d) * L + l] = x[3 * nodes[a] + d];
+                }
+                lanesFeasible = t.term->evaluateLanes(e, n, xl.data(), vl.data(),
+                                                      (g || wantHessian) ? gl.data() : nullptr,
+                                                      wantHessian ? hl.data() : nullptr);
+              }
+              if (!lanesFeasible) {
+                termFeasible = false;
+                continue;
+              }
+              v = vl[lane];
+              gp = gl.data() + lane;
+              hp = hl.data() + lane;
+              strided = true;
+            } else {
+              if (wantHessian && e + 1 < blockEnd && t.kind[e + 1] == Plan::Blocks)
+                prefetchBlocks(t, e + 1, hessValues, outer);  // while this element's kernel runs
+              const int* nodes = t.term->elementNodes(e);
+              for (int a = 0; a < k; ++a)
+                for (int d = 0; d < 3; ++d) xe[3 * a + d] = x[3 * nodes[a] + d];
+              if (!t.term->evaluateElement(e, xe.data(), v, (g || wantHessian) ? ge.data() : nullptr,
+                                           wantHessian ? he.data() : nullptr)) {
+                termFeasible = false;
+                continue;
+              }
+            }
+            if (!std::isfinite(v)) {
               termFeasible = false;
               continue;
             }
             if (value) elementValue[e] = v;
+            const int kind = t.kind[e];
+            if (strided && (kind != Plan::Blocks || projectTerm)) {
+              // The paths below read one element's arrays: take this lane's out of the interleaving.
+              if (g || wantHessian)
+                for (int i = 0; i < m; ++i) ge[i] = gp[i * L];
+              if (wantHessian)
+                for (int i = 0; i < m * m; ++i) he[i] = hp[i * L];
+              gp = ge.data();
+              hp = he.data();
+              strided = false;
+            }
             if (wantHessian && projectTerm && projectPositiveSemidefinite(he.data(), m)) ++projected;
             const int u0 = t.unknownStart[e], u = t.unknownStart[e + 1] - u0;
             if (u == 0) continue;
             const int* unknowns = t.unknowns.data() + u0;
-            const int kind = t.kind[e];
             if (kind == Plan::Blocks) {
-              // Node a's coordinates are unknowns j_a + p: the element arrays scatter by 3x3 blocks.
-              if (g)
-                for (int a = 0; a < m; ++a) (*g)[unknowns[a]] += ge[a];
-              if (wantHessian) {
-                const int* pos = t.positions.data() + t.positionStart[e];
-                for (int B = 0; B < k; ++B) {
-                  const int jB = unknowns[3 * B];
-                  for (int A = 0; A <= B; ++A) {
-                    const int jA = unknowns[3 * A];
-                    double* base = hessValues + *pos++;
-                    const double* block = he.data() + static_cast<std::size_t>(3 * B) * m + 3 * A;
-                    if (A == B) {  // the upper triangle of the diagonal block
-                      const int stride = outer[jB + 1] - outer[jB];
-                      base[0] += block[0];
-                      base[stride] += block[m];
-                      base[stride + 1] += block[m + 1];
-                      base[2 * stride] += block[2 * m];
-                      base[2 * stride + 1] += block[2 * m + 1];
-                      base[2 * stride + 2] += block[2 * m + 2];
-                    } else if (jA < jB) {  // rows of A in the columns of B: block(p, q) at q stride + p
-                      const int stride = outer[jB + 1] - outer[jB];
-                      for (int q = 0; q < 3; ++q)
-                        for (int p = 0; p < 3; ++p) base[q * stride + p] += block[q * m + p];
-                    } else {  // rows of B in the columns of A: block(p, q) at p stride + q
-                      const int stride = outer[jA + 1] - outer[jA];
-                      for (int q = 0; q < 3; ++q)
-                        for (int p = 0; p < 3; ++p) base[p * stride + q] += block[q * m + p];
-                    }
-                  }
-                }
-              }
+              double* hv = wantHessian ? hessValues : nullptr;
+              if (strided)
+                scatterBlocks<L>(t, e, unknowns, gp, hp, g, hv, outer);
+              else
+                scatterBlocks<1>(t, e, unknowns, gp, hp, g, hv, outer);
               continue;
             }
             if (kind == Plan::Selection) {

@@ -1,9 +1,11 @@
 // NeoHookeanTerm: exact derivatives, closed-form homogeneous deformations, objectivity,
-// infeasible configurations and input validation.
+// infeasible configurations, input validation, and the lane kernel's bits.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <random>
+#include <vector>
 
 #include "components/forcefields/NeoHookean.h"
 #include "framework/base/Error.h"
@@ -323,6 +325,90 @@ TEST(NeoHookean, InfeasibleConfigurationsReturnFalseWithoutNaN) {
   EXPECT_TRUE(g.allFinite());
   EXPECT_TRUE(H.allFinite());
   EXPECT_TRUE(std::isinf(NeoHookeanTerm::density(kMu, kLambda, Mat3(-Mat3::Identity()).data())));
+}
+
+bool sameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+// The lane kernel (one element per SIMD lane) must give each element the bits of
+// evaluateElement: the assembly takes either path and its results must not depend on which.
+// Every group size 1..kLanes, from every first element, on a strained jittered mesh; lanes
+// past `count` hold an inverted element, which must neither fail the call nor leak out.
+TEST(NeoHookean, LaneKernelHasTheBitsOfTheElementKernel) {
+  std::mt19937 rng(21);
+  const TetMesh mesh = jitteredBox(rng);
+  const NeoHookeanTerm term(mesh, kMu, kLambda);
+  const Vector x = randomDeformation(mesh, rng, 0.3, 0.002);
+  constexpr int L = EnergyTerm::kLanes;
+  ASSERT_TRUE(term.hasLaneKernel());
+  Vector inverted = test::elementPositions(term, 0, x);
+  std::swap(inverted[0], inverted[3]);  // nodes 0 and 1 swap x: J changes sign
+  std::swap(inverted[1], inverted[4]);
+  std::swap(inverted[2], inverted[5]);
+  {
+    double v = 0;
+    ASSERT_FALSE(term.evaluateElement(0, inverted.data(), v, nullptr, nullptr));
+  }
+  int compared = 0;
+  for (int count = 1; count <= L; ++count)
+    for (int first = 0; first + count <= term.elementCount(); ++first) {
+      std::vector<double> xl(12 * L), vl(L), gl(12 * L), hl(144 * L);
+      for (int l = 0; l < L; ++l) {
+        const Vector xe = l < count ? test::elementPositions(term, first + l, x) : inverted;
+        for (int i = 0; i < 12; ++i) xl[i * L + l] = xe[i];
+      }
+      ASSERT_TRUE(term.evaluateLanes(first, count, xl.data(), vl.data(), gl.data(), hl.data()));
+      for (int l = 0; l < count; ++l) {
+        const Vector xe = test::elementPositions(term, first + l, x);
+        double v = 0;
+        Vector g(12);
+        DenseMatrix H(12, 12);
+        ASSERT_TRUE(term.evaluateElement(first + l, xe.data(), v, g.data(), H.data()));
+        ASSERT_TRUE(sameBits(vl[l], v)) << "element " << first + l;
+        for (int i = 0; i < 12; ++i) ASSERT_TRUE(sameBits(gl[i * L + l], g[i])) << "gradient " << i;
+        for (int i = 0; i < 144; ++i) ASSERT_TRUE(sameBits(hl[i * L + l], H.data()[i])) << "Hessian " << i;
+        ++compared;
+      }
+      // Value and gradient alone, and the value alone, as the assembly asks for them.
+      std::vector<double> vOnly(L), gOnly(12 * L);
+      ASSERT_TRUE(term.evaluateLanes(first, count, xl.data(), vOnly.data(), gOnly.data(), nullptr));
+      ASSERT_TRUE(term.evaluateLanes(first, count, xl.data(), vOnly.data(), nullptr, nullptr));
+      for (int l = 0; l < count; ++l) {
+        ASSERT_TRUE(sameBits(vOnly[l], vl[l]));
+        for (int i = 0; i < 12; ++i) ASSERT_TRUE(sameBits(gOnly[i * L + l], gl[i * L + l]));
+      }
+    }
+  EXPECT_GT(compared, 4 * term.elementCount() - 8);
+}
+
+// An infeasible element in any lane within `count` fails the whole group, as it fails
+// evaluateElement.
+TEST(NeoHookean, LaneKernelRefusesAGroupWithAnInfeasibleElement) {
+  std::mt19937 rng(5);
+  const TetMesh mesh = jitteredBox(rng);
+  const NeoHookeanTerm term(mesh, kMu, kLambda);
+  const Vector x = randomDeformation(mesh, rng, 0.1, 0.001);
+  constexpr int L = EnergyTerm::kLanes;
+  for (int bad = 0; bad < L; ++bad)
+    for (const double poison : {-1.0, double(NAN), double(INFINITY)}) {
+      std::vector<double> xl(12 * L), vl(L), gl(12 * L), hl(144 * L);
+      for (int l = 0; l < L; ++l) {
+        Vector xe = test::elementPositions(term, l, x);
+        if (l == bad) {
+          if (poison < 0)
+            xe.segment<3>(9) =
+                xe.segment<3>(0) - (xe.segment<3>(9) - xe.segment<3>(0));  // node 3 through node 0
+          else
+            xe[7] = poison;
+        }
+        for (int i = 0; i < 12; ++i) xl[i * L + l] = xe[i];
+      }
+      EXPECT_FALSE(term.evaluateLanes(0, L, xl.data(), vl.data(), gl.data(), hl.data())) << "lane " << bad;
+      EXPECT_FALSE(term.evaluateLanes(0, L, xl.data(), vl.data(), nullptr, nullptr)) << "lane " << bad;
+      // The same group without the bad lane (it becomes padding) is feasible when it is last.
+      if (bad == L - 1) {
+        EXPECT_TRUE(term.evaluateLanes(0, L - 1, xl.data(), vl.data(), gl.data(), hl.data()));
+      }
+    }
 }
 
 }  // namespace

@@ -1,9 +1,11 @@
 // The reduced system E(X) = Ê(P X + c): value, gradient Pᵀ∇Ê and Hessian PᵀHP against
 // finite differences and against the dense product, with fixed, plane and follow
-// conditions, and independence of the thread count.
+// conditions, independence of the thread count, and of the kernel path (element by element or
+// one element per SIMD lane).
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <random>
 
 #ifdef _OPENMP
@@ -268,6 +270,98 @@ TEST(ReducedSystem, EveryKindOfNodeGivesTheSameBitsOnOneAndTwoThreads) {
 #else
   GTEST_SKIP() << "built without OpenMP";
 #endif
+}
+
+// A term without its lane kernel: the assembly then takes the element-by-element path, and
+// evaluateLanes is EnergyTerm's default.
+class ElementByElement : public EnergyTerm {
+ public:
+  explicit ElementByElement(const EnergyTerm& term) : term_(term) {}
+  std::string label() const override { return term_.label(); }
+  int nodesPerElement() const override { return term_.nodesPerElement(); }
+  int elementCount() const override { return term_.elementCount(); }
+  const int* elementNodes(int e) const override { return term_.elementNodes(e); }
+  bool evaluateElement(int e, const double* xe, double& value, double* grad, double* hess) const override {
+    return term_.evaluateElement(e, xe, value, grad, hess);
+  }
+
+ private:
+  const EnergyTerm& term_;
+};
+
+void expectSameBits(const Evaluation& a, const Evaluation& b) {
+  ASSERT_TRUE(a.ok && b.ok);
+  EXPECT_EQ(std::memcmp(&a.value, &b.value, sizeof a.value), 0);
+  ASSERT_EQ(a.g.size(), b.g.size());
+  EXPECT_EQ(std::memcmp(a.g.data(), b.g.data(), sizeof(double) * a.g.size()), 0);
+  ASSERT_EQ(a.H.nonZeros(), b.H.nonZeros());
+  for (Eigen::Index q = 0; q < a.H.nonZeros(); ++q) {
+    ASSERT_EQ(a.H.innerIndexPtr()[q], b.H.innerIndexPtr()[q]);
+    ASSERT_EQ(std::memcmp(a.H.valuePtr() + q, b.H.valuePtr() + q, sizeof(double)), 0) << "entry " << q;
+  }
+}
+
+// The neo-Hookean term assembled through its lane kernel and element by element gives the
+// same bits: value, gradient and Hessian, with every kind of node (fixed, planes, follow), a
+// term whose element count is not a multiple of the lane count, the element-wise projection
+// on, and on one and two threads.
+TEST(ReducedSystem, LaneKernelAndElementKernelAssembleTheSameBits) {
+#ifdef _OPENMP
+  Fixture f;
+  std::vector<int> some;
+  for (int t = 0; t < f.mesh.tetCount(); t += 7) some.push_back(t);
+  const NeoHookeanTerm small(f.mesh, 300.0, 2000.0, some);
+  ASSERT_NE(small.elementCount() % EnergyTerm::kLanes, 0);
+  ASSERT_TRUE(f.term.hasLaneKernel());
+  const ElementByElement termByElement(f.term), smallByElement(small);
+  ASSERT_FALSE(termByElement.hasLaneKernel());
+  ReducedSystem lanes({&f.term, &small}, f.set.map());
+  ReducedSystem elements({&termByElement, &smallByElement}, f.set.map());
+  const Vector X = f.randomUnknowns(lanes, 17, 0.03);
+  for (const bool project : {false, true}) {
+    ASSERT_TRUE(lanes.setHessianProjection(project));
+    ASSERT_TRUE(elements.setHessianProjection(project));
+    for (int threads : {1, 2}) {
+      SCOPED_TRACE(testing::Message() << "projection " << project << ", threads " << threads);
+      expectSameBits(evaluateOnThreads(lanes, X, threads), evaluateOnThreads(elements, X, threads));
+    }
+    if (project) {
+      EXPECT_GT(lanes.projectedElements(), 0);
+    }
+  }
+#else
+  GTEST_SKIP() << "built without OpenMP";
+#endif
+}
+
+// EnergyTerm's default evaluateLanes (element by element, interleaved) gives the lane kernel's
+// bits, and fails the group when one of its elements is infeasible.
+TEST(ReducedSystem, DefaultLaneEvaluationInterleavesTheElementKernel) {
+  Fixture f;
+  const ElementByElement byElement(f.term);
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> u(-0.02, 0.02);
+  Vector x = f.mesh.positions();
+  for (int i = 0; i < x.size(); ++i) x[i] += u(rng);
+  constexpr int L = EnergyTerm::kLanes;
+  for (int count = 1; count <= L; ++count) {
+    std::vector<double> xl(12 * L), va(L), vb(L), ga(12 * L), gb(12 * L), ha(144 * L), hb(144 * L);
+    for (int l = 0; l < L; ++l) {
+      const int* nodes = f.term.elementNodes(3 + std::min(l, count - 1));
+      for (int a = 0; a < 4; ++a)
+        for (int d = 0; d < 3; ++d) xl[(3 * a + d) * L + l] = x[3 * nodes[a] + d];
+    }
+    ASSERT_TRUE(f.term.evaluateLanes(3, count, xl.data(), va.data(), ga.data(), ha.data()));
+    ASSERT_TRUE(byElement.evaluateLanes(3, count, xl.data(), vb.data(), gb.data(), hb.data()));
+    for (int l = 0; l < count; ++l) {
+      EXPECT_EQ(std::memcmp(&va[l], &vb[l], sizeof(double)), 0);
+      for (int i = 0; i < 12; ++i) EXPECT_EQ(std::memcmp(&ga[i * L + l], &gb[i * L + l], sizeof(double)), 0);
+      for (int i = 0; i < 144; ++i) EXPECT_EQ(std::memcmp(&ha[i * L + l], &hb[i * L + l], sizeof(double)), 0);
+    }
+    xl[(count - 1)] = NAN;  // coordinate 0 of the last element
+    EXPECT_FALSE(byElement.evaluateLanes(3, count, xl.data(), vb.data(), gb.data(), hb.data()));
+    EXPECT_FALSE(f.term.evaluateLanes(3, count, xl.data(), va.data(), ga.data(), ha.data()));
+  }
 }
 
 }  // namespace
