@@ -6,11 +6,11 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <map>
 #include <memory>
 
 #include "framework/mechanics/Continuation.h"
 #include "framework/mechanics/ReducedSystem.h"
+#include "framework/mechanics/mesh/NodeTets.h"
 
 #include <sys/resource.h>
 
@@ -35,22 +35,16 @@ std::vector<double> tetJacobians(const TetMesh& rest, const Vector& x) {
 // Energy per unit rest volume of each tetrahedron, from the terms whose elements are tetrahedra.
 std::vector<double> tetEnergyDensities(const TetMesh& rest, const ReducedSystem& system, const Vector& x) {
   std::vector<double> density(rest.tetCount(), 0.0);
-  std::map<std::array<int, 4>, int> tetOf;
-  for (int t = 0; t < rest.tetCount(); ++t) {
-    auto key = rest.tets[t];
-    std::sort(key.begin(), key.end());
-    tetOf.emplace(key, t);
-  }
+  const mesh::NodeTets tetsAt(rest);
   for (int i = 0; i < static_cast<int>(system.terms().size()); ++i) {
     const EnergyTerm& term = *system.terms()[i];
     if (term.nodesPerElement() != 4) continue;
     const std::vector<double> e = system.elementEnergies(i, x);
     for (int k = 0; k < term.elementCount(); ++k) {
-      std::array<int, 4> key;
-      std::copy(term.elementNodes(k), term.elementNodes(k) + 4, key.begin());
-      std::sort(key.begin(), key.end());
-      auto found = tetOf.find(key);
-      if (found != tetOf.end()) density[found->second] += e[k] / rest.tetVolume(found->second);
+      std::array<int, 4> nodes;
+      std::copy(term.elementNodes(k), term.elementNodes(k) + 4, nodes.begin());
+      const int t = tetsAt.tetWithNodes(nodes);
+      if (t >= 0) density[t] += e[k] / rest.tetVolume(t);
     }
   }
   return density;

@@ -3,12 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <map>
 #include <set>
 #include <tuple>
 
 #include "framework/base/Error.h"
 #include "framework/mechanics/mesh/CurveChains.h"
+#include "framework/mechanics/mesh/NodeTets.h"
 #include "framework/mechanics/mesh/SurfaceExtraction.h"
 
 namespace sutura::mesh {
@@ -23,22 +23,11 @@ Edge sorted(Edge e) {
   return e;
 }
 
-// How many tetrahedra each face (sorted nodes) belongs to.
-std::map<Triangle, int> faceUse(const TetMesh& mesh) {
-  static constexpr int kFace[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};
-  std::map<Triangle, int> use;
-  for (const auto& v : mesh.tets)
-    for (const auto& f : kFace) ++use[sorted(Triangle{v[f[0]], v[f[1]], v[f[2]]})];
-  return use;
-}
-
-InteriorFaces interiorFacesWith(const TetMesh& mesh, const Region& surface,
-                                const std::map<Triangle, int>& use) {
+InteriorFaces interiorFacesWith(const TetMesh& mesh, const Region& surface, const NodeTets& use) {
   InteriorFaces r;
   for (std::size_t i = 0; i < surface.triangles.size(); ++i) {
     const Triangle& tri = surface.triangles[i];
-    auto it = use.find(sorted(tri));
-    const int n = it == use.end() ? 0 : it->second;
+    const int n = use.faceUse(tri);
     if (n == 1) continue;
     ++r.count;
     r.inside += n >= 2;
@@ -87,7 +76,7 @@ int elementCount(const Region& r) {
 }  // namespace
 
 InteriorFaces interiorFaces(const TetMesh& mesh, const Region& surface) {
-  return interiorFacesWith(mesh, surface, faceUse(mesh));
+  return interiorFacesWith(mesh, surface, NodeTets(mesh));
 }
 
 void requireBoundarySurface(const TetMesh& mesh, const std::string& name, const std::string& component,
@@ -173,7 +162,7 @@ double largestPlaneDistance(const TetMesh& mesh, const Region& region, const Vec
 
 std::vector<std::string> describeRegions(const TetMesh& mesh) {
   std::vector<std::string> lines;
-  const std::map<Triangle, int> use = faceUse(mesh);
+  const NodeTets use(mesh);
   std::set<Triangle> named;
   for (const auto& [name, r] : mesh.regions) {
     std::string line = name + ": " + regionKindName(r.kind) + ", ";
