@@ -133,16 +133,17 @@ bool AmgPreconditioner::setup(const SparseMatrix& A, const std::vector<int>& com
   HYPRE_BoomerAMGSetPrintLevel(h.amg, 0);
   HYPRE_BoomerAMGSetMaxIter(h.amg, 1);  // a preconditioner: one V-cycle per application
   HYPRE_BoomerAMGSetTol(h.amg, 0.0);
-  // Options for 3D elasticity, measured on the symmetric breast scene at 113k tetrahedra
-  // (docs/studies/speed.md, "A million tetrahedra"): HMIS coarsening, extended+i
-  // interpolation truncated to 4 entries per row, strength threshold 0.5, and aggressive
-  // coarsening on the first level, which halves the hierarchy (operator complexity) and the
-  // time of a V-cycle for the same CG iterations.
-  HYPRE_BoomerAMGSetCoarsenType(h.amg, 10);  // HMIS
-  HYPRE_BoomerAMGSetInterpType(h.amg, 6);    // extended+i
+  // Options for 3D elasticity, measured on the three breast scenes at 113k tetrahedra and
+  // the symmetric one at 1M (docs/studies/speed.md, "AMG coarsening"): PMIS coarsening,
+  // extended+i interpolation truncated to 4 entries per row, strength threshold 0.5, and
+  // aggressive coarsening on the first two levels. Against HMIS with aggressive coarsening
+  // on one level, the hierarchy is smaller and a setup cheaper; CG takes a few more
+  // iterations and the scenes 20% less time (1M: 4 min instead of 7, 2.2 GiB instead of 2.4).
+  HYPRE_BoomerAMGSetCoarsenType(h.amg, 8);  // PMIS
+  HYPRE_BoomerAMGSetInterpType(h.amg, 6);   // extended+i
   HYPRE_BoomerAMGSetPMaxElmts(h.amg, 4);
   HYPRE_BoomerAMGSetStrongThreshold(h.amg, 0.5);
-  HYPRE_BoomerAMGSetAggNumLevels(h.amg, 1);
+  HYPRE_BoomerAMGSetAggNumLevels(h.amg, 2);
   HYPRE_BoomerAMGSetRelaxType(h.amg, 8);  // l1-scaled symmetric Gauss-Seidel: symmetric
   HYPRE_BoomerAMGSetNumSweeps(h.amg, 1);
   HYPRE_BoomerAMGSetRelaxOrder(h.amg, 0);  // lexicographic, as the symmetric sweep needs
