@@ -1,6 +1,7 @@
 #include "components/solvers/SparseDirectSolver.h"
 
 #include "components/solvers/HugePageMemory.h"
+#include "components/solvers/SignalDispositions.h"
 
 #include <cholmod.h>
 #include <klu.h>
@@ -148,7 +149,10 @@ bool SparseDirectSolver::factorize(const SparseMatrix& A) {
     cholmod_sparse s = Cholmod::view(A);
     if (!ch.L || !ch.pattern.same(A)) {
       if (ch.L) cholmod_free_factor(&ch.L, &ch.c);
-      ch.L = cholmod_analyze(&s, &ch.c);
+      {
+        const SignalDispositions keep;  // METIS swaps SIGTERM's and SIGABRT's handlers
+        ch.L = cholmod_analyze(&s, &ch.c);
+      }
       ++analyses_;
       if (!ch.L) {
         lastError_ = "CHOLMOD analysis failed (status " + std::to_string(ch.c.status) + ")";

@@ -978,7 +978,8 @@ INSTANTIATE_TEST_SUITE_P(Cases, Hostile, ::testing::ValuesIn(allCases()),
 
 // ---- interrupts ----------------------------------------------------------------------------
 
-// A run that takes a few seconds: a denser block.
+// A run that takes a few seconds: a denser block, loaded in 40 steps (2 to 3 Newton
+// iterations each on one symbolic analysis).
 std::string slowScene() {
   return "<Scene>\n"
          "  <BoxGenerator name=\"block\" size=\"0.04 0.04 0.04\" divisions=\"14 14 14\"/>\n"
@@ -987,7 +988,7 @@ std::string slowScene() {
          "    <Gravity name=\"weight\" mesh=\"@/block\" density=\"1000\" acceleration=\"0 0 -9.81\"/>\n"
          "    <FixedConstraint name=\"base\" mesh=\"@/block\" region=\"zmin\"/>\n"
          "    <MechanicalState name=\"state\" mesh=\"@/block\"/>\n"
-         "    <KinsolSolver name=\"solver\"/>\n"
+         "    <KinsolSolver name=\"solver\" loadSteps=\"40\"/>\n"
          "  </Node>\n"
          "</Scene>\n";
 }
@@ -998,19 +999,29 @@ bool hasPartial(const Sandbox& s) {
   return false;
 }
 
-// Starts a slow run, waits for its partial folder, sends `signal`; returns the outcome, or
-// nullopt when the run ended before the signal could be sent.
+bool solving(const fs::path& log) {
+  std::ifstream in(log);
+  std::string line;
+  while (std::getline(in, line))
+    if (line.find(" |g| ") != std::string::npos) return true;  // a Newton iteration's line
+  return false;
+}
+
+// Starts a slow run, waits for its partial folder and its first Newton iteration, sends
+// `signal`; returns the outcome, or nullopt when the run ended before the signal could be
+// sent. The signal comes after the first iteration, so after the linear solver's symbolic
+// analysis: while that analysis runs METIS, a SIGTERM is taken by METIS's own handler
+// (components/solvers/SignalDispositions.h; docs/architecture.md, "Signals").
 std::optional<Outcome> interruptedRun(const Sandbox& s, int signal) {
   const fs::path scene = s.write("slow.xml", slowScene());
   const fs::path log = s.root() / "interrupted.txt";
   pid_t pid = startProgram(program(), {"run", scene.string(), "--out", "results"}, s.work(), log);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (!hasPartial(s) && std::chrono::steady_clock::now() < deadline) {
+  while (!(hasPartial(s) && solving(log)) && std::chrono::steady_clock::now() < deadline) {
     int status = 0;
     if (::waitpid(pid, &status, WNOHANG) == pid) return std::nullopt;
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(50));
   ::kill(pid, signal);
   return waitProgram(pid, log, 60);
 }
