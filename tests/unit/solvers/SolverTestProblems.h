@@ -6,6 +6,7 @@
 
 #include <Eigen/SparseCholesky>
 
+#include "components/solvers/SparseDirectSolver.h"
 #include "framework/mechanics/MinimizationProblem.h"
 
 namespace sutura::test {
@@ -41,6 +42,17 @@ inline Vector smoothVector(int n, double scale, double phase = 0.3) {
   Vector v(n);
   for (int i = 0; i < n; ++i) v[i] = scale * std::sin(0.37 * i + phase) + 0.5 * scale * std::cos(0.11 * i);
   return v;
+}
+
+// |A x - b| / |b| for a CHOLMOD factorisation and solve of the nx x ny grid matrix (shift 1)
+// and a smooth right-hand side; +inf when the factorisation or the solve fails.
+inline double cholmodGridResidual(int nx, int ny) {
+  const SparseMatrix A = gridMatrix(nx, ny, 1.0);
+  const Vector b = smoothVector(A.rows(), 1.0);
+  SparseDirectSolver solver(LinearSolverKind::Cholmod);
+  Vector x;
+  if (!solver.factorize(A) || !solver.solve(b, x)) return kInf;
+  return (A * x - b).norm() / b.norm();
 }
 
 // E = 1/2 X^T A X - b^T X (J, with A in N/m, b in N); minimiser A^-1 b.

@@ -8,7 +8,6 @@
 #include <vector>
 
 #include "components/solvers/HugePageMemory.h"
-#include "components/solvers/SparseDirectSolver.h"
 #include "framework/base/HugePages.h"
 #include "tests/unit/solvers/SolverTestProblems.h"
 
@@ -44,13 +43,7 @@ TEST(HugePages, SuiteSparseAllocatesZeroesAndReallocatesThroughTheHooks) {
   EXPECT_TRUE(kept);
   SuiteSparse_config.free_func(a);
   // A CHOLMOD factorisation with the hooks in place solves as before.
-  const SparseMatrix A = test::gridMatrix(40, 30, 1.0);
-  const Vector b = test::smoothVector(A.rows(), 1.0);
-  SparseDirectSolver solver(LinearSolverKind::Cholmod);
-  Vector x;
-  ASSERT_TRUE(solver.factorize(A));
-  ASSERT_TRUE(solver.solve(b, x));
-  EXPECT_LT((A * x - b).norm(), 1e-12 * b.norm());
+  EXPECT_LT(test::cholmodGridResidual(40, 30), 1e-12);
 }
 
 }  // namespace

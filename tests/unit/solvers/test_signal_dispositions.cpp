@@ -6,7 +6,6 @@
 #include <csignal>
 
 #include "components/solvers/SignalDispositions.h"
-#include "components/solvers/SparseDirectSolver.h"
 #include "tests/unit/solvers/SolverTestProblems.h"
 
 namespace sutura {
@@ -71,13 +70,7 @@ TEST_F(ProgramHandlers, TheGuardRestoresWhatSysVSignalReplaced) {
 
 // The analysis itself (AMD and METIS both tried) leaves the program's handlers as they were.
 TEST_F(ProgramHandlers, CholmodAnalysisLeavesTheProgramsHandlers) {
-  const SparseMatrix A = test::gridMatrix(60, 50, 1.0);
-  const Vector b = test::smoothVector(A.rows(), 1.0);
-  SparseDirectSolver solver(LinearSolverKind::Cholmod);
-  Vector x;
-  ASSERT_TRUE(solver.factorize(A));
-  ASSERT_TRUE(solver.solve(b, x));
-  EXPECT_LT((A * x - b).norm(), 1e-12 * b.norm());
+  EXPECT_LT(test::cholmodGridResidual(60, 50), 1e-12);
   expectProgramHandlers("after cholmod_analyze");
 }
 
