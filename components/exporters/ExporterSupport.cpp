@@ -15,24 +15,34 @@ const MechanicalState& solvedState(const Component& exporter, const Link<Mechani
   return *state;
 }
 
+const TetMesh* meshAtInit(const MechanicalState* state) {
+  if (!state || state->state() != ComponentState::Initialized) return nullptr;
+  return &state->mesh();
+}
+
+const Region& requireRegion(const Component& owner, const TetMesh& mesh, const BaseData& field,
+                            const std::string& name, RegionKind kind) {
+  if (!mesh.hasRegion(name)) {
+    std::string known;
+    for (const auto& [n, r] : mesh.regions)
+      if (r.kind == kind) known += (known.empty() ? "" : ", ") + n;
+    owner.fail(field, "the mesh has no region '" + name + "' (" + regionKindName(kind) +
+                          " regions: " + (known.empty() ? "none" : known) + ")");
+  }
+  const Region& region = mesh.region(name);
+  if (region.kind != kind)
+    owner.fail(field, "region '" + name + "' is a " + regionKindName(region.kind) + " region, not a " +
+                          regionKindName(kind) + " region");
+  return region;
+}
+
 SkinSurface skinSurface(const Component& exporter, const TetMesh& mesh, const Data<std::string>& field) {
   SkinSurface skin;
   const std::string& name = field();
-  if (!name.empty() && mesh.hasRegion(name)) {
-    const Region& region = mesh.region(name);
-    if (region.kind != RegionKind::Surface)
-      exporter.fail(field,
-                    "region '" + name + "' is a " + regionKindName(region.kind) + " region, not a surface");
-    skin.triangles = region.triangles;
+  if (!name.empty() && (field.isSet() || mesh.hasRegion(name))) {
+    skin.triangles = requireRegion(exporter, mesh, field, name, RegionKind::Surface).triangles;
     skin.isRegion = true;
     return skin;
-  }
-  if (field.isSet() && !name.empty()) {
-    std::string known;
-    for (const auto& [n, r] : mesh.regions)
-      if (r.kind == RegionKind::Surface) known += (known.empty() ? "" : ", ") + n;
-    exporter.fail(field, "the mesh has no region '" + name +
-                             "' (surface regions: " + (known.empty() ? "none" : known) + ")");
   }
   skin.triangles = mesh.boundaryTriangles();
   return skin;

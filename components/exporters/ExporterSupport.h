@@ -15,6 +15,16 @@ class Component;
 // The state behind `link`, solved; fails (naming the component and field) when it was not.
 const MechanicalState& solvedState(const Component& exporter, const Link<MechanicalState>& link);
 
+// The rest mesh of `state` when it is already initialized (it comes earlier in the scene),
+// else nullptr: exporters check the regions they name at init, before anything is solved,
+// so that a misspelt region does not end a long run after its solve.
+const TetMesh* meshAtInit(const MechanicalState* state);
+
+// The region `name` of `kind`; fails on `field` when the mesh has no region of that name
+// (naming the regions of that kind it has) or has one of another kind.
+const Region& requireRegion(const Component& owner, const TetMesh& mesh, const BaseData& field,
+                            const std::string& name, RegionKind kind);
+
 // The triangles of the Surface region `name` when the mesh has it; else, when `explicitly`
 // is false, the whole boundary surface (and `found` is false); an explicitly named region
 // that is missing or not a surface fails on `field`.

@@ -37,20 +37,8 @@ std::string mm3(const Vec3& v) {
 // kept its default; an error on `field` otherwise.
 const Region* optionalRegion(const Component& owner, const TetMesh& mesh, const BaseData& field,
                              const std::string& name, RegionKind kind) {
-  if (name.empty()) return nullptr;
-  if (!mesh.hasRegion(name)) {
-    if (!field.isSet()) return nullptr;
-    std::string known;
-    for (const auto& [n, r] : mesh.regions)
-      if (r.kind == kind) known += (known.empty() ? "" : ", ") + n;
-    owner.fail(field.name(), "the mesh has no region '" + name + "' (" + regionKindName(kind) +
-                                 " regions: " + (known.empty() ? "none" : known) + ")");
-  }
-  const Region& r = mesh.region(name);
-  if (r.kind != kind)
-    owner.fail(field.name(), "region '" + name + "' is a " + regionKindName(r.kind) + " region, not a " +
-                                 regionKindName(kind) + " region");
-  return &r;
+  if (name.empty() || (!mesh.hasRegion(name) && !field.isSet())) return nullptr;
+  return &requireRegion(owner, mesh, field, name, kind);
 }
 
 }  // namespace
@@ -58,6 +46,13 @@ const Region* optionalRegion(const Component& owner, const TetMesh& mesh, const 
 void MetricsExporter::init() {
   if (!(projectionDirection().norm() > 0))
     fail(projectionDirection, "the projection direction must not be zero");
+  for (const MechanicalState* state : selectedStates()) {
+    const TetMesh* mesh = meshAtInit(state);
+    if (!mesh) continue;
+    for (const std::string& name : curves()) requireRegion(*this, *mesh, curves, name, RegionKind::Curve);
+    optionalRegion(*this, *mesh, apexRegion, apexRegion(), RegionKind::Points);
+    optionalRegion(*this, *mesh, skinRegion, skinRegion(), RegionKind::Surface);
+  }
 }
 
 std::vector<const MechanicalState*> MetricsExporter::selectedStates() const {
@@ -226,10 +221,7 @@ void MetricsExporter::curveProbes(const TetMesh& rest, const Vector& x, JsonObje
       if (region.kind == RegionKind::Curve) curveNames.push_back(name);
   JsonObject curveMetrics;
   for (const std::string& name : curveNames) {
-    if (!rest.hasRegion(name)) fail(curves, "the mesh has no region '" + name + "'");
-    const Region& region = rest.region(name);
-    if (region.kind != RegionKind::Curve)
-      fail(curves, "region '" + name + "' is a " + regionKindName(region.kind) + " region, not a curve");
+    const Region& region = requireRegion(*this, rest, curves, name, RegionKind::Curve);
     const CurveProbe c = probeCurve(rest, x, region);
     JsonObject e;
     e.set("restLength", number(c.restLength));

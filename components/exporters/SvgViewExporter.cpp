@@ -42,6 +42,8 @@ void SvgViewExporter::init() {
     if (v != "frontal" && v != "lateral") fail(views, "unknown view '" + v + "' (allowed: frontal, lateral)");
   if (views().size() > 1 && file().find("{view}") == std::string::npos)
     fail(file, "several views are drawn, so the file name needs {view} (e.g. {stage}_{view}.svg)");
+  if (const TetMesh* mesh = meshAtInit(stateLink.get()))
+    for (const std::string& name : curves()) requireRegion(*this, *mesh, curves, name, RegionKind::Curve);
 }
 
 void SvgViewExporter::run(RunContext& context) {
@@ -57,16 +59,7 @@ void SvgViewExporter::run(RunContext& context) {
       if (region.kind == RegionKind::Curve) names.push_back(name);
   std::vector<SvgPolyline> lines;
   for (std::size_t i = 0; i < names.size(); ++i) {
-    if (!rest.hasRegion(names[i])) {
-      std::string known;
-      for (const auto& [n, r] : rest.regions)
-        if (r.kind == RegionKind::Curve) known += (known.empty() ? "" : ", ") + n;
-      fail(curves, "the mesh has no region '" + names[i] +
-                       "' (curve regions: " + (known.empty() ? "none" : known) + ")");
-    }
-    const Region& region = rest.region(names[i]);
-    if (region.kind != RegionKind::Curve)
-      fail(curves, "region '" + names[i] + "' is a " + regionKindName(region.kind) + " region, not a curve");
+    const Region& region = requireRegion(*this, rest, curves, names[i], RegionKind::Curve);
     bool first = true;
     for (const auto& piece : curvePieces(region)) {
       SvgPolyline line;

@@ -104,6 +104,11 @@ bool VtuExporter::writeFiles(const StageFields& f, const std::string& volumeName
   return true;
 }
 
+void VtuExporter::init() {
+  if (const TetMesh* mesh = meshAtInit(stateLink.get()))
+    if (!surfaceFile().empty()) skinSurface(*this, *mesh, skinRegion);
+}
+
 void VtuExporter::run(RunContext& context) {
   const MechanicalState& s = solvedState(*this, stateLink);
   const TetMesh& rest = s.mesh();

@@ -48,6 +48,7 @@ class VtuExporter : public Component {
       this, "encoding", VtuEncoding::Base64,
       "base64: compact binary inline data; ascii: readable text, every double at full precision"};
 
+  void init() override;
   void run(RunContext& context) override;
 
  private:

@@ -69,8 +69,17 @@ std::string gmshScene(const std::string& xml, const std::string& mshFile) {
 
 // Runs gmsh for the geometry at size h (m), graded to h / grade at the singular lines
 // (grade 1: uniform), into `msh` unless it is there already.
+// A mesh made earlier is kept unless a geometry file beside `geo` (it includes them) is newer.
+bool meshIsCurrent(const std::string& geo, const std::string& msh) {
+  if (!fs::exists(msh)) return false;
+  const auto made = fs::last_write_time(msh);
+  for (const auto& entry : fs::directory_iterator(fs::path(geo).parent_path()))
+    if (entry.path().extension() == ".geo" && entry.last_write_time() > made) return false;
+  return true;
+}
+
 void meshWithGmsh(const std::string& geo, double h, double grade, const std::string& msh) {
-  if (fs::exists(msh)) return;
+  if (meshIsCurrent(geo, msh)) return;
   char size[64];
   std::snprintf(size, sizeof size, "%.6g -setnumber grade %.6g", h, grade);
   const std::string temp = msh + ".part.msh";

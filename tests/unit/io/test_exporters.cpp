@@ -130,9 +130,24 @@ TEST(Exporters, NotConvergedIsMarkedInEveryOutput) {
   EXPECT_FALSE(metrics.asObject().at("stages").asObject().at("gravity").asObject().at("converged").asBool());
 }
 
-TEST(Exporters, ExplicitlyNamedMissingRegionIsAnError) {
-  auto scene = loadSceneFromString(
-      R"(<Scene>
+// A region an exporter names is checked when the scene is initialized, before any stage is
+// solved: a misspelt name must not end a long run after its solve. Each case names the
+// exporter line, the field and the region; a region of the wrong kind is named as such.
+TEST(Exporters, NamedRegionsAreCheckedBeforeTheSolve) {
+  struct Case {
+    std::string exporter, field, region, expected;
+  };
+  const std::vector<Case> cases = {
+      {"MetricsExporter summary=\"false\"", "apexRegion", "nipple", "no region 'nipple' (points regions:"},
+      {"MetricsExporter summary=\"false\"", "curves", "xmin_zmax nope", "no region 'nope' (curve regions:"},
+      {"MetricsExporter summary=\"false\"", "skinRegion", "xmin_zmax", "is a curve region, not a surface"},
+      {"SvgViewExporter state=\"@/s/state\"", "curves", "nope", "no region 'nope' (curve regions:"},
+      {"SvgViewExporter state=\"@/s/state\"", "curves", "zmin", "is a surface region, not a curve"},
+      {"VtuExporter state=\"@/s/state\"", "skinRegion", "nope", "no region 'nope' (surface regions:"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.exporter + " " + c.field + "=" + c.region);
+    auto scene = loadSceneFromString(R"(<Scene>
   <BoxGenerator name="block" size="0.04 0.04 0.04" divisions="1 1 1"/>
   <Node name="s">
     <NeoHookean mesh="@/block"/>
@@ -140,22 +155,22 @@ TEST(Exporters, ExplicitlyNamedMissingRegionIsAnError) {
     <MechanicalState name="state" mesh="@/block"/>
     <KinsolSolver/>
   </Node>
-  <MetricsExporter apexRegion="nipple" summary="false"/>
+  <)" + c.exporter + " " + c.field + "=\"" +
+                                         c.region + R"("/>
 </Scene>)",
-      "bad.xml");
-  scene->link();
-  scene->init();
-  const fs::path dir = fs::temp_directory_path() / ("sutura-exporters-bad-" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  RunContext context(dir, scene->messages());
-  try {
-    scene->run(context);
-    ADD_FAILURE() << "a missing apex region was accepted";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("nipple"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("bad.xml:9"), std::string::npos) << e.what();
+                                     "bad.xml");
+    scene->link();
+    try {
+      scene->init();
+      ADD_FAILURE() << "the scene was initialized";
+    } catch (const InputError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("bad.xml:9"), std::string::npos) << what;
+      EXPECT_NE(what.find("field '" + c.field + "'"), std::string::npos) << what;
+      EXPECT_NE(what.find(c.expected), std::string::npos) << what;
+    }
+    EXPECT_FALSE(stateOf(*scene).solved());
   }
-  fs::remove_all(dir);
 }
 
 }  // namespace

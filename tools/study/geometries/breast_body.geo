@@ -91,6 +91,26 @@ For i In {0 : #curves[] - 1}
   EndIf
 EndFor
 fold[] = Unique(fold[]);
+// The rear lines: where each cut face meets the trunk plane (from the axis to the rim), as
+// <BreastGeometry> names them when the base sectors next to the cut faces are released.
+rearLineLeft[] = {};
+rearLineRight[] = {};
+If (beta > 0)
+  edges[] = Abs(Boundary{ Surface{cutLeft[]}; });
+  For i In {0 : #edges[] - 1}
+    bb[] = BoundingBox Curve{edges[i]};
+    If (bb[4] < tol)
+      rearLineLeft[] += edges[i];
+    EndIf
+  EndFor
+  edges[] = Abs(Boundary{ Surface{cutRight[]}; });
+  For i In {0 : #edges[] - 1}
+    bb[] = BoundingBox Curve{edges[i]};
+    If (bb[4] < tol)
+      rearLineRight[] += edges[i];
+    EndIf
+  EndFor
+EndIf
 apex[] = Point In BoundingBox{-tol, hh - tol, -tol, tol, hh + tol, tol};
 
 Physical Volume("all") = {body[]};
@@ -106,6 +126,12 @@ Physical Curve("axis") = {axis[]};
 Physical Curve("sutureLeft") = {sutureLeft[]};
 Physical Curve("sutureRight") = {sutureRight[]};
 Physical Curve("fold") = {fold[]};
+If (#rearLineLeft[] > 0)
+  Physical Curve("rearLineLeft") = {rearLineLeft[]};
+EndIf
+If (#rearLineRight[] > 0)
+  Physical Curve("rearLineRight") = {rearLineRight[]};
+EndIf
 Physical Point("apex") = {apex[]};
 
 // Optional grading at the singular lines of the problem (-setnumber grade G, G > 1): the
