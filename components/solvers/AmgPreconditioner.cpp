@@ -144,9 +144,14 @@ bool AmgPreconditioner::setup(const SparseMatrix& A, const std::vector<int>& com
   HYPRE_BoomerAMGSetPMaxElmts(h.amg, 4);
   HYPRE_BoomerAMGSetStrongThreshold(h.amg, 0.5);
   HYPRE_BoomerAMGSetAggNumLevels(h.amg, 2);
-  HYPRE_BoomerAMGSetRelaxType(h.amg, 8);  // l1-scaled symmetric Gauss-Seidel: symmetric
+  // Smoothing: one forward l1 Gauss-Seidel sweep on the way down and one backward sweep on
+  // the way up, so the V-cycle stays a symmetric operator for CG; the coarsest level is
+  // solved directly. A symmetric sweep each way (relax type 8) does twice the smoothing work
+  // for fewer CG iterations, and the 113k scenes took 8% longer with it.
+  HYPRE_BoomerAMGSetRelaxType(h.amg, 13);          // l1-scaled forward Gauss-Seidel; coarsest: elimination
+  HYPRE_BoomerAMGSetCycleRelaxType(h.amg, 14, 2);  // up: the backward sweep
   HYPRE_BoomerAMGSetNumSweeps(h.amg, 1);
-  HYPRE_BoomerAMGSetRelaxOrder(h.amg, 0);  // lexicographic, as the symmetric sweep needs
+  HYPRE_BoomerAMGSetRelaxOrder(h.amg, 0);  // lexicographic: the up sweep is the down sweep reversed
   if (!components.empty()) {
     HYPRE_BoomerAMGSetNumFunctions(h.amg, 3);
     // Hypre owns (and frees) the array it is given.

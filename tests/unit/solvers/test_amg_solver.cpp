@@ -7,6 +7,9 @@
 #include <filesystem>
 
 #include <Eigen/SparseCholesky>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 #include "components/solvers/AmgPreconditioner.h"
 #include "components/solvers/KinsolNewtonMinimizer.h"
@@ -92,6 +95,39 @@ TEST(AmgSolver, CgReachesItsToleranceOnElasticityWithAndWithoutComponents) {
     EXPECT_LT(s.statistics().krylovIterations, 200) << "AMG should precondition well";
     EXPECT_EQ(s.amgComponents(), systems);
   }
+}
+
+// CG needs a symmetric positive definite preconditioner: the V-cycle (forward Gauss-Seidel
+// down, backward up) must be one, z = M r with r2.M r1 = r1.M r2 to round-off and r.M r > 0,
+// on one thread and on two (the threads' Gauss-Seidel blocks must be swept back in reverse).
+TEST(AmgSolver, VCycleIsASymmetricPositiveDefiniteOperator) {
+  Elasticity e;
+  std::srand(7);
+  const Vector r1 = Vector::Random(e.H.rows()), r2 = Vector::Random(e.H.rows());
+#ifdef _OPENMP
+  const int before = omp_get_max_threads();
+  for (int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+#else
+  for (int threads : {1}) {
+#endif
+    SCOPED_TRACE(std::to_string(threads) + " thread(s)");
+    for (bool systems : {true, false}) {
+      AmgPreconditioner amg;
+      ASSERT_TRUE(amg.setup(e.H, systems ? unknownComponents(e.block->map.P) : std::vector<int>{}))
+          << amg.lastError();
+      Vector z1, z2;
+      ASSERT_TRUE(amg.apply(r1, z1));
+      ASSERT_TRUE(amg.apply(r2, z2));
+      const double scale = r1.norm() * z2.norm();
+      EXPECT_LE(std::abs(r2.dot(z1) - r1.dot(z2)), 1e-12 * scale) << "systems " << systems;
+      EXPECT_GT(r1.dot(z1), 0);
+      EXPECT_GT(r2.dot(z2), 0);
+    }
+  }
+#ifdef _OPENMP
+  omp_set_num_threads(before);
+#endif
 }
 
 TEST(AmgSolver, ReusedHierarchyServesTheNextHessian) {
