@@ -2,11 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace sutura {
 
 LineSearchResult backtrackOnEnergy(TimedProblem& problem, const Vector& X, double energy,
-                                   const Vector& gradient, const Vector& p, double minAlpha) {
+                                   const Vector& gradient, const Vector& p, double detFFraction,
+                                   double minAlpha) {
   constexpr double c1 = 1e-4;
   LineSearchResult result;
   const double slope = gradient.dot(p);
@@ -16,10 +18,20 @@ LineSearchResult backtrackOnEnergy(TimedProblem& problem, const Vector& X, doubl
   }
   // What a difference of energies can resolve: below it, E(X + alpha p) - E(X) is noise.
   const double roundOff = 1e-12 * std::max(std::abs(energy), 1e-300);
+  // The smallest det F a trial may have (0: any positive one).
+  double lowestDetF = 0;
+  if (detFFraction > 0) {
+    const double here = problem.minJacobian(X);
+    if (std::isfinite(here) && here > 0) lowestDetF = detFFraction * here;
+  }
   Vector trial;
   for (double alpha = 1; alpha >= minAlpha;) {
     trial = X + alpha * p;
-    const double E = problem.value(trial);
+    double E = problem.value(trial);
+    if (std::isfinite(E) && lowestDetF > 0 && problem.minJacobian(trial) < lowestDetF) {
+      E = std::numeric_limits<double>::infinity();
+      ++result.belowDetF;
+    }
     ++result.trials;
     if (!std::isfinite(E)) {
       ++result.infeasible;
@@ -37,9 +49,11 @@ LineSearchResult backtrackOnEnergy(TimedProblem& problem, const Vector& X, doubl
     const double next = -slope * alpha * alpha / (2 * curvature);
     alpha = std::clamp(next, 0.1 * alpha, 0.5 * alpha);
   }
-  result.message = "no step length >= " + sci(minAlpha) +
-                   " gives a feasible point with enough energy decrease (" + std::to_string(result.trials) +
-                   " trials, " + std::to_string(result.infeasible) + " infeasible)";
+  result.message =
+      "no step length >= " + sci(minAlpha) + " gives a feasible point with enough energy decrease (" +
+      std::to_string(result.trials) + " trials, " + std::to_string(result.infeasible) + " infeasible" +
+      (result.belowDetF ? ", " + std::to_string(result.belowDetF) + " of them by the det F fraction" : "") +
+      ")";
   return result;
 }
 

@@ -6,6 +6,12 @@
 //     E(X + alpha p) <= E(X) + c1 alpha grad E . p,   c1 = 1e-4 (Armijo).
 // Near a minimum the decrease falls below the round-off of E; then the first feasible trial
 // is taken (Newton's step, where Newton converges quadratically).
+// With detFFraction > 0 a trial is also infeasible when its smallest det F is below
+// detFFraction times X's (a fraction-to-the-boundary rule, as interior-point methods keep
+// iterates off the boundary of the feasible set: Nocedal and Wright, Numerical
+// Optimization, 2nd ed., 2006, §19.2). One step then cannot take an element most of the
+// way to inversion, where the Newton model of a hyperelastic energy holds only for very
+// short steps and the iterations after such a step crawl.
 #include <string>
 
 #include "components/solvers/SolverSupport.h"
@@ -17,11 +23,13 @@ struct LineSearchResult {
   double alpha = 0;
   double energy = 0;    // E at the accepted point
   int trials = 0;       // energy evaluations
-  int infeasible = 0;   // of which infeasible
+  int infeasible = 0;   // of which infeasible (det F <= 0, or below the fraction asked)
+  int belowDetF = 0;    // of which feasible but with det F below detFFraction of X's
   std::string message;  // why it failed
 };
 
 LineSearchResult backtrackOnEnergy(TimedProblem& problem, const Vector& X, double energy,
-                                   const Vector& gradient, const Vector& p, double minAlpha = 1e-10);
+                                   const Vector& gradient, const Vector& p, double detFFraction = 0.0,
+                                   double minAlpha = 1e-10);
 
 }  // namespace sutura

@@ -74,6 +74,7 @@ struct KinsolRun {
   long setups = 0;
   long energyBacktracks = 0;  // energy strategy: line-search trials beyond the first
   long shortenedSteps = 0;    // energy strategy: Newton steps taken with alpha < 1
+  long detFLimitedSteps = 0;  // energy strategy: of which shortened by the det F fraction
   // Element Hessian projection (options.hessian): on now; assemblies with it and without.
   bool projecting = false;
   long projectedAssemblies = 0, exactAssemblies = 0;
@@ -212,13 +213,15 @@ int solverSolve(SUNLinearSolver S, SUNMatrix, N_Vector x, N_Vector b, realtype) 
   }
   if (r.options.strategy == KinsolStrategy::Energy) {
     // KIN_NONE with maxSetupCalls 1: the last feasible evaluation is the current iterate.
-    r.lastLineSearch = backtrackOnEnergy(r.problem, r.lastX, r.lastE, r.lastG, r.solveOut);
+    r.lastLineSearch =
+        backtrackOnEnergy(r.problem, r.lastX, r.lastE, r.lastG, r.solveOut, r.options.detFFraction);
     if (!r.lastLineSearch.accepted) {
       r.linearError = "energy line search: " + r.lastLineSearch.message;
       return SUNLS_PACKAGE_FAIL_UNREC;
     }
     r.energyBacktracks += r.lastLineSearch.trials - 1;
     if (r.lastLineSearch.alpha < 1) ++r.shortenedSteps;
+    if (r.lastLineSearch.belowDetF > 0) ++r.detFLimitedSteps;
     r.solveOut *= r.lastLineSearch.alpha;
   }
   view(x) = r.solveOut;
@@ -415,8 +418,11 @@ std::string endingMessage(const KinsolRun& run, const KinsolOptions& options, co
            std::to_string(run.projectedAssemblies + run.exactAssemblies) +
            " assemblies with element Hessians projected onto PSD matrices";
   if (options.strategy == KinsolStrategy::Energy) {
-    msg += ", " + std::to_string(run.shortenedSteps) + " steps shortened (" +
-           std::to_string(run.energyBacktracks) + " energy backtracks)";
+    msg +=
+        ", " + std::to_string(run.shortenedSteps) + " steps shortened (" +
+        std::to_string(run.energyBacktracks) + " energy backtracks" +
+        (run.detFLimitedSteps ? ", " + std::to_string(run.detFLimitedSteps) + " of them to keep det F" : "") +
+        ")";
     if (st.largestShift > 0)
       msg += ", Hessian not positive definite: shifted by up to " + sci(st.largestShift) + " diag|H| (" +
              std::to_string(st.shiftedFactorizations) +

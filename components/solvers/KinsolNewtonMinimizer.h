@@ -62,6 +62,9 @@ struct KinsolOptions {
   NewtonHessian hessian = NewtonHessian::Exact;
   std::vector<std::string> projectedTerms;
   double hybridSwitch = 1e-3;
+  // Energy strategy: a trial step's smallest det F must be at least this fraction of the
+  // current iterate's (EnergyLineSearch.h); 0: any positive det F.
+  double detFFraction = 0.5;
   // Load stepping: solve at load scales 1/n, ..., 1 when the problem has a load scale
   // (LoadScaling); 1 = one solve at full load.
   int loadSteps = 1;

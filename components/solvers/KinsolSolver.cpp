@@ -48,6 +48,14 @@ class KinsolSolver : public Component, public SolverComponent {
       "With hessian hybrid: the exact Hessian is used from the first iterate whose residual is at most "
       "this fraction of the starting residual (dimensionless, in (0, 1])",
       Positive() & AtMost(1.0)};
+  Data<double> detFFraction{
+      this, "detFFraction", 0.5,
+      "With strategy energy: a step is shortened until the smallest det F of the trial point is at least this "
+      "fraction of the current iterate's (dimensionless, in [0, 0.9]; 0: any positive det F). One step then "
+      "cannot take an element most of the way to inversion, where the Newton model holds only for very "
+      "short steps and the iterations that follow crawl (a fraction-to-the-boundary rule, as in "
+      "interior-point methods). The converged answer does not depend on it",
+      InRange(0.0, 0.9)};
   Data<LinearSolverKind> linearSolver{
       this, "linearSolver", LinearSolverKind::Auto,
       "Linear solver of the Newton systems: cholmod (SuiteSparse Cholesky), klu "
@@ -106,6 +114,7 @@ class KinsolSolver : public Component, public SolverComponent {
     std::istringstream labels(projectedTerms());
     for (std::string label; labels >> label;) o.projectedTerms.push_back(label);
     o.hybridSwitch = hybridSwitch();
+    o.detFFraction = detFFraction();
     o.stop = stop.criteria();
     o.maxSetupCalls = maxSetupCalls();
     o.andersonDepth = andersonDepth();

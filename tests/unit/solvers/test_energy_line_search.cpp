@@ -56,6 +56,32 @@ TEST(EnergyLineSearch, StaysFeasibleAcrossABarrier) {
   EXPECT_LE(r.energy, E + 1e-4 * r.alpha * g.dot(step));
 }
 
+TEST(EnergyLineSearch, DetFFractionKeepsOneStepFromTakingDetFMostOfTheWayToZero) {
+  // The step to the log barrier's minimiser lowers the energy and takes every X_i (the
+  // problem's det F) from 0.05 to about 1e-4: accepted whole without a fraction; with 0.5,
+  // cut to a point whose smallest X_i is at least half the start's, still downhill.
+  test::LogBarrierProblem p(10, 100.0, 1e-4);
+  TimedProblem timed(p);
+  const Vector X = p.start();
+  Vector g;
+  double E = 0;
+  ASSERT_TRUE(timed.valueAndGradient(X, E, g));
+  const Vector step = p.exactMinimizer() - X;
+  ASSERT_LT(p.exactMinimizer().maxCoeff(), 0.01 * X.minCoeff());
+
+  const LineSearchResult whole = backtrackOnEnergy(timed, X, E, g, step);
+  ASSERT_TRUE(whole.accepted) << whole.message;
+  EXPECT_EQ(whole.alpha, 1.0);
+  EXPECT_EQ(whole.belowDetF, 0);
+
+  const LineSearchResult kept = backtrackOnEnergy(timed, X, E, g, step, 0.5);
+  ASSERT_TRUE(kept.accepted) << kept.message;
+  EXPECT_LT(kept.alpha, 1.0);
+  EXPECT_GT(kept.belowDetF, 0);
+  EXPECT_GE((X + kept.alpha * step).minCoeff(), 0.5 * X.minCoeff());
+  EXPECT_LE(kept.energy, E + 1e-4 * kept.alpha * g.dot(step));
+}
+
 TEST_F(QuadraticLine, RefusesAnUphillDirection) {
   const LineSearchResult r = backtrackOnEnergy(timed, X, E, g, g);
   EXPECT_FALSE(r.accepted);
