@@ -15,7 +15,11 @@ class Component;
 // The state behind `link`, solved; fails (naming the component and field) when it was not.
 const MechanicalState& solvedState(const Component& exporter, const Link<MechanicalState>& link);
 
-// The rest mesh of `state` when it is already initialized (it comes earlier in the scene),
+// Fails (at init) when the state behind `link` comes later in the scene: components run in
+// document order, so it would not be solved when the exporter runs.
+void requireEarlierState(const Component& exporter, const Link<MechanicalState>& link);
+
+// The rest mesh of `state` once it is initialized (a linked state is, before the exporter),
 // else nullptr: exporters check the regions they name at init, before anything is solved,
 // so that a misspelt region does not end a long run after its solve.
 const TetMesh* meshAtInit(const MechanicalState* state);

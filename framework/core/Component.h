@@ -37,8 +37,8 @@ class Component {
   Component(const Component&) = delete;
   Component& operator=(const Component&) = delete;
 
-  // Validate the fields, compute what later steps need. Links are bound, sources of links
-  // are initialized when they come earlier in the document (document order, depth-first).
+  // Validate the fields, compute what later steps need. Links are bound, and the components
+  // they point to are initialized first (otherwise document order, depth-first).
   virtual void init() {}
   // The work done when the scene runs (solve, export, ...). Most components have none.
   virtual void run(RunContext& context) { (void)context; }

@@ -1,5 +1,7 @@
 #include "framework/core/Scene.h"
 
+#include <algorithm>
+
 #include <filesystem>
 #include <functional>
 #include <map>
@@ -54,6 +56,13 @@ std::vector<Component*> Scene::components() const {
   std::vector<Component*> out;
   collect(*root_, out);
   return out;
+}
+
+bool Scene::runsBefore(const Component& a, const Component& b) const {
+  const std::vector<Component*> all = components();
+  const auto at = [&](const Component& c) { return std::find(all.begin(), all.end(), &c); };
+  const auto ia = at(a), ib = at(b);
+  return ia != all.end() && ib != all.end() && ia < ib;
 }
 
 std::vector<Node*> Scene::nodes() const {

@@ -33,6 +33,9 @@ class Scene {
 
   // Every component, document order, depth-first.
   std::vector<Component*> components() const;
+  // Whether `a` runs before `b` (comes earlier in document order); false when either is
+  // not in this scene.
+  bool runsBefore(const Component& a, const Component& b) const;
   std::vector<Node*> nodes() const;  // root first, depth-first
 
   // Checks names (unique in each node) and required fields, binds every link, rejects

@@ -9,6 +9,7 @@
 #include "framework/base/Progress.h"
 #include "framework/core/Messages.h"
 #include "framework/core/Node.h"
+#include "framework/core/Scene.h"
 #include "framework/mechanics/ConstraintComponent.h"
 #include "framework/mechanics/EnergyComponent.h"
 #include "framework/mechanics/SolveProgress.h"
@@ -45,6 +46,12 @@ void MechanicalState::init() {
   if (!node()->findOneComponent<SolverComponent>())
     fail("node '" + node()->path() + "' has a MechanicalState but no solver: add one, e.g. <KinsolSolver/>");
   if (restFrom && restFrom.get() == this) fail(restFrom, "a state cannot be its own rest shape");
+  // Components run in document order: a rest shape from a later state would not be solved
+  // yet when this one runs, which is known now rather than after the earlier stages' solves.
+  if (restFrom && node()->scene() && !node()->scene()->runsBefore(*restFrom.get(), *this))
+    fail(restFrom,
+         "state " + restFrom->path() +
+             " comes later in the scene, so it is not solved when this stage starts: it must come earlier");
   if (restFrom && restFrom->topology.get() &&
       restFrom->topology->mesh().nodeCount() != topology->mesh().nodeCount())
     fail(restFrom, "state " + restFrom->path() + " has " +
