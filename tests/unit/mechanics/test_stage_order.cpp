@@ -10,27 +10,23 @@
 namespace sutura {
 namespace {
 
-// Two stages on a block, `first` before `second`, with `extra` after both.
+// A stage on the block: its node `name`, with `stateAttributes` on its MechanicalState.
+std::string stage(const std::string& name, const std::string& stateAttributes) {
+  return "\n  <Node name=\"" + name + "\">" + R"(
+    <NeoHookean mesh="@/block"/>
+    <FixedConstraint mesh="@/block" region="zmin"/>
+    <MechanicalState name="state" mesh="@/block")" +
+         stateAttributes + R"(/>
+    <KinsolSolver/>
+  </Node>)";
+}
+
+// Two stages on a block, `first` before `second`, with `extra` between them.
 std::string twoStages(const std::string& firstState, const std::string& secondState,
                       const std::string& extra = "") {
   return R"(<Scene>
-  <BoxGenerator name="block" size="0.04 0.04 0.04" divisions="1 1 1"/>
-  <Node name="first">
-    <NeoHookean mesh="@/block"/>
-    <FixedConstraint mesh="@/block" region="zmin"/>
-    <MechanicalState name="state" mesh="@/block")" +
-         firstState + R"(/>
-    <KinsolSolver/>
-  </Node>)" +
-         extra + R"(
-  <Node name="second">
-    <NeoHookean mesh="@/block"/>
-    <FixedConstraint mesh="@/block" region="zmin"/>
-    <MechanicalState name="state" mesh="@/block")" +
-         secondState + R"(/>
-    <KinsolSolver/>
-  </Node>
-</Scene>)";
+  <BoxGenerator name="block" size="0.04 0.04 0.04" divisions="1 1 1"/>)" +
+         stage("first", firstState) + extra + stage("second", secondState) + "\n</Scene>";
 }
 
 std::string initError(const std::string& xml) {

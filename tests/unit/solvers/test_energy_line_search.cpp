@@ -38,15 +38,21 @@ TEST_F(QuadraticLine, CutsAnOvershootToTheMinimiserAlongTheLine) {
   EXPECT_LT(r.energy, E);
 }
 
-TEST(EnergyLineSearch, StaysFeasibleAcrossABarrier) {
-  // E = sum k/2 (x - a)^2 - m ln x is infinite for x <= 0; a step to x = -1 must be cut to
-  // a point with x > 0 and lower energy.
-  test::LogBarrierProblem p(10, 100.0, 1e-4);
-  TimedProblem timed(p);
+// The separable log barrier of SolverTestProblems.h from its start, with its energy and
+// gradient there; its det F is the smallest X_i.
+class BarrierLine : public ::testing::Test {
+ protected:
+  void SetUp() override { ASSERT_TRUE(timed.valueAndGradient(X, E, g)); }
+  test::LogBarrierProblem p{10, 100.0, 1e-4};
+  TimedProblem timed{p};
   const Vector X = p.start();
   Vector g;
   double E = 0;
-  ASSERT_TRUE(timed.valueAndGradient(X, E, g));
+};
+
+TEST_F(BarrierLine, StaysFeasibleAcrossABarrier) {
+  // E = sum k/2 (x - a)^2 - m ln x is infinite for x <= 0; a step to x = -1 must be cut to
+  // a point with x > 0 and lower energy.
   const Vector step = Vector::Constant(10, -1.0) - X;
   ASSERT_LT(g.dot(step), 0);
   const LineSearchResult r = backtrackOnEnergy(timed, X, E, g, step);
@@ -56,16 +62,10 @@ TEST(EnergyLineSearch, StaysFeasibleAcrossABarrier) {
   EXPECT_LE(r.energy, E + 1e-4 * r.alpha * g.dot(step));
 }
 
-TEST(EnergyLineSearch, DetFFractionKeepsOneStepFromTakingDetFMostOfTheWayToZero) {
+TEST_F(BarrierLine, DetFFractionKeepsOneStepFromTakingDetFMostOfTheWayToZero) {
   // The step to the log barrier's minimiser lowers the energy and takes every X_i (the
   // problem's det F) from 0.05 to about 1e-4: accepted whole without a fraction; with 0.5,
   // cut to a point whose smallest X_i is at least half the start's, still downhill.
-  test::LogBarrierProblem p(10, 100.0, 1e-4);
-  TimedProblem timed(p);
-  const Vector X = p.start();
-  Vector g;
-  double E = 0;
-  ASSERT_TRUE(timed.valueAndGradient(X, E, g));
   const Vector step = p.exactMinimizer() - X;
   ASSERT_LT(p.exactMinimizer().maxCoeff(), 0.01 * X.minCoeff());
 
