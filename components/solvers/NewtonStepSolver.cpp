@@ -244,7 +244,9 @@ bool NewtonStepSolver::factorizeWith(double tau) {
   return ok;
 }
 
-double NewtonStepSolver::nextShiftToTry() const { return shift_ > kSmallestShift ? 0.1 * shift_ : 0.0; }
+// The decades are products of 0.1 and 10, so 1e-4 may come out a rounding above 1e-4: the
+// ladder's last rung is kSmallestShift, and below it the next try is no shift at all.
+double NewtonStepSolver::nextShiftToTry() const { return shift_ > 1.5 * kSmallestShift ? 0.1 * shift_ : 0.0; }
 
 // The ladder's decades (1e-4, 1e-3, ...) are kept, so the shift that succeeds is the one the
 // ladder would have reached; only the rungs that curvature already ruled out are skipped

@@ -202,6 +202,34 @@ TEST(NewtonStepSolver, ReusedShiftIsLoweredByCgWithoutFactorising) {
   EXPECT_LT((shifted * p - b).norm(), 1e-9 * b.norm());
 }
 
+TEST(NewtonStepSolver, ShiftDecaysByDecadesToTheSmallestRungThenToNone) {
+  // After an indefinite Hessian, positive definite ones are tried a decade less shifted
+  // each time, down to the ladder's smallest rung (1e-4) and then unshifted: never a shift
+  // below 1e-4, which the decades, products of 0.1 and 10, would otherwise round to.
+  NewtonStepOptions o;
+  o.shiftIndefinite = true;
+  o.reuseFactorization = true;
+  o.inexact = false;
+  NewtonStepSolver s(o);
+  const Vector b = test::smoothVector(100, 1.0);
+  Vector p;
+  ASSERT_TRUE(s.setHessian(test::gridMatrix(10, 10, -30.0)));
+  ASSERT_TRUE(s.solve(b, p));
+  ASSERT_GE(s.shift(), 1e-2);
+  const SparseMatrix spd = test::gridMatrix(10, 10, 1.0);
+  std::vector<double> shifts;
+  for (int k = 0; k < 12 && s.shift() > 0; ++k) {
+    ASSERT_TRUE(s.setHessian(spd));
+    ASSERT_TRUE(s.solve(b, p));
+    shifts.push_back(s.shift());
+  }
+  ASSERT_FALSE(shifts.empty());
+  EXPECT_EQ(shifts.back(), 0.0) << "the shift never went to zero";
+  for (double tau : shifts)
+    EXPECT_TRUE(tau == 0 || tau >= 1e-4 * (1 - 1e-12)) << "a shift below the smallest rung: " << tau;
+  EXPECT_NEAR(shifts[shifts.size() - 2], 1e-4, 1e-16) << "the last shifted try is the smallest rung";
+}
+
 TEST(NewtonStepSolver, WithoutShiftAnIndefiniteHessianGoesToKluAndSaysSo) {
   const SparseMatrix A = test::gridMatrix(10, 10, -30.0);
   const Vector b = test::smoothVector(A.rows(), 1.0);
