@@ -163,6 +163,33 @@ TEST(KinsolNewtonMinimizer, EnergyStrategyNeverIncreasesTheEnergy) {
   EXPECT_LT((X - p.exactMinimizer()).lpNorm<Eigen::Infinity>(), 1e-12);
 }
 
+TEST(KinsolNewtonMinimizer, EnergyStrategyKeepsEachStepAboveTheDetFFraction) {
+  // The log barrier's det F (its smallest X_i) falls from 0.05 to about 1e-4 at the
+  // minimum. With detFFraction f no step takes it below f times the last iterate's; with 0
+  // a step does (the first Newton steps overshoot towards the barrier); both end at the
+  // minimiser.
+  for (double fraction : {0.0, 0.5}) {
+    SCOPED_TRACE(fraction);
+    test::LogBarrierProblem p(30, 100.0, 1e-4);
+    Vector X = p.start();
+    double previous = p.minJacobian(X), largestDrop = 1;
+    KinsolOptions o = options(KinsolStrategy::Energy);
+    o.detFFraction = fraction;
+    SolveReport r = KinsolNewtonMinimizer(o).minimize(p, X, [&](const IterationRecord& rec) {
+      largestDrop = std::min(largestDrop, rec.minJacobian / previous);
+      previous = rec.minJacobian;
+    });
+    ASSERT_TRUE(r.converged) << r.message;
+    EXPECT_LT((X - p.exactMinimizer()).lpNorm<Eigen::Infinity>(), 1e-12);
+    if (fraction > 0) {
+      EXPECT_GE(largestDrop, fraction);
+      EXPECT_NE(r.message.find("to keep det F"), std::string::npos) << r.message;
+    } else {
+      EXPECT_LT(largestDrop, 0.5);
+    }
+  }
+}
+
 TEST(KinsolNewtonMinimizer, EnergyStrategyFindsTheRosenbrockMinimumWhereTheLineSearchStalls) {
   // KINSOL's line search on |grad E|^2 stops at KIN_LINESEARCH_NONCONV on this valley; the
   // energy-descent Newton steps reach the minimum.

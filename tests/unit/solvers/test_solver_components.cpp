@@ -74,6 +74,10 @@ TEST(SolverComponents, KinsolSolverPassesItsHessianFieldsOn) {
   auto* f = dynamic_cast<KinsolNewtonMinimizer*>(fm.get());
   ASSERT_NE(f, nullptr);
   EXPECT_EQ(f->options().hessian, NewtonHessian::Fallback);
+  auto dm = minimizerFrom(R"(<KinsolSolver detFFraction="0.25"/>)");
+  auto* d = dynamic_cast<KinsolNewtonMinimizer*>(dm.get());
+  ASSERT_NE(d, nullptr);
+  EXPECT_DOUBLE_EQ(d->options().detFFraction, 0.25);
 }
 
 TEST(SolverComponents, DefaultsAreFullNewtonWithEnergyLineSearchAndAutoLinearSolver) {
@@ -87,6 +91,7 @@ TEST(SolverComponents, DefaultsAreFullNewtonWithEnergyLineSearchAndAutoLinearSol
   EXPECT_EQ(k->options().loadSteps, 1);
   EXPECT_EQ(k->options().hessian, NewtonHessian::Exact);
   EXPECT_TRUE(k->options().projectedTerms.empty());
+  EXPECT_DOUBLE_EQ(k->options().detFFraction, 0.5);
 }
 
 TEST(SolverComponents, DynamicRelaxationSolverPassesItsFieldsOn) {
@@ -138,7 +143,9 @@ TEST(SolverComponents, BadValuesAreInputErrorsNamingTheField) {
   EXPECT_NE(gradient.find("forwardDifference"), std::string::npos) << gradient;
   const std::string step = errorOf(R"(<ConjugateGradientSolver differenceStep="1e-8m"/>)");
   EXPECT_NE(step.find("differenceStep"), std::string::npos) << step;
-  for (const std::string& e : {strategy, tolerance, mass, iterations, gradient, step})
+  const std::string fraction = errorOf(R"(<KinsolSolver detFFraction="0.95"/>)");
+  EXPECT_NE(fraction.find("detFFraction"), std::string::npos) << fraction;
+  for (const std::string& e : {strategy, tolerance, mass, iterations, gradient, step, fraction})
     EXPECT_NE(e.find("solver.xml:2"), std::string::npos) << "file:line in " << e;
 }
 
