@@ -176,54 +176,53 @@ TEST(NewtonStepSolver, InexactStepsFollowTheResidual) {
   EXPECT_EQ(s.statistics().factorizations, 1);
 }
 
-TEST(NewtonStepSolver, ReusedShiftIsLoweredByCgWithoutFactorising) {
-  // An indefinite Hessian needs a shift; the next one, positive definite, is solved by CG
-  // with a decade less shift, without a new factorisation.
-  NewtonStepOptions o;
-  o.shiftIndefinite = true;
-  o.reuseFactorization = true;
-  o.inexact = false;
-  NewtonStepSolver s(o);
+// A reused factorisation that has just shifted an indefinite grid Hessian (shift() > 0),
+// and a positive definite Hessian of the same pattern for the next systems.
+class NewtonStepSolverAfterAShift : public ::testing::Test {
+ protected:
+  static NewtonStepOptions shifting() {
+    NewtonStepOptions o;
+    o.shiftIndefinite = true;
+    o.reuseFactorization = true;
+    o.inexact = false;
+    return o;
+  }
+  void SetUp() override {
+    ASSERT_TRUE(s.setHessian(test::gridMatrix(10, 10, -30.0)));
+    ASSERT_TRUE(s.solve(b, p));
+    ASSERT_GE(s.shift(), 1e-2);
+  }
+  NewtonStepSolver s{shifting()};
   const Vector b = test::smoothVector(100, 1.0);
   Vector p;
-  const SparseMatrix indefinite = test::gridMatrix(10, 10, -30.0);
-  ASSERT_TRUE(s.setHessian(indefinite));
-  ASSERT_TRUE(s.solve(b, p));
-  const double first = s.shift();
-  ASSERT_GT(first, 0);
-  const long factorizations = s.statistics().factorizations;
   const SparseMatrix spd = test::gridMatrix(10, 10, 1.0);
+};
+
+TEST_F(NewtonStepSolverAfterAShift, ReusedShiftIsLoweredByCgWithoutFactorising) {
+  // The next Hessian, positive definite, is solved by CG with a decade less shift, without
+  // a new factorisation.
+  const double first = s.shift();
+  const long factorizations = s.statistics().factorizations;
   ASSERT_TRUE(s.setHessian(spd));
   ASSERT_TRUE(s.solve(b, p));
   EXPECT_EQ(s.statistics().factorizations, factorizations);
-  EXPECT_DOUBLE_EQ(s.shift(), first > 1e-4 ? 0.1 * first : 0.0);
+  EXPECT_DOUBLE_EQ(s.shift(), 0.1 * first);
   SparseMatrix shifted = spd;
   for (int i = 0; i < spd.rows(); ++i) shifted.coeffRef(i, i) += s.shift() * std::abs(spd.coeff(i, i));
   EXPECT_LT((shifted * p - b).norm(), 1e-9 * b.norm());
 }
 
-TEST(NewtonStepSolver, ShiftDecaysByDecadesToTheSmallestRungThenToNone) {
-  // After an indefinite Hessian, positive definite ones are tried a decade less shifted
-  // each time, down to the ladder's smallest rung (1e-4) and then unshifted: never a shift
-  // below 1e-4, which the decades, products of 0.1 and 10, would otherwise round to.
-  NewtonStepOptions o;
-  o.shiftIndefinite = true;
-  o.reuseFactorization = true;
-  o.inexact = false;
-  NewtonStepSolver s(o);
-  const Vector b = test::smoothVector(100, 1.0);
-  Vector p;
-  ASSERT_TRUE(s.setHessian(test::gridMatrix(10, 10, -30.0)));
-  ASSERT_TRUE(s.solve(b, p));
-  ASSERT_GE(s.shift(), 1e-2);
-  const SparseMatrix spd = test::gridMatrix(10, 10, 1.0);
+TEST_F(NewtonStepSolverAfterAShift, ShiftDecaysByDecadesToTheSmallestRungThenToNone) {
+  // Positive definite Hessians are tried a decade less shifted each time, down to the
+  // ladder's smallest rung (1e-4) and then unshifted: never a shift below 1e-4, which the
+  // decades, products of 0.1 and 10, would otherwise round to.
   std::vector<double> shifts;
   for (int k = 0; k < 12 && s.shift() > 0; ++k) {
     ASSERT_TRUE(s.setHessian(spd));
     ASSERT_TRUE(s.solve(b, p));
     shifts.push_back(s.shift());
   }
-  ASSERT_FALSE(shifts.empty());
+  ASSERT_GE(shifts.size(), 2u);
   EXPECT_EQ(shifts.back(), 0.0) << "the shift never went to zero";
   for (double tau : shifts)
     EXPECT_TRUE(tau == 0 || tau >= 1e-4 * (1 - 1e-12)) << "a shift below the smallest rung: " << tau;
