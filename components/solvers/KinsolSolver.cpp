@@ -54,7 +54,8 @@ class KinsolSolver : public Component, public SolverComponent {
       "fraction of the current iterate's (dimensionless, in [0, 0.9]; 0: any positive det F). One step then "
       "cannot take an element most of the way to inversion, where the Newton model holds only for very "
       "short steps and the iterations that follow crawl (a fraction-to-the-boundary rule, as in "
-      "interior-point methods). The converged answer does not depend on it",
+      "interior-point methods). The converged answer does not depend on it; reaching a det F 1000 times "
+      "smaller than the start's takes at least 10 steps with 0.5",
       InRange(0.0, 0.9)};
   Data<LinearSolverKind> linearSolver{
       this, "linearSolver", LinearSolverKind::Auto,
