@@ -329,6 +329,17 @@ TEST(NeoHookean, InfeasibleConfigurationsReturnFalseWithoutNaN) {
 
 bool sameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
+// The arrays of one lane-kernel call: element positions interleaved by lane (entry i of lane
+// l at [i kLanes + l], as EnergyTerm::evaluateLanes takes them), and room for its results.
+struct LaneGroup {
+  static constexpr int L = EnergyTerm::kLanes;
+  std::vector<double> x = std::vector<double>(12 * L), value = std::vector<double>(L),
+                      gradient = std::vector<double>(12 * L), hessian = std::vector<double>(144 * L);
+  void setLane(int l, const Vector& xe) {
+    for (int i = 0; i < 12; ++i) x[i * L + l] = xe[i];
+  }
+};
+
 // The lane kernel (one element per SIMD lane) must give each element the bits of
 // evaluateElement: the assembly takes either path and its results must not depend on which.
 // Every group size 1..kLanes, from every first element, on a strained jittered mesh; lanes
@@ -351,11 +362,10 @@ TEST(NeoHookean, LaneKernelHasTheBitsOfTheElementKernel) {
   int compared = 0;
   for (int count = 1; count <= L; ++count)
     for (int first = 0; first + count <= term.elementCount(); ++first) {
-      std::vector<double> xl(12 * L), vl(L), gl(12 * L), hl(144 * L);
-      for (int l = 0; l < L; ++l) {
-        const Vector xe = l < count ? test::elementPositions(term, first + l, x) : inverted;
-        for (int i = 0; i < 12; ++i) xl[i * L + l] = xe[i];
-      }
+      LaneGroup group;
+      for (int l = 0; l < L; ++l)
+        group.setLane(l, l < count ? test::elementPositions(term, first + l, x) : inverted);
+      std::vector<double>&xl = group.x, &vl = group.value, &gl = group.gradient, &hl = group.hessian;
       ASSERT_TRUE(term.evaluateLanes(first, count, xl.data(), vl.data(), gl.data(), hl.data()));
       for (int l = 0; l < count; ++l) {
         const Vector xe = test::elementPositions(term, first + l, x);
@@ -390,7 +400,7 @@ TEST(NeoHookean, LaneKernelRefusesAGroupWithAnInfeasibleElement) {
   constexpr int L = EnergyTerm::kLanes;
   for (int bad = 0; bad < L; ++bad)
     for (const double poison : {-1.0, double(NAN), double(INFINITY)}) {
-      std::vector<double> xl(12 * L), vl(L), gl(12 * L), hl(144 * L);
+      LaneGroup group;
       for (int l = 0; l < L; ++l) {
         Vector xe = test::elementPositions(term, l, x);
         if (l == bad) {
@@ -400,8 +410,9 @@ TEST(NeoHookean, LaneKernelRefusesAGroupWithAnInfeasibleElement) {
           else
             xe[7] = poison;
         }
-        for (int i = 0; i < 12; ++i) xl[i * L + l] = xe[i];
+        group.setLane(l, xe);
       }
+      std::vector<double>&xl = group.x, &vl = group.value, &gl = group.gradient, &hl = group.hessian;
       EXPECT_FALSE(term.evaluateLanes(0, L, xl.data(), vl.data(), gl.data(), hl.data())) << "lane " << bad;
       EXPECT_FALSE(term.evaluateLanes(0, L, xl.data(), vl.data(), nullptr, nullptr)) << "lane " << bad;
       // The same group without the bad lane (it becomes padding) is feasible when it is last.
