@@ -6,6 +6,7 @@
 #include <string>
 
 #include "framework/core/SceneLoader.h"
+#include "tests/support/InitError.h"
 
 namespace sutura {
 namespace {
@@ -29,16 +30,7 @@ std::string twoStages(const std::string& firstState, const std::string& secondSt
          stage("first", firstState) + extra + stage("second", secondState) + "\n</Scene>";
 }
 
-std::string initError(const std::string& xml) {
-  auto scene = loadSceneFromString(xml, "order.xml");
-  scene->link();
-  try {
-    scene->init();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+std::string initError(const std::string& xml) { return test::initError(xml, "order.xml"); }
 
 TEST(StageOrder, ARestShapeFromAnEarlierStageIsAccepted) {
   EXPECT_EQ(initError(twoStages("", " rest=\"@/first/state\"")), "");

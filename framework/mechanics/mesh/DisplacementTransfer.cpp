@@ -1,0 +1,56 @@
+#include "framework/mechanics/mesh/DisplacementTransfer.h"
+
+#include <cstdio>
+
+#include "framework/mechanics/mesh/TetLocator.h"
+
+namespace sutura::mesh {
+
+Vector transferDisplacement(const TetMesh& sourceRest, const Vector& sourcePositions,
+                            const TetMesh& targetRest, TransferReport& report) {
+  report = TransferReport();
+  const Vector displacement = sourcePositions - sourceRest.positions();
+  const TetLocator locator(sourceRest);
+  Vector x = targetRest.positions();
+  for (int n = 0; n < targetRest.nodeCount(); ++n) {
+    const TetLocation l = locator.locate(targetRest.points.col(n));
+    if (l.tet < 0) continue;  // no source tetrahedra: the rest shape
+    if (l.outside > 0) {
+      ++report.outsideNodes;
+      if (l.outside > report.worstOutside) {
+        report.worstOutside = l.outside;
+        report.worstNode = n;
+      }
+    }
+    for (int a = 0; a < 4; ++a)
+      x.segment<3>(3 * n) += l.weights[a] * displacement.segment<3>(3 * sourceRest.tets[l.tet][a]);
+  }
+  return x;
+}
+
+std::string transferProblem(const TransferReport& report, const TetMesh& targetRest,
+                            const std::string& sourceName, double maxOutside) {
+  if (report.worstOutside <= maxOutside) return "";
+  const auto x = targetRest.points.col(report.worstNode);
+  char text[400];
+  std::snprintf(
+      text, sizeof text,
+      "rest node %d at (%g, %g, %g) m lies outside the rest mesh of %s: its smallest barycentric "
+      "coordinate in the nearest tetrahedron is %.3g, below -%g; are the two meshes of the same body, in "
+      "the same units?",
+      report.worstNode, x.x(), x.y(), x.z(), sourceName.c_str(), -report.worstOutside, maxOutside);
+  return text;
+}
+
+std::string transferNote(const TransferReport& report, const TetMesh& targetRest,
+                         const std::string& sourceName) {
+  char text[300];
+  std::snprintf(
+      text, sizeof text,
+      "guess interpolated from %s: %d of %d nodes outside its rest mesh (extrapolated), by at most %.3g of a "
+      "tetrahedron",
+      sourceName.c_str(), report.outsideNodes, targetRest.nodeCount(), report.worstOutside);
+  return text;
+}
+
+}  // namespace sutura::mesh
