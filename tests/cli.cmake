@@ -152,3 +152,23 @@ sutura_cli_test(scan.surface_ply EXIT 0 ARGS "run|${SUTURA_SOURCE_SCENES}/reduct
 sutura_cli_test(scan.unknown_surface_format EXIT 1
   ARGS "run|${SUTURA_SOURCE_SCENES}/reduction_from_scan.xml|--set|gravityScan.format=stl vtk|--out|${SUTURA_CLI_OUT}/scan_bad_format"
   TEXT "unknown format 'vtk' (allowed: stl, ply, obj)" CLEAN ${SUTURA_CLI_OUT}/scan_bad_format MISSING ${SUTURA_CLI_OUT}/scan_bad_format)
+
+# Grid sequencing (--coarse): the stages are solved on a coarser mesh first, and the fine
+# stages start from those solutions; run.json records the levels. A bad level names itself;
+# a level whose mesh is not of the same body is refused before the fine solve, and nothing
+# is written.
+sutura_cli_test(run.coarse_level EXIT 0
+  ARGS "run|${SUTURA_SOURCE_SCENES}/reduction_symmetric.xml|--set|breast.resolution=8|--coarse|breast.resolution=4|--out|${SUTURA_CLI_OUT}/coarse_level"
+  TEXT "2 stage(s) start from coarse level 1 (breast.resolution=4)" CLEAN ${SUTURA_CLI_OUT}/coarse_level
+  FILE ${SUTURA_CLI_OUT}/coarse_level/run.json FILE_TEXT "\"coarseLevels\"|\"breast.resolution=4\"|\"converged\": true")
+sutura_cli_test(run.coarse_two_levels EXIT 0
+  ARGS "run|${SUTURA_SOURCE_SCENES}/block_gravity.xml|--coarse|block.divisions=1 1 1|--coarse=block.divisions=2 2 2|--out|${SUTURA_CLI_OUT}/coarse_two_levels"
+  TEXT "coarse level 2 (block.divisions=2 2 2): solving its stages first" CLEAN ${SUTURA_CLI_OUT}/coarse_two_levels
+  FILE ${SUTURA_CLI_OUT}/coarse_two_levels/run.json FILE_TEXT "\"block.divisions=1 1 1\"|\"block.divisions=2 2 2\"")
+sutura_cli_test(run.coarse_bad_override EXIT 1
+  ARGS "run|${SUTURA_SOURCE_SCENES}/block_gravity.xml|--coarse|block.divison=1 1 1|--out|${SUTURA_CLI_OUT}/coarse_bad"
+  TEXT "coarse level 1 (block.divison=1 1 1): --set 'block.divison=1 1 1': " MISSING ${SUTURA_CLI_OUT}/coarse_bad)
+sutura_cli_test(run.coarse_other_body EXIT 1
+  ARGS "run|${SUTURA_SOURCE_SCENES}/block_gravity.xml|--coarse|block.size=0.02 0.02 0.02|--out|${SUTURA_CLI_OUT}/coarse_other"
+  TEXT "cannot start from the coarse level: rest node" MISSING ${SUTURA_CLI_OUT}/coarse_other)
+sutura_cli_test(run.coarse_empty EXIT 2 ARGS "run|${SUTURA_SOURCE_SCENES}/block_gravity.xml|--coarse=" TEXT "--coarse needs PATH.FIELD=VALUE")

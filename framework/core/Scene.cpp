@@ -358,8 +358,13 @@ void Scene::init() {
 }
 
 void Scene::run(RunContext& context) {
+  run(context, [](const Component&) { return true; });
+}
+
+void Scene::run(RunContext& context, const std::function<bool(const Component&)>& which) {
   if (!linked_) link();
   for (Component* c : components()) {
+    if (!which(*c)) continue;
     try {
       c->run(context);
     } catch (const InputError& e) {

@@ -4,6 +4,7 @@
 //   scene->link();                         // every Link and field link, cycles rejected
 //   scene->init();                         // every component's init(), document order
 //   scene->run(context);                   // every component's run(), document order
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -49,6 +50,8 @@ class Scene {
   // Calls run(), document order. A ConvergenceError thrown by a component marks the context
   // as not converged and stops the remaining components.
   void run(RunContext& context);
+  // The same for the components `which` accepts only (the others are left as they are).
+  void run(RunContext& context, const std::function<bool(const Component&)>& which);
   void linkAndInit() {
     link();
     init();

@@ -15,6 +15,7 @@
 #include "framework/mechanics/SolveProgress.h"
 #include "framework/mechanics/SolverComponent.h"
 #include "framework/mechanics/StageSolve.h"
+#include "framework/mechanics/mesh/DisplacementTransfer.h"
 #include "framework/stage/StageNaming.h"
 
 namespace sutura {
@@ -107,7 +108,20 @@ void MechanicalState::run(RunContext& context) {
     return set;
   };
   problem.makeMinimizer = [solver] { return solver->makeMinimizer(); };
-  problem.guess = initialGuess ? initialGuess->initialPositions(rest) : rest.positions();
+  if (coarse_) {
+    // Grid sequencing: the coarse solution replaces the guess (and its continuation).
+    mesh::TransferReport transfer;
+    problem.guess = mesh::transferDisplacement(coarse_->rest, coarse_->positions, rest, transfer);
+    if (std::string why = mesh::transferProblem(transfer, rest, coarse_->source, mesh::kDefaultMaxOutside);
+        !why.empty())
+      fail("cannot start from the coarse level: " + why);
+    if (!coarse_->converged) warn("starting from " + coarse_->source + ", which did not converge");
+    info(mesh::transferNote(transfer, rest, coarse_->source));
+    problem.continuation = nullptr;
+    coarse_.reset();
+  } else {
+    problem.guess = initialGuess ? initialGuess->initialPositions(rest) : rest.positions();
+  }
   if (problem.guess.size() != 3 * rest.nodeCount())
     fail(initialGuess, "the initial guess has " + std::to_string(problem.guess.size() / 3) +
                            " nodes, the mesh " + std::to_string(rest.nodeCount()));

@@ -6,6 +6,9 @@
 //
 //   <MechanicalState name="state" mesh="@/breast"/>                    rest = the mesh
 //   <MechanicalState name="state" mesh="@/breast" rest="@/suture/state"/> rest = the sutured shape
+#include <memory>
+#include <string>
+
 #include "framework/core/Component.h"
 #include "framework/mechanics/InitialGuessSource.h"
 #include "framework/mechanics/MeshProvider.h"
@@ -52,12 +55,26 @@ class MechanicalState : public Component, public MeshProvider, public InitialGue
   }
   void setSolution(Vector positions, StageResults results);
 
+  // Grid sequencing (CoarseLevel.h): the solution of this same stage on a coarser mesh of the
+  // same body. run() then starts from it, its displacement interpolated at this stage's rest
+  // nodes, instead of from initialGuess.
+  struct CoarseSolution {
+    TetMesh rest;        // the coarse stage's rest configuration
+    Vector positions;    // its solved positions
+    std::string source;  // for messages: "/suture/state of the coarse level (breast.resolution=13)"
+    bool converged = true;
+  };
+  void startFromCoarse(CoarseSolution coarse) {
+    coarse_ = std::make_unique<CoarseSolution>(std::move(coarse));
+  }
+
  private:
   TetMesh rest_;
   bool haveRest_ = false;
   Vector positions_;
   StageResults results_;
   bool solved_ = false;
+  std::unique_ptr<CoarseSolution> coarse_;
 };
 
 }  // namespace sutura

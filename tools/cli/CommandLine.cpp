@@ -27,7 +27,10 @@ SceneArguments parseSceneArguments(const std::vector<std::string>& args, const A
     const std::string& a = args[i];
     if (allowed.sets && is(a, "--set"))
       parsed.sets.push_back(valueOf(i, "--set"));
-    else if (allowed.out && is(a, "--out")) {
+    else if (allowed.coarse && is(a, "--coarse")) {
+      parsed.coarse.push_back(valueOf(i, "--coarse"));
+      if (parsed.coarse.back().empty()) throw UsageError(command + ": --coarse needs PATH.FIELD=VALUE");
+    } else if (allowed.out && is(a, "--out")) {
       if (parsed.out) throw UsageError(command + ": --out given twice");
       parsed.out = valueOf(i, "--out");
       if (parsed.out->empty()) throw UsageError(command + ": --out needs a folder");

@@ -1,6 +1,6 @@
 #pragma once
 // Parsing of the arguments shared by the scene commands (run, check):
-//   SCENE [--set node/component.field=value]... [--out DIR] [--plugin NAME]...
+//   SCENE [--set node/component.field=value]... [--out DIR] [--coarse LEVEL]... [--plugin NAME]...
 //   and, for every command that takes them, the trust options:
 //   [--plugin-dir DIR]... [--no-plugins] [--max-input-mib N]
 #include <optional>
@@ -24,6 +24,7 @@ struct SceneArguments {
   std::string scene;                              // "" when none was given
   std::vector<std::string> sets;                  // --set texts, in order (later ones win)
   std::optional<std::string> out;                 // --out DIR
+  std::vector<std::string> coarse;                // --coarse LEVEL texts, coarsest first (run)
   std::vector<std::string> plugins;               // --plugin NAME (components and help)
   std::vector<std::string> pluginDirs;            // --plugin-dir DIR (absolute)
   bool noPlugins = false;                         // --no-plugins
@@ -31,7 +32,7 @@ struct SceneArguments {
 };
 
 struct AllowedOptions {
-  bool scene = true, sets = true, out = false, plugins = false;
+  bool scene = true, sets = true, out = false, plugins = false, coarse = false;
 };
 
 // Throws UsageError for an unknown option, a missing option value or a second scene.

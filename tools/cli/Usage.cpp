@@ -6,7 +6,7 @@ std::string usageText() {
   return R"(sutura: scene-graph simulation of soft tissue (first model: breast reduction surgery)
 
 usage:
-  sutura run [SCENE] [--set PATH.FIELD=VALUE]... [--out DIR]
+  sutura run [SCENE] [--set PATH.FIELD=VALUE]... [--coarse LEVEL]... [--out DIR]
         load, check and run a scene. Results go to DIR (default out/<scene name>),
         written to a temporary folder and renamed into place when the run ends.
         Without SCENE: the default scene of the source tree.
@@ -30,6 +30,13 @@ trust options (run, check, components, help):
 --set node/component.field=value overrides a field of the scene, e.g.
   --set sag/NeoHookean.mu=2000   (the path as in the scene: node names, then the
   component's name, which is its type unless it was given a name)
+
+--coarse PATH.FIELD=VALUE[;PATH.FIELD=VALUE...] solves the scene on a coarser mesh
+  first (grid sequencing): the same scene with these overrides added, its stages
+  only; each stage then starts from its coarse solution, interpolated, instead of
+  its initial guess. Several --coarse: several levels, coarsest first. For large
+  meshes, e.g. --set breast.resolution=25 --coarse breast.resolution=13 (Newton
+  iterations about as on the coarse mesh; docs/studies/speed.md, "Grid sequencing").
 
 exit codes: 0 success; 1 scene or input error (the message names file:line);
   2 usage error; 3 a solver did not converge (the last state is still written);

@@ -1,0 +1,103 @@
+// Grid sequencing (framework/stage/CoarseLevel.h): the scene's stages solved on a coarser
+// mesh first, exporters not run, and the fine stages started from those solutions end at the
+// same equilibrium as from their own guess, in fewer Newton iterations.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+#include <filesystem>
+#include <string>
+
+#include "framework/core/Node.h"
+#include "framework/core/SceneLoader.h"
+#include "framework/stage/CoarseLevel.h"
+#include "framework/stage/MechanicalState.h"
+
+namespace sutura {
+namespace fs = std::filesystem;
+namespace {
+
+// A block under gravity, base fixed, in two stages (the second from the first's solution),
+// with an exporter; `divisions` of the block per side.
+std::string blockScene(const std::string& divisions) {
+  return R"(<Scene>
+  <BoxGenerator name="block" size="0.04 0.04 0.08" divisions=")" +
+         divisions + R"("/>
+  <Node name="sag">
+    <NeoHookean mesh="@/block" youngModulus="3000" poissonRatio="0.45"/>
+    <Gravity mesh="@/block" density="1000" acceleration="0 -9.81 -9.81"/>
+    <FixedConstraint mesh="@/block" region="zmin"/>
+    <MechanicalState name="state" mesh="@/block"/>
+    <KinsolSolver/>
+  </Node>
+  <Node name="heavier">
+    <NeoHookean mesh="@/block" youngModulus="3000" poissonRatio="0.45"/>
+    <Gravity mesh="@/block" density="1500" acceleration="0 -9.81 -9.81"/>
+    <FixedConstraint mesh="@/block" region="zmin"/>
+    <MechanicalState name="state" mesh="@/block" initialGuess="@/sag/state"/>
+    <KinsolSolver/>
+  </Node>
+  <VtuExporter state="@/heavier/state"/>
+</Scene>)";
+}
+
+const MechanicalState& stateOf(const Scene& scene, const std::string& node) {
+  return *scene.root().child(node)->findComponent<MechanicalState>().front();
+}
+
+struct Folder {
+  fs::path path = fs::temp_directory_path() / ("sutura_coarse_level_" + std::to_string(::getpid()));
+  Folder() { fs::create_directories(path); }
+  ~Folder() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+};
+
+TEST(CoarseLevel, FineStagesFromCoarseSolutionsEndAtTheSameEquilibriumInFewerIterations) {
+  Folder folder;
+  auto plain = loadSceneFromString(blockScene("4 4 8"), "fine.xml");
+  plain->linkAndInit();
+  RunContext plainContext(folder.path, plain->messages());
+  plain->run(plainContext);
+
+  auto coarse = loadSceneFromString(blockScene("2 2 4"), "coarse.xml");
+  coarse->linkAndInit();
+  RunContext coarseContext(folder.path / "coarse", coarse->messages());
+  solveStagesOnly(*coarse, coarseContext);
+  EXPECT_TRUE(coarseContext.converged());
+  EXPECT_TRUE(coarseContext.outputs().empty()) << "the coarse level runs no exporter";
+  EXPECT_FALSE(fs::exists(folder.path / "coarse"));
+  ASSERT_TRUE(stateOf(*coarse, "sag").converged());
+
+  auto fine = loadSceneFromString(blockScene("4 4 8"), "fine.xml");
+  fine->linkAndInit();
+  EXPECT_EQ(handOverCoarseSolutions(*coarse, *fine, "the coarse level"), 2);
+  RunContext fineContext(folder.path, fine->messages());
+  fine->run(fineContext);
+  for (const std::string node : {"sag", "heavier"}) {
+    SCOPED_TRACE(node);
+    const MechanicalState& a = stateOf(*plain, node);
+    const MechanicalState& b = stateOf(*fine, node);
+    ASSERT_TRUE(a.converged());
+    ASSERT_TRUE(b.converged());
+    EXPECT_NEAR(b.results().totalEnergy, a.results().totalEnergy, 1e-10 * std::abs(a.results().totalEnergy));
+    EXPECT_LT((b.positions() - a.positions()).lpNorm<Eigen::Infinity>(), 1e-9);
+  }
+  EXPECT_LT(stateOf(*fine, "sag").results().solve.iterations,
+            stateOf(*plain, "sag").results().solve.iterations);
+  bool told = false;
+  for (const Message& m : fine->messageList())
+    told = told || m.text.find("guess interpolated from /sag/state of the coarse level") != std::string::npos;
+  EXPECT_TRUE(told);
+}
+
+TEST(CoarseLevel, AStageWithoutACoarseCounterpartStartsAsItWould) {
+  auto coarse = loadSceneFromString(blockScene("2 2 4"), "coarse.xml");
+  coarse->linkAndInit();  // nothing solved: nothing to hand over
+  auto fine = loadSceneFromString(blockScene("4 4 8"), "fine.xml");
+  fine->linkAndInit();
+  EXPECT_EQ(handOverCoarseSolutions(*coarse, *fine, "the coarse level"), 0);
+}
+
+}  // namespace
+}  // namespace sutura
