@@ -27,6 +27,7 @@
 #include "framework/core/Factory.h"
 #include "framework/core/SceneLoader.h"
 #include "framework/io/Json.h"
+#include "framework/stage/CoarseLevel.h"
 #include "framework/stage/MechanicalState.h"
 #include "framework/stage/StageNaming.h"
 
@@ -216,19 +217,20 @@ std::filesystem::path makeTemporaryFolder() {
 // does. run() solves it once.
 class PyScene {
  public:
-  PyScene(const std::string& file, const py::object& overrides, bool quiet) : quiet_(quiet) {
-    const LoadOptions options = loadOptions(overrides);
-    for (const auto& o : options.overrides) sets_.push_back(o.text);
+  PyScene(const std::string& file, const py::object& overrides, bool quiet) : quiet_(quiet), file_(file) {
+    options_ = loadOptions(overrides);
+    for (const auto& o : options_.overrides) sets_.push_back(o.text);
     Silence silence(quiet_);
-    scene_ = loadScene(file, options);
+    scene_ = loadScene(file, options_);
     if (!quiet_) scene_->messages().echoTo(&std::cout, &std::cerr);
     scene_->link();
     scene_->init();
   }
 
-  py::dict run(const py::object& out) {
+  py::dict run(const py::object& out, const py::object& coarse) {
     if (ran_) throw std::runtime_error("this scene was already run; load it again to run it again");
     ran_ = true;
+    const std::vector<CoarseLevel> levels = coarseLevels(coarse);
     const bool keep = !out.is_none();
     const std::filesystem::path folder =
         keep ? std::filesystem::path(py::str(out).cast<std::string>()) : makeTemporaryFolder();
@@ -237,6 +239,14 @@ class PyScene {
     {
       Silence silence(quiet_);
       py::gil_scoped_release unlocked;
+      if (!levels.empty()) {
+        CoarseLevelHooks hooks;
+        if (!quiet_) {
+          hooks.say = [](const std::string& line) { std::cout << "sutura: " << line << '\n'; };
+          hooks.loaded = [](Scene& level) { level.messages().echoTo(&std::cout, &std::cerr); };
+        }
+        solveCoarseLevels(file_, options_, levels, *scene_, hooks);
+      }
       scene_->run(context);
       writeRunIndex(*scene_, context);
     }
@@ -260,6 +270,9 @@ class PyScene {
     result["not_converged"] = context.notConvergedReasons();
     result["messages"] = messages();
     result["overrides"] = sets_;
+    py::list levelTexts;
+    for (const CoarseLevel& level : levels) levelTexts.append(level.text);
+    result["coarse_levels"] = levelTexts;
     result["output"] =
         keep ? py::object(py::str(std::filesystem::absolute(folder).string())) : py::object(py::none());
     if (!keep) {
@@ -291,7 +304,28 @@ class PyScene {
   }
 
  private:
+  // coarse: None, one {'path.field': value} dict, or a list of them, coarsest first.
+  static std::vector<CoarseLevel> coarseLevels(const py::object& coarse) {
+    std::vector<CoarseLevel> levels;
+    if (coarse.is_none()) return levels;
+    py::list items;
+    if (py::isinstance<py::dict>(coarse))
+      items.append(coarse);
+    else
+      items = py::list(coarse);
+    for (const py::handle item : items) {
+      CoarseLevel level;
+      level.overrides = loadOptions(py::reinterpret_borrow<py::object>(item)).overrides;
+      if (level.overrides.empty()) throw InputError("a coarse level names no field to override");
+      for (const auto& o : level.overrides) level.text += (level.text.empty() ? "" : ";") + o.text;
+      levels.push_back(std::move(level));
+    }
+    return levels;
+  }
+
   bool quiet_;
+  std::string file_;
+  LoadOptions options_;
   std::vector<std::string> sets_;
   std::unique_ptr<Scene> scene_;
   bool ran_ = false;
@@ -324,7 +358,8 @@ class Stage(dict):
 
 class Result(dict):
     """A run: stages (in order), metrics (metrics.json as a dict), converged, not_converged
-    (reasons), messages, overrides, output (the results folder, or None). r["gravity"] is
+    (reasons), messages, overrides, coarse_levels (grid sequencing, as run), output (the
+    results folder, or None). r["gravity"] is
     the stage named gravity."""
     __getattr__ = dict.__getitem__
     def __getitem__(self, key):
@@ -399,22 +434,29 @@ class ConvergenceError(RuntimeError):
            "file: scene XML; overrides: {'node/Component.field': value} as --set (numbers at full "
            "precision, sequences joined by spaces); quiet: no messages or solver lines on stdout/stderr")
       .def(
-          "run", [wrap](PyScene& s, const py::object& out) { return wrap(s.run(out)); },
-          py::arg("out") = py::none(),
+          "run",
+          [wrap](PyScene& s, const py::object& out, const py::object& coarse) {
+            return wrap(s.run(out, coarse));
+          },
+          py::arg("out") = py::none(), py::arg("coarse") = py::none(),
           "Runs every stage; returns a sutura.Result. out: results folder to write (VTU, pictures, "
           "metrics.json, results.pvd, report.html; created, files replaced); None: a temporary "
-          "folder, removed after reading")
+          "folder, removed after reading. coarse: grid sequencing, as `sutura run --coarse`: "
+          "{'breast.resolution': 13} or a list of such levels, coarsest first; the stages are "
+          "solved with those overrides first and each stage starts from its coarse solution")
       .def_property_readonly("stages", &PyScene::stageNames, "Stage names, in order")
       .def_property_readonly("messages", &PyScene::messages, "Messages so far (dicts)");
 
   m.def(
       "run",
-      [wrap](const std::string& file, const py::object& overrides, const py::object& out, bool quiet) {
+      [wrap](const std::string& file, const py::object& overrides, const py::object& out, bool quiet,
+             const py::object& coarse) {
         PyScene scene(file, overrides, quiet);
-        return wrap(scene.run(out));
+        return wrap(scene.run(out, coarse));
       },
       py::arg("file"), py::arg("overrides") = py::none(), py::arg("out") = py::none(),
-      py::arg("quiet") = true, "Loads, overrides, runs: sutura.Scene(file, overrides, quiet).run(out).");
+      py::arg("quiet") = true, py::arg("coarse") = py::none(),
+      "Loads, overrides, runs: sutura.Scene(file, overrides, quiet).run(out, coarse).");
 
   m.def(
       "components",

@@ -1,13 +1,69 @@
 #include "framework/stage/CoarseLevel.h"
 
+#include <algorithm>
+#include <filesystem>
 #include <map>
+#include <memory>
 
+#include "framework/base/Error.h"
 #include "framework/stage/MechanicalState.h"
+#include "framework/stage/StageNaming.h"
 
 namespace sutura {
 
-void solveStagesOnly(Scene& coarse, RunContext& context) {
+CoarseLevel parseCoarseLevel(const std::string& text) {
+  CoarseLevel level;
+  level.text = text;
+  std::size_t from = 0;
+  while (from <= text.size()) {
+    const std::size_t to = std::min(text.find(';', from), text.size());
+    if (to > from) level.overrides.push_back(parseFieldOverride(text.substr(from, to - from)));
+    from = to + 1;
+  }
+  if (level.overrides.empty()) throw InputError("coarse level '" + text + "' names no PATH.FIELD=VALUE");
+  return level;
+}
+
+void solveStagesOnly(Scene& coarse, RunContext& context, const std::string& label) {
+  for (Component* c : coarse.components())
+    if (auto* s = dynamic_cast<MechanicalState*>(c); s && !label.empty())
+      s->setProgressLabel(label + ": " + stageName(*s));
   coarse.run(context, [](const Component& c) { return dynamic_cast<const MechanicalState*>(&c) != nullptr; });
+}
+
+void solveCoarseLevels(const std::string& scenePath, const LoadOptions& options,
+                       const std::vector<CoarseLevel>& levels, Scene& fine, const CoarseLevelHooks& hooks) {
+  std::unique_ptr<Scene> previous;
+  std::string previousName;
+  for (std::size_t k = 0; k < levels.size(); ++k) {
+    LoadOptions levelOptions = options;
+    for (const FieldOverride& o : levels[k].overrides) levelOptions.overrides.push_back(o);
+    const std::string label = "coarse " + std::to_string(k + 1);
+    const std::string name = "coarse level " + std::to_string(k + 1) + " (" + levels[k].text + ")";
+    if (hooks.say) hooks.say(name + ": solving its stages first");
+    std::unique_ptr<Scene> level;
+    try {
+      level = loadScene(scenePath, levelOptions);
+      if (hooks.loaded) hooks.loaded(*level);
+      level->link();
+      level->init();
+    } catch (const InputError& e) {
+      throw InputError(name + ": " + e.what());
+    }
+    if (previous) handOverCoarseSolutions(*previous, *level, previousName);
+    previous.reset();  // its solutions are handed over: free its meshes before this level's solve
+    // Only stages run, and they write nothing: the folder is never created.
+    RunContext context(std::filesystem::temp_directory_path() / "sutura-coarse-level-unused",
+                       level->messages(), hooks.stderrIsTerminal);
+    solveStagesOnly(*level, context, label);
+    if (!context.converged() && hooks.say)
+      hooks.say(name + " did not converge; the next level starts from its last state");
+    previous = std::move(level);
+    previousName = name;
+  }
+  if (!previous) return;
+  const int handed = handOverCoarseSolutions(*previous, fine, previousName);
+  if (hooks.say) hooks.say(std::to_string(handed) + " stage(s) start from " + previousName);
 }
 
 int handOverCoarseSolutions(const Scene& coarse, Scene& fine, const std::string& levelName) {

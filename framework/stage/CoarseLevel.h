@@ -7,15 +7,43 @@
 // it needs more with every refinement (docs/studies/speed.md, "Grid sequencing").
 //
 // The coarse scene runs only its stages (MechanicalState components): no exporter writes.
+#include <functional>
 #include <string>
+#include <vector>
 
 #include "framework/core/Scene.h"
+#include "framework/core/SceneLoader.h"
 
 namespace sutura {
 
+// One coarse level: the overrides added to the scene's own, and how messages name them.
+struct CoarseLevel {
+  std::vector<FieldOverride> overrides;
+  std::string text;  // "breast.resolution=13"
+};
+// "breast.resolution=13;breast.resolutionLeft=7": one level's overrides, separated by ';'.
+// Throws InputError when it names none or one is not PATH.FIELD=VALUE.
+CoarseLevel parseCoarseLevel(const std::string& text);
+
+// What the caller wants to see while the levels solve.
+struct CoarseLevelHooks {
+  std::function<void(const std::string&)> say;  // one line per level; may be empty
+  std::function<void(Scene&)> loaded;  // each level's scene, just loaded (to echo messages); may be empty
+  bool stderrIsTerminal = false;
+};
+
+// Loads `scenePath` with `options` plus each level's overrides in turn (coarsest first),
+// links and initialises it (an InputError names the level), hands it the solutions of the
+// level before, solves its stages only (solveStagesOnly) and frees the level before; then
+// hands the last level's solutions to `fine` (handOverCoarseSolutions). A level that did
+// not converge is said, and the next one still starts from it.
+void solveCoarseLevels(const std::string& scenePath, const LoadOptions& options,
+                       const std::vector<CoarseLevel>& levels, Scene& fine, const CoarseLevelHooks& hooks);
+
 // Solves the stages of `coarse` (linked and initialised) in document order; `context`
 // collects their convergence. A stage that did not converge still hands its last state on.
-void solveStagesOnly(Scene& coarse, RunContext& context);
+// `label` ("coarse 1") is put before each stage's name in its progress lines.
+void solveStagesOnly(Scene& coarse, RunContext& context, const std::string& label = "");
 
 // Hands each solved stage of `coarse` to the stage of `fine` at the same path (e.g.
 // /suture/state), to start from; `levelName` says which level in messages. Returns how many

@@ -66,7 +66,7 @@ void MechanicalState::run(RunContext& context) {
   StageProblem problem;
   problem.setupStart = std::chrono::steady_clock::now();
   Node* node = this->node();
-  const std::string stage = node ? stageName(*this) : name();
+  const std::string stage = !progressLabel_.empty() ? progressLabel_ : node ? stageName(*this) : name();
 
   Progress::event(stage, "setting up: energy terms, constraint map");
   setRest(restConfiguration(*this));

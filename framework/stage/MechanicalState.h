@@ -67,6 +67,8 @@ class MechanicalState : public Component, public MeshProvider, public InitialGue
   void startFromCoarse(CoarseSolution coarse) {
     coarse_ = std::make_unique<CoarseSolution>(std::move(coarse));
   }
+  // The name its progress lines carry instead of the stage's ("coarse 1: suture").
+  void setProgressLabel(std::string label) { progressLabel_ = std::move(label); }
 
  private:
   TetMesh rest_;
@@ -75,6 +77,7 @@ class MechanicalState : public Component, public MeshProvider, public InitialGue
   StageResults results_;
   bool solved_ = false;
   std::unique_ptr<CoarseSolution> coarse_;
+  std::string progressLabel_;
 };
 
 }  // namespace sutura

@@ -93,3 +93,15 @@ def test_components_listed():
     names = sutura.components()
     assert "KinsolSolver" in names and "VtuExporter" in names
     assert sutura.__version__
+
+
+def test_coarse_level_gives_the_same_answer_in_fewer_iterations(symmetric):
+    r = sutura.run(scene("reduction_symmetric.xml"), {"breast.resolution": 10}, coarse={"breast.resolution": 5})
+    plain = sutura.run(scene("reduction_symmetric.xml"), {"breast.resolution": 10})
+    assert r.converged and r.coarse_levels == ["breast.resolution=5"] and plain.coarse_levels == []
+    for name in ["suture", "gravity"]:
+        assert r[name].energy == pytest.approx(plain[name].energy, rel=1e-9)
+        np.testing.assert_allclose(r[name].positions, plain[name].positions, atol=1e-8)
+    assert r["suture"].iterations < plain["suture"].iterations
+    with pytest.raises(sutura.InputError, match="coarse level 1"):
+        sutura.run(scene("block_gravity.xml"), coarse=[{"block.divison": "1 1 1"}])

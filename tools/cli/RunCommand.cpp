@@ -2,7 +2,6 @@
 
 #include <unistd.h>
 
-#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -45,54 +44,6 @@ void writeRunRecord(const std::filesystem::path& file, const std::string& sceneP
   if (!out) throw InputError("cannot write " + file.string());
 }
 
-// "breast.resolution=13;breast.resolutionLeft=7": the overrides of one coarse level.
-std::vector<std::string> levelOverrides(const std::string& level) {
-  std::vector<std::string> overrides;
-  std::size_t from = 0;
-  while (from <= level.size()) {
-    const std::size_t to = std::min(level.find(';', from), level.size());
-    if (to > from) overrides.push_back(level.substr(from, to - from));
-    from = to + 1;
-  }
-  if (overrides.empty()) throw UsageError("run: --coarse '" + level + "' names no PATH.FIELD=VALUE");
-  return overrides;
-}
-
-// Grid sequencing: each --coarse level (coarsest first) solves the scene's stages with its
-// overrides, starting from the level before; the fine scene's stages then start from the last.
-void solveCoarseLevels(const std::string& scenePath, const LoadOptions& options,
-                       const std::vector<std::string>& levels, Scene& fine,
-                       const std::filesystem::path& unused) {
-  std::unique_ptr<Scene> previous;
-  std::string previousName;
-  for (std::size_t k = 0; k < levels.size(); ++k) {
-    LoadOptions levelOptions = options;
-    for (const auto& o : levelOverrides(levels[k])) levelOptions.overrides.push_back(parseFieldOverride(o));
-    const std::string name = "coarse level " + std::to_string(k + 1) + " (" + levels[k] + ")";
-    std::cout << "sutura: " << name << ": solving its stages first\n";
-    std::unique_ptr<Scene> level;
-    try {
-      level = loadScene(scenePath, levelOptions);
-      echoSceneMessages(*level);
-      level->link();
-      level->init();
-    } catch (const InputError& e) {
-      throw InputError(name + ": " + e.what());
-    }
-    if (previous) handOverCoarseSolutions(*previous, *level, previousName);
-    previous.reset();  // its solutions are handed over: free its meshes before this level's solve
-    RunContext context(unused, level->messages(), ::isatty(STDERR_FILENO) != 0);
-    solveStagesOnly(*level, context);
-    if (!context.converged())
-      std::cerr << "sutura: warning: " << name
-                << " did not converge; the next level starts from its last state\n";
-    previous = std::move(level);
-    previousName = name;
-  }
-  const int handed = handOverCoarseSolutions(*previous, fine, previousName);
-  std::cout << "sutura: " << handed << " stage(s) start from " << previousName << '\n';
-}
-
 }  // namespace
 
 int runRunCommand(const std::vector<std::string>& args) {
@@ -117,8 +68,15 @@ int runRunCommand(const std::vector<std::string>& args) {
                                      ? std::filesystem::path(*a.out)
                                      : std::filesystem::path("out") / std::filesystem::path(scenePath).stem();
   OutputFolder folder(outDir);  // removed again unless committed
-  if (!a.coarse.empty())
-    solveCoarseLevels(scenePath, options, a.coarse, *scene, folder.temporary() / "unused");
+  if (!a.coarse.empty()) {
+    std::vector<CoarseLevel> levels;
+    for (const auto& text : a.coarse) levels.push_back(parseCoarseLevel(text));
+    CoarseLevelHooks hooks;
+    hooks.say = [](const std::string& line) { std::cout << "sutura: " << line << '\n'; };
+    hooks.loaded = [](Scene& level) { echoSceneMessages(level); };
+    hooks.stderrIsTerminal = ::isatty(STDERR_FILENO) != 0;
+    solveCoarseLevels(scenePath, options, levels, *scene, hooks);
+  }
   RunContext context(folder.temporary(), scene->messages(), ::isatty(STDERR_FILENO) != 0);
   scene->run(context);
   writeRunIndex(*scene, context, a.sets);  // results.pvd, report.html
