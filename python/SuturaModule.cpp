@@ -230,7 +230,7 @@ class PyScene {
   py::dict run(const py::object& out, const py::object& coarse) {
     if (ran_) throw std::runtime_error("this scene was already run; load it again to run it again");
     ran_ = true;
-    const std::vector<CoarseLevel> levels = coarseLevels(coarse);
+    const std::vector<CoarseLevel> levels = coarseLevels(coarse, *scene_);
     const bool keep = !out.is_none();
     const std::filesystem::path folder =
         keep ? std::filesystem::path(py::str(out).cast<std::string>()) : makeTemporaryFolder();
@@ -304,10 +304,17 @@ class PyScene {
   }
 
  private:
-  // coarse: None, one {'path.field': value} dict, or a list of them, coarsest first.
-  static std::vector<CoarseLevel> coarseLevels(const py::object& coarse) {
+  // coarse: None, "auto", one {'path.field': value} dict, or a list of them, coarsest first.
+  static std::vector<CoarseLevel> coarseLevels(const py::object& coarse, const Scene& fine) {
     std::vector<CoarseLevel> levels;
     if (coarse.is_none()) return levels;
+    if (py::isinstance<py::str>(coarse)) {
+      if (coarse.cast<std::string>() != "auto")
+        throw InputError("coarse: 'auto', a dict of overrides or a list of them, not '" +
+                         coarse.cast<std::string>() + "'");
+      levels.push_back(automaticCoarseLevel(fine));
+      return levels;
+    }
     py::list items;
     if (py::isinstance<py::dict>(coarse))
       items.append(coarse);
@@ -442,7 +449,8 @@ class ConvergenceError(RuntimeError):
           "Runs every stage; returns a sutura.Result. out: results folder to write (VTU, pictures, "
           "metrics.json, results.pvd, report.html; created, files replaced); None: a temporary "
           "folder, removed after reading. coarse: grid sequencing, as `sutura run --coarse`: "
-          "{'breast.resolution': 13} or a list of such levels, coarsest first; the stages are "
+          "{'breast.resolution': 13} or a list of such levels, coarsest first, or 'auto' (the scene's "
+          "generated meshes at half their resolution); the stages are "
           "solved with those overrides first and each stage starts from its coarse solution")
       .def_property_readonly("stages", &PyScene::stageNames, "Stage names, in order")
       .def_property_readonly("messages", &PyScene::messages, "Messages so far (dicts)");

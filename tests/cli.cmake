@@ -172,3 +172,13 @@ sutura_cli_test(run.coarse_other_body EXIT 1
   ARGS "run|${SUTURA_SOURCE_SCENES}/block_gravity.xml|--coarse|block.size=0.02 0.02 0.02|--out|${SUTURA_CLI_OUT}/coarse_other"
   TEXT "cannot start from the coarse level: rest node" MISSING ${SUTURA_CLI_OUT}/coarse_other)
 sutura_cli_test(run.coarse_empty EXIT 2 ARGS "run|${SUTURA_SOURCE_SCENES}/block_gravity.xml|--coarse=" TEXT "--coarse needs PATH.FIELD=VALUE")
+# --coarse auto: the generated meshes at half their resolution (resolutionLeft too); a scene
+# whose meshes are read from files cannot say what is coarser.
+sutura_cli_test(run.coarse_auto EXIT 0
+  ARGS "run|${SUTURA_SOURCE_SCENES}/reduction_asymmetric_nonmatching.xml|--set|breast.resolution=8|--set|breast.resolutionLeft=16|--coarse|auto|--out|${SUTURA_CLI_OUT}/coarse_auto"
+  TEXT "2 stage(s) start from coarse level 1 (breast.resolution=4;breast.resolutionLeft=8)" CLEAN ${SUTURA_CLI_OUT}/coarse_auto)
+sutura_cli_test(run.coarse_auto_from_files EXIT 1
+  ARGS "run|${SUTURA_SOURCE_SCENES}/reduction_symmetric_gmsh.xml|--coarse|auto|--out|${SUTURA_CLI_OUT}/coarse_auto_files"
+  TEXT "coarse level 'auto': no mesh of this scene can build its body coarser" MISSING ${SUTURA_CLI_OUT}/coarse_auto_files)
+sutura_cli_test(run.coarse_auto_alone EXIT 2
+  ARGS "run|${SUTURA_SOURCE_SCENES}/reduction_symmetric.xml|--coarse|auto|--coarse|breast.resolution=3" TEXT "--coarse auto is one level alone")

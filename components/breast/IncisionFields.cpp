@@ -99,4 +99,16 @@ void IncisionFields::applyTo(BreastShape& shape) const {
   shape.rimGrading = rimGrading();
 }
 
+std::string IncisionFields::coarserOverrides(const std::string& componentPath) const {
+  if (resolution() < 8) return "";
+  // --set names a component by its path without the leading '/'.
+  const std::string path =
+      !componentPath.empty() && componentPath[0] == '/' ? componentPath.substr(1) : componentPath;
+  auto half = [](int n) { return std::to_string((n + 1) / 2); };
+  std::string text = path + ".resolution=" + half(resolution());
+  if (resolutionLeft() > 0) text += ";" + path + ".resolutionLeft=" + half(resolutionLeft());
+  if (angularLayers() > 0) text += ";" + path + ".angularLayers=" + half(angularLayers());
+  return text;
+}
+
 }  // namespace sutura::breast

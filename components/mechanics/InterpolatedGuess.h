@@ -28,8 +28,8 @@ class InterpolatedGuess : public Component, public InitialGuessSource {
       "maxOutside",
       mesh::kDefaultMaxOutside,
       "A rest node of this stage may lie outside the other stage's rest mesh (a finer mesh's boundary node "
-      "just outside a coarser polyhedron) by at most this fraction of the nearest tetrahedron, measured as "
-      "its most negative barycentric coordinate; the displacement is extrapolated linearly there. A node "
+      "just outside a coarser polyhedron) by at most this multiple of the nearest tetrahedron's height, measured "
+      "as its most negative barycentric coordinate; the displacement is extrapolated linearly there. A node "
       "further out is an error: the two meshes are not of the same body",
       "",
       InRange(0, 10)};

@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "framework/base/Error.h"
+#include "framework/mechanics/MeshProvider.h"
 #include "framework/stage/MechanicalState.h"
 #include "framework/stage/StageNaming.h"
 
@@ -22,6 +23,18 @@ CoarseLevel parseCoarseLevel(const std::string& text) {
   }
   if (level.overrides.empty()) throw InputError("coarse level '" + text + "' names no PATH.FIELD=VALUE");
   return level;
+}
+
+CoarseLevel automaticCoarseLevel(const Scene& fine) {
+  std::string text;
+  for (Component* c : fine.components())
+    if (const auto* provider = dynamic_cast<const MeshProvider*>(c))
+      if (std::string o = provider->coarserMeshOverrides(); !o.empty()) text += (text.empty() ? "" : ";") + o;
+  if (text.empty())
+    throw InputError(
+        "coarse level 'auto': no mesh of this scene can build its body coarser (meshes read from files, or "
+        "generated with fewer than 8 layers); name the level instead, e.g. --coarse breast.file=coarser.msh");
+  return parseCoarseLevel(text);
 }
 
 void solveStagesOnly(Scene& coarse, RunContext& context, const std::string& label) {

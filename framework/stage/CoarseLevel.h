@@ -25,6 +25,11 @@ struct CoarseLevel {
 // Throws InputError when it names none or one is not PATH.FIELD=VALUE.
 CoarseLevel parseCoarseLevel(const std::string& text);
 
+// The level `--coarse auto` means: every mesh provider of `fine` that can build its body with
+// about half the element layers (MeshProvider::coarserMeshOverrides) does so. Throws
+// InputError when none can.
+CoarseLevel automaticCoarseLevel(const Scene& fine);
+
 // What the caller wants to see while the levels solve.
 struct CoarseLevelHooks {
   std::function<void(const std::string&)> say;  // one line per level; may be empty

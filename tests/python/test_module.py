@@ -103,5 +103,8 @@ def test_coarse_level_gives_the_same_answer_in_fewer_iterations(symmetric):
         assert r[name].energy == pytest.approx(plain[name].energy, rel=1e-9)
         np.testing.assert_allclose(r[name].positions, plain[name].positions, atol=1e-8)
     assert r["suture"].iterations < plain["suture"].iterations
+    auto = sutura.run(scene("reduction_symmetric.xml"), {"breast.resolution": 10}, coarse="auto")
+    assert auto.coarse_levels == ["breast.resolution=5"]
+    assert auto["gravity"].energy == pytest.approx(r["gravity"].energy, rel=1e-12)
     with pytest.raises(sutura.InputError, match="coarse level 1"):
         sutura.run(scene("block_gravity.xml"), coarse=[{"block.divison": "1 1 1"}])

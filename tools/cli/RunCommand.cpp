@@ -70,7 +70,10 @@ int runRunCommand(const std::vector<std::string>& args) {
   OutputFolder folder(outDir);  // removed again unless committed
   if (!a.coarse.empty()) {
     std::vector<CoarseLevel> levels;
-    for (const auto& text : a.coarse) levels.push_back(parseCoarseLevel(text));
+    for (const auto& text : a.coarse) {
+      if (text == "auto" && a.coarse.size() > 1) throw UsageError("run: --coarse auto is one level alone");
+      levels.push_back(text == "auto" ? automaticCoarseLevel(*scene) : parseCoarseLevel(text));
+    }
     CoarseLevelHooks hooks;
     hooks.say = [](const std::string& line) { std::cout << "sutura: " << line << '\n'; };
     hooks.loaded = [](Scene& level) { echoSceneMessages(level); };

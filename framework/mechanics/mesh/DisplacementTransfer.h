@@ -24,9 +24,11 @@ Vector transferDisplacement(const TetMesh& sourceRest, const Vector& sourcePosit
                             const TetMesh& targetRest, TransferReport& report);
 
 // How far outside the source a target node may lie, as -min barycentric coordinate in the
-// nearest source tetrahedron: a quarter of a tetrahedron. Breast meshes of resolutions 13 and 25
-// (and their sutured shapes) stay within 0.11; a node further out means another body.
-constexpr double kDefaultMaxOutside = 0.25;
+// nearest source tetrahedron: one tetrahedron's height over the face it is outside of. Breast
+// meshes of resolutions 13 and 25 (and their sutured shapes) stay within 0.11, and 5 and 10,
+// whose flat tetrahedra at the pole are thin, within 0.3; a node further out means another
+// body or other units.
+constexpr double kDefaultMaxOutside = 1.0;
 
 // "" when every target node is within maxOutside; otherwise why the transfer is refused,
 // naming the node, its position and `sourceName`.
