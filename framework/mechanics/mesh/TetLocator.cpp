@@ -38,7 +38,17 @@ TetLocator::TetLocator(const TetMesh& mesh, const Eigen::Matrix3Xd& points) : me
   const Eigen::Vector3d extent = (hi - lo).cwiseMax(1e-12 * std::max(1.0, (hi - lo).maxCoeff()));
   cell_ = std::cbrt(extent.prod() / n);
   lower_ = lo;
-  for (int a = 0; a < 3; ++a) dims_[a] = std::clamp(int(std::ceil(extent[a] / cell_)), 1, 1 << 10);
+  // A flat or needle-like mesh would get far more cells than tetrahedra along its long sides:
+  // the cells grow until there are at most about 4 per tetrahedron.
+  auto setDimensions = [&] {
+    for (int a = 0; a < 3; ++a)
+      dims_[a] = int(std::clamp(std::ceil(extent[a] / cell_), 1.0, double(1 << 20)));
+  };
+  setDimensions();
+  while (double(dims_[0]) * dims_[1] * dims_[2] > 4.0 * n + 64) {
+    cell_ *= 1.25;
+    setDimensions();
+  }
   const int cells = dims_[0] * dims_[1] * dims_[2];
   start_.assign(cells + 1, 0);
   auto forCells = [&](int t, auto&& visit) {

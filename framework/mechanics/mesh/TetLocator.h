@@ -27,6 +27,8 @@ class TetLocator {
   explicit TetLocator(const TetMesh& mesh) : TetLocator(mesh, mesh.points) {}
 
   TetLocation locate(const Eigen::Vector3d& p) const;
+  // Cells of the grid: at most about 4 per tetrahedron, whatever the mesh's shape.
+  int cellCount() const { return dims_[0] * dims_[1] * dims_[2]; }
 
  private:
   TetLocation weightsIn(int tet, const Eigen::Vector3d& p) const;

@@ -31,9 +31,10 @@ double bruteLeastOutside(const TetMesh& m, const Eigen::Matrix3Xd& points, const
 }
 
 // Random points in random tetrahedra must be found inside one, with weights that give the
-// point back; points pushed out through boundary faces get the least-outside tetrahedron
-// (within the rings searched: compared with the brute force where that is inside 0.25).
-void checkAgainstBruteForce(const TetMesh& m, const Eigen::Matrix3Xd& points, int samples) {
+// point back; points pushed out through boundary faces (by a tenth of the face's size, a
+// fraction of a tetrahedron) get the least-outside tetrahedron of the whole mesh.
+void checkAgainstBruteForce(const TetMesh& m, const Eigen::Matrix3Xd& points, int samples,
+                            bool outside = true) {
   const mesh::TetLocator locator(m, points);
   std::mt19937 rng(11);
   std::uniform_int_distribution<int> tet(0, m.tetCount() - 1);
@@ -51,6 +52,7 @@ void checkAgainstBruteForce(const TetMesh& m, const Eigen::Matrix3Xd& points, in
     for (int a = 0; a < 4; ++a) back += l.weights[a] * points.col(m.tets[l.tet][a]);
     EXPECT_LT((back - p).norm(), 1e-12 * (1 + p.norm()));
   }
+  if (!outside) return;
   // Just outside: a boundary face's centroid moved out along its normal by a tenth of its size.
   int outsideChecked = 0;
   for (const auto& f : m.boundaryTriangles()) {
@@ -89,6 +91,14 @@ TEST(TetLocator, FindsPointsOfADeformedGmshBreastMesh) {
     ASSERT_GT(e.determinant(), 0) << "the test's deformation inverts tetrahedron " << t;
   }
   checkAgainstBruteForce(m, deformed, 200);
+}
+
+TEST(TetLocator, AFlatMeshGetsAboutAsManyCellsAsTetrahedra) {
+  // 0.3 m x 0.2 m x 1 um: cells of the flat side's cube-root size would number ~1e9.
+  const TetMesh m = mesh::makeBoxMesh(Vec3::Zero(), Vec3(0.3, 0.2, 1e-6), {6, 4, 1});
+  const mesh::TetLocator locator(m);
+  EXPECT_LE(locator.cellCount(), 4 * m.tetCount() + 64);
+  checkAgainstBruteForce(m, m.points, 200, false);
 }
 
 TEST(TetLocator, AMeshWithoutTetrahedraLocatesNothing) {
