@@ -184,14 +184,34 @@ StageSolution solveStage(const StageProblem& problem, const StageReporting& repo
 
   Vector X = project(constraints, rest, problem.guess);
   results.initialGuessResidual = (map.apply(X) - problem.guess).lpNorm<Eigen::Infinity>();
+  double startJacobian = system.minJacobian(X);
+  // A start that inverts elements gives way to the stage's own guess, when there is one.
+  StageProblem fallback;
+  const StageProblem* used = &problem;
+  if (!(startJacobian > 0) && problem.fallbackGuess) {
+    fallback = problem;
+    fallback.guess = problem.fallbackGuess();
+    fallback.continuation = problem.fallbackContinuation;
+    fallback.fallbackGuess = nullptr;
+    if (fallback.guess.size() == problem.guess.size()) {
+      if (report.info)
+        report.info("starting from " + problem.fallbackNote + " would invert elements (min det F " +
+                    std::to_string(startJacobian) +
+                    " after projection onto the constraints): starting from the "
+                    "stage's own initial guess instead");
+      used = &fallback;
+      X = project(constraints, rest, fallback.guess);
+      results.initialGuessResidual = (map.apply(X) - fallback.guess).lpNorm<Eigen::Infinity>();
+      startJacobian = system.minJacobian(X);
+    }
+  }
   results.setupSeconds = secondsSince(problem.setupStart);
 
-  const double startJacobian = system.minJacobian(X);
-  const ContinuationSource* continuation = problem.continuation;
+  const ContinuationSource* continuation = used->continuation;
   const int steps = continuation ? continuation->continuationSteps() : 1;
   const bool continued = continuation && (steps > 1 || (steps == 0 && !(startJacobian >= kStepJacobian)));
   if (continued) {
-    results.solve = solveByContinuation(problem, report, steps, X);
+    results.solve = solveByContinuation(*used, report, steps, X);
   } else if (!(startJacobian > 0)) {
     results.solve.converged = false;
     results.solve.solver = problem.solverName;

@@ -33,6 +33,12 @@ struct StageProblem {
   const ContinuationSource* continuation = nullptr;
   std::function<std::unique_ptr<ConstraintSet>(double t)> constraintsAt;
   std::function<std::unique_ptr<Minimizer>()> makeMinimizer;
+  // The start to take instead when `guess`, projected, inverts elements (a coarse level's
+  // solution on a mesh that does not fit this one near a sharp corner): the stage's own
+  // guess, computed only then, with its continuation; said in the log with fallbackNote.
+  std::function<Vector()> fallbackGuess;
+  const ContinuationSource* fallbackContinuation = nullptr;
+  std::string fallbackNote;  // "the coarse level's solution"
 };
 
 struct StageReporting {

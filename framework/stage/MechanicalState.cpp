@@ -118,6 +118,11 @@ void MechanicalState::run(RunContext& context) {
     if (!coarse_->converged) warn("starting from " + coarse_->source + ", which did not converge");
     info(mesh::transferNote(transfer, rest, coarse_->source));
     problem.continuation = nullptr;
+    problem.fallbackGuess = [this, &rest] {
+      return initialGuess ? initialGuess->initialPositions(rest) : rest.positions();
+    };
+    problem.fallbackContinuation = dynamic_cast<const ContinuationSource*>(initialGuess.get());
+    problem.fallbackNote = coarse_->source;
     coarse_.reset();
   } else {
     problem.guess = initialGuess ? initialGuess->initialPositions(rest) : rest.positions();

@@ -9,6 +9,7 @@
 
 #include "framework/core/Node.h"
 #include "framework/core/SceneLoader.h"
+#include "framework/mechanics/mesh/BoxMesh.h"
 #include "framework/stage/CoarseLevel.h"
 #include "framework/stage/MechanicalState.h"
 
@@ -88,6 +89,33 @@ TEST(CoarseLevel, FineStagesFromCoarseSolutionsEndAtTheSameEquilibriumInFewerIte
   bool told = false;
   for (const Message& m : fine->messageList())
     told = told || m.text.find("guess interpolated from /sag/state of the coarse level") != std::string::npos;
+  EXPECT_TRUE(told);
+}
+
+TEST(CoarseLevel, ACoarseStartThatInvertsElementsGivesWayToTheStagesOwnGuess) {
+  Folder folder;
+  auto plain = loadSceneFromString(blockScene("4 4 8"), "fine.xml");
+  plain->linkAndInit();
+  RunContext plainContext(folder.path, plain->messages());
+  plain->run(plainContext);
+
+  // A "coarse solution" mirrored through x = 0.02: every interpolated element is inverted.
+  const TetMesh coarse = mesh::makeBoxMesh(Vec3::Zero(), Vec3(0.04, 0.04, 0.08), {2, 2, 4});
+  Vector mirrored = coarse.positions();
+  for (int n = 0; n < coarse.nodeCount(); ++n) mirrored[3 * n] = 0.04 - mirrored[3 * n];
+  auto fine = loadSceneFromString(blockScene("4 4 8"), "fine.xml");
+  fine->linkAndInit();
+  auto& sag = const_cast<MechanicalState&>(stateOf(*fine, "sag"));
+  sag.startFromCoarse({coarse, mirrored, "a mirrored solution", true});
+  RunContext context(folder.path, fine->messages());
+  fine->run(context);
+  ASSERT_TRUE(sag.converged());
+  EXPECT_NEAR(sag.results().totalEnergy, stateOf(*plain, "sag").results().totalEnergy,
+              1e-10 * std::abs(stateOf(*plain, "sag").results().totalEnergy));
+  bool told = false;
+  for (const Message& m : fine->messageList())
+    told =
+        told || m.text.find("starting from a mirrored solution would invert elements") != std::string::npos;
   EXPECT_TRUE(told);
 }
 
