@@ -27,6 +27,7 @@ Vector InterpolatedGuess::initialPositions(const TetMesh& rest) const {
   Vector guess = mesh::transferDisplacement(from.mesh(), from.positions(), rest, report);
   if (std::string why = mesh::transferProblem(report, rest, from.path(), maxOutside()); !why.empty())
     fail(maxOutside, why + " (maxOutside)");
+  if (std::string w = mesh::transferVolumeWarning(report, from.path()); !w.empty()) warn(w);
   info(mesh::transferNote(report, rest, from.path()));
   return guess;
 }

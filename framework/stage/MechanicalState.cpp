@@ -116,6 +116,7 @@ void MechanicalState::run(RunContext& context) {
         !why.empty())
       fail("cannot start from the coarse level: " + why);
     if (!coarse_->converged) warn("starting from " + coarse_->source + ", which did not converge");
+    if (std::string w = mesh::transferVolumeWarning(transfer, coarse_->source); !w.empty()) warn(w);
     info(mesh::transferNote(transfer, rest, coarse_->source));
     problem.continuation = nullptr;
     problem.fallbackGuess = [this, &rest] {

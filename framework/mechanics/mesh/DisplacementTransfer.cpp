@@ -1,5 +1,6 @@
 #include "framework/mechanics/mesh/DisplacementTransfer.h"
 
+#include <cmath>
 #include <cstdio>
 
 #include "framework/mechanics/mesh/TetLocator.h"
@@ -9,6 +10,8 @@ namespace sutura::mesh {
 Vector transferDisplacement(const TetMesh& sourceRest, const Vector& sourcePositions,
                             const TetMesh& targetRest, TransferReport& report) {
   report = TransferReport();
+  report.sourceVolume = sourceRest.totalVolume();
+  report.targetVolume = targetRest.totalVolume();
   const Vector displacement = sourcePositions - sourceRest.positions();
   const TetLocator locator(sourceRest);
   Vector x = targetRest.positions();
@@ -39,6 +42,18 @@ std::string transferProblem(const TransferReport& report, const TetMesh& targetR
       "coordinate in the nearest tetrahedron is %.3g, below -%g; are the two meshes of the same body, in "
       "the same units?",
       report.worstNode, x.x(), x.y(), x.z(), sourceName.c_str(), -report.worstOutside, maxOutside);
+  return text;
+}
+
+std::string transferVolumeWarning(const TransferReport& report, const std::string& sourceName) {
+  if (!(report.targetVolume > 0) || std::abs(report.sourceVolume / report.targetVolume - 1) <= 0.25)
+    return "";
+  char text[300];
+  std::snprintf(
+      text, sizeof text,
+      "the rest volume of %s is %.4g m^3, this stage's %.4g m^3: is it the same body? Its solution is "
+      "only a start here, but a start from another body is a poor one",
+      sourceName.c_str(), report.sourceVolume, report.targetVolume);
   return text;
 }
 

@@ -13,9 +13,10 @@
 namespace sutura::mesh {
 
 struct TransferReport {
-  int outsideNodes = 0;     // target nodes outside the source mesh (extrapolated)
-  double worstOutside = 0;  // their largest -min barycentric coordinate
-  int worstNode = -1;       // where it occurs
+  double sourceVolume = 0, targetVolume = 0;  // rest volumes, m^3
+  int outsideNodes = 0;                       // target nodes outside the source mesh (extrapolated)
+  double worstOutside = 0;                    // their largest -min barycentric coordinate
+  int worstNode = -1;                         // where it occurs
 };
 
 // Target positions (3N, node-major): target rest + interpolated source displacement.
@@ -34,6 +35,9 @@ constexpr double kDefaultMaxOutside = 1.0;
 // naming the node, its position and `sourceName`.
 std::string transferProblem(const TransferReport& report, const TetMesh& targetRest,
                             const std::string& sourceName, double maxOutside);
+// "" when the two rest volumes agree within a quarter; otherwise a warning that the source
+// may be another body (a larger one holds every target node, so the outside test cannot tell).
+std::string transferVolumeWarning(const TransferReport& report, const std::string& sourceName);
 // One line for the log: where the guess comes from and how many nodes were extrapolated.
 std::string transferNote(const TransferReport& report, const TetMesh& targetRest,
                          const std::string& sourceName);

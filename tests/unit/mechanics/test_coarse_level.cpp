@@ -54,12 +54,24 @@ struct Folder {
   }
 };
 
-TEST(CoarseLevel, FineStagesFromCoarseSolutionsEndAtTheSameEquilibriumInFewerIterations) {
-  Folder folder;
+// The fine block solved as it is, without a coarse level.
+std::unique_ptr<Scene> solvedFromItsOwnGuesses(const Folder& folder) {
   auto plain = loadSceneFromString(blockScene("4 4 8"), "fine.xml");
   plain->linkAndInit();
-  RunContext plainContext(folder.path, plain->messages());
-  plain->run(plainContext);
+  RunContext context(folder.path, plain->messages());
+  plain->run(context);
+  return plain;
+}
+
+bool said(const Scene& scene, const std::string& text) {
+  for (const Message& m : scene.messageList())
+    if (m.text.find(text) != std::string::npos) return true;
+  return false;
+}
+
+TEST(CoarseLevel, FineStagesFromCoarseSolutionsEndAtTheSameEquilibriumInFewerIterations) {
+  Folder folder;
+  const auto plain = solvedFromItsOwnGuesses(folder);
 
   auto coarse = loadSceneFromString(blockScene("2 2 4"), "coarse.xml");
   coarse->linkAndInit();
@@ -86,18 +98,12 @@ TEST(CoarseLevel, FineStagesFromCoarseSolutionsEndAtTheSameEquilibriumInFewerIte
   }
   EXPECT_LT(stateOf(*fine, "sag").results().solve.iterations,
             stateOf(*plain, "sag").results().solve.iterations);
-  bool told = false;
-  for (const Message& m : fine->messageList())
-    told = told || m.text.find("guess interpolated from /sag/state of the coarse level") != std::string::npos;
-  EXPECT_TRUE(told);
+  EXPECT_TRUE(said(*fine, "guess interpolated from /sag/state of the coarse level"));
 }
 
 TEST(CoarseLevel, ACoarseStartThatInvertsElementsGivesWayToTheStagesOwnGuess) {
   Folder folder;
-  auto plain = loadSceneFromString(blockScene("4 4 8"), "fine.xml");
-  plain->linkAndInit();
-  RunContext plainContext(folder.path, plain->messages());
-  plain->run(plainContext);
+  const auto plain = solvedFromItsOwnGuesses(folder);
 
   // A "coarse solution" mirrored through x = 0.02: every interpolated element is inverted.
   const TetMesh coarse = mesh::makeBoxMesh(Vec3::Zero(), Vec3(0.04, 0.04, 0.08), {2, 2, 4});
@@ -112,11 +118,7 @@ TEST(CoarseLevel, ACoarseStartThatInvertsElementsGivesWayToTheStagesOwnGuess) {
   ASSERT_TRUE(sag.converged());
   EXPECT_NEAR(sag.results().totalEnergy, stateOf(*plain, "sag").results().totalEnergy,
               1e-10 * std::abs(stateOf(*plain, "sag").results().totalEnergy));
-  bool told = false;
-  for (const Message& m : fine->messageList())
-    told =
-        told || m.text.find("starting from a mirrored solution would invert elements") != std::string::npos;
-  EXPECT_TRUE(told);
+  EXPECT_TRUE(said(*fine, "starting from a mirrored solution would invert elements"));
 }
 
 TEST(CoarseLevel, AStageWithoutACoarseCounterpartStartsAsItWould) {

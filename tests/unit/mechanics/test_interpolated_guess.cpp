@@ -38,6 +38,16 @@ const std::string kMeshes = R"(<Scene>
   <BoxGenerator name="coarse" size="0.04 0.04 0.08" divisions="2 2 4"/>
   <BoxGenerator name="fine" size="0.04 0.04 0.08" divisions="4 4 8"/>)";
 
+// The coarse stage, then the fine one started from it by an InterpolatedGuess.
+std::string coarseThenFine() {
+  return kMeshes + blockStage("coarseStage", "coarse", R"(
+    <MechanicalState name="state" mesh="@/coarse"/>)") +
+         blockStage("fineStage", "fine", R"(
+    <InterpolatedGuess name="guess" source="@/coarseStage/state"/>
+    <MechanicalState name="state" mesh="@/fine" initialGuess="@guess"/>)") +
+         "\n</Scene>";
+}
+
 struct Solved {
   double energy = 0;
   int iterations = 0;
@@ -96,11 +106,7 @@ TEST(InterpolatedGuess, AFineStageFromACoarseSolutionEndsAtTheSameEquilibriumInF
     <MechanicalState name="state" mesh="@/fine"/>)") +
                                         "\n</Scene>",
                                     "fineStage");
-  const Solved fromCoarse = solveFine(kMeshes + coarse + blockStage("fineStage", "fine", R"(
-    <InterpolatedGuess name="guess" source="@/coarseStage/state"/>
-    <MechanicalState name="state" mesh="@/fine" initialGuess="@guess"/>)") +
-                                          "\n</Scene>",
-                                      "fineStage");
+  const Solved fromCoarse = solveFine(coarseThenFine(), "fineStage");
   ASSERT_TRUE(fromRest.converged);
   ASSERT_TRUE(fromCoarse.converged);
   EXPECT_NEAR(fromCoarse.energy, fromRest.energy, 1e-10 * std::abs(fromRest.energy));
@@ -119,14 +125,29 @@ TEST(InterpolatedGuess, ASourceFromALaterStageIsRefusedAtInit) {
   EXPECT_NE(what.find("comes later in the scene"), std::string::npos) << what;
 }
 
+TEST(InterpolatedGuess, ALargerBodyThatHoldsEveryNodeIsWarnedOf) {
+  // The coarse block is twice as large each way: every fine node lies inside it.
+  std::string xml = coarseThenFine();
+  xml.replace(xml.find("0.04 0.04 0.08\" divisions=\"2"), 14, "0.08 0.08 0.16");
+  auto scene = loadSceneFromString(xml, "guess.xml");
+  scene->linkAndInit();
+  const fs::path dir =
+      fs::temp_directory_path() / ("sutura_interpolated_larger_" + std::to_string(::getpid()));
+  RunContext context(dir, scene->messages());
+  scene->run(context);
+  bool warned = false;
+  for (const Message& m : scene->messageList())
+    warned = warned ||
+             (m.severity == Severity::Warning && m.text.find("is it the same body?") != std::string::npos);
+  EXPECT_TRUE(warned);
+  EXPECT_TRUE(context.converged()) << "a poor start still converges";
+  std::error_code ec;
+  fs::remove_all(dir, ec);
+}
+
 TEST(InterpolatedGuess, AMeshOfAnotherBodyIsAnErrorNamingTheField) {
   // The fine block is twice as tall: its upper half is far outside the coarse one.
-  std::string xml = kMeshes + blockStage("coarseStage", "coarse", R"(
-    <MechanicalState name="state" mesh="@/coarse"/>)") +
-                    blockStage("fineStage", "fine", R"(
-    <InterpolatedGuess name="guess" source="@/coarseStage/state"/>
-    <MechanicalState name="state" mesh="@/fine" initialGuess="@guess"/>)") +
-                    "\n</Scene>";
+  std::string xml = coarseThenFine();
   xml.replace(xml.find("0.04 0.04 0.08\" divisions=\"4"), 14, "0.04 0.04 0.16");
   std::string what;
   try {
