@@ -198,7 +198,7 @@ int runConvergenceStudy(const StudyOptions& options, const std::string& command)
     for (int r : resolutions) {
       Level level;
       level.resolution = r;
-      RunRequest request{scene, options.overrides, options.solverElement};
+      RunRequest request{scene, options.overrides, options.solverElement, {}};
       request.overrides.insert(request.overrides.begin(), "breast.resolution=" + std::to_string(r));
       if (sceneLayers > 0 && sceneResolution > 0) {
         level.angularLayers =

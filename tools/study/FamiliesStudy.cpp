@@ -492,7 +492,7 @@ int runFamiliesStudy(const StudyOptions& options, const std::string& command) {
       Level level;
       level.label = "res " + std::to_string(r);
       level.refinement = r;
-      RunRequest request{scene, options.overrides, options.solverElement};
+      RunRequest request{scene, options.overrides, options.solverElement, {}};
       request.overrides.insert(request.overrides.begin(), "breast.resolution=" + std::to_string(r));
       if (options.rimGrading > 1) {
         request.overrides.insert(request.overrides.begin() + 1,
@@ -533,7 +533,7 @@ int runFamiliesStudy(const StudyOptions& options, const std::string& command) {
         meshWithGmsh(geo, h * 1e-3, options.gmshGrade, msh);
         const std::string sceneFile = (meshDir / (meshStem + ".xml")).string();
         writeFile(sceneFile, gmshScene(xml, msh));
-        RunRequest request{sceneFile, options.overrides, options.solverElement};
+        RunRequest request{sceneFile, options.overrides, options.solverElement, {}};
         level.run = runStudyScene(request, stem + " Gmsh h " + fmt("%.3g", h) + " mm");
       } catch (const std::exception& e) {
         level.run.error = e.what();

@@ -25,7 +25,7 @@ int runSpeedStudy(const StudyOptions& options, const std::string& command) {
   bool allConverged = true;
   for (const std::string& scene : scenes) {
     for (int r : resolutions) {
-      RunRequest request{scene, options.overrides, options.solverElement};
+      RunRequest request{scene, options.overrides, options.solverElement, options.coarse};
       if (r > 0) {
         // Automatic angular layers at other resolutions (a scene's fixed count is for its own).
         request.overrides.insert(request.overrides.begin(), "breast.resolution=" + std::to_string(r));
@@ -60,7 +60,12 @@ int runSpeedStudy(const StudyOptions& options, const std::string& command) {
       "(terms, constraint map, scatter plan), assembly and linear solves within the solve, and the "
       "stage's total (setup + solve); per run, the mesh phase (loading, mesh generation: wall time "
       "minus the stages) and the wall time. Exporters are not run. Seconds on the machine that ran it, "
-      "from one run: a shared machine varies by tens of percent.\n\n";
+      "from one run: a shared machine varies by tens of percent." +
+      (options.coarse.empty()
+           ? std::string()
+           : " The stages start from coarse levels (--coarse, docs/studies/speed.md, \"Grid sequencing\"); "
+             "their solves are in the first figure of the last column, with the mesh phase.") +
+      "\n\n";
   md += markdownTable(
       {"scene", "resolution", "tets", "unknowns", "stage", "converged", "iterations", "factorisations",
        "setup s", "assembly s", "linear s", "stage s", "mesh s + stages s = wall s"},

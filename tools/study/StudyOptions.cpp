@@ -43,6 +43,8 @@ StudyOptions parseStudyOptions(const std::vector<std::string>& args) {
       o.solverElement = solverElementFor(value());
     } else if (a == "--set") {
       o.overrides.push_back(value());
+    } else if (a == "--coarse") {
+      o.coarse.push_back(value());
     } else if (a == "--out") {
       o.out = value();
     } else if (a == "--resolutions") {

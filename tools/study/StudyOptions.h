@@ -2,7 +2,7 @@
 // The command line every study subcommand shares:
 //   [SCENE...] [--solver kinsol|dr|cg] [--set node/component.field=value]... [--out FILE]
 //   [--resolutions 4,6,8,10] [--sizes 9,6.5,4.8,3.6] [--layers-per-resolution X] [--gmsh-grade G]
-//   [--rim-grading G]
+//   [--rim-grading G] [--coarse LEVEL]...
 #include <string>
 #include <vector>
 
@@ -18,7 +18,8 @@ struct StudyOptions {
   double layersPerResolution = 0;  // families: generated angularLayers = 8 round(x r / 8); 0 = the scene's
   double gmshGrade = 1;   // families: Gmsh size h/G at the singular lines (breast_body.geo); 1 = uniform
   double rimGrading = 1;  // families: the generated family's BreastGeometry rimGrading; 1 = uniform
-  bool help = false;      // --help after the subcommand
+  std::vector<std::string> coarse;  // speed: coarse levels as `sutura run --coarse`, coarsest first
+  bool help = false;                // --help after the subcommand
 };
 
 // Throws std::invalid_argument with a message on a bad argument.

@@ -1,5 +1,7 @@
 #include "tools/study/StudyRun.h"
 
+#include "framework/stage/CoarseLevel.h"
+
 #include <unistd.h>
 
 #include <chrono>
@@ -182,6 +184,12 @@ RunResult runStudyScene(const RunRequest& request, const std::string& label) {
       QuietStreams quiet;
       scene->link();
       scene->init();
+      if (!request.coarse.empty()) {
+        std::vector<CoarseLevel> levels;
+        for (const auto& text : request.coarse)
+          levels.push_back(text == "auto" ? automaticCoarseLevel(*scene) : parseCoarseLevel(text));
+        solveCoarseLevels(request.scene, options, levels, *scene, {});
+      }
       scene->run(context);
     }
     bool first = true;

@@ -16,6 +16,9 @@ struct RunRequest {
   std::string scene;                   // scene file
   std::vector<std::string> overrides;  // "node/component.field=value"
   std::string solverElement;           // "" keeps the scene's; else e.g. "DynamicRelaxationSolver"
+  // Coarse levels (`sutura run --coarse`: "auto" or "PATH.FIELD=VALUE;..."), coarsest first:
+  // the stages start from them. Their solves count in the run's wall time, not in the stages'.
+  std::vector<std::string> coarse;
 };
 
 struct CurveNumbers {

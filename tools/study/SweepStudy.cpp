@@ -34,7 +34,7 @@ std::vector<SweepPoint> runSweep(const StudyOptions& options, const std::string&
     p.alphaL = alphaLFixed;
     p.alphaR = sweepAlphaR ? v : 30.0;
     p.theta = sweepAlphaR ? (p.alphaR - p.alphaL) / 2 : v;
-    RunRequest request{scene, options.overrides, options.solverElement};
+    RunRequest request{scene, options.overrides, options.solverElement, {}};
     // One angular layer count for the whole sweep (the default mesh's 16): the automatic
     // count follows the kept angle and would jump (16 -> 14 between alphaR = 35 and 40 deg),
     // a kink of the mesh, not of the surgery. A user's own breast.angularLayers comes later

@@ -50,7 +50,7 @@ int runSymmetryStudy(const StudyOptions& options, const std::string& command) {
   const std::string scene =
       options.scenes.empty() ? sourcePath("scenes/reduction_symmetric.xml") : options.scenes.front();
   const std::string out = options.out.empty() ? defaultReport("symmetry") : options.out;
-  RunRequest request{scene, options.overrides, options.solverElement};
+  RunRequest request{scene, options.overrides, options.solverElement, {}};
   request.overrides.insert(request.overrides.begin(), "breast.perturbation=0");
   const RunResult run = runStudyScene(request, "symmetry " + scene);
 

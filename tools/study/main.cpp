@@ -32,6 +32,8 @@ const char* kUsage =
     "  --layers-per-resolution X  families: generated angularLayers = 8 round(X resolution / 8)\n"
     "  --gmsh-grade G             families: Gmsh meshes graded to h/G at the singular lines (1 = uniform)\n"
     "  --rim-grading G            families: the generated family's BreastGeometry rimGrading (1 = uniform)\n"
+    "  --coarse LEVEL           speed: start the stages from coarse levels, as `sutura run --coarse`\n"
+    "                           (auto, or PATH.FIELD=VALUE[;...]; repeatable, coarsest first)\n"
     "  --solver kinsol|dr|cg    replace every stage's solver element\n"
     "  --set node/comp.field=v  override applied to every run (repeatable)\n"
     "  --out FILE               report file (default out/studies/<study>.md; docs/studies/ holds the published ones)\n"
