@@ -3,8 +3,6 @@
 #include <fstream>
 
 #include "framework/core/Component.h"
-#include "framework/core/Node.h"
-#include "framework/core/Scene.h"
 
 namespace sutura {
 
@@ -15,15 +13,6 @@ const MechanicalState& solvedState(const Component& exporter, const Link<Mechani
     exporter.fail(link, "state " + state->path() +
                             " has not been solved: the exporter must come after it in the scene");
   return *state;
-}
-
-void requireEarlierState(const Component& exporter, const Link<MechanicalState>& link) {
-  const MechanicalState* state = link.get();
-  const Scene* scene = exporter.node() ? exporter.node()->scene() : nullptr;
-  if (state && scene && !scene->runsBefore(*state, exporter))
-    exporter.fail(link, "state " + state->path() +
-                            " comes later in the scene, so it is not solved when this exporter runs: the "
-                            "exporter must come after it");
 }
 
 const TetMesh* meshAtInit(const MechanicalState* state) {

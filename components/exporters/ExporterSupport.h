@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "framework/stage/MechanicalState.h"
+#include "framework/stage/StageOrder.h"
 
 namespace sutura {
 
@@ -15,9 +16,8 @@ class Component;
 // The state behind `link`, solved; fails (naming the component and field) when it was not.
 const MechanicalState& solvedState(const Component& exporter, const Link<MechanicalState>& link);
 
-// Fails (at init) when the state behind `link` comes later in the scene: components run in
-// document order, so it would not be solved when the exporter runs.
-void requireEarlierState(const Component& exporter, const Link<MechanicalState>& link);
+// What an exporter says when its state comes later in the scene (framework/stage/StageOrder.h).
+inline constexpr const char* kExporterAfterState = "when this exporter runs: the exporter must come after it";
 
 // The rest mesh of `state` once it is initialized (a linked state is, before the exporter),
 // else nullptr: exporters check the regions they name at init, before anything is solved,

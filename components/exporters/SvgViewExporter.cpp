@@ -42,7 +42,7 @@ void SvgViewExporter::init() {
     if (v != "frontal" && v != "lateral") fail(views, "unknown view '" + v + "' (allowed: frontal, lateral)");
   if (views().size() > 1 && file().find("{view}") == std::string::npos)
     fail(file, "several views are drawn, so the file name needs {view} (e.g. {stage}_{view}.svg)");
-  requireEarlierState(*this, stateLink);
+  requireEarlierState(*this, stateLink, kExporterAfterState);
   if (const TetMesh* mesh = meshAtInit(stateLink.get()))
     for (const std::string& name : curves()) requireRegion(*this, *mesh, curves, name, RegionKind::Curve);
 }

@@ -105,7 +105,7 @@ bool VtuExporter::writeFiles(const StageFields& f, const std::string& volumeName
 }
 
 void VtuExporter::init() {
-  requireEarlierState(*this, stateLink);
+  requireEarlierState(*this, stateLink, kExporterAfterState);
   if (const TetMesh* mesh = meshAtInit(stateLink.get()))
     if (!surfaceFile().empty()) skinSurface(*this, *mesh, skinRegion);
 }

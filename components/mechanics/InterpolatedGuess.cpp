@@ -2,18 +2,13 @@
 
 #include <cstdio>
 
-#include "framework/core/Node.h"
-#include "framework/core/Scene.h"
 #include "framework/mechanics/mesh/DisplacementTransfer.h"
+#include "framework/stage/StageOrder.h"
 
 namespace sutura {
 
 void InterpolatedGuess::init() {
-  const Scene* scene = node() ? node()->scene() : nullptr;
-  if (scene && !scene->runsBefore(*source.get(), *this))
-    fail(source,
-         "state " + source->path() +
-             " comes later in the scene, so it is not solved when this guess is needed: it must come first");
+  requireEarlierState(*this, source, "when this guess is needed: it must come first");
 }
 
 Vector InterpolatedGuess::initialPositions(const TetMesh& rest) const {

@@ -63,7 +63,7 @@ void writeSkin(const Component& exporter, const std::vector<scan::SurfaceFormat>
 }  // namespace
 
 void ScanSurfaceExporter::init() {
-  requireEarlierState(*this, stateLink);
+  requireEarlierState(*this, stateLink, kExporterAfterState);
   formats_.clear();
   for (const std::string& name : format()) {
     const auto f = scan::surfaceFormatNamed(name);

@@ -37,6 +37,10 @@ CoarseLevel automaticCoarseLevel(const Scene& fine) {
   return parseCoarseLevel(text);
 }
 
+CoarseLevel coarseLevelFor(const std::string& text, const Scene& fine) {
+  return text == "auto" ? automaticCoarseLevel(fine) : parseCoarseLevel(text);
+}
+
 void solveStagesOnly(Scene& coarse, RunContext& context, const std::string& label) {
   for (Component* c : coarse.components())
     if (auto* s = dynamic_cast<MechanicalState*>(c); s && !label.empty())

@@ -30,6 +30,10 @@ CoarseLevel parseCoarseLevel(const std::string& text);
 // InputError when none can.
 CoarseLevel automaticCoarseLevel(const Scene& fine);
 
+// One level as the command line names it: "auto" (automaticCoarseLevel of `fine`) or
+// "PATH.FIELD=VALUE;..." (parseCoarseLevel).
+CoarseLevel coarseLevelFor(const std::string& text, const Scene& fine);
+
 // What the caller wants to see while the levels solve.
 struct CoarseLevelHooks {
   std::function<void(const std::string&)> say;  // one line per level; may be empty

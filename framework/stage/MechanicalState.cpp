@@ -17,6 +17,7 @@
 #include "framework/mechanics/StageSolve.h"
 #include "framework/mechanics/mesh/DisplacementTransfer.h"
 #include "framework/stage/StageNaming.h"
+#include "framework/stage/StageOrder.h"
 
 namespace sutura {
 namespace {
@@ -49,10 +50,7 @@ void MechanicalState::init() {
   if (restFrom && restFrom.get() == this) fail(restFrom, "a state cannot be its own rest shape");
   // Components run in document order: a rest shape from a later state would not be solved
   // yet when this one runs, which is known now rather than after the earlier stages' solves.
-  if (restFrom && node()->scene() && !node()->scene()->runsBefore(*restFrom.get(), *this))
-    fail(restFrom,
-         "state " + restFrom->path() +
-             " comes later in the scene, so it is not solved when this stage starts: it must come earlier");
+  requireEarlierState(*this, restFrom, "when this stage starts: it must come earlier");
   if (restFrom && restFrom->topology.get() &&
       restFrom->topology->mesh().nodeCount() != topology->mesh().nodeCount())
     fail(restFrom, "state " + restFrom->path() + " has " +
@@ -108,6 +106,9 @@ void MechanicalState::run(RunContext& context) {
     return set;
   };
   problem.makeMinimizer = [solver] { return solver->makeMinimizer(); };
+  auto ownGuess = [this, &rest] {
+    return initialGuess ? initialGuess->initialPositions(rest) : rest.positions();
+  };
   if (coarse_) {
     // Grid sequencing: the coarse solution replaces the guess (and its continuation).
     mesh::TransferReport transfer;
@@ -119,14 +120,12 @@ void MechanicalState::run(RunContext& context) {
     if (std::string w = mesh::transferVolumeWarning(transfer, coarse_->source); !w.empty()) warn(w);
     info(mesh::transferNote(transfer, rest, coarse_->source));
     problem.continuation = nullptr;
-    problem.fallbackGuess = [this, &rest] {
-      return initialGuess ? initialGuess->initialPositions(rest) : rest.positions();
-    };
+    problem.fallbackGuess = ownGuess;
     problem.fallbackContinuation = dynamic_cast<const ContinuationSource*>(initialGuess.get());
     problem.fallbackNote = coarse_->source;
     coarse_.reset();
   } else {
-    problem.guess = initialGuess ? initialGuess->initialPositions(rest) : rest.positions();
+    problem.guess = ownGuess();
   }
   if (problem.guess.size() != 3 * rest.nodeCount())
     fail(initialGuess, "the initial guess has " + std::to_string(problem.guess.size() / 3) +

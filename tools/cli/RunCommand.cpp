@@ -72,7 +72,7 @@ int runRunCommand(const std::vector<std::string>& args) {
     std::vector<CoarseLevel> levels;
     for (const auto& text : a.coarse) {
       if (text == "auto" && a.coarse.size() > 1) throw UsageError("run: --coarse auto is one level alone");
-      levels.push_back(text == "auto" ? automaticCoarseLevel(*scene) : parseCoarseLevel(text));
+      levels.push_back(coarseLevelFor(text, *scene));
     }
     CoarseLevelHooks hooks;
     hooks.say = [](const std::string& line) { std::cout << "sutura: " << line << '\n'; };

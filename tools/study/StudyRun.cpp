@@ -186,8 +186,7 @@ RunResult runStudyScene(const RunRequest& request, const std::string& label) {
       scene->init();
       if (!request.coarse.empty()) {
         std::vector<CoarseLevel> levels;
-        for (const auto& text : request.coarse)
-          levels.push_back(text == "auto" ? automaticCoarseLevel(*scene) : parseCoarseLevel(text));
+        for (const auto& text : request.coarse) levels.push_back(coarseLevelFor(text, *scene));
         solveCoarseLevels(request.scene, options, levels, *scene, {});
       }
       scene->run(context);
