@@ -31,7 +31,7 @@ class BreastGeometry : public Component, public MeshProvider, public GeometryRep
 
   void init() override;
   const TetMesh& mesh() const override { return mesh_; }
-  std::string coarserMeshOverrides() const override { return incision.coarserOverrides(path()); }
+  std::string coarserMeshOverrides() const override { return incision.coarserOverrides(settingPath()); }
   const breast::BreastShape& shape() const { return shape_; }
   const breast::BreastMeshInfo& meshInfo() const { return info_; }
   // Exact volumes of BreastShape (pre-operative cap, incised, removed wedge) and the meshed

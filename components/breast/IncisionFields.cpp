@@ -99,11 +99,8 @@ void IncisionFields::applyTo(BreastShape& shape) const {
   shape.rimGrading = rimGrading();
 }
 
-std::string IncisionFields::coarserOverrides(const std::string& componentPath) const {
+std::string IncisionFields::coarserOverrides(const std::string& path) const {
   if (resolution() < 8) return "";
-  // --set names a component by its path without the leading '/'.
-  const std::string path =
-      !componentPath.empty() && componentPath[0] == '/' ? componentPath.substr(1) : componentPath;
   auto half = [](int n) { return std::to_string((n + 1) / 2); };
   std::string text = path + ".resolution=" + half(resolution());
   if (resolutionLeft() > 0) text += ";" + path + ".resolutionLeft=" + half(resolutionLeft());

@@ -24,10 +24,10 @@ struct IncisionFields {
 
   // Sets the shape's incision and meshing from the fields (its size is the owner's).
   void applyTo(BreastShape& shape) const;
-  // The overrides of the owner at `componentPath` ("/breast") that halve its element
+  // The overrides of the owner at `path` (as --set names it: "breast") that halve its element
   // layers, rounded up: resolution, and resolutionLeft and angularLayers where they are set;
   // "" below resolution 8 (a level of 4 layers is the coarsest that still closes well).
-  std::string coarserOverrides(const std::string& componentPath) const;
+  std::string coarserOverrides(const std::string& path) const;
 };
 
 }  // namespace sutura::breast

@@ -282,8 +282,7 @@ JsonObject MetricsExporter::geometryReports(std::vector<std::string>& lines) con
   for (Component* c : node()->scene()->components()) {
     const auto* report = dynamic_cast<const GeometryReport*>(c);
     if (!report) continue;
-    const std::string key =
-        c->path().size() > 1 && c->path().front() == '/' ? c->path().substr(1) : c->path();
+    const std::string key = c->settingPath();
     JsonObject quantities;
     std::string line = "geometry '" + key + "':";
     const char* separator = " ";

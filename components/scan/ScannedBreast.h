@@ -117,7 +117,7 @@ class ScannedBreast : public Component,
   // given, or fitted to the boundary of `surface`.
   std::pair<Vec3, Vec3> chestPlane(const scan::TriangleSurface& surface) const;
   const TetMesh& mesh() const override { return mesh_; }
-  std::string coarserMeshOverrides() const override { return incision.coarserOverrides(path()); }
+  std::string coarserMeshOverrides() const override { return incision.coarserOverrides(settingPath()); }
   const breast::BreastShape& shape() const { return shape_; }
   const breast::BreastMeshInfo& meshInfo() const { return info_; }
   const scan::ScanFrame& frame() const { return frame_; }

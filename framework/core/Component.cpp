@@ -36,11 +36,13 @@ std::string Component::path() const {
   return base == "/" ? "/" + own : base + "/" + own;
 }
 
-std::string Component::label() const {
+std::string Component::settingPath() const {
   std::string p = path();
   if (!p.empty() && p.front() == '/') p.erase(0, 1);
-  return className() + " '" + p + "'";
+  return p;
 }
+
+std::string Component::label() const { return className() + " '" + settingPath() + "'"; }
 
 void Component::fail(const BaseData& field, const std::string& message) const { fail(field.name(), message); }
 

@@ -52,6 +52,8 @@ class Component {
   std::string className() const;
   // "/suture/NeoHookean"; "NeoHookean" when not in a scene.
   std::string path() const;
+  // "suture/NeoHookean": the path as --set and metrics.json name the component.
+  std::string settingPath() const;
   // How messages name the component: "NeoHookean 'suture/tissue'" (class, then the path
   // as --set takes it).
   std::string label() const;
