@@ -7,6 +7,12 @@
 
 namespace sutura::mesh {
 
+namespace {
+// A node on a shared boundary (a box's faces at both resolutions) may come out outside by a
+// rounding of its barycentric coordinates: it is on the boundary, not outside.
+constexpr double kOnTheBoundary = 1e-12;
+}  // namespace
+
 Vector transferDisplacement(const TetMesh& sourceRest, const Vector& sourcePositions,
                             const TetMesh& targetRest, TransferReport& report) {
   report = TransferReport();
@@ -18,7 +24,7 @@ Vector transferDisplacement(const TetMesh& sourceRest, const Vector& sourcePosit
   for (int n = 0; n < targetRest.nodeCount(); ++n) {
     const TetLocation l = locator.locate(targetRest.points.col(n));
     if (l.tet < 0) continue;  // no source tetrahedra: the rest shape
-    if (l.outside > 0) {
+    if (l.outside > kOnTheBoundary) {
       ++report.outsideNodes;
       if (l.outside > report.worstOutside) {
         report.worstOutside = l.outside;
@@ -59,6 +65,8 @@ std::string transferVolumeWarning(const TransferReport& report, const std::strin
 
 std::string transferNote(const TransferReport& report, const TetMesh& targetRest,
                          const std::string& sourceName) {
+  if (report.outsideNodes == 0)
+    return "guess interpolated from " + sourceName + ": every node inside its rest mesh";
   char text[300];
   std::snprintf(
       text, sizeof text,
