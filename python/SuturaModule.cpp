@@ -230,7 +230,7 @@ class PyScene {
   py::dict run(const py::object& out, const py::object& coarse) {
     if (ran_) throw std::runtime_error("this scene was already run; load it again to run it again");
     ran_ = true;
-    const std::vector<CoarseLevel> levels = coarseLevels(coarse, *scene_);
+    const std::vector<CoarseLevel> levels = coarseLevels(coarse, *scene_, quiet_);
     const bool keep = !out.is_none();
     const std::filesystem::path folder =
         keep ? std::filesystem::path(py::str(out).cast<std::string>()) : makeTemporaryFolder();
@@ -304,16 +304,24 @@ class PyScene {
   }
 
  private:
-  // coarse: None, "auto", one {'path.field': value} dict, or a list of them, coarsest first.
-  static std::vector<CoarseLevel> coarseLevels(const py::object& coarse, const Scene& fine) {
+  // coarse: "default" (as `sutura run` without --coarse), None or "none", "auto", one
+  // {'path.field': value} dict, or a list of them, coarsest first.
+  static std::vector<CoarseLevel> coarseLevels(const py::object& coarse, const Scene& fine, bool quiet) {
     std::vector<CoarseLevel> levels;
     if (coarse.is_none()) return levels;
     if (py::isinstance<py::str>(coarse)) {
-      if (coarse.cast<std::string>() != "auto")
-        throw InputError("coarse: 'auto', a dict of overrides or a list of them, not '" +
-                         coarse.cast<std::string>() + "'");
-      levels.push_back(automaticCoarseLevel(fine));
-      return levels;
+      const std::string text = coarse.cast<std::string>();
+      if (text == "none") return levels;
+      if (text == "auto") {
+        levels.push_back(automaticCoarseLevel(fine));
+        return levels;
+      }
+      if (text != "default")
+        throw InputError("coarse: 'default', 'none', 'auto', a dict of overrides or a list of them, not '" +
+                         text + "'");
+      DefaultCoarseLevels automatic = defaultCoarseLevels(fine);
+      if (!quiet && !automatic.note.empty()) std::cout << "sutura: " << automatic.note << '\n';
+      return std::move(automatic.levels);
     }
     py::list items;
     if (py::isinstance<py::dict>(coarse))
@@ -445,13 +453,15 @@ class ConvergenceError(RuntimeError):
           [wrap](PyScene& s, const py::object& out, const py::object& coarse) {
             return wrap(s.run(out, coarse));
           },
-          py::arg("out") = py::none(), py::arg("coarse") = py::none(),
+          py::arg("out") = py::none(), py::arg("coarse") = "default",
           "Runs every stage; returns a sutura.Result. out: results folder to write (VTU, pictures, "
           "metrics.json, results.pvd, report.html; created, files replaced); None: a temporary "
           "folder, removed after reading. coarse: grid sequencing, as `sutura run --coarse`: "
           "{'breast.resolution': 13} or a list of such levels, coarsest first, or 'auto' (the scene's "
           "generated meshes at half their resolution); the stages are "
-          "solved with those overrides first and each stage starts from its coarse solution")
+          "solved with those overrides first and each stage starts from its coarse solution. "
+          "'default': as `sutura run` without --coarse ('auto' when a stage has at least 20000 "
+          "tetrahedra and the meshes can say what is coarser); None or 'none': no coarse level")
       .def_property_readonly("stages", &PyScene::stageNames, "Stage names, in order")
       .def_property_readonly("messages", &PyScene::messages, "Messages so far (dicts)");
 
@@ -463,7 +473,7 @@ class ConvergenceError(RuntimeError):
         return wrap(scene.run(out, coarse));
       },
       py::arg("file"), py::arg("overrides") = py::none(), py::arg("out") = py::none(),
-      py::arg("quiet") = true, py::arg("coarse") = py::none(),
+      py::arg("quiet") = true, py::arg("coarse") = "default",
       "Loads, overrides, runs: sutura.Scene(file, overrides, quiet).run(out, coarse).");
 
   m.def(

@@ -180,5 +180,18 @@ sutura_cli_test(run.coarse_auto EXIT 0
 sutura_cli_test(run.coarse_auto_from_files EXIT 1
   ARGS "run|${SUTURA_SOURCE_SCENES}/reduction_symmetric_gmsh.xml|--coarse|auto|--out|${SUTURA_CLI_OUT}/coarse_auto_files"
   TEXT "coarse level 'auto': no mesh of this scene can build its body coarser" MISSING ${SUTURA_CLI_OUT}/coarse_auto_files)
+# Without --coarse, a stage of at least 20000 tetrahedra (kDefaultCoarseTetrahedra) starts
+# from the automatic level; --coarse none keeps it on its own guess; a smaller scene says nothing.
+sutura_cli_test(run.coarse_by_default EXIT 0
+  ARGS "run|${SUTURA_SOURCE_SCENES}/block_gravity.xml|--set|block.divisions=15 15 15|--out|${SUTURA_CLI_OUT}/coarse_default"
+  TEXT "stage gravity has 20250 tetrahedra (at least 20000): its stages are solved first on a coarser mesh of the same body (block.divisions=8 8 8)"
+  CLEAN ${SUTURA_CLI_OUT}/coarse_default
+  FILE ${SUTURA_CLI_OUT}/coarse_default/run.json FILE_TEXT "\"block.divisions=8 8 8\"|\"coarseLevelsFrom\": \"default\"")
+sutura_cli_test(run.coarse_none EXIT 0
+  ARGS "run|${SUTURA_SOURCE_SCENES}/block_gravity.xml|--set|block.divisions=15 15 15|--coarse|none|--out|${SUTURA_CLI_OUT}/coarse_none"
+  CLEAN ${SUTURA_CLI_OUT}/coarse_none
+  FILE ${SUTURA_CLI_OUT}/coarse_none/run.json FILE_TEXT "\"coarseLevels\": []" FILE_LACKS "divisions=8")
+sutura_cli_test(run.coarse_none_alone EXIT 2
+  ARGS "run|${SUTURA_SOURCE_SCENES}/block_gravity.xml|--coarse|none|--coarse|block.divisions=1 1 1" TEXT "--coarse none stands alone")
 sutura_cli_test(run.coarse_auto_alone EXIT 2
-  ARGS "run|${SUTURA_SOURCE_SCENES}/reduction_symmetric.xml|--coarse|auto|--coarse|breast.resolution=3" TEXT "--coarse auto is one level alone")
+  ARGS "run|${SUTURA_SOURCE_SCENES}/reduction_symmetric.xml|--coarse|auto|--coarse|breast.resolution=3" TEXT "--coarse auto stands alone")

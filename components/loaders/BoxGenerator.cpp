@@ -1,5 +1,7 @@
 #include "components/loaders/BoxGenerator.h"
 
+#include <algorithm>
+
 #include "framework/base/MemoryBudget.h"
 #include "framework/mechanics/mesh/BoxMesh.h"
 
@@ -20,6 +22,14 @@ void BoxGenerator::init() {
   checkMemoryEstimate(tetMeshRunBytes(nodes, 6 * cells), "this box", location(), label(), "divisions");
   TetMesh mesh = guardedRead("size", [&] { return mesh::makeBoxMesh(origin(), size(), {d[0], d[1], d[2]}); });
   setMesh(std::move(mesh), "size");
+}
+
+std::string BoxGenerator::coarserMeshOverrides() const {
+  const std::vector<int>& d = divisions();
+  if (*std::max_element(d.begin(), d.end()) < 4) return "";
+  std::string text = settingPath() + ".divisions=";
+  for (std::size_t i = 0; i < d.size(); ++i) text += (i ? " " : "") + std::to_string((d[i] + 1) / 2);
+  return text;
 }
 
 }  // namespace sutura

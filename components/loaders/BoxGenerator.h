@@ -20,6 +20,9 @@ class BoxGenerator : public MeshSource {
                                    Length(3) & AtLeast(1)};
 
   void init() override;
+  // Grid sequencing: the same box with half the cells along each axis (rounded up); "" when
+  // no axis has 4 cells or more (nothing coarser worth solving first).
+  std::string coarserMeshOverrides() const override;
 };
 
 }  // namespace sutura

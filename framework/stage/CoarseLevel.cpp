@@ -25,16 +25,47 @@ CoarseLevel parseCoarseLevel(const std::string& text) {
   return level;
 }
 
-CoarseLevel automaticCoarseLevel(const Scene& fine) {
+namespace {
+// Every mesh provider's overrides for a body with half the layers, joined; "" when none can.
+std::string coarserOverridesOf(const Scene& fine) {
   std::string text;
   for (Component* c : fine.components())
     if (const auto* provider = dynamic_cast<const MeshProvider*>(c))
       if (std::string o = provider->coarserMeshOverrides(); !o.empty()) text += (text.empty() ? "" : ";") + o;
+  return text;
+}
+}  // namespace
+
+CoarseLevel automaticCoarseLevel(const Scene& fine) {
+  const std::string text = coarserOverridesOf(fine);
   if (text.empty())
     throw InputError(
         "coarse level 'auto': no mesh of this scene can build its body coarser (meshes read from files, or "
         "generated with fewer than 8 layers); name the level instead, e.g. --coarse breast.file=coarser.msh");
   return parseCoarseLevel(text);
+}
+
+DefaultCoarseLevels defaultCoarseLevels(const Scene& fine, long threshold) {
+  const MechanicalState* largest = nullptr;
+  for (Component* c : fine.components())
+    if (const auto* s = dynamic_cast<const MechanicalState*>(c))
+      if (!largest || s->mesh().tets.size() > largest->mesh().tets.size()) largest = s;
+  DefaultCoarseLevels result;
+  if (!largest || long(largest->mesh().tets.size()) < threshold) return result;
+  const std::string size = "stage " + stageName(*largest) + " has " +
+                           std::to_string(largest->mesh().tets.size()) + " tetrahedra (at least " +
+                           std::to_string(threshold) + ")";
+  const std::string text = coarserOverridesOf(fine);
+  if (text.empty()) {
+    result.note = size +
+                  ", but no mesh of this scene can build its body coarser: each stage starts from its "
+                  "own guess (--coarse PATH.FIELD=VALUE names a coarser mesh, e.g. breast.file=coarser.msh)";
+    return result;
+  }
+  result.levels.push_back(parseCoarseLevel(text));
+  result.note = size + ": its stages are solved first on a coarser mesh of the same body (" + text +
+                "), and each starts from there (--coarse none: from its own guess)";
+  return result;
 }
 
 CoarseLevel coarseLevelFor(const std::string& text, const Scene& fine) {

@@ -34,6 +34,25 @@ CoarseLevel automaticCoarseLevel(const Scene& fine);
 // "PATH.FIELD=VALUE;..." (parseCoarseLevel).
 CoarseLevel coarseLevelFor(const std::string& text, const Scene& fine);
 
+// A run that names no level gets the automatic one when a stage of the scene has at least
+// this many tetrahedra. On the generated breast meshes a start from half the resolution saves
+// time at every size measured (5k to 1M tetrahedra), and from about 20k a quarter or more of
+// the whole run: 9 + 5 against 5 + 4 Newton iterations at 23k, 12 + 8 against 5 + 8 at 113k
+// (docs/studies/speed.md, "Grid sequencing"). Smaller scenes, which run in well under a
+// second, keep the path of their own guesses.
+constexpr long kDefaultCoarseTetrahedra = 20000;
+
+// The levels of a run that names none, and the line that says why (empty when the scene is
+// small: nothing to say).
+struct DefaultCoarseLevels {
+  std::vector<CoarseLevel> levels;  // the automatic level, or none
+  std::string note;
+};
+// The automatic level when the largest stage mesh of `fine` (linked and initialised) has at
+// least `threshold` tetrahedra and some mesh provider can build its body coarser; otherwise
+// none (a large scene whose meshes are read from files says so in the note).
+DefaultCoarseLevels defaultCoarseLevels(const Scene& fine, long threshold = kDefaultCoarseTetrahedra);
+
 // What the caller wants to see while the levels solve.
 struct CoarseLevelHooks {
   std::function<void(const std::string&)> say;  // one line per level; may be empty

@@ -22,8 +22,8 @@ namespace {
 
 // run.json: what was run and whether it converged, so that a results folder explains itself.
 void writeRunRecord(const std::filesystem::path& file, const std::string& scenePath,
-                    const std::vector<std::string>& sets, const std::vector<std::string>& coarse,
-                    Scene& scene, const RunContext& context) {
+                    const std::vector<std::string>& sets, const std::vector<CoarseLevel>& coarse,
+                    const std::string& coarseFrom, Scene& scene, const RunContext& context) {
   JsonObject record;
   record.set("program", std::string("sutura ") + SUTURA_VERSION);
   record.set("scene", std::filesystem::absolute(scenePath).lexically_normal().string());
@@ -31,8 +31,9 @@ void writeRunRecord(const std::filesystem::path& file, const std::string& sceneP
   for (const auto& s : sets) overrides.emplace_back(s);
   record.set("overrides", std::move(overrides));
   JsonArray levels;
-  for (const auto& c : coarse) levels.emplace_back(c);
+  for (const CoarseLevel& c : coarse) levels.emplace_back(c.text);
   record.set("coarseLevels", std::move(levels));
+  record.set("coarseLevelsFrom", coarseFrom);
   record.set("converged", context.converged());
   JsonArray reasons;
   for (const auto& r : context.notConvergedReasons()) reasons.emplace_back(r);
@@ -68,14 +69,24 @@ int runRunCommand(const std::vector<std::string>& args) {
                                      ? std::filesystem::path(*a.out)
                                      : std::filesystem::path("out") / std::filesystem::path(scenePath).stem();
   OutputFolder folder(outDir);  // removed again unless committed
-  if (!a.coarse.empty()) {
-    std::vector<CoarseLevel> levels;
+  const auto say = [](const std::string& line) { std::cout << "sutura: " << line << '\n'; };
+  std::vector<CoarseLevel> levels;
+  std::string coarseFrom = "--coarse";
+  if (a.coarse.empty()) {
+    DefaultCoarseLevels automatic = defaultCoarseLevels(*scene);
+    if (!automatic.note.empty()) say(automatic.note);
+    levels = std::move(automatic.levels);
+    coarseFrom = "default";
+  } else if (a.coarse != std::vector<std::string>{"none"}) {
     for (const auto& text : a.coarse) {
-      if (text == "auto" && a.coarse.size() > 1) throw UsageError("run: --coarse auto is one level alone");
+      if ((text == "auto" || text == "none") && a.coarse.size() > 1)
+        throw UsageError("run: --coarse " + text + " stands alone");
       levels.push_back(coarseLevelFor(text, *scene));
     }
+  }
+  if (!levels.empty()) {
     CoarseLevelHooks hooks;
-    hooks.say = [](const std::string& line) { std::cout << "sutura: " << line << '\n'; };
+    hooks.say = say;
     hooks.loaded = [](Scene& level) { echoSceneMessages(level); };
     hooks.stderrIsTerminal = ::isatty(STDERR_FILENO) != 0;
     solveCoarseLevels(scenePath, options, levels, *scene, hooks);
@@ -83,7 +94,7 @@ int runRunCommand(const std::vector<std::string>& args) {
   RunContext context(folder.temporary(), scene->messages(), ::isatty(STDERR_FILENO) != 0);
   scene->run(context);
   writeRunIndex(*scene, context, a.sets);  // results.pvd, report.html
-  writeRunRecord(folder.temporary() / kRunRecordFile, scenePath, a.sets, a.coarse, *scene, context);
+  writeRunRecord(folder.temporary() / kRunRecordFile, scenePath, a.sets, levels, coarseFrom, *scene, context);
   folder.commit();
 
   if (!context.converged()) {

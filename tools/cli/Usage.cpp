@@ -37,7 +37,9 @@ trust options (run, check, components, help):
   its initial guess. Several --coarse: several levels, coarsest first. For large
   meshes, e.g. --set breast.resolution=25 --coarse breast.resolution=13 (Newton
   iterations about as on the coarse mesh; docs/studies/speed.md, "Grid sequencing").
-  --coarse auto: the scene's generated meshes at half their resolution.
+  --coarse auto: the scene's generated meshes at half their resolution. Without
+  --coarse, a scene with a stage of at least 20000 tetrahedra gets --coarse auto
+  when its meshes can say what is coarser; --coarse none: no coarse level.
 
 exit codes: 0 success; 1 scene or input error (the message names file:line);
   2 usage error; 3 a solver did not converge (the last state is still written);

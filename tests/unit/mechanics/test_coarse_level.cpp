@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <string>
 
+#include "framework/base/Error.h"
 #include "framework/core/Node.h"
 #include "framework/core/SceneLoader.h"
 #include "framework/mechanics/mesh/BoxMesh.h"
@@ -127,6 +128,33 @@ TEST(CoarseLevel, AStageWithoutACoarseCounterpartStartsAsItWould) {
   auto fine = loadSceneFromString(blockScene("4 4 8"), "fine.xml");
   fine->linkAndInit();
   EXPECT_EQ(handOverCoarseSolutions(*coarse, *fine, "the coarse level"), 0);
+}
+
+// A run that names no level: the automatic one from the threshold on (the box halves its
+// divisions), none below it, and none, said, when no mesh can be made coarser.
+TEST(CoarseLevel, ADefaultLevelIsTakenFromTheThresholdOnWhenAMeshCanBeMadeCoarser) {
+  auto fine = loadSceneFromString(blockScene("4 4 8"), "fine.xml");
+  fine->linkAndInit();
+  const long tets = long(stateOf(*fine, "sag").mesh().tets.size());
+  ASSERT_EQ(tets, 6 * 4 * 4 * 8);
+
+  const DefaultCoarseLevels at = defaultCoarseLevels(*fine, tets);
+  ASSERT_EQ(at.levels.size(), 1u);
+  EXPECT_EQ(at.levels[0].text, "block.divisions=2 2 4");
+  EXPECT_NE(at.note.find("stage sag has 768 tetrahedra (at least 768)"), std::string::npos) << at.note;
+  EXPECT_NE(at.note.find("--coarse none"), std::string::npos) << at.note;
+
+  const DefaultCoarseLevels below = defaultCoarseLevels(*fine, tets + 1);
+  EXPECT_TRUE(below.levels.empty());
+  EXPECT_TRUE(below.note.empty());
+
+  auto small = loadSceneFromString(blockScene("3 3 3"), "small.xml");  // no axis of 4 cells
+  small->linkAndInit();
+  const DefaultCoarseLevels none = defaultCoarseLevels(*small, 1);
+  EXPECT_TRUE(none.levels.empty());
+  EXPECT_NE(none.note.find("no mesh of this scene can build its body coarser"), std::string::npos)
+      << none.note;
+  EXPECT_THROW(automaticCoarseLevel(*small), InputError);
 }
 
 }  // namespace
