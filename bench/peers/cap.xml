@@ -18,7 +18,9 @@
     <Gravity name="gravity" mesh="@/cap" density="1000" acceleration="0 0 -9.81"/>
     <FixedConstraint name="base" mesh="@/cap" region="base"/>
     <MechanicalState name="state" mesh="@/cap"/>
-    <KinsolSolver name="solver"/>
+    <!-- The trust region, as the paper scenes' gravity stage: the compressed skin at the lower rim
+         makes the Hessian indefinite (docs/studies/speed.md, "Trust region"). -->
+    <KinsolSolver name="solver" strategy="trustregion"/>
   </Node>
   <MetricsExporter name="metrics"/>
   <VtuExporter name="vtu" state="@/gravity/state"/>

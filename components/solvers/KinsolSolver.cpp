@@ -63,7 +63,7 @@ class KinsolSolver : public Component, public SolverComponent {
       "(SuiteSparse LU), ldlt (Eigen SimplicialLDLT), amg (conjugate gradients preconditioned "
       "by algebraic multigrid, Hypre BoomerAMG: memory and time about linear in the unknowns, for "
       "large meshes; it needs a positive definite system, so strategy energy, which shifts "
-      "indefinite Hessians, or trustregion), auto (the default: cholmod below 50000 unknowns, amg from there "
+      "indefinite Hessians, or trustregion), auto (the default: cholmod below 20000 unknowns, amg from there "
       "on with strategy energy or trustregion; cholmod with the other strategies). With a "
       "direct solver, a Hessian that is not positive definite and not shifted is factorised by "
       "KLU instead (and said so)"};

@@ -19,8 +19,10 @@ SUTURA_ENUM_WORDS(LinearSolverKind, {LinearSolverKind::Cholmod, "cholmod"}, {Lin
                   {LinearSolverKind::Ldlt, "ldlt"}, {LinearSolverKind::Amg, "amg"},
                   {LinearSolverKind::Auto, "auto"})
 // auto: AMG-preconditioned CG from this many unknowns (reduced system size) on, CHOLMOD
-// below (docs/studies/speed.md, "A million tetrahedra").
-constexpr long kAutoAmgUnknowns = 50000;
+// below. At 10k unknowns the two are at par, from 20k AMG is faster on every mesh measured
+// (breast and cap, generated and Gmsh: 1.2x at 20k, 1.7x to 2x at 45k to 48k) with a tenth of
+// the memory (docs/studies/speed.md, "Where AMG starts to pay", "A million tetrahedra").
+constexpr long kAutoAmgUnknowns = 20000;
 inline bool isDirect(LinearSolverKind k) {
   return k == LinearSolverKind::Cholmod || k == LinearSolverKind::Klu || k == LinearSolverKind::Ldlt;
 }
