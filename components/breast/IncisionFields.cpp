@@ -1,5 +1,7 @@
 #include "components/breast/IncisionFields.h"
 
+#include <algorithm>
+
 namespace sutura::breast {
 
 IncisionFields::IncisionFields(Component* owner)
@@ -101,10 +103,16 @@ void IncisionFields::applyTo(BreastShape& shape) const {
 
 std::string IncisionFields::coarserOverrides(const std::string& path) const {
   if (resolution() < 8) return "";
-  auto half = [](int n) { return std::to_string((n + 1) / 2); };
-  std::string text = path + ".resolution=" + half(resolution());
-  if (resolutionLeft() > 0) text += ";" + path + ".resolutionLeft=" + half(resolutionLeft());
-  if (angularLayers() > 0) text += ";" + path + ".angularLayers=" + half(angularLayers());
+  auto half = [](int n) { return (n + 1) / 2; };
+  // Two resolutions stay in the ratio 2 (resolutionLeft twice resolution, or half of it).
+  const int n = resolution(), left = resolutionLeft();
+  int coarse = half(n), coarseLeft = left == 0 ? 0 : half(left);
+  if (left == 2 * n) coarseLeft = 2 * coarse;
+  if (2 * left == n) coarse = 2 * coarseLeft;
+  std::string text = path + ".resolution=" + std::to_string(coarse);
+  if (left > 0) text += ";" + path + ".resolutionLeft=" + std::to_string(coarseLeft);
+  if (angularLayers() > 0)  // at least 3, the field's lower limit
+    text += ";" + path + ".angularLayers=" + std::to_string(std::max(3, half(angularLayers())));
   return text;
 }
 

@@ -63,6 +63,7 @@ DefaultCoarseLevels defaultCoarseLevels(const Scene& fine, long threshold) {
     return result;
   }
   result.levels.push_back(parseCoarseLevel(text));
+  result.levels.back().optional = true;
   result.note = size + ": its stages are solved first on a coarser mesh of the same body (" + text +
                 "), and each starts from there (--coarse none: from its own guess)";
   return result;
@@ -83,6 +84,7 @@ void solveCoarseLevels(const std::string& scenePath, const LoadOptions& options,
                        const std::vector<CoarseLevel>& levels, Scene& fine, const CoarseLevelHooks& hooks) {
   std::unique_ptr<Scene> previous;
   std::string previousName;
+  bool optional = false;
   for (std::size_t k = 0; k < levels.size(); ++k) {
     LoadOptions levelOptions = options;
     for (const FieldOverride& o : levels[k].overrides) levelOptions.overrides.push_back(o);
@@ -90,31 +92,37 @@ void solveCoarseLevels(const std::string& scenePath, const LoadOptions& options,
     const std::string name = "coarse level " + std::to_string(k + 1) + " (" + levels[k].text + ")";
     if (hooks.say) hooks.say(name + ": solving its stages first");
     std::unique_ptr<Scene> level;
+    // Only stages run, and they write nothing: the folder is never created.
+    std::unique_ptr<RunContext> context;
     try {
       level = loadScene(scenePath, levelOptions);
       if (hooks.loaded) hooks.loaded(*level);
       level->link();
       level->init();
+      if (previous) handOverCoarseSolutions(*previous, *level, previousName, levels[k].optional);
+      context =
+          std::make_unique<RunContext>(std::filesystem::temp_directory_path() / "sutura-coarse-level-unused",
+                                       level->messages(), hooks.stderrIsTerminal);
+      solveStagesOnly(*level, *context, label);
     } catch (const InputError& e) {
-      throw InputError(name + ": " + e.what());
+      if (!levels[k].optional) throw InputError(name + ": " + e.what());
+      fine.messages().warning(
+          name + " was not asked for and cannot be used (" + e.what() + "); " +
+          (previous ? "the stages start from " + previousName : "each stage starts from its own guess"));
+      break;
     }
-    if (previous) handOverCoarseSolutions(*previous, *level, previousName);
-    previous.reset();  // its solutions are handed over: free its meshes before this level's solve
-    // Only stages run, and they write nothing: the folder is never created.
-    RunContext context(std::filesystem::temp_directory_path() / "sutura-coarse-level-unused",
-                       level->messages(), hooks.stderrIsTerminal);
-    solveStagesOnly(*level, context, label);
-    if (!context.converged() && hooks.say)
+    if (!context->converged() && hooks.say)
       hooks.say(name + " did not converge; the next level starts from its last state");
-    previous = std::move(level);
+    previous = std::move(level);  // the level before is freed here, its solutions handed over
     previousName = name;
+    optional = levels[k].optional;
   }
   if (!previous) return;
-  const int handed = handOverCoarseSolutions(*previous, fine, previousName);
+  const int handed = handOverCoarseSolutions(*previous, fine, previousName, optional);
   if (hooks.say) hooks.say(std::to_string(handed) + " stage(s) start from " + previousName);
 }
 
-int handOverCoarseSolutions(const Scene& coarse, Scene& fine, const std::string& levelName) {
+int handOverCoarseSolutions(const Scene& coarse, Scene& fine, const std::string& levelName, bool optional) {
   std::map<std::string, const MechanicalState*> solved;
   for (Component* c : coarse.components())
     if (const auto* s = dynamic_cast<const MechanicalState*>(c); s && s->solved()) solved[s->path()] = s;
@@ -125,7 +133,8 @@ int handOverCoarseSolutions(const Scene& coarse, Scene& fine, const std::string&
     const auto found = solved.find(s->path());
     if (found == solved.end()) continue;
     const MechanicalState& from = *found->second;
-    s->startFromCoarse({from.mesh(), from.positions(), from.path() + " of " + levelName, from.converged()});
+    s->startFromCoarse(
+        {from.mesh(), from.positions(), from.path() + " of " + levelName, from.converged(), optional});
     ++handed;
   }
   return handed;

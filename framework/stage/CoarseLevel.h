@@ -20,6 +20,9 @@ namespace sutura {
 struct CoarseLevel {
   std::vector<FieldOverride> overrides;
   std::string text;  // "breast.resolution=13"
+  // Not asked for (defaultCoarseLevels): a level that cannot be built, solved or handed over
+  // is a warning, and the stages start from their own guesses; an asked-for level is an error.
+  bool optional = false;
 };
 // "breast.resolution=13;breast.resolutionLeft=7": one level's overrides, separated by ';'.
 // Throws InputError when it names none or one is not PATH.FIELD=VALUE.
@@ -64,7 +67,8 @@ struct CoarseLevelHooks {
 // links and initialises it (an InputError names the level), hands it the solutions of the
 // level before, solves its stages only (solveStagesOnly) and frees the level before; then
 // hands the last level's solutions to `fine` (handOverCoarseSolutions). A level that did
-// not converge is said, and the next one still starts from it.
+// not converge is said, and the next one still starts from it. An optional level that fails
+// is a warning of `fine`, and the levels stop there (the last good one is handed over).
 void solveCoarseLevels(const std::string& scenePath, const LoadOptions& options,
                        const std::vector<CoarseLevel>& levels, Scene& fine, const CoarseLevelHooks& hooks);
 
@@ -76,6 +80,9 @@ void solveStagesOnly(Scene& coarse, RunContext& context, const std::string& labe
 // Hands each solved stage of `coarse` to the stage of `fine` at the same path (e.g.
 // /suture/state), to start from; `levelName` says which level in messages. Returns how many
 // stages were handed over. A stage of `fine` with no solved counterpart starts as it would.
-int handOverCoarseSolutions(const Scene& coarse, Scene& fine, const std::string& levelName);
+// With `optional`, a stage that cannot start from its coarse solution (a node too far outside
+// the coarse mesh) warns and starts from its own guess instead of failing.
+int handOverCoarseSolutions(const Scene& coarse, Scene& fine, const std::string& levelName,
+                            bool optional = false);
 
 }  // namespace sutura

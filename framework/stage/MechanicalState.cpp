@@ -109,13 +109,18 @@ void MechanicalState::run(RunContext& context) {
   auto ownGuess = [this, &rest] {
     return initialGuess ? initialGuess->initialPositions(rest) : rest.positions();
   };
+  mesh::TransferReport transfer;
   if (coarse_) {
-    // Grid sequencing: the coarse solution replaces the guess (and its continuation).
-    mesh::TransferReport transfer;
     problem.guess = mesh::transferDisplacement(coarse_->rest, coarse_->positions, rest, transfer);
     if (std::string why = mesh::transferProblem(transfer, rest, coarse_->source, mesh::kDefaultMaxOutside);
-        !why.empty())
-      fail("cannot start from the coarse level: " + why);
+        !why.empty()) {
+      if (!coarse_->optional) fail("cannot start from the coarse level: " + why);
+      warn("cannot start from the coarse level (" + why + "): starting from the stage's own guess");
+      coarse_.reset();
+    }
+  }
+  if (coarse_) {
+    // Grid sequencing: the coarse solution replaces the guess (and its continuation).
     if (!coarse_->converged) warn("starting from " + coarse_->source + ", which did not converge");
     if (std::string w = mesh::transferVolumeWarning(transfer, coarse_->source); !w.empty()) warn(w);
     info(mesh::transferNote(transfer, rest, coarse_->source));

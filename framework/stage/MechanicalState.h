@@ -63,6 +63,7 @@ class MechanicalState : public Component, public MeshProvider, public InitialGue
     Vector positions;    // its solved positions
     std::string source;  // for messages: "/suture/state of the coarse level (breast.resolution=13)"
     bool converged = true;
+    bool optional = false;  // not asked for: a start that cannot be had warns instead of failing
   };
   void startFromCoarse(CoarseSolution coarse) {
     coarse_ = std::make_unique<CoarseSolution>(std::move(coarse));

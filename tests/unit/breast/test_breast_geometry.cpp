@@ -13,6 +13,7 @@
 #include "framework/core/SceneLoader.h"
 #include "framework/mechanics/mesh/CurveChains.h"
 #include "framework/mechanics/mesh/SurfaceExtraction.h"
+#include "framework/stage/CoarseLevel.h"
 #include "tests/support/MirrorNodes.h"
 
 namespace sutura::breast {
@@ -615,6 +616,37 @@ TEST(BreastGeometry, ComponentReportsAndRejectsBadInput) {
                           R"(<Scene><BreastGeometry rearInnerRadius="0.5" rearAngleLeft="10"/></Scene>)",
                           R"(<Scene><BreastGeometry perturbation="0.5"/></Scene>)"}) {
     EXPECT_THROW(loadSceneFromString(bad)->linkAndInit(), InputError) << bad;
+  }
+}
+
+// Grid sequencing's automatic level (MeshProvider::coarserMeshOverrides): half the layers, as
+// a valid scene. Two resolutions keep their ratio of 2 (25 and 50 give 13 and 26, not 13 and
+// 25, which the generator refuses), and angularLayers stays at least 3.
+TEST(BreastGeometry, TheCoarserLevelHalvesTheLayersAndStaysValid) {
+  auto overridesOf = [](const std::string& fields) {
+    auto scene = loadSceneFromString("<Scene><BreastGeometry name=\"breast\" " + fields + "/></Scene>");
+    return dynamic_cast<const MeshProvider*>(scene->root().component("breast"))->coarserMeshOverrides();
+  };
+  EXPECT_EQ(overridesOf("resolution=\"25\""), "breast.resolution=13");
+  EXPECT_EQ(overridesOf("resolution=\"25\" resolutionLeft=\"50\""),
+            "breast.resolution=13;breast.resolutionLeft=26");
+  EXPECT_EQ(overridesOf("resolution=\"26\" resolutionLeft=\"13\""),
+            "breast.resolution=14;breast.resolutionLeft=7");
+  EXPECT_EQ(overridesOf("resolution=\"20\" resolutionLeft=\"20\""),
+            "breast.resolution=10;breast.resolutionLeft=10");
+  EXPECT_EQ(overridesOf("resolution=\"20\" angularLayers=\"4\""),
+            "breast.resolution=10;breast.angularLayers=3");
+  EXPECT_EQ(overridesOf("resolution=\"7\""), "");  // below 8: nothing coarser worth solving
+  for (const char* fields :
+       {"resolution=\"25\" resolutionLeft=\"50\"", "resolution=\"26\" resolutionLeft=\"13\"",
+        "resolution=\"20\" angularLayers=\"4\""}) {
+    auto coarse =
+        loadSceneFromString("<Scene><BreastGeometry name=\"breast\" " + std::string(fields) + "/></Scene>");
+    const CoarseLevel level = parseCoarseLevel(overridesOf(fields));
+    for (const FieldOverride& o : level.overrides) applyOverride(*coarse, o);
+    BreastShape shape;
+    dynamic_cast<const BreastGeometry*>(coarse->root().component("breast"))->incision.applyTo(shape);
+    EXPECT_TRUE(shapeProblems(shape).empty()) << fields << ": " << shapeProblems(shape).front().second;
   }
 }
 

@@ -5,6 +5,7 @@
 
 #include <unistd.h>
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "framework/base/Error.h"
@@ -155,6 +156,49 @@ TEST(CoarseLevel, ADefaultLevelIsTakenFromTheThresholdOnWhenAMeshCanBeMadeCoarse
   EXPECT_NE(none.note.find("no mesh of this scene can build its body coarser"), std::string::npos)
       << none.note;
   EXPECT_THROW(automaticCoarseLevel(*small), InputError);
+}
+
+// A level the run did not ask for (the default) must not make a valid scene fail: one that
+// cannot be built, or whose mesh is of another body, is a warning, and the stages start from
+// their own guesses, at the same equilibrium. Asked for, the same level is an error.
+TEST(CoarseLevel, AnOptionalLevelThatCannotBeUsedIsAWarningNotAFailure) {
+  Folder folder;
+  const auto plain = solvedFromItsOwnGuesses(folder);
+  const fs::path file = folder.path / "fine.xml";
+  std::ofstream(file) << blockScene("4 4 8");
+  struct Case {
+    std::string override, warning;
+  };
+  for (const Case& c :
+       {Case{"block.divisions=0 0 0", "coarse level 1 (block.divisions=0 0 0) was not asked for"},
+        Case{"block.size=0.02 0.02 0.04", "cannot start from the coarse level ("}}) {
+    SCOPED_TRACE(c.override);
+    CoarseLevel level = parseCoarseLevel(c.override);
+    auto asked = loadScene(file.string());
+    asked->linkAndInit();
+    EXPECT_THROW(
+        {
+          solveCoarseLevels(file.string(), {}, {level}, *asked, {});
+          RunContext context(folder.path / "asked", asked->messages());
+          asked->run(context);
+        },
+        InputError);
+
+    level.optional = true;
+    auto fine = loadScene(file.string());
+    fine->linkAndInit();
+    solveCoarseLevels(file.string(), {}, {level}, *fine, {});
+    RunContext context(folder.path, fine->messages());
+    fine->run(context);
+    EXPECT_TRUE(said(*fine, c.warning));
+    for (const std::string node : {"sag", "heavier"}) {
+      ASSERT_TRUE(stateOf(*fine, node).converged()) << node;
+      EXPECT_LT(
+          (stateOf(*fine, node).positions() - stateOf(*plain, node).positions()).lpNorm<Eigen::Infinity>(),
+          1e-9)
+          << node;
+    }
+  }
 }
 
 }  // namespace
