@@ -187,6 +187,9 @@ sutura_cli_test(run.coarse_by_default EXIT 0
   TEXT "stage gravity has 20250 tetrahedra (at least 20000): its stages are solved first on a coarser mesh of the same body (block.divisions=8 8 8)"
   CLEAN ${SUTURA_CLI_OUT}/coarse_default
   FILE ${SUTURA_CLI_OUT}/coarse_default/run.json FILE_TEXT "\"block.divisions=8 8 8\"|\"coarseLevelsFrom\": \"default\"")
+sutura_cli_test(check.coarse_by_default EXIT 0
+  ARGS "check|${SUTURA_SOURCE_SCENES}/block_gravity.xml|--set|block.divisions=15 15 15"
+  TEXT "run: stage gravity has 20250 tetrahedra (at least 20000): its stages are solved first")
 sutura_cli_test(run.coarse_none EXIT 0
   ARGS "run|${SUTURA_SOURCE_SCENES}/block_gravity.xml|--set|block.divisions=15 15 15|--coarse|none|--out|${SUTURA_CLI_OUT}/coarse_none"
   CLEAN ${SUTURA_CLI_OUT}/coarse_none

@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "framework/core/SceneLoader.h"
+#include "framework/stage/CoarseLevel.h"
 #include "tools/cli/CommandLine.h"
 #include "tools/cli/ExitCodes.h"
 #include "tools/cli/SceneSummary.h"
@@ -19,6 +20,9 @@ int runCheckCommand(const std::vector<std::string>& args) {
   scene->link();
   scene->init();
   printSceneSummary(*scene, std::cout);
+  // What `sutura run` would do first, without --coarse (nothing said for a small scene).
+  if (const DefaultCoarseLevels automatic = defaultCoarseLevels(*scene); !automatic.note.empty())
+    std::cout << "run: " << automatic.note << '\n';
   return kSuccess;
 }
 
