@@ -16,9 +16,10 @@ int runSpeedStudy(const StudyOptions& options, const std::string& command) {
   if (scenes.empty())
     scenes = {sourcePath("scenes/reduction_symmetric.xml"), sourcePath("scenes/reduction_asymmetric.xml"),
               sourcePath("scenes/reduction_front_rear.xml")};
-  // 0 stands for "the scene's own resolution"; 27 gives 99,328 tetrahedra.
+  // 0 stands for "the scene's own resolution"; 25 gives 112,736 tetrahedra (27 gave 99,328
+  // before the azimuth was refined with the resolution: 140k now).
   const std::vector<int> resolutions =
-      options.resolutions.empty() ? std::vector<int>{0, 27} : options.resolutions;
+      options.resolutions.empty() ? std::vector<int>{0, 25} : options.resolutions;
   const std::string out = options.out.empty() ? defaultReport("speed") : options.out;
 
   std::vector<std::vector<std::string>> rows;

@@ -1,7 +1,7 @@
 // sutura-study: the breast model's studies (issue 5, "Studies"), as one program.
 //   sutura-study convergence [SCENE...] [--resolutions 4,6,8,10] [--solver kinsol|dr|cg] [--set ...] [--out
 //   FILE] sutura-study symmetry    [SCENE] [--solver ...] [--set ...] [--out FILE] sutura-study sweep [SCENE]
-//   [--solver ...] [--set ...] [--out FILE] sutura-study speed       [SCENE...] [--resolutions 6,27]
+//   [--solver ...] [--set ...] [--out FILE] sutura-study speed       [SCENE...] [--resolutions 6,25]
 //   [--solver ...] [--set ...] [--out FILE]
 // Reports default to out/studies/<study>.md under the working directory (the published ones
 // in docs/studies/ are written with --out); one progress line per run on stderr.
@@ -22,7 +22,7 @@ const char* kUsage =
     "  symmetry     the symmetric scene mirrored x -> -x onto itself, max error per stage\n"
     "  sweep        alphaR sweep (alphaL = 30, theta = signed mean) and theta sweep (alphaL = alphaR = 30)\n"
     "  speed        each scene (default: the three paper scenes) at its own resolution and at ~100k tetrahedra\n"
-    "               (resolutions 0,27; 0 = the scene's own): time per stage split into setup, assembly, linear solves\n"
+    "               (resolutions 0,25; 0 = the scene's own): time per stage split into setup, assembly, linear solves\n"
     "  families     each scene (default: the three paper scenes) on the generated mesh family and on a Gmsh\n"
     "               family (tools/study/geometries/SCENE.geo, gmsh run at study time): successive and\n"
     "               cross-family differences, orders, Richardson values\n"
