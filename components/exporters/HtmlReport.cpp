@@ -251,6 +251,9 @@ void writeHtmlReport(const Scene& scene, RunContext& context, const std::vector<
                          : "<span class=\"bad\">NOT CONVERGED</span>") +
          " &mdash; " + xmlEscape(solve.solver) + ", " + std::to_string(solve.iterations) + " iterations, " +
          num(solve.seconds, "%.3f") + " s: " + xmlEscape(solve.message) + "</p>\n";
+    if (!s->results().startedFrom.empty())
+      h += "<p>Started from " + xmlEscape(s->results().startedFrom) +
+           ", interpolated at this stage's nodes (grid sequencing), instead of its initial guess.</p>\n";
     const std::string upstream = upstreamWarning(*s);
     if (!upstream.empty())
       h += "<div class=\"warn\">stage " + xmlEscape(stage) + " " + xmlEscape(upstream) +

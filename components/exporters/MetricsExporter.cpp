@@ -122,6 +122,7 @@ JsonObject MetricsExporter::stageMetrics(const MechanicalState& state,
   const std::string upstream = upstreamWarning(state);
   m.set("startsFromUnconverged", !upstream.empty());
   if (!upstream.empty()) m.set("warning", upstream);
+  m.set("startedFrom", r.startedFrom.empty() ? std::string("its initial guess") : r.startedFrom);
   m.set("solver", r.solve.solver);
   m.set("message", r.solve.message);
   m.set("iterations", r.solve.iterations);

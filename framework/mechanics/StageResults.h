@@ -26,6 +26,9 @@ struct StageResults {
   double minJacobian = 0;
   double setupSeconds = 0;          // terms, constraint map, scatter plan
   double initialGuessResidual = 0;  // max |x_guess - x_projected|, m
+  // What the solve started from, for reports: empty for the stage's own initial guess, else
+  // e.g. "/suture/state of coarse level 1 (breast.resolution=13)" (grid sequencing).
+  std::string startedFrom;
   // Peak resident memory of the process (MiB) when the stage's solve ended: the largest
   // so far, so that of this stage or an earlier one (getrusage ru_maxrss).
   double peakResidentMiB = 0;

@@ -181,6 +181,7 @@ StageSolution solveStage(const StageProblem& problem, const StageReporting& repo
   StageResults results;
   results.unknowns = map.reducedSize();
   results.constraintNotes = constraints.notes();
+  results.startedFrom = problem.startedFrom;
 
   Vector X = project(constraints, rest, problem.guess);
   results.initialGuessResidual = (map.apply(X) - problem.guess).lpNorm<Eigen::Infinity>();
@@ -200,6 +201,7 @@ StageSolution solveStage(const StageProblem& problem, const StageReporting& repo
                     " after projection onto the constraints): starting from the "
                     "stage's own initial guess instead");
       used = &fallback;
+      results.startedFrom.clear();  // its own guess after all
       X = project(constraints, rest, fallback.guess);
       results.initialGuessResidual = (map.apply(X) - fallback.guess).lpNorm<Eigen::Infinity>();
       startJacobian = system.minJacobian(X);

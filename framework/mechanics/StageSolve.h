@@ -39,6 +39,8 @@ struct StageProblem {
   std::function<Vector()> fallbackGuess;
   const ContinuationSource* fallbackContinuation = nullptr;
   std::string fallbackNote;  // "the coarse level's solution"
+  // What `guess` is, for StageResults::startedFrom: empty for the stage's own initial guess.
+  std::string startedFrom;
 };
 
 struct StageReporting {

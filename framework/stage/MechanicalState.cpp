@@ -128,6 +128,7 @@ void MechanicalState::run(RunContext& context) {
     problem.fallbackGuess = ownGuess;
     problem.fallbackContinuation = dynamic_cast<const ContinuationSource*>(initialGuess.get());
     problem.fallbackNote = coarse_->source;
+    problem.startedFrom = coarse_->source;
     coarse_.reset();
   } else {
     problem.guess = ownGuess();

@@ -101,6 +101,8 @@ TEST(CoarseLevel, FineStagesFromCoarseSolutionsEndAtTheSameEquilibriumInFewerIte
   EXPECT_LT(stateOf(*fine, "sag").results().solve.iterations,
             stateOf(*plain, "sag").results().solve.iterations);
   EXPECT_TRUE(said(*fine, "guess interpolated from /sag/state of the coarse level"));
+  EXPECT_EQ(stateOf(*fine, "sag").results().startedFrom, "/sag/state of the coarse level");
+  EXPECT_EQ(stateOf(*plain, "sag").results().startedFrom, "");
 }
 
 TEST(CoarseLevel, ACoarseStartThatInvertsElementsGivesWayToTheStagesOwnGuess) {
@@ -121,6 +123,7 @@ TEST(CoarseLevel, ACoarseStartThatInvertsElementsGivesWayToTheStagesOwnGuess) {
   EXPECT_NEAR(sag.results().totalEnergy, stateOf(*plain, "sag").results().totalEnergy,
               1e-10 * std::abs(stateOf(*plain, "sag").results().totalEnergy));
   EXPECT_TRUE(said(*fine, "starting from a mirrored solution would invert elements"));
+  EXPECT_EQ(sag.results().startedFrom, "") << "it started from its own guess after all";
 }
 
 TEST(CoarseLevel, AStageWithoutACoarseCounterpartStartsAsItWould) {
