@@ -100,6 +100,9 @@ void solveCoarseLevels(const std::string& scenePath, const LoadOptions& options,
       level->link();
       level->init();
       if (previous) handOverCoarseSolutions(*previous, *level, previousName, levels[k].optional);
+      // Handed over: free its meshes before this level's solve, unless this level may fail
+      // and the one before must then be handed to the fine scene.
+      if (!levels[k].optional) previous.reset();
       context =
           std::make_unique<RunContext>(std::filesystem::temp_directory_path() / "sutura-coarse-level-unused",
                                        level->messages(), hooks.stderrIsTerminal);
@@ -113,7 +116,7 @@ void solveCoarseLevels(const std::string& scenePath, const LoadOptions& options,
     }
     if (!context->converged() && hooks.say)
       hooks.say(name + " did not converge; the next level starts from its last state");
-    previous = std::move(level);  // the level before is freed here, its solutions handed over
+    previous = std::move(level);
     previousName = name;
     optional = levels[k].optional;
   }
