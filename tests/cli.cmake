@@ -190,11 +190,6 @@ sutura_cli_test(run.coarse_by_default EXIT 0
 sutura_cli_test(check.coarse_by_default EXIT 0
   ARGS "check|${SUTURA_SOURCE_SCENES}/block_gravity.xml|--set|block.divisions=15 15 15"
   TEXT "run: stage gravity has 20250 tetrahedra (at least 20000): its stages are solved first")
-sutura_cli_test(run.coarse_by_default_metrics EXIT 0
-  ARGS "run|${SUTURA_SOURCE_SCENES}/block_gravity.xml|--set|block.divisions=15 15 15|--out|${SUTURA_CLI_OUT}/coarse_default_metrics"
-  CLEAN ${SUTURA_CLI_OUT}/coarse_default_metrics
-  FILE ${SUTURA_CLI_OUT}/coarse_default_metrics/metrics.json
-  FILE_TEXT "\"startedFrom\": \"/gravity/state of coarse level 1 (block.divisions=8 8 8)\"")
 sutura_cli_test(run.coarse_none EXIT 0
   ARGS "run|${SUTURA_SOURCE_SCENES}/block_gravity.xml|--set|block.divisions=15 15 15|--coarse|none|--out|${SUTURA_CLI_OUT}/coarse_none"
   CLEAN ${SUTURA_CLI_OUT}/coarse_none

@@ -114,8 +114,10 @@ def test_a_large_scene_starts_from_a_coarse_level_by_default():
     large = {"block.divisions": "15 15 15"}  # 20250 tetrahedra: at the default's threshold
     by_default = sutura.run(scene("block_gravity.xml"), large)
     assert by_default.converged and by_default.coarse_levels == ["block.divisions=8 8 8"]
-    for none in [None, "none"]:
-        assert sutura.run(scene("block_gravity.xml"), large, coarse=none).coarse_levels == []
+    assert by_default["gravity"].metrics["startedFrom"] == "/gravity/state of coarse level 1 (block.divisions=8 8 8)"
+    own = sutura.run(scene("block_gravity.xml"), large, coarse=None)
+    assert own["gravity"].metrics["startedFrom"] == "its initial guess"
+    assert own.coarse_levels == [] and sutura.run(scene("block_gravity.xml"), large, coarse="none").coarse_levels == []
     assert sutura.run(scene("block_gravity.xml"), {"block.divisions": "10 10 10"}).coarse_levels == []
     with pytest.raises(sutura.InputError, match="'default', 'none', 'auto'"):
         sutura.run(scene("block_gravity.xml"), coarse="automatic")
