@@ -41,7 +41,7 @@ class KinsolSolver : public Component, public SolverComponent {
   Data<std::string> projectedTerms{
       this, "projectedTerms", "",
       "With hessian projected, hybrid or fallback: space-separated labels of the energy terms whose element "
-      "Hessians are projected (SkinMembrane, NeoHookean, ChassaignacLayer); empty: every term; a label that "
+      "Hessians are projected (SkinMembrane, SkinBending, NeoHookean, ChassaignacLayer); empty: every term; a label that "
       "names no term of the stage is an error"};
   Data<double> hybridSwitch{
       this, "hybridSwitch", 1e-3,
