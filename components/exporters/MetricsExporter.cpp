@@ -144,6 +144,13 @@ JsonObject MetricsExporter::stageMetrics(const MechanicalState& state,
     linear.set("nonzeros", number(double(r.solve.linearSolverNonzeros)));
     linear.set("megabytes", number(double(r.solve.linearSolverNonzeros) * 12.0 / (1024.0 * 1024.0)));
   }
+  if (r.solve.localSweeps > 0) {
+    // Newton steps on small blocks between the global iterations (trust region's local
+    // relaxation): not counted in "iterations".
+    JsonObject& local = m.child("localRelaxation");
+    local.set("sweeps", static_cast<int>(r.solve.localSweeps));
+    local.set("seconds", number(r.solve.localSeconds));
+  }
   m.set("peakResidentMiB", number(r.peakResidentMiB));
   m.set("nodes", rest.nodeCount());
   m.set("tetrahedra", rest.tetCount());

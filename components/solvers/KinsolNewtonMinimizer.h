@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "components/solvers/LocalRelaxation.h"
 #include "components/solvers/NewtonStepSolver.h"
 #include "components/solvers/SolverSupport.h"
 #include "components/solvers/SparseDirectSolver.h"
@@ -68,6 +69,9 @@ struct KinsolOptions {
   // Load stepping: solve at load scales 1/n, ..., 1 when the problem has a load scale
   // (LoadScaling); 1 = one solve at full load.
   int loadSteps = 1;
+  // Trust region: local relaxation after each step cut by the trust region
+  // (LocalRelaxation.h); residualFraction 0: none.
+  LocalRelaxationOptions relaxation{0.0};
 };
 
 // The Newton step solver's options for these solver options and this problem (the linear

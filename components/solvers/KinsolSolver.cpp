@@ -50,7 +50,7 @@ class KinsolSolver : public Component, public SolverComponent {
       Positive() & AtMost(1.0)};
   Data<double> detFFraction{
       this, "detFFraction", 0.5,
-      "With strategy energy: a step is shortened until the smallest det F of the trial point is at least this "
+      "With strategy energy (and in the local relaxation of trustregion): a step is shortened until the smallest det F of the trial point is at least this "
       "fraction of the current iterate's (dimensionless, in [0, 0.9]; 0: any positive det F). One step then "
       "cannot take an element most of the way to inversion, where the Newton model holds only for very "
       "short steps and the iterations that follow crawl (a fraction-to-the-boundary rule, as in "
@@ -99,6 +99,22 @@ class KinsolSolver : public Component, public SolverComponent {
       "the previous solution (for hard problems); 1 = one solve at full load",
       AtLeast(1)};
 
+  Data<double> localRelaxation{
+      this, "localRelaxation", 0.1,
+      "With strategy trustregion: after a step the trust region cut short, up to localSweeps Newton "
+      "steps on the unknowns whose residual is at least this fraction of the largest, with the "
+      "unknowns their nodes' elements couple to, all others held (at most a tenth of the unknowns; "
+      "each a small sparse Cholesky and an energy line search with the detFFraction rule); 0: none. "
+      "Where a few nodes limit the step of the whole body (a compressed membrane skin), this lets the "
+      "next global step be long again: fewer Newton iterations, each a large linear solve "
+      "(dimensionless, in [0, 1]; docs/studies/speed.md, \"Local relaxation\")",
+      InRange(0.0, 1.0)};
+  Data<int> localSweeps{
+      this, "localSweeps", 3,
+      "With localRelaxation > 0: most local Newton steps after one global step (fewer when the "
+      "residual test holds or a step cannot lower the energy)",
+      AtLeast(1)};
+
   void init() override {
     if (strategy() == KinsolStrategy::TrustRegion && hessian() == NewtonHessian::Fallback)
       fail(hessian,
@@ -121,6 +137,8 @@ class KinsolSolver : public Component, public SolverComponent {
     o.andersonDepth = andersonDepth();
     o.reuseFactorization = reuseFactorization();
     o.maxKrylovIterations = maxKrylovIterations();
+    o.relaxation.residualFraction = localRelaxation();
+    o.relaxation.maxSweeps = localSweeps();
     return std::make_unique<KinsolNewtonMinimizer>(o);
   }
 };

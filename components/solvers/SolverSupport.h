@@ -131,6 +131,13 @@ inline std::string sci(double v) {
   return b;
 }
 
+// "1.23" style (digits after the point) for seconds in messages.
+inline std::string fixed(double v, int digits) {
+  char b[48];
+  std::snprintf(b, sizeof b, "%.*f", digits, v);
+  return b;
+}
+
 // "; last residuals 1.2e-03, 4.5e-04, 9.9e-05 N" (the last three iterations), for the
 // message of a solve that did not converge; "" without history.
 inline std::string lastResiduals(const SolveReport& report) {

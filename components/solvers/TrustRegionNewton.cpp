@@ -36,7 +36,8 @@ struct Candidate {
 // ...": how the solve ended in parentheses, as KINSOL's strategies say it, then what it did.
 std::string endingMessage(bool converged, const std::string& how, const std::string& detail, int iterations,
                           const SolveReport& report, const KinsolOptions& options,
-                          const NewtonStepSolver& step, const TrustRegionCounts& counts) {
+                          const NewtonStepSolver& step, const TrustRegionCounts& counts,
+                          const LocalRelaxation& relaxation) {
   const NewtonStepStatistics& st = step.statistics();
   std::string msg = std::string(converged ? "converged (" : "not converged (") + how + ") after " +
                     std::to_string(iterations) + " iterations: residual " + sci(report.residualNorm) +
@@ -50,6 +51,11 @@ std::string endingMessage(bool converged, const std::string& how, const std::str
          " steps on the trust-region boundary (" + std::to_string(counts.negativeCurvature) +
          " along non-positive curvature; " + std::to_string(counts.enlargements) +
          " radius doublings on a Hessian)";
+  if (relaxation.enabled()) {
+    const LocalRelaxationStatistics& lr = relaxation.statistics();
+    msg += ", " + std::to_string(lr.sweeps) + " local relaxation sweeps (largest block " +
+           std::to_string(lr.largestBlock) + " unknowns, " + fixed(lr.seconds, 2) + " s)";
+  }
   if (st.largestShift > 0) msg += ", preconditioner shifted by up to " + sci(st.largestShift) + " diag|H|";
   if (!detail.empty()) msg += "; " + detail;
   if (!converged) msg += lastResiduals(report);
@@ -68,6 +74,9 @@ SolveReport trustRegionNewton(MinimizationProblem& p, Vector& X, const KinsolOpt
   NewtonStepSolver step(newtonStepOptions(options, p));
   const StoppingCriteria& stop = options.stop;
   TrustRegionCounts counts;
+  LocalRelaxationOptions relaxationOptions = options.relaxation;
+  relaxationOptions.detFFraction = options.detFFraction;
+  LocalRelaxation relaxation(relaxationOptions);
   int iterations = 0;
   auto finish = [&](bool converged, const std::string& how, const std::string& detail = {}) {
     report.converged = converged;
@@ -75,7 +84,10 @@ SolveReport trustRegionNewton(MinimizationProblem& p, Vector& X, const KinsolOpt
     report.seconds = clock.seconds();
     report.assemblySeconds = problem.seconds;
     reportLinearSolver(step.statistics(), report);
-    report.message = endingMessage(converged, how, detail, iterations, report, options, step, counts);
+    report.localSweeps = relaxation.statistics().sweeps;
+    report.localSeconds = relaxation.statistics().seconds;
+    report.message =
+        endingMessage(converged, how, detail, iterations, report, options, step, counts, relaxation);
     return report;
   };
 
@@ -102,7 +114,7 @@ SolveReport trustRegionNewton(MinimizationProblem& p, Vector& X, const KinsolOpt
 
   double radius = std::numeric_limits<double>::infinity();
   SparseMatrix H;
-  Vector stepVector, trialX, trialG;
+  Vector stepVector, trialX, trialG, previousX;
   const double roundoff = 1e3 * std::numeric_limits<double>::epsilon();
   while (report.residualNorm > stop.residualTolerance) {
     if (iterations >= stop.maxIterations)
@@ -170,16 +182,19 @@ SolveReport trustRegionNewton(MinimizationProblem& p, Vector& X, const KinsolOpt
     }
     accepted = accepted || best.valid;  // the trials ran out during enlargements: the best one holds
     if (accepted) {
+      previousX = X;
       counts.onBoundary += best.info.onBoundary;
       counts.negativeCurvature += best.info.negativeCurvature;
       counts.enlargements += enlargements;
       X = best.X;
       E = best.E;
       g = best.g;
+      // A step the region cut short: relax where the residual now sits (LocalRelaxation.h).
+      if (best.info.onBoundary) relaxation.relax(problem, X, E, g, stop.residualTolerance, H);
       ++iterations;
       report.energy = E;
       report.residualNorm = maxNorm(g);
-      log.record(iterations, X, E, report.residualNorm, maxNorm(best.step));
+      log.record(iterations, X, E, report.residualNorm, maxNorm(X - previousX));
     }
     if (!accepted)
       return finish(false, "stalled",

@@ -38,6 +38,10 @@ struct SolveReport {
   long krylovIterations = 0;
   double linearSetupSeconds = 0;
   long linearSolverNonzeros = 0;
+  // Newton with local relaxation: sweeps between the iterations, and their seconds (part of
+  // seconds, their assembly part of assemblySeconds).
+  long localSweeps = 0;
+  double localSeconds = 0;
 
   // Appends the report of a solve that continued from this one's end (a load or closing step):
   // iterations, times and history continue; the last step decides the outcome. The message
@@ -57,6 +61,8 @@ struct SolveReport {
     krylovIterations += step.krylovIterations;
     linearSetupSeconds += step.linearSetupSeconds;
     linearSolverNonzeros = std::max(linearSolverNonzeros, step.linearSolverNonzeros);
+    localSweeps += step.localSweeps;
+    localSeconds += step.localSeconds;
     solver = step.solver;
     energy = step.energy;
     residualNorm = step.residualNorm;

@@ -52,6 +52,11 @@ void SolveProgress::summary(const SolveReport& report, int unknowns) {
                   report.krylovIterations, double(report.linearSolverNonzeros) * 12.0 / (1024.0 * 1024.0));
     text += line;
   }
+  if (report.localSweeps > 0) {
+    std::snprintf(line, sizeof line, "; %ld local relaxation sweeps (%.3f s)", report.localSweeps,
+                  report.localSeconds);
+    text += line;
+  }
   if (!report.converged && !report.message.empty()) text += ": " + report.message;
   Progress::line(stage_, text);
 }

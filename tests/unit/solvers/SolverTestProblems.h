@@ -83,26 +83,33 @@ class QuadraticProblem : public MinimizationProblem {
 };
 
 // Strictly convex, not quadratic: E = 1/2 X^T A X - b^T X + c sum_i (sqrt(1 + (X_i/L)^2) - 1) L^2,
-// with b chosen so that the given target X* is the minimiser (grad E(X*) = 0).
+// with b chosen so that the given target X* is the minimiser (grad E(X*) = 0). The sum runs
+// over `nonlinear` (every unknown when empty): a few unknowns with a small L are a local
+// nonlinearity (stiffness c at 0, falling as (L/X)^3 beyond L) in a quadratic problem.
 class ConvexProblem : public MinimizationProblem {
  public:
-  ConvexProblem(SparseMatrix A, const Vector& target, double c, double L) : A_(std::move(A)), c_(c), L_(L) {
-    b_ = A_ * target + c_ * L_ * L_ * target.unaryExpr([&](double x) { return dphi(x); });
+  ConvexProblem(SparseMatrix A, const Vector& target, double c, double L, std::vector<int> nonlinear = {})
+      : A_(std::move(A)), c_(c), L_(L), nonlinear_(std::move(nonlinear)) {
+    if (nonlinear_.empty())
+      for (int i = 0; i < target.size(); ++i) nonlinear_.push_back(i);
     target_ = target;
+    b_ = A_ * target;
+    for (int i : nonlinear_) b_[i] += c_ * L_ * L_ * dphi(target[i]);
   }
   int size() const override { return int(b_.size()); }
   double value(const Vector& X) override {
     double e = 0.5 * X.dot(A_ * X) - b_.dot(X);
-    for (int i = 0; i < X.size(); ++i) e += c_ * L_ * L_ * (std::sqrt(1 + sq(X[i] / L_)) - 1);
+    for (int i : nonlinear_) e += c_ * L_ * L_ * (std::sqrt(1 + sq(X[i] / L_)) - 1);
     return e;
   }
   bool gradient(const Vector& X, Vector& g) override {
-    g = A_ * X - b_ + c_ * L_ * L_ * X.unaryExpr([&](double x) { return dphi(x); });
+    g = A_ * X - b_;
+    for (int i : nonlinear_) g[i] += c_ * L_ * L_ * dphi(X[i]);
     return true;
   }
   bool hessian(const Vector& X, SparseMatrix& H) override {
     H = A_;
-    for (int i = 0; i < X.size(); ++i) H.coeffRef(i, i) += c_ * L_ * L_ * d2phi(X[i]);
+    for (int i : nonlinear_) H.coeffRef(i, i) += c_ * L_ * L_ * d2phi(X[i]);
     return true;
   }
   double minJacobian(const Vector&) override { return kInf; }
@@ -115,6 +122,7 @@ class ConvexProblem : public MinimizationProblem {
   SparseMatrix A_;
   Vector b_, target_;
   double c_, L_;
+  std::vector<int> nonlinear_;
 };
 
 // A 1-D neo-Hookean bar of n elements of rest length h, node 0 fixed at 0, unknowns the
