@@ -77,6 +77,7 @@ SolveReport trustRegionNewton(MinimizationProblem& p, Vector& X, const KinsolOpt
   LocalRelaxationOptions relaxationOptions = options.relaxation;
   relaxationOptions.detFFraction = options.detFFraction;
   LocalRelaxation relaxation(relaxationOptions);
+  bool cutShort = false;  // a step has ended on the region's boundary
   int iterations = 0;
   auto finish = [&](bool converged, const std::string& how, const std::string& detail = {}) {
     report.converged = converged;
@@ -189,8 +190,11 @@ SolveReport trustRegionNewton(MinimizationProblem& p, Vector& X, const KinsolOpt
       X = best.X;
       E = best.E;
       g = best.g;
-      // A step the region cut short: relax where the residual now sits (LocalRelaxation.h).
-      if (best.info.onBoundary) relaxation.relax(problem, X, E, g, stop.residualTolerance, H);
+      // Once the region has cut a step short, the model is known to fail somewhere: from then
+      // on, relax where the residual sits after every step (LocalRelaxation.h). A problem
+      // whose steps all stay inside the region never pays for a sweep.
+      cutShort = cutShort || best.info.onBoundary;
+      if (cutShort) relaxation.relax(problem, X, E, g, stop.residualTolerance, H);
       ++iterations;
       report.energy = E;
       report.residualNorm = maxNorm(g);

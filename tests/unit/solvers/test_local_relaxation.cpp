@@ -1,7 +1,8 @@
 // Local relaxation (LocalRelaxation.h): Newton steps on the block of unknowns where the
 // residual sits, the others held. A sweep lowers the energy, touches only its block and
 // leaves X, E and grad E consistent; with the trust region it reaches the same minimiser in
-// fewer global iterations where a few unknowns limit the step; off, nothing changes.
+// fewer global iterations where a few unknowns limit the step, and costs nothing where no
+// step is cut short; off, nothing changes.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -135,6 +136,16 @@ TEST(LocalRelaxation, WithTheTrustRegionTheSameMinimumInFewerIterations) {
   EXPECT_EQ(p.message.find("local relaxation"), std::string::npos) << p.message;
   std::printf("trust region: %d iterations plain, %d with %ld local sweeps\n", p.iterations, r.iterations,
               r.localSweeps);
+}
+
+TEST(LocalRelaxation, AProblemWhoseStepsStayInsideTheRegionTakesNoSweep) {
+  test::ConvexProblem p = locallyNonlinear();  // convex: every step is an interior Newton step
+  Vector X = Vector::Zero(p.size());
+  const SolveReport r = KinsolNewtonMinimizer(trustRegion(0.1)).minimize(p, X, {});
+  ASSERT_TRUE(r.converged) << r.message;
+  EXPECT_NE(r.message.find(" 0 steps on the trust-region boundary"), std::string::npos) << r.message;
+  EXPECT_EQ(r.localSweeps, 0) << r.message;
+  EXPECT_LT((X - p.exactMinimizer()).lpNorm<Eigen::Infinity>(), 1e-10);
 }
 
 TEST(LocalRelaxation, KinsolSolverNamesTheFieldOfAFractionOutOfRange) {
