@@ -12,6 +12,10 @@ constexpr int kMaxTrialsPerHessian = 60;  // the radius shrinks 4^60-fold before
 
 constexpr int kMaxEnlargements = 10;  // radius doublings tried on one Hessian
 
+// Local relaxation goes on after steps inside the region while its energy decrease is at least
+// this fraction of the global step's (docs/studies/speed.md, "Local relaxation").
+constexpr double kRelaxationPays = 0.1;
+
 struct TrustRegionCounts {
   long rejected = 0, onBoundary = 0, negativeCurvature = 0, enlargements = 0;
 };
@@ -77,7 +81,7 @@ SolveReport trustRegionNewton(MinimizationProblem& p, Vector& X, const KinsolOpt
   LocalRelaxationOptions relaxationOptions = options.relaxation;
   relaxationOptions.detFFraction = options.detFFraction;
   LocalRelaxation relaxation(relaxationOptions);
-  bool cutShort = false;  // a step has ended on the region's boundary
+  bool relaxationPays = false;  // the last relaxation lowered E enough to relax after the next step too
   int iterations = 0;
   auto finish = [&](bool converged, const std::string& how, const std::string& detail = {}) {
     report.converged = converged;
@@ -183,6 +187,7 @@ SolveReport trustRegionNewton(MinimizationProblem& p, Vector& X, const KinsolOpt
     }
     accepted = accepted || best.valid;  // the trials ran out during enlargements: the best one holds
     if (accepted) {
+      const double stepFrom = E;
       previousX = X;
       counts.onBoundary += best.info.onBoundary;
       counts.negativeCurvature += best.info.negativeCurvature;
@@ -190,11 +195,15 @@ SolveReport trustRegionNewton(MinimizationProblem& p, Vector& X, const KinsolOpt
       X = best.X;
       E = best.E;
       g = best.g;
-      // Once the region has cut a step short, the model is known to fail somewhere: from then
-      // on, relax where the residual sits after every step (LocalRelaxation.h). A problem
-      // whose steps all stay inside the region never pays for a sweep.
-      cutShort = cutShort || best.info.onBoundary;
-      if (cutShort) relaxation.relax(problem, X, E, g, stop.residualTolerance, H);
+      // Relax where the residual sits (LocalRelaxation.h) after a step the region cut short,
+      // and after the steps that follow as long as the last relaxation paid: lowered the
+      // energy by at least kRelaxationPays of what its global step did. A problem whose steps
+      // all stay inside the region never pays for a sweep.
+      if (best.info.onBoundary || relaxationPays) {
+        const double relaxedFrom = E;
+        const int sweeps = relaxation.relax(problem, X, E, g, stop.residualTolerance, H);
+        relaxationPays = sweeps > 0 && relaxedFrom - E >= kRelaxationPays * (stepFrom - relaxedFrom);
+      }
       ++iterations;
       report.energy = E;
       report.residualNorm = maxNorm(g);

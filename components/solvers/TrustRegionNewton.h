@@ -14,9 +14,9 @@
 // Newton's where H is positive definite, |M^-1 grad E|_M along a negative curvature.
 // Below the round-off of E (a predicted decrease under 1e3 eps |E|) the ratio says nothing,
 // and a feasible trial is taken, as the energy line search does near a minimum.
-// From the first step the region cuts short on, a few Newton sweeps after every step on the
-// block of unknowns where the residual then sits (options.relaxation, LocalRelaxation.h) let
-// the next step be long again.
+// After a step the region cuts short, and after the next ones while it pays, a few Newton
+// sweeps on the block of unknowns where the residual then sits (options.relaxation,
+// LocalRelaxation.h) let the next step be long again.
 #include "components/solvers/KinsolNewtonMinimizer.h"
 
 namespace sutura {
