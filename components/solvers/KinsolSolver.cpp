@@ -110,7 +110,7 @@ class KinsolSolver : public Component, public SolverComponent {
       "(dimensionless, in [0, 1]; docs/studies/speed.md, \"Local relaxation\")",
       InRange(0.0, 1.0)};
   Data<int> localSweeps{
-      this, "localSweeps", 3,
+      this, "localSweeps", 6,
       "With localRelaxation > 0: most local Newton steps after one global step (fewer when the "
       "residual test holds or a step cannot lower the energy)",
       AtLeast(1)};

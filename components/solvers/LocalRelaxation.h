@@ -25,7 +25,7 @@ namespace sutura {
 
 struct LocalRelaxationOptions {
   double residualFraction = 0.1;    // seeds: |g_i| >= this |g|_inf; 0: no relaxation
-  int maxSweeps = 3;                // sweeps after one global step
+  int maxSweeps = 6;                // sweeps after one global step
   double maxUnknownFraction = 0.1;  // largest block, as a fraction of the unknowns
   double detFFraction = 0.5;        // line search: det F kept above this fraction of X's
 };

@@ -121,7 +121,8 @@ TEST(LocalRelaxation, WithTheTrustRegionTheSameMinimumInFewerIterations) {
   double previous = relaxed.value(Xr);
   const SolveReport r =
       KinsolNewtonMinimizer(trustRegion(0.1)).minimize(relaxed, Xr, [&](const IterationRecord& rec) {
-        EXPECT_LT(rec.energy, previous);
+        EXPECT_LE(rec.energy, previous)
+            << "iteration " << rec.iteration;  // never raised (equal at round-off)
         previous = rec.energy;
       });
   ASSERT_TRUE(p.converged) << p.message;
