@@ -101,8 +101,10 @@ class KinsolSolver : public Component, public SolverComponent {
 
   Data<double> localRelaxation{
       this, "localRelaxation", 0.1,
-      "With strategy trustregion: after a step the trust region cut short, up to localSweeps Newton "
-      "steps on the unknowns whose residual is at least this fraction of the largest, with the "
+      "With strategy trustregion: after a step the trust region cut short, and after the following steps "
+      "while the last relaxation lowered the energy by at least a tenth of its global step's decrease, "
+      "up to localSweeps Newton steps on the unknowns whose residual is at least this fraction of the "
+      "largest, with the "
       "unknowns their nodes' elements couple to, all others held (at most a tenth of the unknowns; "
       "each a small sparse Cholesky and an energy line search with the detFFraction rule); 0: none. "
       "Where a few nodes limit the step of the whole body (a compressed membrane skin), this lets the "

@@ -1,7 +1,8 @@
 #pragma once
-// Local relaxation (nonlinear elimination, Cai & Li, SIAM J. Sci. Comput. 33, 2011; Hwang,
-// Lin & Cai, J. Comput. Phys. 2010): a few Newton steps on the few unknowns where the
-// residual of the whole problem sits, all others held, between two global Newton steps.
+// Local relaxation (nonlinear elimination: X.-C. Cai and X. Li, "Inexact Newton methods with
+// restricted additive Schwarz based nonlinear elimination for problems with high local
+// nonlinearity", SIAM J. Sci. Comput. 33, 2011): a few Newton steps on the few unknowns where
+// the residual of the whole problem sits, all others held, between two global Newton steps.
 //
 // Why: where a membrane skin is compressed (the lower rim of a hanging breast), its Hessian is
 // indefinite and its energy far from quadratic over a fraction of a millimetre. The global
