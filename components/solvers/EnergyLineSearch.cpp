@@ -8,7 +8,7 @@ namespace sutura {
 
 LineSearchResult backtrackOnEnergy(TimedProblem& problem, const Vector& X, double energy,
                                    const Vector& gradient, const Vector& p, double detFFraction,
-                                   double minAlpha) {
+                                   double minAlpha, double detFAtX, Vector* acceptedGradient) {
   constexpr double c1 = 1e-4;
   LineSearchResult result;
   const double slope = gradient.dot(p);
@@ -21,14 +21,20 @@ LineSearchResult backtrackOnEnergy(TimedProblem& problem, const Vector& X, doubl
   // The smallest det F a trial may have (0: any positive one).
   double lowestDetF = 0;
   if (detFFraction > 0) {
-    const double here = problem.minJacobian(X);
+    const double here = std::isnan(detFAtX) ? problem.minJacobian(X) : detFAtX;
     if (std::isfinite(here) && here > 0) lowestDetF = detFFraction * here;
   }
   Vector trial;
   for (double alpha = 1; alpha >= minAlpha;) {
     trial = X + alpha * p;
-    double E = problem.value(trial);
-    if (std::isfinite(E) && lowestDetF > 0 && problem.minJacobian(trial) < lowestDetF) {
+    double E = std::numeric_limits<double>::infinity();
+    if (acceptedGradient) {
+      if (!problem.valueAndGradient(trial, E, *acceptedGradient)) E = std::numeric_limits<double>::infinity();
+    } else {
+      E = problem.value(trial);
+    }
+    double trialDetF = std::numeric_limits<double>::quiet_NaN();
+    if (std::isfinite(E) && lowestDetF > 0 && (trialDetF = problem.minJacobian(trial)) < lowestDetF) {
       E = std::numeric_limits<double>::infinity();
       ++result.belowDetF;
     }
@@ -42,6 +48,7 @@ LineSearchResult backtrackOnEnergy(TimedProblem& problem, const Vector& X, doubl
       result.accepted = true;
       result.alpha = alpha;
       result.energy = E;
+      result.minJacobian = trialDetF;
       return result;
     }
     // Minimiser of the quadratic through E(X), its slope and E(X + alpha p).

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "components/solvers/EnergyLineSearch.h"
@@ -78,14 +79,15 @@ bool LocalRelaxation::sweep(TimedProblem& problem, Vector& X, double& E, Vector&
   if (!solved) return false;
   Vector p = Vector::Zero(g.size());
   for (int a = 0; a < m; ++a) p[index[a]] = local[a];
-  const LineSearchResult search = backtrackOnEnergy(problem, X, E, g, p, options_.detFFraction);
+  // Trials with their gradient: the first is nearly always taken, and the next sweep needs it.
+  Vector trialG;
+  const LineSearchResult search =
+      backtrackOnEnergy(problem, X, E, g, p, options_.detFFraction, 1e-10, detF_, &trialG);
   if (!search.accepted || !(search.energy < E)) return false;
-  Vector trialX = X + search.alpha * p, trialG;
-  double trialE = 0;
-  if (!problem.valueAndGradient(trialX, trialE, trialG)) return false;
-  X.swap(trialX);
+  X = X + search.alpha * p;  // the line search's expression: the point its gradient is of
   g.swap(trialG);
-  E = trialE;
+  E = search.energy;
+  detF_ = search.minJacobian;  // of the new X (NaN when not computed: then recomputed)
   statistics_.largestBlock = std::max<long>(statistics_.largestBlock, m);
   return true;
 }
@@ -95,6 +97,7 @@ int LocalRelaxation::relax(TimedProblem& problem, Vector& X, double& E, Vector& 
   if (!enabled()) return 0;
   Stopwatch clock;
   int sweeps = 0;
+  detF_ = std::numeric_limits<double>::quiet_NaN();  // X's smallest det F: not known yet
   while (sweeps < options_.maxSweeps && maxNorm(g) > tolerance && sweep(problem, X, E, g, H)) ++sweeps;
   statistics_.sweeps += sweeps;
   statistics_.seconds += clock.seconds();

@@ -56,6 +56,7 @@ class LocalRelaxation {
   LocalRelaxationOptions options_;
   LocalRelaxationStatistics statistics_;
   SparseDirectSolver cholesky_{LinearSolverKind::Cholmod};
+  double detF_ = 0;  // the current X's smallest det F during a relax() (NaN: unknown)
 };
 
 }  // namespace sutura

@@ -2,6 +2,8 @@
 // minimiser of a quadratic, infeasible points avoided, uphill directions refused.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "components/solvers/EnergyLineSearch.h"
 #include "tests/unit/solvers/SolverTestProblems.h"
 
@@ -80,6 +82,25 @@ TEST_F(BarrierLine, DetFFractionKeepsOneStepFromTakingDetFMostOfTheWayToZero) {
   EXPECT_GT(kept.belowDetF, 0);
   EXPECT_GE((X + kept.alpha * step).minCoeff(), 0.5 * X.minCoeff());
   EXPECT_LE(kept.energy, E + 1e-4 * kept.alpha * g.dot(step));
+}
+
+TEST_F(BarrierLine, GivesTheAcceptedPointsGradientAndDetFAndTakesAKnownDetF) {
+  // The same cut step, its trials evaluated with their gradient: the one returned is the
+  // accepted point's, and so is the det F. X's det F given by the caller gives the same search.
+  const Vector step = p.exactMinimizer() - X;
+  Vector acceptedG;
+  const LineSearchResult r = backtrackOnEnergy(timed, X, E, g, step, 0.5, 1e-10, X.minCoeff(), &acceptedG);
+  const LineSearchResult plain = backtrackOnEnergy(timed, X, E, g, step, 0.5);
+  ASSERT_TRUE(r.accepted) << r.message;
+  EXPECT_EQ(r.alpha, plain.alpha);
+  EXPECT_EQ(r.energy, plain.energy);
+  const Vector accepted = X + r.alpha * step;
+  Vector fresh;
+  ASSERT_TRUE(p.gradient(accepted, fresh));
+  EXPECT_EQ((acceptedG - fresh).lpNorm<Eigen::Infinity>(), 0.0);
+  EXPECT_EQ(r.minJacobian, p.minJacobian(accepted));
+  EXPECT_TRUE(std::isnan(backtrackOnEnergy(timed, X, E, g, step).minJacobian))
+      << "no det F rule: not computed";
 }
 
 TEST_F(QuadraticLine, RefusesAnUphillDirection) {
