@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 
 namespace sutura {
 
@@ -42,6 +43,15 @@ NewtonStepOptions newtonStepOptions(const KinsolOptions& o, MinimizationProblem&
 
 namespace {
 
+// The energy strategy's local relaxation: with full Newton only (a sweep overwrites the run's
+// Hessian, which modified Newton keeps for its next steps).
+LocalRelaxationOptions relaxationOptions(const KinsolOptions& o) {
+  LocalRelaxationOptions r = o.relaxation;
+  r.detFFraction = o.detFFraction;
+  if (o.strategy != KinsolStrategy::Energy || o.maxSetupCalls > 1) r.residualFraction = 0;
+  return r;
+}
+
 // Everything one KINSOL solve needs; KINSOL's user_data.
 struct KinsolRun {
   KinsolRun(MinimizationProblem& p, const KinsolOptions& o, const IterationObserver& obs, SolveReport& r)
@@ -49,6 +59,7 @@ struct KinsolRun {
         options(o),
         observe(obs),
         step(newtonStepOptions(o, p)),
+        relaxation(relaxationOptions(o)),
         report(&r),
         log(problem, r, observe, clock) {}
   TimedProblem problem;
@@ -61,6 +72,14 @@ struct KinsolRun {
   Vector D;                 // fixed-point diagonal scaling (N/m)
   Vector x, g, solveIn, solveOut;
   LineSearchResult lastLineSearch;
+  // Energy strategy: local relaxation after a step that leaves the residual on a few unknowns.
+  LocalRelaxation relaxation;
+  bool relaxationPays = false;  // the last relaxation paid: relax after the next step too
+  Vector trialG;                // the gradient at the line search's point
+  // The line search's point, its energy and gradient: KINSOL's next evaluation is there.
+  Vector evaluatedX, evaluatedG;
+  double evaluatedE = 0;
+  bool haveEvaluated = false;
   // Last feasible evaluation: KINSOL's accepted iterate is the last one it evaluated.
   Vector lastX, lastG;
   double lastE = 0;
@@ -123,7 +142,14 @@ int systemFunction(N_Vector u, N_Vector f, void* data) {
   r.noteProgress(nullptr);
   r.x = view(u);
   double E = 0;
-  const bool feasible = r.problem.valueAndGradient(r.x, E, r.g);
+  bool feasible = true;
+  if (r.haveEvaluated && r.x == r.evaluatedX) {  // the energy line search's point, evaluated there
+    E = r.evaluatedE;
+    r.g.swap(r.evaluatedG);
+  } else {
+    feasible = r.problem.valueAndGradient(r.x, E, r.g);
+  }
+  r.haveEvaluated = false;
   // Infeasible: recoverable, KINSOL halves the step (the energy strategy's line search has
   // already checked its step, so it never gets here).
   if (!feasible) return 1;
@@ -204,6 +230,28 @@ int solverSetup(SUNLinearSolver S, SUNMatrix) {
   }
   return SUNLS_SUCCESS;
 }
+// Energy strategy: local relaxation (LocalRelaxation.h) from the line search's point when its
+// residual is concentrated on a few unknowns, and after the steps that follow while the last
+// relaxation paid. The step becomes the relaxed point's; either way the point, its energy and
+// gradient are kept for KINSOL's evaluation of it.
+void relaxAfterStep(KinsolRun& r) {
+  Vector X = r.lastX + r.solveOut;  // bitwise the line search's point: solveOut is alpha p
+  double E = r.lastLineSearch.energy;
+  if (r.relaxationPays || r.relaxation.concentrated(r.trialG)) {
+    const int sweeps = r.relaxation.relax(r.problem, X, E, r.trialG, r.options.stop.residualTolerance, r.H);
+    r.relaxationPays =
+        sweeps > 0 && r.lastLineSearch.energy - E >= kRelaxationPays * (r.lastE - r.lastLineSearch.energy);
+    if (sweeps > 0) {  // KINSOL takes lastX + solveOut, the relaxed point to round-off: evaluated afresh
+      r.solveOut = X - r.lastX;
+      return;
+    }
+  }
+  r.evaluatedX.swap(X);
+  r.evaluatedG.swap(r.trialG);
+  r.evaluatedE = E;
+  r.haveEvaluated = true;
+}
+
 int solverSolve(SUNLinearSolver S, SUNMatrix, N_Vector x, N_Vector b, realtype) {
   KinsolRun& r = *static_cast<KinsolRun*>(S->content);
   r.solveIn = view(b);
@@ -213,8 +261,12 @@ int solverSolve(SUNLinearSolver S, SUNMatrix, N_Vector x, N_Vector b, realtype) 
   }
   if (r.options.strategy == KinsolStrategy::Energy) {
     // KIN_NONE with maxSetupCalls 1: the last feasible evaluation is the current iterate.
+    // Trials with their gradient when relaxing: it says whether to relax, and KINSOL's
+    // evaluation of the accepted point is then this one.
+    Vector* trialGradient = r.relaxation.enabled() ? &r.trialG : nullptr;
     r.lastLineSearch =
-        backtrackOnEnergy(r.problem, r.lastX, r.lastE, r.lastG, r.solveOut, r.options.detFFraction);
+        backtrackOnEnergy(r.problem, r.lastX, r.lastE, r.lastG, r.solveOut, r.options.detFFraction, 1e-10,
+                          std::numeric_limits<double>::quiet_NaN(), trialGradient);
     if (!r.lastLineSearch.accepted) {
       r.linearError = "energy line search: " + r.lastLineSearch.message;
       return SUNLS_PACKAGE_FAIL_UNREC;
@@ -223,6 +275,7 @@ int solverSolve(SUNLinearSolver S, SUNMatrix, N_Vector x, N_Vector b, realtype) 
     if (r.lastLineSearch.alpha < 1) ++r.shortenedSteps;
     if (r.lastLineSearch.belowDetF > 0) ++r.detFLimitedSteps;
     r.solveOut *= r.lastLineSearch.alpha;
+    if (r.relaxation.enabled()) relaxAfterStep(r);
   }
   view(x) = r.solveOut;
   return SUNLS_SUCCESS;
@@ -313,6 +366,8 @@ SolveReport finishReport(KinsolRun& run, SolveReport& report, bool converged, st
   report.iterations = int(run.recorded);
   report.seconds = run.clock.seconds();
   report.assemblySeconds = run.problem.seconds;
+  report.localSweeps = run.relaxation.statistics().sweeps;
+  report.localSeconds = run.relaxation.statistics().seconds;
   if (run.options.strategy != KinsolStrategy::FixedPoint) {
     reportLinearSolver(run.step.statistics(), report);
   } else {
@@ -427,6 +482,7 @@ std::string endingMessage(const KinsolRun& run, const KinsolOptions& options, co
       msg += ", Hessian not positive definite: shifted by up to " + sci(st.largestShift) + " diag|H| (" +
              std::to_string(st.shiftedFactorizations) +
              (st.kind == LinearSolverKind::Amg ? " shifted AMG setups)" : " shifted factorisations)");
+    if (run.relaxation.enabled()) msg += ", " + run.relaxation.summary();
   }
   if (!converged && flag == KIN_STEP_LT_STPTOL)
     msg += "; stalled: step below stepTolerance " + sci(stop.stepTolerance) + " m";

@@ -69,8 +69,9 @@ struct KinsolOptions {
   // Load stepping: solve at load scales 1/n, ..., 1 when the problem has a load scale
   // (LoadScaling); 1 = one solve at full load.
   int loadSteps = 1;
-  // Trust region: local relaxation after each step cut by the trust region
-  // (LocalRelaxation.h); residualFraction 0: none.
+  // Local relaxation (LocalRelaxation.h) with trustregion, after a step the region cut, and with
+  // energy (maxSetupCalls 1), after a step that leaves the residual concentrated; residualFraction
+  // 0: none.
   LocalRelaxationOptions relaxation{0.0};
 };
 

@@ -101,15 +101,17 @@ class KinsolSolver : public Component, public SolverComponent {
 
   Data<double> localRelaxation{
       this, "localRelaxation", 0.1,
-      "With strategy trustregion: after a step the trust region cut short, and after the following steps "
-      "while the last relaxation lowered the energy by at least a tenth of its global step's decrease, "
-      "up to localSweeps Newton steps on the unknowns whose residual is at least this fraction of the "
-      "largest, with the "
-      "unknowns their nodes' elements couple to, all others held (at most a tenth of the unknowns; "
-      "each a small sparse Cholesky and an energy line search with the detFFraction rule); 0: none. "
-      "Where a few nodes limit the step of the whole body (a compressed membrane skin), this lets the "
-      "next global step be long again: fewer Newton iterations, each a large linear solve "
-      "(dimensionless, in [0, 1]; docs/studies/speed.md, \"Local relaxation\")",
+      "Local relaxation (nonlinear elimination) with strategy trustregion, after a step the trust region cut "
+      "short, and with strategy energy (full Newton, maxSetupCalls 1), after a step whose end point has its "
+      "residual on a few unknowns (at most 1% of them at or above this fraction of the largest); with both, "
+      "also after the following steps while the last relaxation lowered the energy by at least a tenth of "
+      "its global step's decrease. A relaxation is up to localSweeps Newton steps on the unknowns whose "
+      "residual is at least this fraction of the largest, with the unknowns their nodes' elements couple "
+      "to, all others held (at most a tenth of the unknowns; each a small sparse Cholesky and an energy "
+      "line search with the detFFraction rule); 0: none. Where a few nodes limit the step of the whole "
+      "body (a compressed membrane skin, the ends of a closing wound), this lets the next global step be "
+      "long again: fewer Newton iterations, each a large linear solve (dimensionless, in [0, 1]; "
+      "docs/studies/speed.md, \"Local relaxation\")",
       InRange(0.0, 1.0)};
   Data<int> localSweeps{
       this, "localSweeps", 6,

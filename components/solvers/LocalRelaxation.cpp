@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
 #include <vector>
 
 #include "components/solvers/EnergyLineSearch.h"
@@ -29,6 +30,17 @@ SparseMatrix submatrix(const SparseMatrix& H, const std::vector<int>& index, con
 
 LocalRelaxation::LocalRelaxation(LocalRelaxationOptions options) : options_(options) {
   cholesky_.setFallback(false);
+}
+
+std::string LocalRelaxation::summary() const {
+  return std::to_string(statistics_.sweeps) + " local relaxation sweeps (largest block " +
+         std::to_string(statistics_.largestBlock) + " unknowns, " + fixed(statistics_.seconds, 2) + " s)";
+}
+
+bool LocalRelaxation::concentrated(const Vector& g) const {
+  const double threshold = options_.residualFraction * maxNorm(g);
+  const long seeds = (g.array().abs() >= threshold).count();
+  return seeds <= kConcentratedShare * static_cast<double>(g.size());
 }
 
 std::vector<int> LocalRelaxation::block(const Vector& g, const SparseMatrix& H) const {

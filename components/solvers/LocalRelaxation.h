@@ -24,6 +24,14 @@
 
 namespace sutura {
 
+// When to relax (docs/studies/speed.md, "Local relaxation"): after a step the globalisation cut
+// (trust region) or after which the residual is concentrated (energy line search: at most
+// kConcentratedShare of the unknowns carry |g_i| >= residualFraction |g|_inf), and after the
+// steps that follow while the last relaxation paid: lowered the energy by at least
+// kRelaxationPays of what its global step did.
+constexpr double kRelaxationPays = 0.1;
+constexpr double kConcentratedShare = 0.01;
+
 struct LocalRelaxationOptions {
   double residualFraction = 0.1;    // seeds: |g_i| >= this |g|_inf; 0: no relaxation
   int maxSweeps = 6;                // sweeps after one global step
@@ -41,12 +49,17 @@ class LocalRelaxation {
  public:
   explicit LocalRelaxation(LocalRelaxationOptions options);
   bool enabled() const { return options_.residualFraction > 0 && options_.maxSweeps > 0; }
+  // True when at most kConcentratedShare of the unknowns of g carry |g_i| >= residualFraction
+  // |g|_inf: the residual sits on a few nodes, and relaxing them alone costs little.
+  bool concentrated(const Vector& g) const;
   // Up to maxSweeps sweeps from X (energy E, gradient g), stopping early when |g|_inf <=
   // tolerance or a sweep cannot lower the energy. X, E and g are updated in place and stay
   // consistent. H is the caller's storage for the Hessian (the whole problem's, of a large
   // mesh: not held twice); it is overwritten. Returns the sweeps taken.
   int relax(TimedProblem& problem, Vector& X, double& E, Vector& g, double tolerance, SparseMatrix& H);
   const LocalRelaxationStatistics& statistics() const { return statistics_; }
+  // "N local relaxation sweeps (largest block M unknowns, S s)", for a solver's message.
+  std::string summary() const;
 
  private:
   // The block of unknowns (sorted) for gradient g and Hessian pattern H.

@@ -12,10 +12,6 @@ constexpr int kMaxTrialsPerHessian = 60;  // the radius shrinks 4^60-fold before
 
 constexpr int kMaxEnlargements = 10;  // radius doublings tried on one Hessian
 
-// Local relaxation goes on after steps inside the region while its energy decrease is at least
-// this fraction of the global step's (docs/studies/speed.md, "Local relaxation").
-constexpr double kRelaxationPays = 0.1;
-
 struct TrustRegionCounts {
   long rejected = 0, onBoundary = 0, negativeCurvature = 0, enlargements = 0;
 };
@@ -55,11 +51,7 @@ std::string endingMessage(bool converged, const std::string& how, const std::str
          " steps on the trust-region boundary (" + std::to_string(counts.negativeCurvature) +
          " along non-positive curvature; " + std::to_string(counts.enlargements) +
          " radius doublings on a Hessian)";
-  if (relaxation.enabled()) {
-    const LocalRelaxationStatistics& lr = relaxation.statistics();
-    msg += ", " + std::to_string(lr.sweeps) + " local relaxation sweeps (largest block " +
-           std::to_string(lr.largestBlock) + " unknowns, " + fixed(lr.seconds, 2) + " s)";
-  }
+  if (relaxation.enabled()) msg += ", " + relaxation.summary();
   if (st.largestShift > 0) msg += ", preconditioner shifted by up to " + sci(st.largestShift) + " diag|H|";
   if (!detail.empty()) msg += "; " + detail;
   if (!converged) msg += lastResiduals(report);

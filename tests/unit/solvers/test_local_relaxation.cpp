@@ -1,8 +1,9 @@
 // Local relaxation (LocalRelaxation.h): Newton steps on the block of unknowns where the
 // residual sits, the others held. A sweep lowers the energy, touches only its block and
-// leaves X, E and grad E consistent; with the trust region it reaches the same minimiser in
-// fewer global iterations where a few unknowns limit the step, and costs nothing where no
-// step is cut short; off, nothing changes.
+// leaves X, E and grad E consistent; with the trust region and with the energy line search it
+// reaches the same minimiser in fewer global iterations where a few unknowns limit the step,
+// and costs nothing where no step is cut short (trust region) or the residual is spread out
+// (energy); off, nothing changes.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -64,6 +65,51 @@ KinsolOptions trustRegion(double residualFraction) {
   return o;
 }
 
+KinsolOptions energy(double residualFraction) {
+  KinsolOptions o = trustRegion(residualFraction);
+  o.strategy = KinsolStrategy::Energy;
+  return o;
+}
+
+// Plain and relaxed solves of the same problem from X = 0: the same minimum, the relaxed one in
+// fewer iterations with sweeps, its energy never raised.
+template <class Problem>
+void expectFewerIterationsWithRelaxation(Problem& plain, Problem& relaxed, const KinsolOptions& off,
+                                         const KinsolOptions& on) {
+  Vector Xp = Vector::Zero(plain.size()), Xr = Xp;
+  const SolveReport p = KinsolNewtonMinimizer(off).minimize(plain, Xp, {});
+  double previous = relaxed.value(Xr);
+  const SolveReport r = KinsolNewtonMinimizer(on).minimize(relaxed, Xr, [&](const IterationRecord& rec) {
+    // Never raised, but by round-off: KINSOL takes X + (relaxed - X), the relaxed point to round-off.
+    EXPECT_LE(rec.energy, previous + 1e-14 * std::abs(previous)) << "iteration " << rec.iteration;
+    previous = rec.energy;
+  });
+  ASSERT_TRUE(p.converged) << p.message;
+  ASSERT_TRUE(r.converged) << r.message;
+  // The same minimum (found from the same start by both), to the residual tolerance.
+  EXPECT_LT((Xp - Xr).lpNorm<Eigen::Infinity>(), 1e-9);
+  EXPECT_NEAR(relaxed.value(Xr), plain.value(Xp), 1e-12 * std::abs(plain.value(Xp)));
+  EXPECT_LT(r.iterations, p.iterations) << p.message << "\n" << r.message;
+  EXPECT_GT(r.localSweeps, 0);
+  EXPECT_EQ(p.localSweeps, 0);
+  EXPECT_NE(r.message.find("local relaxation sweeps"), std::string::npos) << r.message;
+  EXPECT_EQ(p.message.find("local relaxation"), std::string::npos) << p.message;
+  std::printf("%s: %d iterations plain, %d with %ld local sweeps\n", toString(on.strategy), p.iterations,
+              r.iterations, r.localSweeps);
+}
+
+TEST(LocalRelaxation, ConcentratedMeansAtMostOnePercentOfTheUnknownsAtTheSeedThreshold) {
+  LocalRelaxationOptions o;
+  o.residualFraction = 0.1;
+  const LocalRelaxation relaxation(o);
+  Vector g = Vector::Constant(1000, 1e-3);  // below a tenth of the largest
+  for (int i = 0; i < 10; ++i) g[7 * i] = (i % 2 ? -1.0 : 1.0) * (0.1 + 0.09 * i);
+  EXPECT_TRUE(relaxation.concentrated(g)) << "10 of 1000 unknowns at or above 0.1 |g|";
+  g[999] = 0.5;
+  EXPECT_FALSE(relaxation.concentrated(g)) << "11 of 1000";
+  EXPECT_FALSE(relaxation.concentrated(Vector::Constant(1000, 1.0))) << "all of them";
+}
+
 TEST(LocalRelaxation, ASweepLowersTheEnergyMovesOnlyItsBlockAndKeepsTheGradientConsistent) {
   test::ConvexProblem p = locallyNonlinear();
   TimedProblem problem(p);
@@ -116,27 +162,42 @@ TEST(LocalRelaxation, AtTheMinimumASweepHasNothingToDo) {
 
 TEST(LocalRelaxation, WithTheTrustRegionTheSameMinimumInFewerIterations) {
   GridWithWells plain(1e5, 1e-2), relaxed(1e5, 1e-2);
+  expectFewerIterationsWithRelaxation(plain, relaxed, trustRegion(0), trustRegion(0.1));
+}
+
+// Energy line search: the shifted Newton steps are cut where the wells' unknowns go from
+// their hump to a minimum, and the residual is left on those four (1% of 400).
+TEST(LocalRelaxation, WithTheEnergyLineSearchTheSameMinimumInFewerIterations) {
+  GridWithWells plain(1e5, 1e-2), relaxed(1e5, 1e-2);
+  expectFewerIterationsWithRelaxation(plain, relaxed, energy(0), energy(0.1));
+}
+
+TEST(LocalRelaxation, WithTheEnergyLineSearchAProblemNonlinearEverywhereIsNotSlowed) {
+  // Nonlinear at every unknown: the first steps leave the residual spread over the grid (no
+  // sweep), the last ones on a few unknowns.
+  auto make = [] {
+    return test::ConvexProblem(test::gridMatrix(20, 20, 0.5), test::smoothVector(400, 0.3), 1e4, 1e-3);
+  };
+  test::ConvexProblem plain = make(), relaxed = make();
   Vector Xp = Vector::Zero(plain.size()), Xr = Xp;
-  const SolveReport p = KinsolNewtonMinimizer(trustRegion(0)).minimize(plain, Xp, {});
-  double previous = relaxed.value(Xr);
-  const SolveReport r =
-      KinsolNewtonMinimizer(trustRegion(0.1)).minimize(relaxed, Xr, [&](const IterationRecord& rec) {
-        EXPECT_LE(rec.energy, previous)
-            << "iteration " << rec.iteration;  // never raised (equal at round-off)
-        previous = rec.energy;
-      });
+  const SolveReport p = KinsolNewtonMinimizer(energy(0)).minimize(plain, Xp, {});
+  const SolveReport r = KinsolNewtonMinimizer(energy(0.1)).minimize(relaxed, Xr, {});
   ASSERT_TRUE(p.converged) << p.message;
   ASSERT_TRUE(r.converged) << r.message;
-  // The same minimum (found from the same start by both), to the residual tolerance.
-  EXPECT_LT((Xp - Xr).lpNorm<Eigen::Infinity>(), 1e-9);
-  EXPECT_NEAR(relaxed.value(Xr), plain.value(Xp), 1e-12 * std::abs(plain.value(Xp)));
-  EXPECT_LT(r.iterations, p.iterations) << p.message << "\n" << r.message;
-  EXPECT_GT(r.localSweeps, 0);
-  EXPECT_EQ(p.localSweeps, 0);
-  EXPECT_NE(r.message.find("local relaxation sweeps"), std::string::npos) << r.message;
-  EXPECT_EQ(p.message.find("local relaxation"), std::string::npos) << p.message;
-  std::printf("trust region: %d iterations plain, %d with %ld local sweeps\n", p.iterations, r.iterations,
-              r.localSweeps);
+  EXPECT_LE(r.iterations, p.iterations) << p.message << "\n" << r.message;
+  EXPECT_LT((Xr - relaxed.exactMinimizer()).lpNorm<Eigen::Infinity>(), 1e-10);
+  std::printf("energy, nonlinear everywhere: %d iterations plain, %d with %ld local sweeps\n", p.iterations,
+              r.iterations, r.localSweeps);
+}
+
+TEST(LocalRelaxation, ModifiedNewtonKeepsItsHessianAndTakesNoSweep) {
+  GridWithWells p(1e5, 1e-2);
+  KinsolOptions o = energy(0.1);
+  o.maxSetupCalls = 5;  // a sweep would overwrite the Hessian modified Newton reuses
+  Vector X = Vector::Zero(p.size());
+  const SolveReport r = KinsolNewtonMinimizer(o).minimize(p, X, {});
+  EXPECT_EQ(r.localSweeps, 0) << r.message;
+  EXPECT_EQ(r.message.find("local relaxation"), std::string::npos) << r.message;
 }
 
 TEST(LocalRelaxation, AProblemWhoseStepsStayInsideTheRegionTakesNoSweep) {
