@@ -58,10 +58,13 @@
     <WedgeClosingGuess name="closing" alphaL="30" alphaR="30" theta="@suturePlane.angle"/>
     <!-- (the rear faces rearLeft/rearRight turn with the closing, fading out across their sectors) -->
     <MechanicalState name="state" mesh="@/breast" initialGuess="@closing"/>
-    <!-- Newton (KINSOL), its default strategy "energy": steps shortened until the energy decreases, and a diagonal shift
-         where the Hessian is indefinite: KINSOL's own line search works on |grad E|^2 and
-         stalls on the suture at finer meshes (docs/studies/convergence_default_solver.md). -->
-    <KinsolSolver name="solver"/>
+    <!-- Newton (KINSOL), strategy "energy": steps shortened until the energy decreases (KINSOL's own
+         line search works on |grad E|^2 and stalls on the suture at finer meshes,
+         docs/studies/convergence_default_solver.md). Where the Hessian is not positive definite (the
+         closing's first iterations) the element-projected Hessian instead of a diagonal shift
+         (hessian="fallback"); with the local relaxation where the residual then sits, 6-7 Newton
+         iterations at 90k-113k tetrahedra instead of 10-17 (docs/studies/speed.md, "Suture stage"). -->
+    <KinsolSolver name="solver" hessian="fallback"/>
   </Node>
 
   <!-- Gravity (paper §4-5). The sutured shape is the new stress-free reference (the paper drops

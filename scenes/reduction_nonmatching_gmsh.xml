@@ -50,9 +50,13 @@
          in above the chest so the back stays in place; it follows the suture plane's angle. -->
     <WedgeClosingGuess name="closing" alphaL="30" alphaR="30" theta="@suturePlane.angle"/>
     <MechanicalState name="state" mesh="@/breast" initialGuess="@closing"/>
-    <!-- Newton (KINSOL), its default strategy "energy": an energy line search and a diagonal shift where the Hessian is
-         indefinite, as in the generated-mesh scenes. -->
-    <KinsolSolver name="solver"/>
+    <!-- Newton (KINSOL), strategy "energy": steps shortened until the energy decreases (KINSOL's own
+         line search works on |grad E|^2 and stalls on the suture at finer meshes,
+         docs/studies/convergence_default_solver.md). Where the Hessian is not positive definite (the
+         closing's first iterations) the element-projected Hessian instead of a diagonal shift
+         (hessian="fallback"); with the local relaxation where the residual then sits, 6-7 Newton
+         iterations at 90k-113k tetrahedra instead of 10-17 (docs/studies/speed.md, "Suture stage"). -->
+    <KinsolSolver name="solver" hessian="fallback"/>
   </Node>
 
   <!-- Gravity (paper §4-5). The sutured shape is the new stress-free reference (the paper drops
