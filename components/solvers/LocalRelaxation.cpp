@@ -15,12 +15,17 @@ namespace {
 // Shifts tried, as multiples of diag|H|, when the block is not positive definite.
 constexpr double kFirstShift = 1e-3, kShiftGrowth = 10, kLargestShift = 1e3;
 
-// The block of H on the sorted unknowns `index` (where[i]: position of unknown i, or -1).
+// The block of H on the sorted unknowns `index` (where[i]: position of unknown i, or -1), from
+// the upper triangle of its columns (what hessianBlock() assembles), mirrored.
 SparseMatrix submatrix(const SparseMatrix& H, const std::vector<int>& index, const std::vector<int>& where) {
   std::vector<Eigen::Triplet<double>> entries;
   for (int a = 0; a < static_cast<int>(index.size()); ++a)
-    for (SparseMatrix::InnerIterator e(H, index[a]); e; ++e)
-      if (where[e.row()] >= 0) entries.emplace_back(where[e.row()], a, e.value());
+    for (SparseMatrix::InnerIterator e(H, index[a]); e; ++e) {
+      const int b = where[e.row()];
+      if (b < 0 || e.row() > index[a]) continue;
+      entries.emplace_back(b, a, e.value());
+      if (b != a) entries.emplace_back(a, b, e.value());
+    }
   SparseMatrix B(static_cast<int>(index.size()), static_cast<int>(index.size()));
   B.setFromTriplets(entries.begin(), entries.end());
   return B;
@@ -68,10 +73,12 @@ std::vector<int> LocalRelaxation::block(const Vector& g, const SparseMatrix& H) 
 }
 
 bool LocalRelaxation::sweep(TimedProblem& problem, Vector& X, double& E, Vector& g, SparseMatrix& H) {
-  if (!problem.hessian(X, H)) return false;
+  // The block from the Hessian's pattern (of the caller's last Hessian, or a first one), then
+  // the Hessian of the elements around it only.
+  if (H.rows() != g.size() && !problem.hessian(X, H)) return false;
   const std::vector<int> index = block(g, H);
   const int m = static_cast<int>(index.size());
-  if (m == 0) return false;
+  if (m == 0 || !problem.hessianBlock(X, index, H)) return false;
   std::vector<int> where(g.size(), -1);
   for (int a = 0; a < m; ++a) where[index[a]] = a;
   SparseMatrix B = submatrix(H, index, where);

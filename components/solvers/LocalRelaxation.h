@@ -55,7 +55,9 @@ class LocalRelaxation {
   // Up to maxSweeps sweeps from X (energy E, gradient g), stopping early when |g|_inf <=
   // tolerance or a sweep cannot lower the energy. X, E and g are updated in place and stay
   // consistent. H is the caller's storage for the Hessian (the whole problem's, of a large
-  // mesh: not held twice); it is overwritten. Returns the sweeps taken.
+  // mesh: not held twice), with its pattern (or empty); each sweep overwrites the block's
+  // columns (MinimizationProblem::hessianBlock) and leaves the rest unspecified, so the caller
+  // assembles it afresh before using it. Returns the sweeps taken.
   int relax(TimedProblem& problem, Vector& X, double& E, Vector& g, double tolerance, SparseMatrix& H);
   const LocalRelaxationStatistics& statistics() const { return statistics_; }
   // "N local relaxation sweeps (largest block M unknowns, S s)", for a solver's message.

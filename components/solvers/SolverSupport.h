@@ -81,6 +81,20 @@ class TimedProblem {
     ++hessianCalls;
     return ok;
   }
+  bool hessianBlock(const Vector& X, const std::vector<int>& unknowns, SparseMatrix& H) {
+    Stopwatch w;
+    bool ok = p_.hessianBlock(X, unknowns, H);
+    if (ok && !H.isCompressed()) H.makeCompressed();
+    for (std::size_t a = 0; ok && a < unknowns.size(); ++a)  // the block's columns: what is read
+      for (SparseMatrix::InnerIterator e(H, unknowns[a]); e; ++e)
+        if (!std::isfinite(e.value())) {
+          ok = false;
+          break;
+        }
+    seconds += w.seconds();
+    ++hessianCalls;
+    return ok;
+  }
   double minJacobian(const Vector& X) {
     Stopwatch w;
     double j = p_.minJacobian(X);

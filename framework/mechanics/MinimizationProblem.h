@@ -26,6 +26,15 @@ class MinimizationProblem {
   // Hessian, symmetric, both triangles stored, with a sparsity pattern that is the same
   // at every call (solvers may analyse it once). Returns false when infeasible.
   virtual bool hessian(const Vector& X, SparseMatrix& H) = 0;
+  // The Hessian where a solve on the block of unknowns `unknowns` (sorted) needs it: its
+  // upper triangle (row <= column) in those columns, exact at least where the row is one of
+  // them too. H must already have the pattern of hessian(); its other entries are left
+  // unspecified (the next hessian() overwrites them all). A problem that can assemble only the
+  // elements touching the block makes this far cheaper than hessian(); by default it is
+  // hessian(). Returns false when infeasible.
+  virtual bool hessianBlock(const Vector& X, const std::vector<int>& /*unknowns*/, SparseMatrix& H) {
+    return hessian(X, H);
+  }
   // Smallest det F over all elements (+infinity when no term has one).
   virtual double minJacobian(const Vector& X) = 0;
 

@@ -58,6 +58,8 @@ struct ReducedSystem::Plan {
     std::vector<std::vector<int>> colours;  // blocks (of kBlockSize consecutive elements) per colour
     std::vector<std::vector<int>> serial;   // one list: the blocks in their order on one thread
     int maxUnknowns = 0;
+    // The elements that touch each unknown (CSR), built on the first hessianBlock().
+    std::vector<int> elementsOfUnknownStart, elementsOfUnknown;
   };
   std::vector<TermPlan> terms;
   // Position of each column's diagonal entry. The lower triangle is copied from the upper one
@@ -585,15 +587,15 @@ int ReducedSystem::colourCount() const {
 
 // One pass over every element: energy, reduced gradient, reduced Hessian values (each
 // optional). Returns false when some element is infeasible.
-bool ReducedSystem::assemble(const Vector& X, double* value, Vector* g, double* hessValues,
-                             TermFilter filter) {
+bool ReducedSystem::assemble(const Vector& X, double* value, Vector* g, double* hessValues, TermFilter filter,
+                             const Subset* subset) {
   if (X.size() != size()) throw std::invalid_argument("ReducedSystem: X has the wrong size");
   const Vector x = map_.apply(X);
   Plan& plan = *plan_;
   const int nnz = plan.nonZeros;
   const int* outer = plan.outer.data();
   if (g) g->setZero(size());
-  if (hessValues) std::fill(hessValues, hessValues + nnz, 0.0);
+  if (hessValues && !subset) std::fill(hessValues, hessValues + nnz, 0.0);
 
   bool feasible = true;
   double total = 0;
@@ -632,9 +634,22 @@ bool ReducedSystem::assemble(const Vector& X, double* value, Vector* g, double* 
         bool lanesFeasible = true;
 #pragma omp for schedule(dynamic, 1)
         for (int c = 0; c < count; ++c) {
+          if (subset && !subset->blocks[ti][colour[c]]) continue;
           const int blockStart = colour[c] * kBlockSize;
           const int blockEnd = std::min(elements, (colour[c] + 1) * kBlockSize);
+          const char* wanted = subset ? subset->elements[ti].data() : nullptr;
           for (int e = blockStart; e < blockEnd; ++e) {
+            if (wanted) {  // a subset: skip the elements (lane groups) it does not want
+              if (!lanes) {
+                if (!wanted[e]) continue;
+              } else if ((e - blockStart) % L == 0) {
+                const int n = std::min(L, blockEnd - e);
+                if (std::none_of(wanted + e, wanted + e + n, [](char w) { return w != 0; })) {
+                  e += n - 1;
+                  continue;
+                }
+              }
+            }
             double v = 0;
             const double* gp = ge.data();  // the element's gradient and Hessian, entry i at [i S]
             const double* hp = he.data();
@@ -759,7 +774,7 @@ bool ReducedSystem::assemble(const Vector& X, double* value, Vector* g, double* 
       for (double v : elementValue) total += v;  // in element order: independent of threads
   }
 
-  if (hessValues) {  // the lower triangle: copies of the upper one, so H is exactly symmetric
+  if (hessValues && !subset) {  // the lower triangle: copies of the upper one, so H is exactly symmetric
     const int n = size();
     const int* inner = plan.inner.get();
     const int* diagonal = plan.diagonal.data();
@@ -818,6 +833,49 @@ bool ReducedSystem::hessian(const Vector& X, SparseMatrix& H) {
   const int nnz = plan.nonZeros;
   double* values = H.valuePtr();
   for (int q = 0; q < nnz; ++q) values[q] += plan.constantHessian[q];
+  return true;
+}
+
+bool ReducedSystem::hessianBlock(const Vector& X, const std::vector<int>& unknowns, SparseMatrix& H) {
+  Plan& plan = *plan_;
+  if (H.rows() != size() || H.nonZeros() != plan.nonZeros || !plan.constantHessianReady) return hessian(X, H);
+  // The elements that touch the block: every element that adds to an entry whose row and
+  // column are both in it.
+  const int n = size();
+  Subset subset;
+  subset.elements.resize(plan.terms.size());
+  subset.blocks.resize(plan.terms.size());
+  for (std::size_t ti = 0; ti < plan.terms.size(); ++ti) {
+    Plan::TermPlan& t = plan.terms[ti];
+    const int elements = static_cast<int>(t.unknownStart.size()) - 1;
+    if (t.elementsOfUnknownStart.empty()) {  // counting sort of (unknown, element) by unknown
+      t.elementsOfUnknownStart.assign(n + 1, 0);
+      for (int u : t.unknowns) ++t.elementsOfUnknownStart[u + 1];
+      for (int u = 0; u < n; ++u) t.elementsOfUnknownStart[u + 1] += t.elementsOfUnknownStart[u];
+      t.elementsOfUnknown.resize(t.unknowns.size());
+      std::vector<int> next(t.elementsOfUnknownStart.begin(), t.elementsOfUnknownStart.end() - 1);
+      for (int e = 0; e < elements; ++e)
+        for (int q = t.unknownStart[e]; q < t.unknownStart[e + 1]; ++q)
+          t.elementsOfUnknown[next[t.unknowns[q]]++] = e;
+    }
+    subset.elements[ti].assign(elements, 0);
+    subset.blocks[ti].assign((elements + kBlockSize - 1) / kBlockSize, 0);
+    for (int u : unknowns)
+      for (int q = t.elementsOfUnknownStart[u]; q < t.elementsOfUnknownStart[u + 1]; ++q) {
+        const int e = t.elementsOfUnknown[q];
+        subset.elements[ti][e] = 1;
+        subset.blocks[ti][e / kBlockSize] = 1;
+      }
+  }
+  double* values = H.valuePtr();
+  const int* diagonal = plan.diagonal.data();
+  for (int j : unknowns)  // the upper triangle of the block's columns, diagonal included
+    for (int q = plan.outer[j]; q <= diagonal[j]; ++q) values[q] = 0;
+  projectedElements_ = 0;
+  if (!assemble(X, nullptr, nullptr, values, TermFilter::VariableHessianOnly, &subset)) return false;
+  if (!plan.constantHessianZero)
+    for (int j : unknowns)
+      for (int q = plan.outer[j]; q <= diagonal[j]; ++q) values[q] += plan.constantHessian[q];
   return true;
 }
 

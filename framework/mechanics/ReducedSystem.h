@@ -42,6 +42,9 @@ class ReducedSystem : public MinimizationProblem {
   // H gets the fixed pattern (both triangles) on first use or when its shape differs;
   // afterwards only its values are overwritten.
   bool hessian(const Vector& X, SparseMatrix& H) override;
+  // Only the elements that touch one of the unknowns (and the rest of their lane groups): the
+  // entries of the block's columns come out bitwise as in hessian().
+  bool hessianBlock(const Vector& X, const std::vector<int>& unknowns, SparseMatrix& H) override;
   double minJacobian(const Vector& X) override;
   // Element Hessians of the chosen terms projected onto PSD matrices in hessian().
   bool setHessianProjection(bool project, const std::vector<std::string>& terms = {}) override;
@@ -67,7 +70,14 @@ class ReducedSystem : public MinimizationProblem {
 
  private:
   enum class TermFilter { All, ConstantHessianOnly, VariableHessianOnly };
-  bool assemble(const Vector& X, double* value, Vector* g, double* hessValues, TermFilter filter);
+  // Subset (optional, Hessian only): per term, the elements to assemble; a lane kernel's group
+  // is assembled whole when one of its elements is wanted. With it the values are neither
+  // zeroed first nor copied to the lower triangle.
+  struct Subset {
+    std::vector<std::vector<char>> elements, blocks;  // per term: per element, per element block
+  };
+  bool assemble(const Vector& X, double* value, Vector* g, double* hessValues, TermFilter filter,
+                const Subset* subset = nullptr);
 
   std::vector<const EnergyTerm*> terms_;
   AffineMap map_;

@@ -4,6 +4,7 @@
 // one element per SIMD lane).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <random>
@@ -175,6 +176,59 @@ Evaluation evaluateOnThreads(ReducedSystem& system, const Vector& X, int threads
   return e;
 }
 #endif
+
+// A block of unknowns (local relaxation): hessianBlock() gives the upper triangle of the
+// block's columns bitwise as hessian() does, on the rows of the block, and assembles only the
+// elements around it: entries far away keep what H held.
+TEST(ReducedSystem, HessianBlockGivesTheBlockBitwiseAndLeavesFarEntriesAlone) {
+  const TetMesh mesh = test::makeBox(12, 12, 12, 0.1, 0.1, 0.1);
+  const NeoHookeanTerm term(mesh, 1000.0, 5000.0);
+  std::vector<int> some;
+  for (int t = 0; t < mesh.tetCount(); t += 5) some.push_back(t);
+  const NeoHookeanTerm second(mesh, 300.0, 2000.0, some);
+  ConstraintSet set(mesh);
+  for (int n = 0; n < mesh.nodeCount(); ++n)
+    if (mesh.points(2, n) < 1e-12) set.fix(n, mesh.points.col(n), "fix");
+  set.build();
+  ReducedSystem system({&term, &second}, set.map());
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1e-3, 1e-3);
+  Vector X = set.map().reduce(mesh.positions());
+  for (int i = 0; i < X.size(); ++i) X[i] += u(rng);
+  SparseMatrix full, H;
+  ASSERT_TRUE(system.hessian(X, full));
+  // The unknowns of the nodes near the corner (0.1, 0.1, 0.1), by their position.
+  const Eigen::SparseMatrix<double, Eigen::RowMajor, int> rows = set.map().P;
+  std::vector<int> block;
+  for (int n = 0; n < mesh.nodeCount(); ++n)
+    if ((mesh.points.col(n) - Vec3(0.1, 0.1, 0.1)).norm() < 0.02)
+      for (int d = 0; d < 3; ++d)
+        for (decltype(rows)::InnerIterator it(rows, 3 * n + d); it; ++it) block.push_back(int(it.col()));
+  std::sort(block.begin(), block.end());
+  block.erase(std::unique(block.begin(), block.end()), block.end());
+  ASSERT_GT(block.size(), 10u);
+  std::vector<char> inBlock(system.size(), 0);
+  for (int j : block) inBlock[j] = 1;
+  constexpr double kSentinel = 12345.0;
+  H = full;
+  std::fill(H.valuePtr(), H.valuePtr() + H.nonZeros(), kSentinel);
+  ASSERT_TRUE(system.hessianBlock(X, block, H));
+  long compared = 0;
+  for (int j : block)
+    for (SparseMatrix::InnerIterator e(H, j); e; ++e)
+      if (e.row() <= j && inBlock[e.row()]) {
+        EXPECT_EQ(e.value(), full.coeff(e.row(), j)) << "(" << e.row() << ", " << j << ")";
+        ++compared;
+      }
+  EXPECT_GT(compared, long(block.size()));
+  // The column of an unknown far from it, at (0, 0, 0.05), is not touched.
+  int far = -1;
+  for (int n = 0; n < mesh.nodeCount() && far < 0; ++n)
+    if ((mesh.points.col(n) - Vec3(0.0, 0.0, 0.05)).norm() < 1e-12)
+      for (decltype(rows)::InnerIterator it(rows, 3 * n); it; ++it) far = int(it.col());
+  ASSERT_GE(far, 0);
+  for (SparseMatrix::InnerIterator e(H, far); e; ++e) EXPECT_EQ(e.value(), kSentinel) << "row " << e.row();
+}
 
 TEST(ReducedSystem, InfeasibleConfigurationIsInfinityNotNaN) {
   Fixture f;
