@@ -287,6 +287,93 @@ double NeoHookeanTerm::elementJacobian(int e, const double* xe) const {
   return std::isfinite(d.J) ? d.J : -std::numeric_limits<double>::infinity();
 }
 
+// The projected element Hessian. H_e = V Dᵀ K D with K = ∂²W/∂F² (9 x 9) and D = ∂vec F/∂x_e
+// (9 x 12, of full rank 9: δF = Σ_a δx_a d_aᵀ), so H_e is positive semi-definite exactly when K
+// is, and V Dᵀ K₊ D, K₊ the clamped K, is PSD and equals H_e wherever H_e is PSD (the stress-
+// derivative projection of Teran, Sifakis, Irving and Fedkiw, SCA 2005). K = μ I + ψ'' g gᵀ +
+// ψ' ∂²J/∂F² has a closed-form eigensystem on the SVD F = U Σ Vᵀ (Smith, de Goes and Kim,
+// "Analytic eigensystems for isotropic distortion energies", ACM TOG 38, 2019), modes
+// orthonormal in the Frobenius product:
+//   twist k: (u_j v_iᵀ − u_i v_jᵀ)/√2, eigenvalue μ + ψ' σ_k;  flip k: (u_j v_iᵀ + u_i v_jᵀ)/√2,
+//   μ − ψ' σ_k  ({i, j, k} = {0, 1, 2}; g and the scaling modes are diagonal in U, V, so these
+//   see only μ I and ψ' ∂²J/∂F², whose eigenvalue is the second derivative of det(Σ + t A) / 2);
+//   scaling: U diag(q) Vᵀ for the eigenpairs (a, q) of the 3 x 3 matrix
+//   μ I + ψ'' ĝ ĝᵀ + ψ' S, ĝ = (σ_1σ_2, σ_0σ_2, σ_0σ_1), S_ij = σ_k (i ≠ j), S_ii = 0.
+// H_e already holds V Dᵀ K D, so each negative mode M is taken out of it: H₊ = H_e − V a w wᵀ
+// with w_a = M d_a (d_a the shape-function gradients), exactly symmetric.
+bool NeoHookeanTerm::projectElementHessian(int e, const double* xe, double* hess) const {
+  const RestElement& rest = rest_[e];
+  const Deformation<double> d(xe, rest.dmInv);
+  if (!(d.J > 0)) return false;
+  Eigen::Matrix3d F;
+  for (int j = 0; j < 3; ++j)
+    for (int i = 0; i < 3; ++i) F(i, j) = d.F[j][i];
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(F, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d U = svd.matrixU(), V = svd.matrixV();
+  Eigen::Vector3d s = svd.singularValues();
+  if (U.determinant() < 0) {  // rotations U and V, so that Σ carries the sign of det F (> 0)
+    U.col(2) *= -1;
+    s[2] *= -1;
+  }
+  if (V.determinant() < 0) {
+    V.col(2) *= -1;
+    s[2] *= -1;
+  }
+  const double J = d.J;
+  const double dpsi = lambda_ * (J - 1.0) - mu_ / J, ddpsi = lambda_ + mu_ / (J * J);
+
+  struct Mode {
+    double eigenvalue;
+    Eigen::Matrix3d M;
+  };
+  Mode modes[9];
+  int count = 0;
+  double largest = 0;
+  constexpr double kInvSqrt2 = 0.70710678118654752440;
+  for (int k = 0; k < 3; ++k) {
+    const int i = (k + 1) % 3, j = (k + 2) % 3;
+    const Eigen::Matrix3d a = U.col(j) * V.col(i).transpose(), b = U.col(i) * V.col(j).transpose();
+    modes[count++] = {mu_ + dpsi * s[k], kInvSqrt2 * (a - b)};
+    modes[count++] = {mu_ - dpsi * s[k], kInvSqrt2 * (a + b)};
+  }
+  const Eigen::Vector3d gHat(s[1] * s[2], s[0] * s[2], s[0] * s[1]);
+  Eigen::Matrix3d A = mu_ * Eigen::Matrix3d::Identity() + ddpsi * gHat * gHat.transpose();
+  A(0, 1) += dpsi * s[2];
+  A(1, 0) += dpsi * s[2];
+  A(0, 2) += dpsi * s[1];
+  A(2, 0) += dpsi * s[1];
+  A(1, 2) += dpsi * s[0];
+  A(2, 1) += dpsi * s[0];
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> scaling(A);
+  for (int m = 0; m < 3; ++m)
+    modes[count++] = {scaling.eigenvalues()[m],
+                      U * scaling.eigenvectors().col(m).asDiagonal() * V.transpose()};
+  for (const Mode& mode : modes) largest = std::max(largest, std::abs(mode.eigenvalue));
+  // Below this a negative eigenvalue is round-off (as in ElementProjection.cpp).
+  const double roundOff = 1e-12 * largest;
+
+  // Shape-function gradients d_a (rows of Dm⁻¹, d_0 = −Σ d_a).
+  Eigen::Vector3d grads[4];
+  for (int a = 1; a < 4; ++a)
+    for (int j = 0; j < 3; ++j) grads[a][j] = rest.dmInv[3 * j + a - 1];
+  grads[0] = -(grads[1] + grads[2] + grads[3]);
+  bool changed = false;
+  for (const Mode& mode : modes) {
+    if (!(mode.eigenvalue < -roundOff)) continue;
+    double w[12];
+    for (int a = 0; a < 4; ++a) {
+      const Eigen::Vector3d wa = mode.M * grads[a];
+      for (int c = 0; c < 3; ++c) w[3 * a + c] = wa[c];
+    }
+    const double scale = rest.volume * mode.eigenvalue;
+    for (int col = 0; col < 12; ++col)
+      for (int row = 0; row < 12; ++row)
+        hess[row + 12 * col] -= scale * (w[row] * w[col]);  // the product first: exactly symmetric
+    changed = true;
+  }
+  return changed;
+}
+
 bool NeoHookeanTerm::evaluateElement(int e, const double* xe, double& value, double* grad,
                                      double* hess) const {
   const RestElement& rest = rest_[e];

@@ -43,6 +43,9 @@ class NeoHookeanTerm : public EnergyTerm {
   bool evaluateLanes(int first, int count, const double* xe, double* value, double* grad,
                      double* hess) const override;
   double elementJacobian(int e, const double* xe) const override;
+  // Through the stress derivative's closed-form eigensystem (NeoHookean.cpp): no 12 x 12
+  // eigensolver.
+  bool projectElementHessian(int e, const double* xe, double* hess) const override;
 
   double mu() const { return mu_; }
   double lambda() const { return lambda_; }

@@ -2,6 +2,8 @@
 
 #include <vector>
 
+#include "framework/mechanics/ElementProjection.h"
+
 namespace sutura {
 
 // Element by element through evaluateElement: lane l's entries gathered from and written back
@@ -20,6 +22,10 @@ bool EnergyTerm::evaluateLanes(int first, int count, const double* xe, double* v
       for (int i = 0; i < m * m; ++i) hess[i * kLanes + l] = h[i];
   }
   return true;
+}
+
+bool EnergyTerm::projectElementHessian(int, const double*, double* hess) const {
+  return projectPositiveSemidefinite(hess, 3 * nodesPerElement());
 }
 
 }  // namespace sutura

@@ -49,6 +49,14 @@ class EnergyTerm {
     return std::numeric_limits<double>::infinity();
   }
 
+  // Replaces `hess`, the exact Hessian of element e at `xe` (as evaluateElement writes it), by a
+  // positive semi-definite matrix that equals it wherever it already is PSD, for the projected
+  // Newton matrices (KinsolSolver hessian projected / hybrid / fallback). Returns true when
+  // it changed it. The default takes the nearest PSD matrix (ElementProjection.h: negative
+  // eigenvalues of the element matrix clamped to zero); a term whose stress derivative has a
+  // closed-form eigensystem overrides it with that, far cheaper (NeoHookean).
+  virtual bool projectElementHessian(int e, const double* xe, double* hess) const;
+
   // True when the Hessian does not depend on x (gravity: zero; quadratic terms):
   // assemblers may skip re-evaluation.
   virtual bool hasConstantHessian() const { return false; }

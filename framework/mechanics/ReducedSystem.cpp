@@ -2,7 +2,6 @@
 
 #include "framework/base/Error.h"
 #include "framework/base/HugePages.h"
-#include "framework/mechanics/ElementProjection.h"
 
 #include <algorithm>
 #include <cmath>
@@ -705,11 +704,16 @@ bool ReducedSystem::assemble(const Vector& X, double* value, Vector* g, double* 
                 for (int i = 0; i < m; ++i) ge[i] = gp[i * L];
               if (wantHessian)
                 for (int i = 0; i < m * m; ++i) he[i] = hp[i * L];
+              if (projectTerm) {  // the projection reads the element's positions too
+                const int lane = (e - blockStart) % L;
+                for (int i = 0; i < m; ++i) xe[i] = xl[i * L + lane];
+              }
               gp = ge.data();
               hp = he.data();
               strided = false;
             }
-            if (wantHessian && projectTerm && projectPositiveSemidefinite(he.data(), m)) ++projected;
+            if (wantHessian && projectTerm && t.term->projectElementHessian(e, xe.data(), he.data()))
+              ++projected;
             const int u0 = t.unknownStart[e], u = t.unknownStart[e + 1] - u0;
             if (u == 0) continue;
             const int* unknowns = t.unknowns.data() + u0;

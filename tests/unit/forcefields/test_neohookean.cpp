@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <random>
 #include <vector>
@@ -420,6 +421,98 @@ TEST(NeoHookean, LaneKernelRefusesAGroupWithAnInfeasibleElement) {
         EXPECT_TRUE(term.evaluateLanes(0, L - 1, xl.data(), vl.data(), gl.data(), hl.data()));
       }
     }
+}
+
+}  // namespace
+}  // namespace sutura
+
+namespace sutura {
+namespace {
+
+// The reference of the projection, built apart from the term's closed form: K = ∂²W/∂F² =
+// μ I + ψ'' vec(g) vec(g)ᵀ + ψ' ∂²J/∂F² from its index formula (∂²J/∂F_ij∂F_kl = ε_ikm ε_jln
+// F_mn, vec F_ij at i + 3 j), clamped by a 9 x 9 eigensolver, mapped by D (δF = Σ_a δx_a d_aᵀ).
+DenseMatrix stressDerivativeProjection(const Mat3& F, const Mat3& dmInv, double V, bool clamp) {
+  const double J = F.determinant();
+  const double dpsi = kLambda * (J - 1) - kMu / J, ddpsi = kLambda + kMu / (J * J);
+  const Mat3 g = J * F.inverse().transpose();
+  auto eps = [](int a, int b, int c) { return double((a - b) * (b - c) * (c - a)) / 2.0; };
+  Eigen::Matrix<double, 9, 9> K;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      for (int k = 0; k < 3; ++k)
+        for (int l = 0; l < 3; ++l) {
+          double hJ = 0;
+          for (int m = 0; m < 3; ++m)
+            for (int n = 0; n < 3; ++n) hJ += eps(i, k, m) * eps(j, l, n) * F(m, n);
+          K(i + 3 * j, k + 3 * l) = (i == k && j == l ? kMu : 0.0) + ddpsi * g(i, j) * g(k, l) + dpsi * hJ;
+        }
+  if (clamp) {
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 9, 9>> eigen(K);
+    K = eigen.eigenvectors() * eigen.eigenvalues().cwiseMax(0.0).asDiagonal() *
+        eigen.eigenvectors().transpose();
+  }
+  Eigen::Matrix<double, 9, 12> D = Eigen::Matrix<double, 9, 12>::Zero();
+  for (int a = 0; a < 4; ++a) {
+    const Vec3 d = a == 0 ? Vec3(-dmInv.colwise().sum().transpose()) : Vec3(dmInv.row(a - 1).transpose());
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) D(i + 3 * j, 3 * a + i) = d[j];
+  }
+  return V * D.transpose() * K * D;
+}
+
+// The projection through the stress derivative's closed-form eigensystem: unchanged (bitwise)
+// where the element Hessian is PSD; elsewhere PSD, exactly symmetric, with the translations in
+// its null space, and equal to the clamped K mapped to the element (the reference above).
+TEST(NeoHookean, ProjectedHessianIsTheClampedStressDerivative) {
+  const TetMesh mesh = test::makeBox(1, 1, 1, 0.02, 0.03, 0.025);
+  const NeoHookeanTerm term(mesh, kMu, kLambda);
+  const auto& tet = mesh.tets[term.meshTetrahedron(0)];
+  Mat3 Dm;
+  for (int a = 1; a < 4; ++a) Dm.col(a - 1) = mesh.points.col(tet[a]) - mesh.points.col(tet[0]);
+  const Mat3 dmInv = Dm.inverse();
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int changed = 0, unchanged = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    // From mild to strong: compressions to J ~ 0.2 and stretches to J ~ 3, with shear.
+    const double strain = trial < 50 ? 0.05 : 0.6;
+    Mat3 F = Mat3::Identity();
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) F(i, j) += strain * u(rng);
+    if (F.determinant() < 0.05) continue;
+    Vector xe(12);
+    for (int a = 0; a < 4; ++a) xe.segment<3>(3 * a) = F * mesh.points.col(tet[a]);
+    double v = 0;
+    DenseMatrix H(12, 12);
+    ASSERT_TRUE(term.evaluateElement(0, xe.data(), v, nullptr, H.data()));
+    const DenseMatrix exact = stressDerivativeProjection(F, dmInv, term.restVolume(0), false);
+    const double scale = exact.cwiseAbs().maxCoeff();
+    ASSERT_LT((H - exact).cwiseAbs().maxCoeff(), 1e-11 * scale) << "the reference's K is the kernel's";
+    DenseMatrix P = H;
+    const bool projected = term.projectElementHessian(0, xe.data(), P.data());
+    const double lowest = Eigen::SelfAdjointEigenSolver<DenseMatrix>(exact).eigenvalues().minCoeff();
+    if (!projected) {
+      ++unchanged;
+      EXPECT_EQ((P - H).cwiseAbs().maxCoeff(), 0.0);
+      EXPECT_GE(lowest, -1e-10 * scale) << "an indefinite Hessian left as it is, trial " << trial;
+      continue;
+    }
+    ++changed;
+    EXPECT_LT(lowest, 0.0) << "a PSD Hessian changed, trial " << trial;
+    const DenseMatrix expected = stressDerivativeProjection(F, dmInv, term.restVolume(0), true);
+    EXPECT_LT((P - expected).cwiseAbs().maxCoeff(), 1e-10 * scale) << "trial " << trial;
+    EXPECT_EQ((P - P.transpose()).cwiseAbs().maxCoeff(), 0.0);
+    EXPECT_GE(Eigen::SelfAdjointEigenSolver<DenseMatrix>(P).eigenvalues().minCoeff(), -1e-10 * scale);
+    for (int c = 0; c < 3; ++c) {  // a translation
+      Vector t = Vector::Zero(12);
+      for (int a = 0; a < 4; ++a) t[3 * a + c] = 1;
+      EXPECT_LT((P * t).cwiseAbs().maxCoeff(), 1e-10 * scale);
+    }
+  }
+  EXPECT_GT(changed, 20);
+  EXPECT_GT(unchanged, 20);
+  std::printf("stress-derivative projection: %d elements changed, %d PSD as they were\n", changed, unchanged);
 }
 
 }  // namespace

@@ -338,6 +338,9 @@ class ElementByElement : public EnergyTerm {
   bool evaluateElement(int e, const double* xe, double& value, double* grad, double* hess) const override {
     return term_.evaluateElement(e, xe, value, grad, hess);
   }
+  bool projectElementHessian(int e, const double* xe, double* hess) const override {
+    return term_.projectElementHessian(e, xe, hess);
+  }
 
  private:
   const EnergyTerm& term_;
