@@ -55,7 +55,7 @@
          line search works on |grad E|^2 and stalls on the suture at finer meshes,
          docs/studies/convergence_default_solver.md). Where the Hessian is not positive definite (the
          closing's first iterations) the element-projected Hessian instead of a diagonal shift
-         (hessian="fallback"); with the local relaxation where the residual then sits, 6-7 Newton
+         (hessian="fallback"); with the local relaxation where the residual then sits, 5-7 Newton
          iterations at 90k-113k tetrahedra instead of 10-17 (docs/studies/speed.md, "Suture stage"). -->
     <KinsolSolver name="solver" hessian="fallback"/>
   </Node>
