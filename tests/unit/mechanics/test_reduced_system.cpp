@@ -21,6 +21,29 @@
 namespace sutura {
 namespace {
 
+// The rest positions' unknowns of `set`, each moved by a uniform random amount in
+// [-amplitude, amplitude].
+Vector perturbedRest(const ConstraintSet& set, const TetMesh& mesh, unsigned seed, double amplitude) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-amplitude, amplitude);
+  Vector X = set.map().reduce(mesh.positions());
+  for (int i = 0; i < X.size(); ++i) X[i] += u(rng);
+  return X;
+}
+
+// Tetrahedra 0, step, 2 step, ... of count: a second term on part of the mesh.
+std::vector<int> everyNth(int count, int step) {
+  std::vector<int> tets;
+  for (int t = 0; t < count; t += step) tets.push_back(t);
+  return tets;
+}
+
+// Nodes on z = 0 fixed.
+void fixBottom(ConstraintSet& set, const TetMesh& mesh) {
+  for (int n = 0; n < mesh.nodeCount(); ++n)
+    if (mesh.points(2, n) < 1e-12) set.fix(n, mesh.points.col(n), "fix");
+}
+
 struct Fixture {
   TetMesh mesh = test::makeBox(3, 2, 2, 0.3, 0.2, 0.2);
   NeoHookeanTerm term{mesh, 1000.0, 5000.0};
@@ -116,8 +139,7 @@ TEST(ReducedSystem, EqualsTheDenseProductOfTheMap) {
 // that is exactly the pairs of unknowns sharing an element.
 TEST(ReducedSystem, SeveralTermsAndEveryKindOfNodeGiveTheDenseProductAndTheExactPattern) {
   Fixture f;
-  std::vector<int> half;
-  for (int t = 0; t < f.mesh.tetCount(); t += 2) half.push_back(t);
+  const std::vector<int> half = everyNth(f.mesh.tetCount(), 2);
   const NeoHookeanTerm second(f.mesh, 300.0, 2000.0, half);
   ReducedSystem system({&f.term, &second}, f.set.map());
   const Vector X = f.randomUnknowns(system, 5);
@@ -183,18 +205,13 @@ Evaluation evaluateOnThreads(ReducedSystem& system, const Vector& X, int threads
 TEST(ReducedSystem, HessianBlockGivesTheBlockBitwiseAndLeavesFarEntriesAlone) {
   const TetMesh mesh = test::makeBox(12, 12, 12, 0.1, 0.1, 0.1);
   const NeoHookeanTerm term(mesh, 1000.0, 5000.0);
-  std::vector<int> some;
-  for (int t = 0; t < mesh.tetCount(); t += 5) some.push_back(t);
+  const std::vector<int> some = everyNth(mesh.tetCount(), 5);
   const NeoHookeanTerm second(mesh, 300.0, 2000.0, some);
   ConstraintSet set(mesh);
-  for (int n = 0; n < mesh.nodeCount(); ++n)
-    if (mesh.points(2, n) < 1e-12) set.fix(n, mesh.points.col(n), "fix");
+  fixBottom(set, mesh);
   set.build();
   ReducedSystem system({&term, &second}, set.map());
-  std::mt19937 rng(11);
-  std::uniform_real_distribution<double> u(-1e-3, 1e-3);
-  Vector X = set.map().reduce(mesh.positions());
-  for (int i = 0; i < X.size(); ++i) X[i] += u(rng);
+  Vector X = perturbedRest(set, mesh, 11, 1e-3);
   SparseMatrix full, H;
   ASSERT_TRUE(system.hessian(X, full));
   // The unknowns of the nodes near the corner (0.1, 0.1, 0.1), by their position.
@@ -249,14 +266,10 @@ TEST(ReducedSystem, ResultsDoNotDependOnTheThreadCount) {
   const TetMesh mesh = test::makeBox(12, 12, 12, 0.1, 0.1, 0.1);
   const NeoHookeanTerm term(mesh, 1000.0, 5000.0);
   ConstraintSet set(mesh);
-  for (int n = 0; n < mesh.nodeCount(); ++n)
-    if (mesh.points(2, n) < 1e-12) set.fix(n, mesh.points.col(n), "fix");
+  fixBottom(set, mesh);
   set.build();
   ReducedSystem system({&term}, set.map());
-  std::mt19937 rng(3);
-  std::uniform_real_distribution<double> u(-1e-3, 1e-3);
-  Vector X = set.map().reduce(mesh.positions());
-  for (int i = 0; i < X.size(); ++i) X[i] += u(rng);
+  Vector X = perturbedRest(set, mesh, 3, 1e-3);
   ASSERT_GT(system.minJacobian(X), 0.0);
   const Evaluation one = evaluateOnThreads(system, X, 1), two = evaluateOnThreads(system, X, 2);
   EXPECT_EQ(one.value, two.value);
@@ -275,8 +288,7 @@ TEST(ReducedSystem, EveryKindOfNodeGivesTheSameBitsOnOneAndTwoThreads) {
 #ifdef _OPENMP
   const TetMesh mesh = test::makeBox(12, 12, 12, 0.1, 0.1, 0.1);
   const NeoHookeanTerm term(mesh, 1000.0, 5000.0);
-  std::vector<int> some;
-  for (int t = 0; t < mesh.tetCount(); t += 7) some.push_back(t);
+  const std::vector<int> some = everyNth(mesh.tetCount(), 7);
   const NeoHookeanTerm small(mesh, 300.0, 2000.0, some);
   ConstraintSet set(mesh);
   const double h = 0.1 / 12;
@@ -306,10 +318,7 @@ TEST(ReducedSystem, EveryKindOfNodeGivesTheSameBitsOnOneAndTwoThreads) {
   }
   set.build();
   ReducedSystem system({&term, &small}, set.map());
-  std::mt19937 rng(11);
-  std::uniform_real_distribution<double> u(-1e-4, 1e-4);
-  Vector X = set.map().reduce(mesh.positions());
-  for (int i = 0; i < X.size(); ++i) X[i] += u(rng);
+  Vector X = perturbedRest(set, mesh, 11, 1e-4);
   ASSERT_GT(system.minJacobian(X), 0.0);
   const Evaluation one = evaluateOnThreads(system, X, 1), two = evaluateOnThreads(system, X, 2);
   ASSERT_TRUE(one.ok && two.ok);
@@ -365,8 +374,7 @@ void expectSameBits(const Evaluation& a, const Evaluation& b) {
 TEST(ReducedSystem, LaneKernelAndElementKernelAssembleTheSameBits) {
 #ifdef _OPENMP
   Fixture f;
-  std::vector<int> some;
-  for (int t = 0; t < f.mesh.tetCount(); t += 7) some.push_back(t);
+  const std::vector<int> some = everyNth(f.mesh.tetCount(), 7);
   const NeoHookeanTerm small(f.mesh, 300.0, 2000.0, some);
   ASSERT_NE(small.elementCount() % EnergyTerm::kLanes, 0);
   ASSERT_TRUE(f.term.hasLaneKernel());
